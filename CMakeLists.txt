@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.25)
+project(angiofuse VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(AF_BUILD_TESTS "Build the test suites" ON)
+option(AF_BUILD_VIEWER "Build the GLFW viewer" ON)
+set(AF_SANITIZER "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or 'thread' (TSan)")
+
+# Every dependency is a Debian 12 package (tools/install-deps.sh); nothing is downloaded.
+find_package(Threads REQUIRED)
+find_package(glm REQUIRED)
+find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
+find_package(ZLIB REQUIRED)
+# Debian 12's NIFTIConfig.cmake points at /usr/lib/libznz.so.3.0.0, which the package installs
+# under the multiarch folder instead, so the config is unusable: import the libraries directly.
+find_path(NIFTI_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti REQUIRED)
+find_library(NIFTI2_LIBRARY nifti2 REQUIRED)
+find_library(NIFTI_ZNZ_LIBRARY znz REQUIRED)
+add_library(NIFTI::znz UNKNOWN IMPORTED)
+set_target_properties(NIFTI::znz PROPERTIES IMPORTED_LOCATION ${NIFTI_ZNZ_LIBRARY}
+  INTERFACE_INCLUDE_DIRECTORIES ${NIFTI_INCLUDE_DIR} INTERFACE_COMPILE_DEFINITIONS HAVE_ZLIB
+  INTERFACE_LINK_LIBRARIES ZLIB::ZLIB)
+add_library(NIFTI::nifti2 UNKNOWN IMPORTED)
+set_target_properties(NIFTI::nifti2 PROPERTIES IMPORTED_LOCATION ${NIFTI2_LIBRARY}
+  INTERFACE_INCLUDE_DIRECTORIES ${NIFTI_INCLUDE_DIR} INTERFACE_LINK_LIBRARIES "NIFTI::znz;m")
+find_package(GDCM REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc videoio)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_library(af_warnings INTERFACE)
+target_compile_options(af_warnings INTERFACE -Wall -Wextra -Wno-missing-field-initializers)
+if(AF_SANITIZER STREQUAL "address")
+  target_compile_options(af_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(af_warnings INTERFACE -fsanitize=address,undefined)
+elseif(AF_SANITIZER STREQUAL "thread")
+  target_compile_options(af_warnings INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(af_warnings INTERFACE -fsanitize=thread)
+elseif(NOT AF_SANITIZER STREQUAL "")
+  message(FATAL_ERROR "AF_SANITIZER must be '', 'address' or 'thread'")
+endif()
+
+include(cmake/Shaders.cmake)
+
+# Modules, in dependency order: core <- io, vk <- geometry, registration, segmentation <- render,
+# scene <- apps.
+set(AF_DEV_SKIP "" CACHE STRING "temporary: modules left out")
+foreach(module core io vk geometry sim render)
+  if(NOT module IN_LIST AF_DEV_SKIP)
+    add_subdirectory(engine/${module})
+  endif()
+endforeach()
+if(NOT "apps" IN_LIST AF_DEV_SKIP)
+  add_subdirectory(apps)
+endif()
+
+if(AF_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

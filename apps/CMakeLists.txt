@@ -1,0 +1,1 @@
+# placeholder: apps land with the io/sim modules

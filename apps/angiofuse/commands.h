@@ -1,0 +1,35 @@
+// One registration function per subcommand (one file each: cmd_<name>.cpp). Each adds its
+// CLI11 subcommand and a callback that prints one JSON object on stdout as its last output,
+// or throws CommandError, which main() turns into a message on stderr and a non-zero exit.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <stdexcept>
+#include <string>
+
+#include "core/result.h"
+
+namespace af::app {
+
+struct CommandError : std::runtime_error {
+  CommandError(const std::string& message, int exitCode = 1)
+      : std::runtime_error(message), exitCode(exitCode) {}
+  int exitCode;
+};
+
+// Unwraps a Result or throws CommandError with its message.
+template <typename T>
+T unwrap(Result<T> result) {
+  if (!result.ok()) throw CommandError(result.error().message);
+  return std::move(result).value();
+}
+inline void check(const Status& status) {
+  if (!status.ok()) throw CommandError(status.error().message);
+}
+
+void registerInfoCommand(CLI::App& app);
+void registerPhantomCommand(CLI::App& app);
+void registerCarmCommand(CLI::App& app);
+void registerDemoCommand(CLI::App& app);
+
+}  // namespace af::app

@@ -1,0 +1,47 @@
+#include "apps/angiofuse/json_output.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "apps/angiofuse/commands.h"
+#include "io/image_io.h"
+
+namespace af::app {
+
+nlohmann::json matrixJson(const Mat4& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& row : toRowMajor(m)) rows.push_back({row[0], row[1], row[2], row[3]});
+  return rows;
+}
+
+nlohmann::json vecJson(const Vec3& v) { return {v.x, v.y, v.z}; }
+
+void printResult(const nlohmann::json& result) {
+  std::fflush(stderr);
+  std::printf("%s\n", result.dump(2).c_str());
+  std::fflush(stdout);
+}
+
+void writeJsonFile(const nlohmann::json& doc, const std::string& path) {
+  const std::string tmp = io::tempPathFor(path);
+  {
+    std::ofstream out(tmp);
+    out << doc.dump(2) << "\n";
+    if (!out.good()) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw CommandError("cannot write '" + path + "'");
+    }
+  }
+  check(io::commitTempFile(tmp, path));
+}
+
+void ensureDirectory(const std::string& path) {
+  std::error_code ec;
+  std::filesystem::create_directories(path, ec);
+  if (!std::filesystem::is_directory(path, ec))
+    throw CommandError("cannot create output folder '" + path + "'");
+}
+
+}  // namespace af::app

@@ -1,0 +1,31 @@
+// angiofuse command line: one subcommand per clinical or engineering task (DESIGN.md lists
+// them). Every subcommand prints one JSON object on stdout as its last output; errors go to
+// stderr with a message naming the file and the problem, and a non-zero exit code.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+#include "apps/angiofuse/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"angiofuse: fused 3DRA / CT-MR / fluoroscopy imaging for neuro-interventions"};
+  app.require_subcommand(1);
+  af::app::registerInfoCommand(app);
+  af::app::registerPhantomCommand(app);
+  af::app::registerCarmCommand(app);
+  af::app::registerDemoCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // CLI11 names the option and the problem; --help exits 0 through here too.
+    return app.exit(e);
+  } catch (const af::app::CommandError& e) {
+    std::fprintf(stderr, "angiofuse: error: %s\n", e.what());
+    return e.exitCode;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "angiofuse: internal error: %s\n", e.what());
+    return 70;
+  }
+  return 0;
+}

@@ -1,0 +1,115 @@
+#include "io/image_io.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <unistd.h>
+
+namespace af::io {
+
+std::string tempPathFor(const std::string& finalPath) {
+  static std::atomic<int> counter{0};
+  const std::filesystem::path p(finalPath);
+  // Keep the extension last: OpenCV picks the encoder from it.
+  return (p.parent_path() / (".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" +
+                             p.filename().string()))
+      .string();
+}
+
+Status commitTempFile(const std::string& tmpPath, const std::string& finalPath) {
+  std::error_code ec;
+  std::filesystem::rename(tmpPath, finalPath, ec);
+  if (ec) {
+    std::filesystem::remove(tmpPath, ec);
+    return makeError(ErrorCode::IoError, "cannot move the written file to '" + finalPath + "': " + ec.message());
+  }
+  return {};
+}
+
+PngWindow autoWindow(const Image& image) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (float v : image.pixels)
+    if (std::isfinite(v)) {
+      lo = std::min(lo, double(v));
+      hi = std::max(hi, double(v));
+    }
+  if (!(lo < hi)) {
+    const double c = std::isfinite(lo) ? lo : 0.0;
+    return {c - 1.0, c + 1.0};
+  }
+  return {lo, hi};
+}
+
+Status writePng(const Image& image, const std::string& path, PngWindow window, int bits) {
+  if (image.width < 1 || image.height < 1 || image.pixels.size() != size_t(image.width) * image.height * image.channels)
+    return makeError(ErrorCode::InvalidArgument, "writing '" + path + "': image has no pixels");
+  if (bits != 8 && bits != 16) return makeError(ErrorCode::InvalidArgument, "PNG bit depth must be 8 or 16");
+  if (!(window.high > window.low) || !std::isfinite(window.low) || !std::isfinite(window.high))
+    return makeError(ErrorCode::InvalidArgument, "writing '" + path + "': display window is empty or not finite");
+  const int channels = image.channels;
+  if (channels != 1 && channels != 3 && channels != 4)
+    return makeError(ErrorCode::InvalidArgument, "writing '" + path + "': PNG needs 1, 3 or 4 channels");
+  const double maxOut = bits == 8 ? 255.0 : 65535.0;
+  const int depth = bits == 8 ? CV_8U : CV_16U;
+  cv::Mat mat(image.height, image.width, CV_MAKETYPE(depth, channels));
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x)
+      for (int c = 0; c < channels; ++c) {
+        // OpenCV stores colour as BGR(A).
+        const int src = channels >= 3 && c < 3 ? 2 - c : c;
+        double v = image.at(x, y, src);
+        v = channels == 1 ? (v - window.low) / (window.high - window.low) : v;
+        v = std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.0;
+        const double q = std::nearbyint(v * maxOut);
+        if (bits == 8) mat.ptr<uint8_t>(y)[x * channels + c] = uint8_t(q);
+        else mat.ptr<uint16_t>(y)[x * channels + c] = uint16_t(q);
+      }
+  const std::string tmp = tempPathFor(path);
+  bool written = false;
+  try {
+    written = cv::imwrite(tmp, mat);
+  } catch (const cv::Exception& e) {
+    written = false;
+  }
+  if (!written) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    return makeError(ErrorCode::IoError, "cannot write '" + path + "' (folder missing or not writable?)");
+  }
+  return commitTempFile(tmp, path);
+}
+
+Result<Image> readImage(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    return makeError(ErrorCode::IoError, "cannot read image '" + path + "': no such file");
+  cv::Mat mat;
+  try {
+    mat = cv::imread(path, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    return makeError(ErrorCode::InvalidFile, "cannot decode image '" + path + "': " + e.what());
+  }
+  if (mat.empty()) return makeError(ErrorCode::InvalidFile, "cannot decode image '" + path + "' (not a PNG/TIFF?)");
+  const int depth = mat.depth();
+  if (depth != CV_8U && depth != CV_16U)
+    return makeError(ErrorCode::Unsupported, "image '" + path + "' is not 8- or 16-bit");
+  const int channels = mat.channels() >= 3 ? 3 : 1;
+  const double scale = depth == CV_8U ? 1.0 / 255.0 : 1.0 / 65535.0;
+  Image image(mat.cols, mat.rows, channels);
+  for (int y = 0; y < mat.rows; ++y)
+    for (int x = 0; x < mat.cols; ++x)
+      for (int c = 0; c < channels; ++c) {
+        const int src = channels == 3 ? 2 - c : 0;
+        const double v = depth == CV_8U ? mat.ptr<uint8_t>(y)[x * mat.channels() + src]
+                                        : mat.ptr<uint16_t>(y)[x * mat.channels() + src];
+        image.at(x, y, c) = float(v * scale);
+      }
+  return image;
+}
+
+}  // namespace af::io

@@ -1,0 +1,22 @@
+// Transform files: {"moving_from_fixed": [[r0], [r1], [r2], [r3]]} (row-major 4x4, mm), the
+// format `angiofuse register` writes and `phantom` / `register --init` read (DESIGN.md).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/math.h"
+#include "core/result.h"
+
+namespace af::io {
+
+// Parses a 4x4 row-major matrix from JSON; `what` names it in messages. Requires finite
+// entries and an affine last row (0 0 0 1).
+Result<Mat4> matrixFromJson(const nlohmann::json& value, const std::string& what);
+// Reads the "moving_from_fixed" matrix of a transform file and checks it is rigid
+// (orthonormal rotation with det +1, to 1e-6) when requireRigid is set.
+Result<Mat4> readTransformFile(const std::string& path, bool requireRigid = true);
+Status writeTransformFile(const Mat4& movingFromFixed, const std::string& path,
+                          const nlohmann::json& extra = nlohmann::json::object());
+
+}  // namespace af::io

@@ -1,0 +1,53 @@
+#include "render/drr_renderer.h"
+
+#include "render/drr.comp.h"
+#include "shared/drr.h"
+#include "vk/context.h"
+#include "vk/vk_check.h"
+
+namespace af::render {
+
+static_assert(sizeof(gpu::DrrPush) == 128, "DRR push constants must fit the portable 128 bytes");
+
+namespace {
+gpu::vec4 toGpu(const Vec3& v, double w = 0.0) { return {float(v.x), float(v.y), float(v.z), float(w)}; }
+}  // namespace
+
+Result<DrrRenderer> DrrRenderer::create(const vk::Context& ctx) {
+  DrrRenderer r;
+  r.ctx_ = &ctx;
+  try {
+    vk::KernelDesc desc;
+    desc.name = "drr";
+    desc.spirv = k_drr_comp_spv;
+    desc.spirvBytes = sizeof(k_drr_comp_spv);
+    desc.bindings = {vk::BindingType::CombinedImageSampler, vk::BindingType::StorageBuffer};
+    desc.pushConstantBytes = sizeof(gpu::DrrPush);
+    r.kernel_ = vk::Kernel(ctx, desc);
+    r.sampler_ = vk::Sampler::clampToEdge(ctx, VK_FILTER_LINEAR);
+  } catch (const vk::VulkanError& e) {
+    return makeError(ErrorCode::DeviceLost, std::string("creating the DRR pipeline failed: ") + e.what());
+  }
+  return r;
+}
+
+Result<Image> DrrRenderer::lineIntegrals(const vk::VolumeTexture& tex, const Mat4& voxelFromWorld,
+                                         const PerspectiveProjection& p, const AttenuationMap& att,
+                                         KernelTiming* timing) const {
+  AF_TRY(validatePerspectiveProjection(p));
+  // mu = muPerValue * (sample * valueScale + valueOffset) + muOffset, folded into one affine map.
+  const double muScale = att.muPerValue * tex.valueScale;
+  const double muOffset = att.muPerValue * tex.valueOffset + att.muOffset;
+  gpu::DrrPush push{};
+  push.sourceVoxel = toGpu(transformPoint(voxelFromWorld, p.sourceMm), p.stepMm);
+  push.pixelVoxel = toGpu(transformPoint(voxelFromWorld, p.pixelOriginMm), muScale);
+  push.duVoxel = toGpu(transformVector(voxelFromWorld, p.duMm), muOffset);
+  push.dvVoxel = toGpu(transformVector(voxelFromWorld, p.dvMm));
+  push.rayMm = toGpu(p.pixelOriginMm - p.sourceMm);
+  push.duMm = toGpu(p.duMm);
+  push.dvMm = toGpu(p.dvMm);
+  push.size = {p.width, p.height};
+  return runVolumeImageKernel(*ctx_, kernel_, tex, sampler_, &push, p.width, p.height, timing);
+}
+
+}  // namespace af::render

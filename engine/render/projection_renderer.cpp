@@ -1,0 +1,53 @@
+#include "render/projection_renderer.h"
+
+#include "render/project.comp.h"
+#include "shared/projection.h"
+#include "vk/context.h"
+#include "vk/vk_check.h"
+
+namespace af::render {
+
+static_assert(sizeof(gpu::ProjectionPush) == 96, "push constant layout must match std430");
+
+namespace {
+gpu::vec4 toGpu(const Vec3& v) { return {float(v.x), float(v.y), float(v.z), 0.0f}; }
+}  // namespace
+
+Result<ProjectionRenderer> ProjectionRenderer::create(const vk::Context& ctx) {
+  ProjectionRenderer r;
+  r.ctx_ = &ctx;
+  try {
+    for (int mode = 0; mode < 3; ++mode) {
+      vk::KernelDesc desc;
+      desc.name = "project";
+      desc.spirv = k_project_comp_spv;
+      desc.spirvBytes = sizeof(k_project_comp_spv);
+      desc.bindings = {vk::BindingType::CombinedImageSampler, vk::BindingType::StorageBuffer};
+      desc.pushConstantBytes = sizeof(gpu::ProjectionPush);
+      desc.specialization = {uint32_t(mode)};
+      r.kernels_[size_t(mode)] = vk::Kernel(ctx, desc);
+    }
+    r.sampler_ = vk::Sampler::clampToEdge(ctx, VK_FILTER_LINEAR);
+  } catch (const vk::VulkanError& e) {
+    return makeError(ErrorCode::DeviceLost, std::string("creating the projection pipelines failed: ") + e.what());
+  }
+  return r;
+}
+
+Result<Image> ProjectionRenderer::render(const vk::VolumeTexture& tex, const ParallelProjection& p,
+                                         ProjectionMode mode, ProjectionTiming* timing) const {
+  gpu::ProjectionPush push{};
+  const Mat4& m = tex.textureFromWorld;
+  push.origin = toGpu(transformPoint(m, p.originMm));
+  push.du = toGpu(transformVector(m, p.duMm));
+  push.dv = toGpu(transformVector(m, p.dvMm));
+  push.step = toGpu(transformVector(m, p.stepMm));
+  push.size = {p.width, p.height};
+  push.valueScale = float(tex.valueScale);
+  push.valueOffset = float(tex.valueOffset);
+  push.missValue = float(p.missValue);
+
+  return runVolumeImageKernel(*ctx_, kernels_[size_t(mode)], tex, sampler_, &push, p.width, p.height, timing);
+}
+
+}  // namespace af::render

@@ -1,0 +1,11 @@
+add_library(af_vk STATIC
+  vk_check.cpp
+  context.cpp
+  buffer.cpp
+  image.cpp
+  commands.cpp
+  kernel.cpp
+  volume_texture.cpp
+)
+target_include_directories(af_vk PUBLIC ${PROJECT_SOURCE_DIR}/engine)
+target_link_libraries(af_vk PUBLIC af_core Vulkan::Vulkan)

@@ -1,0 +1,143 @@
+#include "vk/commands.h"
+
+#include <cstring>
+
+#include "vk/context.h"
+#include "vk/vk_check.h"
+
+namespace af::vk {
+
+OneShot::OneShot(const Context& ctx) : ctx_(ctx) {
+  VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  alloc.commandPool = ctx.commandPool();
+  alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  alloc.commandBufferCount = 1;
+  VK_CHECK(vkAllocateCommandBuffers(ctx.device(), &alloc, &cmd_));
+  VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  try {
+    VK_CHECK(vkCreateFence(ctx.device(), &fenceInfo, nullptr, &fence_));
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    VK_CHECK(vkBeginCommandBuffer(cmd_, &begin));
+  } catch (...) {
+    if (fence_) vkDestroyFence(ctx.device(), fence_, nullptr);
+    vkFreeCommandBuffers(ctx.device(), ctx.commandPool(), 1, &cmd_);
+    throw;
+  }
+}
+
+OneShot::~OneShot() {
+  // A submitted buffer is only freed after its fence signalled; if the wait threw (device
+  // lost), the device is unusable anyway and the fence wait below returns at once.
+  if (submitted_) vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE, UINT64_MAX);
+  vkDestroyFence(ctx_.device(), fence_, nullptr);
+  vkFreeCommandBuffers(ctx_.device(), ctx_.commandPool(), 1, &cmd_);
+}
+
+void OneShot::submitAndWait() {
+  VK_CHECK(vkEndCommandBuffer(cmd_));
+  VkCommandBufferSubmitInfo cmdInfo{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+  cmdInfo.commandBuffer = cmd_;
+  VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+  submit.commandBufferInfoCount = 1;
+  submit.pCommandBufferInfos = &cmdInfo;
+  VK_CHECK(vkQueueSubmit2(ctx_.queue(), 1, &submit, fence_));
+  submitted_ = true;
+  VK_CHECK(vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE, UINT64_MAX));
+  submitted_ = false;
+}
+
+void imageBarrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout oldLayout,
+                  VkImageLayout newLayout, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
+                  VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess) {
+  VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+  b.srcStageMask = srcStage;
+  b.srcAccessMask = srcAccess;
+  b.dstStageMask = dstStage;
+  b.dstAccessMask = dstAccess;
+  b.oldLayout = oldLayout;
+  b.newLayout = newLayout;
+  b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  b.image = image;
+  b.subresourceRange = {aspect, 0, 1, 0, 1};
+  VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+  dep.imageMemoryBarrierCount = 1;
+  dep.pImageMemoryBarriers = &b;
+  vkCmdPipelineBarrier2(cmd, &dep);
+}
+
+void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
+                   VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess) {
+  VkMemoryBarrier2 b{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+  b.srcStageMask = srcStage;
+  b.srcAccessMask = srcAccess;
+  b.dstStageMask = dstStage;
+  b.dstAccessMask = dstAccess;
+  VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+  dep.memoryBarrierCount = 1;
+  dep.pMemoryBarriers = &b;
+  vkCmdPipelineBarrier2(cmd, &dep);
+}
+
+void uploadImage(const Context& ctx, const Image& image, const void* data, size_t bytes,
+                 VkImageLayout finalLayout, VkPipelineStageFlags2 dstStage) {
+  Buffer staging(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload);
+  std::memcpy(staging.mapped(), data, bytes);
+  staging.flush();
+  OneShot once(ctx);
+  const VkImageAspectFlags aspect = image.desc().aspect;
+  imageBarrier(once.cmd(), image.handle(), aspect, VK_IMAGE_LAYOUT_UNDEFINED,
+               VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
+               VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  VkBufferImageCopy region{};
+  region.imageSubresource = {aspect, 0, 0, 1};
+  region.imageExtent = image.desc().extent;
+  vkCmdCopyBufferToImage(once.cmd(), staging.handle(), image.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                         1, &region);
+  imageBarrier(once.cmd(), image.handle(), aspect, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, finalLayout,
+               VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, dstStage,
+               VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+  once.submitAndWait();
+}
+
+TimestampQueries::TimestampQueries(const Context& ctx, uint32_t count)
+    : device_(ctx.device()), count_(count), periodNs_(ctx.limits().timestampPeriod) {
+  VkQueryPoolCreateInfo info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+  info.queryType = VK_QUERY_TYPE_TIMESTAMP;
+  info.queryCount = count;
+  VK_CHECK(vkCreateQueryPool(device_, &info, nullptr, &pool_));
+}
+
+TimestampQueries& TimestampQueries::operator=(TimestampQueries&& o) noexcept {
+  if (this != &o) {
+    reset();
+    device_ = std::exchange(o.device_, VK_NULL_HANDLE);
+    pool_ = std::exchange(o.pool_, VK_NULL_HANDLE);
+    count_ = o.count_;
+    periodNs_ = o.periodNs_;
+  }
+  return *this;
+}
+
+void TimestampQueries::resetQueries(VkCommandBuffer cmd) { vkCmdResetQueryPool(cmd, pool_, 0, count_); }
+
+void TimestampQueries::write(VkCommandBuffer cmd, uint32_t index, VkPipelineStageFlags2 stage) {
+  vkCmdWriteTimestamp2(cmd, stage, pool_, index);
+}
+
+double TimestampQueries::millisecondsBetween(uint32_t first, uint32_t second) const {
+  uint64_t a = 0, b = 0;
+  VK_CHECK(vkGetQueryPoolResults(device_, pool_, first, 1, sizeof(a), &a, sizeof(a),
+                                 VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+  VK_CHECK(vkGetQueryPoolResults(device_, pool_, second, 1, sizeof(b), &b, sizeof(b),
+                                 VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+  return double(b - a) * periodNs_ * 1e-6;
+}
+
+void TimestampQueries::reset() {
+  if (device_ && pool_) vkDestroyQueryPool(device_, pool_, nullptr);
+  pool_ = VK_NULL_HANDLE;
+  device_ = VK_NULL_HANDLE;
+}
+
+}  // namespace af::vk

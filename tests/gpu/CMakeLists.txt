@@ -1,0 +1,10 @@
+add_executable(test_gpu
+  gpu_main.cpp
+  gpu_fixture.cpp
+  test_vk_context.cpp
+  test_projection.cpp
+  test_drr.cpp
+)
+target_include_directories(test_gpu PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(test_gpu PRIVATE Catch2::Catch2 af_test_main af_render af_vk)
+af_add_catch_test(gpu test_gpu)

@@ -1,0 +1,83 @@
+// GPU DRR line integrals against the double-precision CPU reference and a closed form.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "core/perspective_projection.h"
+#include "gpu/gpu_fixture.h"
+#include "render/drr_renderer.h"
+#include "vk/volume_texture.h"
+
+using namespace af;
+
+namespace {
+
+// A cone-beam set-up looking along +y at a volume centred on the origin.
+PerspectiveProjection frontalProjection(int width, int height, double pixelMm, double stepMm) {
+  PerspectiveProjection p;
+  p.width = width;
+  p.height = height;
+  p.sourceMm = {0, -600, 0};
+  p.duMm = {-pixelMm, 0, 0};
+  p.dvMm = {0, 0, -pixelMm};
+  p.pixelOriginMm = Vec3(0, 600, 0) - p.duMm * (0.5 * (width - 1)) - p.dvMm * (0.5 * (height - 1));
+  p.stepMm = stepMm;
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("DRR of a uniform block equals mu times the chord length", "[gpu][drr]") {
+  AF_REQUIRE_GPU();
+  vk::Context& ctx = test::gpu();
+  // 40 mm cube of water (0 HU) in air (-1000 HU): the central ray crosses 40 mm of water.
+  Volume v = Volume::create({40, 40, 40}, VoxelType::Int16, Volume::axisAlignedWorldFromVoxel({1, 1, 1}, {-19.5, -19.5, -19.5})).value();
+  for (int64_t i = 0; i < v.voxelCount(); ++i) v.setStored(i, 0.0);
+  auto tex = vk::uploadVolume(ctx, v);
+  REQUIRE(tex.ok());
+  auto drr = render::DrrRenderer::create(ctx);
+  REQUIRE(drr.ok());
+  const auto att = AttenuationMap::fromHounsfield(0.02);
+  const PerspectiveProjection p = frontalProjection(33, 33, 1.0, 0.5);
+  const Image image = drr->lineIntegrals(*tex, v.voxelFromWorld(), p, att).value();
+  // Centre pixel: the ray runs along y through x = z = 0 for 40 mm.
+  CHECK(image.at(16, 16) == Approx(0.02 * 40.0).epsilon(1e-4));
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}
+
+TEST_CASE("GPU DRR matches the CPU reference on an oblique anisotropic volume", "[gpu][drr]") {
+  AF_REQUIRE_GPU();
+  vk::Context& ctx = test::gpu();
+  const Mat4 worldFromVoxel = rigidFromRotationVector({0.1, 0.4, -0.2}, {-20, -18, -15}) *
+                              Volume::axisAlignedWorldFromVoxel({0.9, 0.8, 1.3}, {0, 0, 0});
+  Volume v = Volume::create({48, 44, 26}, VoxelType::Int16, worldFromVoxel).value();
+  for (int k = 0; k < 26; ++k)
+    for (int j = 0; j < 44; ++j)
+      for (int i = 0; i < 48; ++i) {
+        const double r = std::hypot(i - 24.0, j - 22.0, (k - 13.0) * 1.5);
+        const double hu = r < 18 ? (r > 15 ? 1200.0 : 40.0 + 30.0 * std::sin(0.5 * i) * std::cos(0.3 * j)) : -1000.0;
+        v.setStored(v.index(i, j, k), hu);
+      }
+  auto tex = vk::uploadVolume(ctx, v);
+  REQUIRE(tex.ok());
+  auto drr = render::DrrRenderer::create(ctx);
+  REQUIRE(drr.ok());
+  const auto att = AttenuationMap::fromHounsfield();
+  for (double step : {1.0, 0.5, 0.25}) {
+    const PerspectiveProjection p = frontalProjection(64, 56, 1.2, step);
+    const Image cpu = referenceLineIntegrals(v, p, att);
+    const Image gpuImage = drr->lineIntegrals(*tex, v.voxelFromWorld(), p, att).value();
+    double maxError = 0.0, maxValue = 0.0;
+    for (size_t i = 0; i < cpu.pixels.size(); ++i) {
+      maxError = std::max(maxError, double(std::abs(cpu.pixels[i] - gpuImage.pixels[i])));
+      maxValue = std::max(maxValue, double(cpu.pixels[i]));
+    }
+    // Same sample positions; differences come from float positions (a ray whose sub-interval
+    // count N differs by one between float and double changes the midpoint set) and the
+    // sampler's 8-bit weight precision. Bound: 0.5% of the largest optical depth.
+    INFO("step " << step << " max error " << maxError << " of " << maxValue);
+    CHECK(maxValue > 0.5);
+    CHECK(maxError <= 5e-3 * maxValue);
+  }
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}

@@ -1,0 +1,36 @@
+#include "support/test_paths.h"
+
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+
+namespace af::test {
+
+std::string testDataDir() { return AF_TEST_DATA_DIR; }
+
+std::string sharedDataDir() {
+  const char* env = std::getenv("AF_SHARED_DATA");
+  const std::string dir = env && *env ? env : AF_DEFAULT_SHARED_DATA_DIR;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return "";
+  return std::filesystem::weakly_canonical(dir, ec).string();
+}
+
+std::string sharedDataFile(const std::string& name) {
+  const std::string dir = sharedDataDir();
+  return dir.empty() ? "" : dir + "/" + name;
+}
+
+std::string makeTempDir(const std::string& prefix) {
+  static std::atomic<int> counter{0};
+  const auto base = std::filesystem::temp_directory_path() /
+                    ("angiofuse-test-" + std::to_string(::getpid()) + "-" + prefix + "-" +
+                     std::to_string(counter++));
+  std::filesystem::remove_all(base);
+  std::filesystem::create_directories(base);
+  return base.string();
+}
+
+}  // namespace af::test
