@@ -4,6 +4,7 @@ add_library(af_vk STATIC
   buffer.cpp
   image.cpp
   commands.cpp
+  descriptors.cpp
   kernel.cpp
   volume_texture.cpp
 )

@@ -1,6 +1,5 @@
 // Kernel: a compute pipeline built from one description (embedded SPIR-V, bindings, push
-// constant size, specialization constants). Descriptors are pushed per dispatch
-// (VK_KHR_push_descriptor), so no pools or sets are copied around the code base.
+// constant size, specialization constants). Descriptors are pushed per dispatch.
 #pragma once
 
 #include <vulkan/vulkan.h>
@@ -11,12 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "vk/descriptors.h"
+
 namespace af::vk {
 
 class Context;
-class Buffer;
-
-enum class BindingType { StorageBuffer, UniformBuffer, StorageImage, CombinedImageSampler };
 
 struct KernelDesc {
   std::string name;
@@ -26,20 +24,6 @@ struct KernelDesc {
   uint32_t pushConstantBytes = 0;
   std::vector<uint32_t> specialization;  // constant_id i gets value i
 };
-
-// What one binding points at for a dispatch.
-struct DescriptorRef {
-  BindingType type;
-  VkDescriptorBufferInfo buffer{};
-  VkDescriptorImageInfo image{};
-  static DescriptorRef storageBuffer(const Buffer& b);
-  static DescriptorRef uniformBuffer(const Buffer& b);
-  static DescriptorRef sampledImage(VkImageView view, VkSampler sampler,
-                                    VkImageLayout layout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-  static DescriptorRef storageImage(VkImageView view, VkImageLayout layout = VK_IMAGE_LAYOUT_GENERAL);
-};
-
-VkDescriptorType descriptorType(BindingType type);
 
 class Kernel {
  public:
@@ -58,12 +42,9 @@ class Kernel {
   void reset();
 
  private:
-  const Context* ctx_ = nullptr;
+  VkDevice device_ = VK_NULL_HANDLE;
   std::string name_;
-  std::vector<BindingType> bindings_;
-  uint32_t pushConstantBytes_ = 0;
-  VkDescriptorSetLayout setLayout_ = VK_NULL_HANDLE;
-  VkPipelineLayout layout_ = VK_NULL_HANDLE;
+  PipelineLayout layout_;
   VkPipeline pipeline_ = VK_NULL_HANDLE;
 };
 
