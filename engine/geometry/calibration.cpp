@@ -1,0 +1,105 @@
+#include "geometry/calibration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace af::geometry {
+namespace {
+
+constexpr double kAngleTolDeg = detail::kCalibrationAngleTolDeg;
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(12);
+  s << v;
+  return s.str();
+}
+
+Error invalid(const std::string& message) {
+  return makeError(ErrorCode::InvalidArgument, "calibration table: " + message);
+}
+
+Status checkGrid(const AngleGrid& g, const char* axis, double limitDeg, double maxSpanDeg) {
+  if (g.count < 2)
+    return invalid(std::string(axis) + " grid needs at least 2 angles, got " + std::to_string(g.count));
+  if (!std::isfinite(g.startDeg) || !std::isfinite(g.stepDeg) || g.stepDeg <= 0.0)
+    return invalid(std::string(axis) + " grid needs a finite start and a positive step");
+  if (g.startDeg < -limitDeg - kAngleTolDeg || g.endDeg() > limitDeg + kAngleTolDeg)
+    return invalid(std::string(axis) + " angles " + fmt(g.startDeg) + " .. " + fmt(g.endDeg()) +
+                   " leave [-" + fmt(limitDeg) + ", " + fmt(limitDeg) + "]");
+  if (g.endDeg() - g.startDeg > maxSpanDeg + kAngleTolDeg)
+    return invalid(std::string(axis) + " grid spans more than " + fmt(maxSpanDeg) + " deg");
+  return {};
+}
+
+std::string where(const AngleGrid& p, const AngleGrid& s, int i, int j) {
+  return "sample at primary " + fmt(p.angleDeg(i)) + " secondary " + fmt(s.angleDeg(j)) + " deg";
+}
+
+Status checkDeviation(const CalibrationDeviation& d, const std::string& at) {
+  const Vec3* parts[] = {&d.rotationDeg, &d.sourceOffsetMm, &d.detectorOffsetMm};
+  for (const Vec3* v : parts)
+    if (!allFinite(*v)) return invalid(at + " has a non-finite deviation");
+  if (glm::length(d.rotationDeg) > kMaxCalibrationRotationDeg)
+    return invalid(at + ": rotation deviation " + fmt(glm::length(d.rotationDeg)) +
+                   " deg exceeds " + fmt(kMaxCalibrationRotationDeg));
+  for (const Vec3* v : {&d.sourceOffsetMm, &d.detectorOffsetMm})
+    for (int k = 0; k < 3; ++k)
+      if (std::abs((*v)[k]) > kMaxCalibrationOffsetMm)
+        return invalid(at + ": offset " + fmt((*v)[k]) + " mm exceeds " + fmt(kMaxCalibrationOffsetMm));
+  return {};
+}
+
+bool sameDeviation(const CalibrationDeviation& a, const CalibrationDeviation& b) {
+  return a.rotationDeg == b.rotationDeg && a.sourceOffsetMm == b.sourceOffsetMm &&
+         a.detectorOffsetMm == b.detectorOffsetMm;
+}
+
+}  // namespace
+
+Result<CalibrationTable> CalibrationTable::create(const AngleGrid& primary, const AngleGrid& secondary,
+                                                  std::vector<CalibrationDeviation> samples,
+                                                  std::string description) {
+  AF_TRY(checkGrid(primary, "primary", 180.0, 360.0));
+  AF_TRY(checkGrid(secondary, "secondary", 90.0, 180.0));
+  const size_t expected = static_cast<size_t>(primary.count) * secondary.count;
+  if (samples.size() != expected)
+    return invalid("expected " + std::to_string(expected) + " samples (" +
+                   std::to_string(primary.count) + " primary x " + std::to_string(secondary.count) +
+                   " secondary angles), got " + std::to_string(samples.size()));
+  for (int j = 0; j < secondary.count; ++j)
+    for (int i = 0; i < primary.count; ++i)
+      AF_TRY(checkDeviation(samples[static_cast<size_t>(j) * primary.count + i],
+                            where(primary, secondary, i, j)));
+
+  CalibrationTable table;
+  table.primary_ = primary;
+  table.secondary_ = secondary;
+  table.primaryInvStep_ = 1.0 / primary.stepDeg;
+  table.secondaryInvStep_ = 1.0 / secondary.stepDeg;
+  table.primaryWraps_ = std::abs(primary.count * primary.stepDeg - 360.0) < kAngleTolDeg;
+  const bool spansFullCircle = std::abs(primary.endDeg() - primary.startDeg - 360.0) < kAngleTolDeg;
+  if (spansFullCircle) {
+    for (int j = 0; j < secondary.count; ++j) {
+      const auto& first = samples[static_cast<size_t>(j) * primary.count];
+      const auto& last = samples[static_cast<size_t>(j) * primary.count + primary.count - 1];
+      if (!sameDeviation(first, last))
+        return invalid(where(primary, secondary, 0, j) + " and " +
+                       where(primary, secondary, primary.count - 1, j) +
+                       " describe the same pose but differ");
+    }
+  }
+  table.samples_ = std::move(samples);
+  table.description_ = std::move(description);
+  return table;
+}
+
+bool CalibrationTable::covers(double primaryDeg, double secondaryDeg) const {
+  const auto inside = [](double a, const AngleGrid& g) {
+    return a >= g.startDeg - kAngleTolDeg && a <= g.endDeg() + kAngleTolDeg;
+  };
+  return (primaryWraps_ || inside(primaryDeg, primary_)) && inside(secondaryDeg, secondary_);
+}
+
+}  // namespace af::geometry

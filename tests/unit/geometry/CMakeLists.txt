@@ -1,0 +1,12 @@
+add_executable(test_geometry
+  test_carm_projection.cpp
+  test_carm_sweep.cpp
+  test_carm_pose.cpp
+  test_calibration.cpp
+  test_calibration_json.cpp
+)
+target_link_libraries(test_geometry PRIVATE af_test_main af_geometry)
+target_compile_definitions(test_geometry PRIVATE
+  AF_GEOMETRY_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  AF_ASSETS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../../assets")
+af_add_catch_test(geometry test_geometry)
