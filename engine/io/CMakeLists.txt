@@ -1,0 +1,16 @@
+add_library(af_io STATIC
+  file_util.cpp
+  nifti_reader.cpp
+  nifti_writer.cpp
+  raw_volume.cpp
+  dicom_slice_header.cpp
+  dicom_series.cpp
+  volume_reader.cpp
+  image_io.cpp
+  transform_json.cpp
+)
+target_include_directories(af_io PUBLIC ${PROJECT_SOURCE_DIR}/engine)
+# nlohmann_json is public: volumeInfoJson() and the transform readers take or return json.
+target_link_libraries(af_io
+  PUBLIC af_core nlohmann_json::nlohmann_json
+  PRIVATE NIFTI::nifti2 gdcmMSFF ZLIB::ZLIB opencv_core opencv_imgcodecs af_warnings)

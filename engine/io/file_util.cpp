@@ -1,0 +1,248 @@
+#include "io/file_util.h"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <unistd.h>
+#include <utility>
+
+namespace af::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+// 4 MiB: large enough that zlib's per-call overhead vanishes, small enough that a file which
+// ends early costs at most one chunk beyond what it really holds.
+constexpr size_t kChunkBytes = size_t(4) << 20;
+
+std::string errnoText() { return std::strerror(errno); }
+}  // namespace
+
+bool hasSuffix(const std::string& path, const std::string& suffix) {
+  if (path.size() < suffix.size()) return false;
+  return std::equal(suffix.rbegin(), suffix.rend(), path.rbegin(), [](char a, char b) {
+    return std::tolower(static_cast<unsigned char>(a)) == std::tolower(static_cast<unsigned char>(b));
+  });
+}
+
+Result<uint64_t> fileSizeBytes(const std::string& path) {
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  if (ec) return makeError(ErrorCode::IoError, "'" + path + "': cannot get file size: " + ec.message());
+  return uint64_t(size);
+}
+
+bool isDirectory(const std::string& path) {
+  std::error_code ec;
+  return fs::is_directory(path, ec);
+}
+
+bool isRegularFile(const std::string& path) {
+  std::error_code ec;
+  return fs::is_regular_file(path, ec);
+}
+
+// ---- GzInput ----
+
+Result<GzInput> GzInput::open(const std::string& path) {
+  if (isDirectory(path)) return makeError(ErrorCode::IoError, "'" + path + "' is a directory, not a file");
+  errno = 0;
+  gzFile f = gzopen(path.c_str(), "rb");
+  if (!f) return makeError(ErrorCode::IoError, "cannot open '" + path + "': " + errnoText());
+  GzInput in;
+  in.file_ = f;
+  in.path_ = path;
+  return in;
+}
+
+GzInput::GzInput(GzInput&& other) noexcept
+    : file_(std::exchange(other.file_, nullptr)), path_(std::move(other.path_)), position_(other.position_) {}
+
+GzInput& GzInput::operator=(GzInput&& other) noexcept {
+  if (this != &other) {
+    if (file_) gzclose(static_cast<gzFile>(file_));
+    file_ = std::exchange(other.file_, nullptr);
+    path_ = std::move(other.path_);
+    position_ = other.position_;
+  }
+  return *this;
+}
+
+GzInput::~GzInput() {
+  if (file_) gzclose(static_cast<gzFile>(file_));
+}
+
+bool GzInput::compressed() const { return file_ && gzdirect(static_cast<gzFile>(file_)) == 0; }
+
+Result<size_t> GzInput::read(void* dst, size_t count) {
+  gzFile f = static_cast<gzFile>(file_);
+  size_t total = 0;
+  auto* out = static_cast<uint8_t*>(dst);
+  while (total < count) {
+    // gzread takes an unsigned count; stay far below its limit.
+    const unsigned ask = unsigned(std::min<size_t>(count - total, kChunkBytes));
+    const int got = gzread(f, out + total, ask);
+    if (got < 0) {
+      int code = 0;
+      const char* msg = gzerror(f, &code);
+      return makeError(ErrorCode::InvalidFile, "'" + path_ + "': corrupt compressed data after " +
+                                                   std::to_string(position_ + total) +
+                                                   " bytes (zlib: " + (msg ? msg : "?") + ")");
+    }
+    if (got == 0) break;
+    total += size_t(got);
+  }
+  position_ += total;
+  return total;
+}
+
+Status GzInput::skipTo(uint64_t offset) {
+  if (offset < position_)
+    return makeError(ErrorCode::InvalidArgument, "'" + path_ + "': cannot seek backwards");
+  std::vector<uint8_t> scratch(size_t(std::min<uint64_t>(offset - position_, kChunkBytes)));
+  while (position_ < offset) {
+    const size_t want = size_t(std::min<uint64_t>(offset - position_, scratch.size()));
+    AF_ASSIGN(const size_t got, read(scratch.data(), want));
+    if (got < want)
+      return makeError(ErrorCode::InvalidFile, "'" + path_ + "': file ends after " + std::to_string(position_) +
+                                                   " bytes, before the data offset " + std::to_string(offset));
+  }
+  return {};
+}
+
+Result<std::vector<uint8_t>> GzInput::readExactly(uint64_t count, const std::string& what) {
+  std::vector<uint8_t> buffer;
+  const uint64_t start = position_;
+  while (uint64_t(buffer.size()) < count) {
+    const size_t want = size_t(std::min<uint64_t>(count - buffer.size(), kChunkBytes));
+    const size_t old = buffer.size();
+    buffer.resize(old + want);  // grows geometrically, driven by data that really arrived
+    AF_ASSIGN(const size_t got, read(buffer.data() + old, want));
+    buffer.resize(old + got);
+    if (got < want)
+      return makeError(ErrorCode::InvalidFile,
+                       "'" + path_ + "': file ends after " + std::to_string(buffer.size()) + " of " +
+                           std::to_string(count) + " bytes of " + what + " (starting at byte " +
+                           std::to_string(start) + ")");
+  }
+  return buffer;
+}
+
+// ---- AtomicFile ----
+
+Result<AtomicFile> AtomicFile::create(const std::string& path, int gzipLevel) {
+  static std::atomic<unsigned> counter{0};
+  const fs::path target(path);
+  const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  if (!isDirectory(folder.string()))
+    return makeError(ErrorCode::IoError, "cannot write '" + path + "': folder '" + folder.string() + "' does not exist");
+  // ".name.tmp-PID-N": hidden, unique per process and call, and with an extension that no
+  // reader dispatches on, so a leftover from a crash is never taken for a volume.
+  std::string tmpName = ".";
+  tmpName += target.filename().string();
+  tmpName += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  AtomicFile out;
+  out.path_ = path;
+  out.tempPath_ = (folder / tmpName).string();
+  // "T" asks zlib for transparent (uncompressed) writing, so plain and gzip share one path.
+  std::string mode = "wbT";
+  if (gzipLevel > 0) mode = std::string("wb") + char('0' + std::clamp(gzipLevel, 1, 9));
+  errno = 0;
+  gzFile f = gzopen(out.tempPath_.c_str(), mode.c_str());
+  if (!f) return makeError(ErrorCode::IoError, "cannot create '" + out.tempPath_ + "': " + errnoText());
+  out.file_ = f;
+  return out;
+}
+
+AtomicFile::AtomicFile(AtomicFile&& other) noexcept
+    : file_(std::exchange(other.file_, nullptr)),
+      path_(std::move(other.path_)),
+      tempPath_(std::move(other.tempPath_)),
+      committed_(std::exchange(other.committed_, true)) {}
+
+AtomicFile::~AtomicFile() { discard(); }
+
+void AtomicFile::discard() {
+  if (file_) gzclose(static_cast<gzFile>(file_));
+  file_ = nullptr;
+  if (!committed_ && !tempPath_.empty()) {
+    std::error_code ec;
+    fs::remove(tempPath_, ec);
+  }
+  committed_ = true;
+}
+
+Status AtomicFile::write(const void* data, size_t count) {
+  if (!file_) return makeError(ErrorCode::IoError, "'" + path_ + "': write after close");
+  const auto* p = static_cast<const uint8_t*>(data);
+  while (count > 0) {
+    const unsigned n = unsigned(std::min<size_t>(count, kChunkBytes));
+    if (gzwrite(static_cast<gzFile>(file_), p, n) != int(n)) {
+      int code = 0;
+      const char* msg = gzerror(static_cast<gzFile>(file_), &code);
+      return makeError(ErrorCode::IoError, "writing '" + tempPath_ + "' failed: " +
+                                               (code == Z_ERRNO ? errnoText() : std::string(msg ? msg : "?")));
+    }
+    p += n;
+    count -= n;
+  }
+  return {};
+}
+
+Status AtomicFile::commit() {
+  if (!file_) return makeError(ErrorCode::IoError, "'" + path_ + "': commit after close");
+  const int rc = gzclose(static_cast<gzFile>(file_));
+  file_ = nullptr;
+  if (rc != Z_OK) {
+    discard();
+    return makeError(ErrorCode::IoError, "closing '" + tempPath_ + "' failed (disk full?)");
+  }
+  std::error_code ec;
+  fs::rename(tempPath_, path_, ec);
+  if (ec) {
+    discard();
+    return makeError(ErrorCode::IoError, "cannot rename '" + tempPath_ + "' to '" + path_ + "': " + ec.message());
+  }
+  committed_ = true;
+  return {};
+}
+
+// ---- bytes and numbers ----
+
+void swapBytes(void* data, size_t elementBytes, size_t count) {
+  auto* p = static_cast<uint8_t*>(data);
+  for (size_t i = 0; i < count; ++i, p += elementBytes) std::reverse(p, p + elementBytes);
+}
+
+bool hostIsLittleEndian() {
+  const uint16_t probe = 1;
+  uint8_t first = 0;
+  std::memcpy(&first, &probe, 1);
+  return first == 1;
+}
+
+std::string formatNumber(double value) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.17g", value);
+  // Prefer the shortest form that reads back identically ("0.625" rather than 0.62500000000000000),
+  // without an exponent for everyday magnitudes ("10", not "1e+01").
+  const double magnitude = std::abs(value);
+  const bool allowExponent = magnitude != 0.0 && (magnitude >= 1e15 || magnitude < 1e-4);
+  for (int precision = 1; precision <= 17; ++precision) {
+    char shortBuf[64];
+    std::snprintf(shortBuf, sizeof(shortBuf), "%.*g", precision, value);
+    if (!allowExponent && std::isfinite(value) && std::strchr(shortBuf, 'e')) continue;
+    if (std::strtod(shortBuf, nullptr) == value || !std::isfinite(value)) return shortBuf;
+  }
+  return buf;
+}
+
+}  // namespace af::io

@@ -1,0 +1,86 @@
+// Small file helpers shared by the volume readers and writers: bounded reading through zlib
+// (plain and gzip files alike), atomic writes, extension tests and byte swapping.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/result.h"
+
+namespace af::io {
+
+// Case-insensitive suffix test (".nii.gz", ".JSON").
+bool hasSuffix(const std::string& path, const std::string& suffix);
+// Size in bytes of a regular file, or an IoError naming the path.
+Result<uint64_t> fileSizeBytes(const std::string& path);
+bool isDirectory(const std::string& path);
+bool isRegularFile(const std::string& path);
+
+// A file opened for reading through zlib: gzopen reads gzip and plain files transparently, so
+// every reader has one code path. Closes on destruction.
+class GzInput {
+ public:
+  static Result<GzInput> open(const std::string& path);
+  GzInput(GzInput&& other) noexcept;
+  GzInput& operator=(GzInput&& other) noexcept;
+  GzInput(const GzInput&) = delete;
+  GzInput& operator=(const GzInput&) = delete;
+  ~GzInput();
+
+  // True when the file is gzip-compressed (not read transparently as plain bytes).
+  bool compressed() const;
+  // Reads up to `count` bytes into `dst`; returns the bytes read (less only at end of file)
+  // or an InvalidFile error carrying zlib's message for corrupt compressed data.
+  Result<size_t> read(void* dst, size_t count);
+  // Skips forward to an absolute uncompressed offset by reading (works for gzip streams too).
+  // Fails with "file ends after N bytes" if the stream is shorter than the offset.
+  Status skipTo(uint64_t offset);
+  // Reads exactly `count` bytes in bounded chunks into a buffer that grows only as data
+  // actually arrives, so a header claiming terabytes fails at the real end of the file
+  // ("file ends after N of M bytes") before anything near the claimed size is allocated.
+  Result<std::vector<uint8_t>> readExactly(uint64_t count, const std::string& what);
+  uint64_t position() const { return position_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  GzInput() = default;
+  void* file_ = nullptr;  // gzFile, kept opaque so that zlib.h stays out of this header
+  std::string path_;
+  uint64_t position_ = 0;
+};
+
+// Writes `path` atomically: data goes to a temporary file in the same folder that is renamed
+// over `path` only by commit(). Destroying an uncommitted AtomicFile removes the temporary, so a
+// failed write never leaves a partial file that looks valid.
+class AtomicFile {
+ public:
+  // `gzipLevel` 0 writes plain bytes, 1..9 gzip-compresses.
+  static Result<AtomicFile> create(const std::string& path, int gzipLevel);
+  AtomicFile(AtomicFile&& other) noexcept;
+  AtomicFile& operator=(AtomicFile&&) = delete;
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  ~AtomicFile();
+
+  Status write(const void* data, size_t count);
+  Status commit();
+  const std::string& tempPath() const { return tempPath_; }
+
+ private:
+  AtomicFile() = default;
+  void discard();
+  void* file_ = nullptr;  // gzFile
+  std::string path_, tempPath_;
+  bool committed_ = false;
+};
+
+// Reverses the byte order of `count` elements of `elementBytes` bytes each, in place.
+void swapBytes(void* data, size_t elementBytes, size_t count);
+bool hostIsLittleEndian();
+
+// Formats a double with enough digits to identify it ("0.625", "1e+300", "nan").
+std::string formatNumber(double value);
+
+}  // namespace af::io
