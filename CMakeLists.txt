@@ -52,13 +52,14 @@ include(cmake/Shaders.cmake)
 # Modules, in dependency order: core <- io, vk <- geometry, registration, segmentation <- render,
 # scene <- apps.
 set(AF_DEV_SKIP "" CACHE STRING "temporary: modules left out")
-foreach(module core io vk geometry sim render)
+foreach(module core io vk geometry sim registration segmentation render fluoro)
   if(NOT module IN_LIST AF_DEV_SKIP)
     add_subdirectory(engine/${module})
   endif()
 endforeach()
 if(NOT "apps" IN_LIST AF_DEV_SKIP)
   add_subdirectory(apps)
+  add_subdirectory(tools/bench)
 endif()
 
 if(AF_BUILD_TESTS)

@@ -31,5 +31,6 @@ void registerInfoCommand(CLI::App& app);
 void registerPhantomCommand(CLI::App& app);
 void registerCarmCommand(CLI::App& app);
 void registerDemoCommand(CLI::App& app);
+void registerSegmentCommand(CLI::App& app);
 
 }  // namespace af::app

@@ -25,7 +25,7 @@ void setLogLevel(LogLevel level) { gLevel = level; }
 void logMessage(LogLevel level, const std::string& message) {
   if (level < gLevel.load()) return;
   std::lock_guard<std::mutex> lock(gMutex);
-  std::fprintf(stderr, "angiofuse %s: %s\n", levelName(level), message.c_str());
+  std::fprintf(stderr, "angiofuse [%s] %s\n", levelName(level), message.c_str());
 }
 
 }  // namespace af

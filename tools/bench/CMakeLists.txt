@@ -1,0 +1,16 @@
+# Benchmarks (not tests): each prints one JSON object with its timings.
+add_executable(bench_carm bench_carm.cpp)
+target_link_libraries(bench_carm PRIVATE af_geometry af_warnings)
+
+# GPU MIP and DRR against their CPU references (run time against error).
+add_executable(bench_projection bench_projection.cpp)
+target_link_libraries(bench_projection PRIVATE af_render af_sim af_vk af_core nlohmann_json::nlohmann_json)
+
+add_executable(bench_segmentation bench_segmentation.cpp)
+target_link_libraries(bench_segmentation PRIVATE af_segmentation af_sim af_io af_core nlohmann_json::nlohmann_json)
+target_include_directories(bench_segmentation PRIVATE ${PROJECT_SOURCE_DIR}/engine)
+
+# Rigid MI registration of the seed-size phantom pair: evaluation rate, time against error,
+# capture range (tools/bench/elastix_rigid.sh runs elastix on the same pair).
+add_executable(bench_registration bench_registration.cpp)
+target_link_libraries(bench_registration PRIVATE af_registration af_sim af_io af_vk af_core nlohmann_json::nlohmann_json)
