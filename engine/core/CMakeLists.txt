@@ -6,6 +6,10 @@ add_library(af_core STATIC
   log.cpp
   parallel_projection.cpp
   perspective_projection.cpp
+  fluoro_reference.cpp
+  slab_reference.cpp
+  mesh.cpp
+  mesh_topology.cpp
 )
 target_include_directories(af_core PUBLIC ${PROJECT_SOURCE_DIR}/engine)
 target_link_libraries(af_core PUBLIC glm::glm af_warnings Threads::Threads)

@@ -2,7 +2,15 @@ add_library(af_render STATIC
   image_kernel.cpp
   projection_renderer.cpp
   drr_renderer.cpp
+  drr_geometry.cpp
+  transfer_function.cpp
+  slab_slices.cpp
+  fusion_resources.cpp
+  fusion_renderer.cpp
+  fusion_frame.cpp
 )
-af_add_shaders(af_render render project.comp drr.comp)
+af_add_shaders(af_render render
+  project.comp drr.comp fluoro_process.comp
+  mesh.vert mesh.frag slice.vert slice.frag fullscreen.vert fluoro_blend.frag)
 target_include_directories(af_render PUBLIC ${PROJECT_SOURCE_DIR}/engine ${PROJECT_SOURCE_DIR}/shaders)
-target_link_libraries(af_render PUBLIC af_core af_vk)
+target_link_libraries(af_render PUBLIC af_core af_vk af_geometry nlohmann_json::nlohmann_json)

@@ -6,6 +6,8 @@ add_library(af_vk STATIC
   commands.cpp
   descriptors.cpp
   kernel.cpp
+  render_pass.cpp
+  graphics_pipeline.cpp
   volume_texture.cpp
 )
 target_include_directories(af_vk PUBLIC ${PROJECT_SOURCE_DIR}/engine)

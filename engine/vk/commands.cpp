@@ -100,6 +100,20 @@ void uploadImage(const Context& ctx, const Image& image, const void* data, size_
   once.submitAndWait();
 }
 
+Buffer uploadBuffer(const Context& ctx, const void* data, size_t bytes, VkBufferUsageFlags usage) {
+  Buffer staging(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload);
+  std::memcpy(staging.mapped(), data, bytes);
+  staging.flush();
+  Buffer buffer(ctx, bytes, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::DeviceLocal);
+  OneShot once(ctx);
+  const VkBufferCopy region{0, 0, bytes};
+  vkCmdCopyBuffer(once.cmd(), staging.handle(), buffer.handle(), 1, &region);
+  memoryBarrier(once.cmd(), VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
+  once.submitAndWait();
+  return buffer;
+}
+
 TimestampQueries::TimestampQueries(const Context& ctx, uint32_t count)
     : device_(ctx.device()), count_(count), periodNs_(ctx.limits().timestampPeriod) {
   VkQueryPoolCreateInfo info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};

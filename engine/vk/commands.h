@@ -43,6 +43,9 @@ void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccess
 void uploadImage(const Context& ctx, const Image& image, const void* data, size_t bytes,
                  VkImageLayout finalLayout, VkPipelineStageFlags2 dstStage);
 
+// A device-local buffer holding `bytes` copied through a staging buffer (synchronous).
+Buffer uploadBuffer(const Context& ctx, const void* data, size_t bytes, VkBufferUsageFlags usage);
+
 // Timestamps around GPU work; values in milliseconds using the device's timestampPeriod.
 class TimestampQueries {
  public:

@@ -4,7 +4,9 @@ add_executable(test_gpu
   test_vk_context.cpp
   test_projection.cpp
   test_drr.cpp
+  fusion_scene.cpp
+  test_fusion.cpp
 )
 target_include_directories(test_gpu PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(test_gpu PRIVATE Catch2::Catch2 af_test_main af_render af_vk)
+target_link_libraries(test_gpu PRIVATE Catch2::Catch2 af_test_main af_render af_vk af_geometry)
 af_add_catch_test(gpu test_gpu)

@@ -1,0 +1,53 @@
+// Internal state of FusionRenderer, shared by its two implementation files
+// (fusion_renderer.cpp: layers and set-up; fusion_frame.cpp: per-frame recording).
+#pragma once
+
+#include <chrono>
+#include <optional>
+
+#include "render/fusion_renderer.h"
+#include "render/fusion_resources.h"
+#include "shared/fluoro.h"
+#include "shared/fusion.h"
+
+namespace af::render {
+
+namespace fusion_detail {
+inline gpu::vec4 v4(const Vec3& v, double w = 0.0) { return {float(v.x), float(v.y), float(v.z), float(w)}; }
+inline gpu::mat4 m4(const Mat4& m) {
+  gpu::mat4 r;
+  for (int c = 0; c < 4; ++c) r.columns[c] = {float(m[c][0]), float(m[c][1]), float(m[c][2]), float(m[c][3])};
+  return r;
+}
+inline double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace fusion_detail
+
+struct FusionRenderer::Impl {
+  const vk::Context* ctx = nullptr;
+  FusionTargets targets;
+  FusionPipelines pipelines;
+  vk::Sampler linear;
+  vk::Buffer uniforms, raw, state, processed, readback;
+  vk::Buffer sliceVertices;
+  vk::TimestampQueries queries;
+  std::optional<MeshLayerGpu> mesh;
+  std::optional<SoftTissueGpu> soft;
+  bool haveLayer = false;     // a layer image from an earlier frame is stored
+  bool haveFrame = false;     // a fluoroscopy frame has been uploaded
+  bool stateValid = false;    // the temporal filter has a history
+
+  size_t pixelCount() const { return size_t(targets.width) * targets.height; }
+  void updateVisibleBricks();
+  void fillUniforms(const geometry::CarmGeometry& g, const FluoroBlendSettings& blend, gpu::FusionUniforms& u) const;
+  SliceGeometry buildSlices(const geometry::CarmGeometry& g) const;
+  void recordFluoro(VkCommandBuffer cmd, const FluoroBlendSettings& blend, bool reset);
+  void recordLayers(VkCommandBuffer cmd, uint32_t sliceVertexCount);
+  void recordBlend(VkCommandBuffer cmd);
+  Result<vk::Buffer> readAttachment(const vk::Image& image, VkImageAspectFlags aspect, VkImageLayout layout,
+                                    size_t bytesPerPixel);
+};
+
+
+}  // namespace af::render

@@ -1,0 +1,84 @@
+// FusionRenderer: the fused view of seed 000 section 3.3 in one VkRenderPass with three
+// subpasses sharing a colour ("layer") and a depth-stencil attachment, in the detector's pixel
+// grid with the C-arm's clipFromWorld:
+//   subpass 0  vessel mesh, shaded, writes depth and stencil S1 = 1
+//   subpass 1  soft-tissue slab as view-aligned textured slices, back to front, over operator,
+//              depth-tested against the mesh, registration applied to the slice geometry,
+//              writes S2 = 2 where a sample has alpha > 0
+//   subpass 2  the fluoroscopy frame blended per stencil region (input attachment = layer)
+// A frame that only brings a new fluoroscopy image reuses the stored layer and depth-stencil
+// (a load-op variant of the same pass) and runs only subpass 2.
+#pragma once
+
+#include <memory>
+#include <optional>
+
+#include "core/fluoro_reference.h"
+#include "core/image.h"
+#include "core/mesh.h"
+#include "core/volume.h"
+#include "geometry/carm_geometry.h"
+#include "render/slab_slices.h"
+#include "render/transfer_function.h"
+
+namespace af::vk {
+class Context;
+}
+
+namespace af::render {
+
+struct SoftTissueLayer {
+  const Volume* volume = nullptr;    // CT/MR in its own (moving) world
+  Mat4 movingFromFixed{1.0};         // registration result
+  TransferFunction transferFunction = TransferFunction::ctSoftTissuePreset();
+  Slab slab;
+  double samplesPerVoxel = 2.0;      // slice spacing = min voxel spacing / samplesPerVoxel
+  bool cullTransparentSlices = true; // skip slices outside bricks visible under the TF
+};
+
+struct FusionTimings {
+  double fluoroProcessMs = 0, meshMs = 0, slabMs = 0, blendMs = 0, copyMs = 0;  // GPU timestamps
+  double gpuTotalMs = 0;
+  double cpuTotalMs = 0;  // record + submit + wait + read back
+  int slicesDrawn = 0, slicesCulled = 0;
+  bool layersRendered = false;  // false: cached layer reused (fluoroscopy-only frame)
+};
+
+struct FusionFrame {
+  Image rgb;  // 3 channels, [0, 1], detector pixel grid
+  FusionTimings timings;
+};
+
+class FusionRenderer {
+ public:
+  static Result<std::unique_ptr<FusionRenderer>> create(const vk::Context& ctx, int widthPx, int heightPx);
+  ~FusionRenderer();
+
+  // Layers; nullptr / empty removes them (their pipelines are never created).
+  Status setMesh(const Mesh* mesh, const std::array<double, 3>& rgb = {0.85, 0.12, 0.1}, double ambient = 0.3);
+  Status setSoftTissue(const SoftTissueLayer* layer);
+  // Slab or transfer-function changes without re-uploading the volume.
+  Status updateSoftTissue(const Slab& slab, const TransferFunction& tf);
+
+  // Renders one frame. layersDirty forces the mesh and slab subpasses (the caller's change
+  // tracking says the C-arm, slab or TF moved); otherwise the cached layer is reused. A null
+  // frame keeps the previous fluoroscopy image. resetTemporal restarts the recursive filter.
+  Result<FusionFrame> render(const geometry::CarmGeometry& geometry, const Image* fluoroFrame,
+                             const FluoroBlendSettings& blend, bool layersDirty, bool resetTemporal = false);
+
+  // For tests and the demo: the last frame's layer colour (4 channels, premultiplied), its
+  // stencil labels, and the processed fluoroscopy image.
+  Result<Image> readLayer();
+  Result<std::vector<uint8_t>> readStencil();
+  Result<Image> readProcessedFluoro();
+
+  int width() const;
+  int height() const;
+
+ private:
+  struct Impl;
+  explicit FusionRenderer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace af::render

@@ -1,0 +1,58 @@
+// The slab proxy geometry: view-aligned planes (perpendicular to the C-arm's central ray) at a
+// fixed spacing, each clipped to the convex region slab ∩ soft-tissue volume, ordered back to
+// front (farthest from the source first), as a triangle list in fixed-world mm.
+#pragma once
+
+#include <glm/vec3.hpp>
+#include <vector>
+
+#include "core/math.h"
+#include "core/result.h"
+#include "core/volume.h"
+
+namespace af::render {
+
+struct Slab {
+  Vec3 centerMm{0.0};       // fixed (3DRA) world
+  Vec3 normal{0.0, 1.0, 0.0};  // unit, perpendicular to the slab faces
+  double thicknessMm = 20.0;
+};
+Status validateSlab(const Slab& slab);
+
+// Half-space n . x <= d.
+struct HalfSpace {
+  Vec3 normal;
+  double offset;
+};
+
+// The six faces of a voxel grid (its outer faces) placed in the fixed world by fixedFromVoxel.
+std::vector<HalfSpace> gridHalfSpaces(const Dims3& dims, const Mat4& fixedFromVoxel);
+std::vector<HalfSpace> slabHalfSpaces(const Slab& slab);
+
+struct SliceGeometry {
+  std::vector<glm::vec3> trianglesMm;  // 3 vertices per triangle, back-to-front slice order
+  std::vector<double> sliceDepthsMm;   // depth (from the source along the central ray) per drawn slice
+  int candidateSlices = 0;             // planes inside the region's depth range
+  int culledSlices = 0;                // of which skipped as empty or fully transparent
+};
+
+// depthRangeMm: slices outside [lo, hi] are culled (empty-space skipping); pass the region's
+// full range to draw all. Slices sit at depths k * spacing (k integer) from the source, so the
+// set is stable while the slab moves (no shimmering).
+SliceGeometry buildSlabSlices(const std::vector<HalfSpace>& region, const Vec3& sourceMm, const Vec3& centralRay,
+                              double spacingMm, double depthMinMm, double depthMaxMm);
+
+// Clips a convex polygon (in a plane) by a half-space (Sutherland-Hodgman).
+std::vector<Vec3> clipPolygon(const std::vector<Vec3>& polygon, const HalfSpace& h);
+
+// Depth range (along centralRay from the source) of the corners of grid bricks whose values can
+// be visible (isVisible(min, max) true) and that intersect the region's bounding box of depth;
+// used to cull transparent slices. Returns false when no brick is visible.
+struct BrickRange {
+  std::vector<float> minValue, maxValue;  // physical, per brick
+  Dims3 bricks;
+  int brickSize = 8;
+};
+BrickRange computeBrickRange(const Volume& volume, int brickSize);
+
+}  // namespace af::render

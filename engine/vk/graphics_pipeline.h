@@ -1,0 +1,77 @@
+// GraphicsPipeline: a pipeline for one subpass of a render pass, from one description. Viewport,
+// scissor and stencil reference are dynamic, so one pipeline serves every frame size and
+// stencil region.
+#pragma once
+
+#include <vulkan/vulkan.h>
+
+#include <string>
+#include <vector>
+
+#include "vk/descriptors.h"
+
+namespace af::vk {
+
+class Context;
+class RenderPass;
+
+enum class BlendMode {
+  None,                // overwrite
+  PremultipliedOver,   // back-to-front over operator: dst = src + (1 - src.a) dst
+};
+
+struct VertexAttribute {
+  uint32_t location;
+  VkFormat format;
+  uint32_t offset;
+};
+
+struct GraphicsPipelineDesc {
+  std::string name;
+  const uint32_t* vertexSpirv = nullptr;
+  size_t vertexBytes = 0;
+  const uint32_t* fragmentSpirv = nullptr;
+  size_t fragmentBytes = 0;
+  uint32_t vertexStride = 0;  // 0: no vertex buffer (full-screen triangle from gl_VertexIndex)
+  std::vector<VertexAttribute> attributes;
+  VkCullModeFlags cullMode = VK_CULL_MODE_NONE;
+  VkFrontFace frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+  bool depthTest = false;
+  bool depthWrite = false;
+  VkCompareOp depthCompare = VK_COMPARE_OP_LESS;
+  bool stencilTest = false;
+  VkStencilOpState stencil{};  // applied to front and back faces; reference is dynamic
+  BlendMode blend = BlendMode::None;
+  uint32_t colorAttachments = 1;
+  std::vector<BindingType> bindings;
+  uint32_t pushConstantBytes = 0;
+  std::vector<uint32_t> specialization;  // fragment-stage constants, constant_id i = value i
+};
+
+class GraphicsPipeline {
+ public:
+  GraphicsPipeline() = default;
+  GraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc, const RenderPass& pass, uint32_t subpass);
+  ~GraphicsPipeline() { reset(); }
+  GraphicsPipeline(GraphicsPipeline&& o) noexcept { *this = std::move(o); }
+  GraphicsPipeline& operator=(GraphicsPipeline&& o) noexcept;
+  GraphicsPipeline(const GraphicsPipeline&) = delete;
+  GraphicsPipeline& operator=(const GraphicsPipeline&) = delete;
+
+  // Binds the pipeline, pushes descriptors and constants (vertex + fragment stages).
+  void bind(VkCommandBuffer cmd, std::initializer_list<DescriptorRef> refs, const void* pushConstants) const;
+  const std::string& name() const { return name_; }
+  bool valid() const { return pipeline_ != VK_NULL_HANDLE; }
+  void reset();
+
+ private:
+  VkDevice device_ = VK_NULL_HANDLE;
+  std::string name_;
+  PipelineLayout layout_;
+  VkPipeline pipeline_ = VK_NULL_HANDLE;
+};
+
+// Sets a full-framebuffer viewport (depth 0..1) and scissor.
+void setViewport(VkCommandBuffer cmd, uint32_t width, uint32_t height);
+
+}  // namespace af::vk

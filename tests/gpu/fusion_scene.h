@@ -1,0 +1,26 @@
+// A small fused scene for the GPU fusion tests: a C-arm looking at a sphere mesh (the "vessel")
+// inside a ball of soft tissue with a denser core, and a CPU rasterizer of the mesh for the
+// reference images.
+#pragma once
+
+#include <vector>
+
+#include "core/image.h"
+#include "core/mesh.h"
+#include "core/volume.h"
+#include "geometry/carm_geometry.h"
+
+namespace af::test {
+
+geometry::CarmGeometry smallCarm(double primaryDeg, double secondaryDeg, int pixels = 96);
+// UV sphere, outward normals, counter-clockwise from outside.
+Mesh sphereMesh(const Vec3& centerMm, double radiusMm, int rings = 24, int segments = 48);
+// int16 HU volume: air, a 32 mm ball of 40 HU, a 12 mm core of 80 HU at centerMm, 2 mm voxels.
+Volume tissueBall(const Vec3& centerMm = {0, 0, 0}, double spacingMm = 2.0);
+// Per-pixel depth (distance from the source along the central ray) of the nearest triangle
+// covering the pixel centre, +inf elsewhere.
+std::vector<double> rasterizeMeshDepth(const geometry::CarmGeometry& g, const Mesh& mesh);
+// Flat-ish fluoroscopy test frame with structure (gradients and a bright disc), values in [0, 1].
+Image testFluoroFrame(int width, int height, int frameIndex);
+
+}  // namespace af::test
