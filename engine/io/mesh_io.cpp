@@ -1,0 +1,198 @@
+#include "io/mesh_io.h"
+
+#include <algorithm>
+#include <bit>
+#include <cctype>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "io/image_io.h"
+
+namespace af::io {
+
+static_assert(std::endian::native == std::endian::little, "binary PLY/STL writers assume a little-endian host");
+
+namespace {
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+
+void put(std::string& out, const void* data, size_t bytes) { out.append(static_cast<const char*>(data), bytes); }
+
+std::string plyBytes(const Mesh& mesh) {
+  std::ostringstream h;
+  h << "ply\nformat binary_little_endian 1.0\ncomment angiofuse mesh, world (patient RAS) millimetres\n"
+    << "element vertex " << mesh.vertexCount() << "\nproperty float x\nproperty float y\nproperty float z\n";
+  if (mesh.hasNormals()) h << "property float nx\nproperty float ny\nproperty float nz\n";
+  h << "element face " << mesh.triangleCount() << "\nproperty list uchar uint vertex_indices\nend_header\n";
+  std::string out = h.str();
+  out.reserve(out.size() + mesh.vertexCount() * (mesh.hasNormals() ? 24 : 12) + mesh.triangleCount() * 13);
+  for (size_t v = 0; v < mesh.vertexCount(); ++v) {
+    put(out, &mesh.positionsMm[v], 12);
+    if (mesh.hasNormals()) put(out, &mesh.normals[v], 12);
+  }
+  for (size_t t = 0; t < mesh.triangleCount(); ++t) {
+    const uint8_t three = 3;
+    put(out, &three, 1);
+    put(out, &mesh.indices[3 * t], 12);
+  }
+  return out;
+}
+
+std::string stlBytes(const Mesh& mesh) {
+  std::string out(80, '\0');
+  const char title[] = "angiofuse mesh, world (patient RAS) millimetres";
+  std::memcpy(out.data(), title, sizeof(title) - 1);
+  const uint32_t count = uint32_t(mesh.triangleCount());
+  put(out, &count, 4);
+  out.reserve(out.size() + size_t(count) * 50);
+  for (size_t t = 0; t < mesh.triangleCount(); ++t) {
+    const glm::vec3 a = mesh.positionsMm[mesh.indices[3 * t]], b = mesh.positionsMm[mesh.indices[3 * t + 1]],
+                    c = mesh.positionsMm[mesh.indices[3 * t + 2]];
+    glm::vec3 n = glm::cross(b - a, c - a);
+    const float len = glm::length(n);
+    n = len > 0.0f ? n / len : glm::vec3(0.0f);
+    put(out, &n, 12);
+    put(out, &a, 12);
+    put(out, &b, 12);
+    put(out, &c, 12);
+    const uint16_t attribute = 0;
+    put(out, &attribute, 2);
+  }
+  return out;
+}
+
+std::string objBytes(const Mesh& mesh) {
+  std::string out = "# angiofuse mesh, world (patient RAS) millimetres\n";
+  out.reserve(mesh.vertexCount() * 64 + mesh.triangleCount() * 40);
+  char line[160];
+  for (const glm::vec3& p : mesh.positionsMm) {
+    std::snprintf(line, sizeof(line), "v %.9g %.9g %.9g\n", double(p.x), double(p.y), double(p.z));
+    out += line;
+  }
+  for (const glm::vec3& n : mesh.normals) {
+    std::snprintf(line, sizeof(line), "vn %.7g %.7g %.7g\n", double(n.x), double(n.y), double(n.z));
+    out += line;
+  }
+  for (size_t t = 0; t < mesh.triangleCount(); ++t) {
+    const uint32_t a = mesh.indices[3 * t] + 1, b = mesh.indices[3 * t + 1] + 1, c = mesh.indices[3 * t + 2] + 1;
+    if (mesh.hasNormals()) std::snprintf(line, sizeof(line), "f %u//%u %u//%u %u//%u\n", a, a, b, b, c, c);
+    else std::snprintf(line, sizeof(line), "f %u %u %u\n", a, b, c);
+    out += line;
+  }
+  return out;
+}
+
+Status writeAtomically(const std::string& bytes, const std::string& path) {
+  const std::string tmp = tempPathFor(path);
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (f) f.write(bytes.data(), std::streamsize(bytes.size()));
+    if (f) f.flush();
+    if (!f) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      return makeError(ErrorCode::IoError, "cannot write '" + path + "' (folder missing or not writable?)");
+    }
+  }
+  return commitTempFile(tmp, path);
+}
+
+}  // namespace
+
+Result<MeshFormat> meshFormatFromPath(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  if (ext == ".ply") return MeshFormat::Ply;
+  if (ext == ".stl") return MeshFormat::Stl;
+  if (ext == ".obj") return MeshFormat::Obj;
+  return makeError(ErrorCode::InvalidArgument, "'" + path + "': unknown mesh extension '" + ext + "' (expected .ply, .stl or .obj)");
+}
+
+Status writeMesh(const Mesh& mesh, const std::string& path) {
+  AF_ASSIGN(const MeshFormat format, meshFormatFromPath(path));
+  return writeMesh(mesh, path, format);
+}
+
+Status writeMesh(const Mesh& mesh, const std::string& path, MeshFormat format) {
+  if (Status s = validateMesh(mesh, "'" + path + "'"); !s.ok()) return s;
+  switch (format) {
+    case MeshFormat::Ply: return writeAtomically(plyBytes(mesh), path);
+    case MeshFormat::Stl:
+      if (mesh.triangleCount() > 0xFFFFFFFFull)
+        return makeError(ErrorCode::Unsupported, "'" + path + "': too many triangles for STL");
+      return writeAtomically(stlBytes(mesh), path);
+    case MeshFormat::Obj: return writeAtomically(objBytes(mesh), path);
+  }
+  return makeError(ErrorCode::InvalidArgument, "'" + path + "': unknown mesh format");
+}
+
+Result<Mesh> readPly(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return makeError(ErrorCode::IoError, "cannot open '" + path + "'");
+  auto bad = [&](const std::string& why) { return makeError(ErrorCode::InvalidFile, "'" + path + "': " + why); };
+  std::string line;
+  if (!std::getline(f, line) || line != "ply") return bad("not a PLY file");
+  size_t vertices = 0, faces = 0;
+  int vertexFloats = 0;
+  bool binaryLe = false, inVertex = false, intIndices = false, normals = false;
+  while (std::getline(f, line) && line != "end_header") {
+    std::istringstream s(line);
+    std::string word;
+    s >> word;
+    if (word == "format") binaryLe = line.find("binary_little_endian") != std::string::npos;
+    if (word == "element") {
+      std::string what;
+      size_t count = 0;
+      s >> what >> count;
+      inVertex = what == "vertex";
+      if (inVertex) vertices = count;
+      else if (what == "face") faces = count;
+      else return bad("unexpected element '" + what + "'");
+    }
+    if (word == "property") {
+      std::string type;
+      s >> type;
+      if (inVertex) {
+        if (type != "float") return bad("vertex properties must be float");
+        std::string name;
+        s >> name;
+        normals = normals || name == "nx";
+        ++vertexFloats;
+      } else if (type == "list") {
+        std::string countType, indexType;
+        s >> countType >> indexType;
+        if (countType != "uchar" || (indexType != "uint" && indexType != "int")) return bad("unsupported face list");
+        intIndices = true;
+      }
+    }
+  }
+  if (!binaryLe) return bad("only binary little-endian PLY is read");
+  if (vertexFloats != 3 && vertexFloats != 6) return bad("vertices need x y z [nx ny nz]");
+  if (faces > 0 && !intIndices) return bad("faces need a vertex index list");
+  Mesh m;
+  m.positionsMm.resize(vertices);
+  if (normals) m.normals.resize(vertices);
+  for (size_t v = 0; v < vertices && f; ++v) {
+    f.read(reinterpret_cast<char*>(&m.positionsMm[v]), 12);
+    if (normals) f.read(reinterpret_cast<char*>(&m.normals[v]), 12);
+  }
+  m.indices.resize(3 * faces);
+  for (size_t t = 0; t < faces && f; ++t) {
+    uint8_t n = 0;
+    f.read(reinterpret_cast<char*>(&n), 1);
+    if (n != 3) return bad("face " + std::to_string(t) + " is not a triangle");
+    f.read(reinterpret_cast<char*>(&m.indices[3 * t]), 12);
+  }
+  if (!f) return bad("truncated data");
+  if (Status s = validateMesh(m, "'" + path + "'"); !s.ok()) return s.error();
+  return m;
+}
+
+}  // namespace af::io

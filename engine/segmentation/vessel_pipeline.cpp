@@ -1,0 +1,93 @@
+#include "segmentation/vessel_pipeline.h"
+
+#include <chrono>
+#include <sstream>
+
+#include "segmentation/marching_cubes.h"
+#include "segmentation/mesh_decimation.h"
+#include "segmentation/mesh_smoothing.h"
+
+namespace af::seg {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+Result<VesselSegmentation> segmentVessels(const Volume& volume, const VesselSegmentationOptions& o) {
+  const auto start = Clock::now();
+  if (volume.voxelCount() <= 0 || volume.bytes().size() != size_t(volume.voxelCount()) * volume.voxelSize())
+    return makeError(ErrorCode::InvalidArgument, "segmentation: the volume is empty");
+  if (o.smoothIterations < 0 || o.maxTriangles < 0 || o.minComponentVoxels < 0)
+    return makeError(ErrorCode::InvalidArgument, "segmentation: smoothing iterations, triangle budget and minimum "
+                                                 "component size must not be negative");
+  VesselSegmentation r;
+  auto t = Clock::now();
+  if (!o.lower || !o.upper) {
+    ThresholdOptions to = o.thresholds;
+    to.threads = o.threads;
+    AF_ASSIGN(r.automatic, automaticThresholds(volume, to));
+  }
+  r.automaticLower = !o.lower;
+  r.automaticUpper = !o.upper;
+  r.lower = o.lower ? *o.lower : r.automatic->lower;
+  r.upper = o.upper ? *o.upper : r.automatic->upper;
+  AF_TRY(validateThresholds(r.lower, r.upper));
+  r.thresholdsMs = msSince(t);
+
+  t = Clock::now();
+  HysteresisOptions ho;
+  ho.lower = r.lower;
+  ho.upper = r.upper;
+  ho.connectivity = o.connectivity;
+  ho.minComponentVoxels = o.minComponentVoxels;
+  ho.threads = o.threads;
+  AF_ASSIGN(r.hysteresis, hysteresisSegment(volume, ho));
+  r.hysteresisMs = msSince(t);
+  if (r.hysteresis.seedVoxels == 0) {
+    const ValueRange range = volume.valueRange();
+    return makeError(ErrorCode::InvalidArgument, "segmentation: no voxel reaches the upper threshold " + num(r.upper) +
+                                                     " (values " + num(range.min) + " to " + num(range.max) +
+                                                     "): no vessels");
+  }
+  if (r.hysteresis.vesselVoxels == 0)
+    return makeError(ErrorCode::InvalidArgument, "segmentation: every vessel component is smaller than " +
+                                                     std::to_string(o.minComponentVoxels) + " voxels");
+
+  if (o.buildMesh) {
+    t = Clock::now();
+    IsoSurfaceOptions mo;
+    mo.threads = o.threads;
+    mo.computeNormals = o.computeNormals;
+    mo.mask = &r.hysteresis.labels;
+    AF_ASSIGN(r.mesh, extractIsoSurface(volume, r.lower, mo));
+    r.meshMs = msSince(t);
+    if (o.smoothIterations > 0) {
+      t = Clock::now();
+      TaubinOptions so;
+      so.iterations = o.smoothIterations;
+      so.threads = o.threads;
+      AF_TRY(taubinSmooth(r.mesh, so));
+      r.smoothMs = msSince(t);
+    }
+    if (o.maxTriangles > 0) {
+      t = Clock::now();
+      DecimationOptions d;
+      d.maxTriangles = o.maxTriangles;
+      AF_TRY(decimateToBudget(r.mesh, d));
+      r.decimateMs = msSince(t);
+    }
+  }
+  r.totalMs = msSince(start);
+  return r;
+}
+
+}  // namespace af::seg

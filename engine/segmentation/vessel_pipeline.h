@@ -1,0 +1,46 @@
+// The vessel segmentation of seed 000 section 3.1 end to end: thresholds (automatic or given),
+// hysteresis with connectivity, then the mesh at the lower threshold on the intensity volume
+// masked by the hysteresis labels, then optional Taubin smoothing and decimation.
+//
+// Why the intensity volume and not the label map: interpolating the real partial-volume values
+// puts the surface at the vessel wall with sub-voxel accuracy (a smoothed binary map would
+// shift thin vessels and lose their calibre), and the mask restricts it to exactly the
+// voxels the hysteresis kept, so the mesh encloses the labelled voxels and nothing else
+// (bone or noise above the lower threshold but not connected to a vessel stays outside).
+#pragma once
+
+#include <optional>
+
+#include "core/mesh.h"
+#include "core/volume.h"
+#include "segmentation/hysteresis.h"
+#include "segmentation/thresholds.h"
+
+namespace af::seg {
+
+struct VesselSegmentationOptions {
+  std::optional<double> lower, upper;  // overrides of the automatic thresholds (either or both)
+  ThresholdOptions thresholds;
+  Connectivity connectivity = Connectivity::Corners26;
+  int64_t minComponentVoxels = 0;
+  bool buildMesh = true;
+  bool computeNormals = true;
+  int smoothIterations = 0;            // Taubin lambda/mu pairs; 0: none
+  int64_t maxTriangles = 0;            // decimation budget; 0: none
+  int threads = 0;
+};
+
+struct VesselSegmentation {
+  double lower = 0.0, upper = 0.0;
+  bool automaticLower = false, automaticUpper = false;
+  std::optional<VesselThresholds> automatic;  // when either threshold was automatic
+  HysteresisResult hysteresis;
+  Mesh mesh;
+  double thresholdsMs = 0.0, hysteresisMs = 0.0, meshMs = 0.0, smoothMs = 0.0, decimateMs = 0.0, totalMs = 0.0;
+};
+
+// Errors: empty or constant volume, no vessels (no contrast mode, or no voxel at or above the
+// upper threshold), thresholds in the wrong order, bad options. No mesh is produced on error.
+Result<VesselSegmentation> segmentVessels(const Volume& volume, const VesselSegmentationOptions& options);
+
+}  // namespace af::seg
