@@ -10,6 +10,7 @@ add_library(af_core STATIC
   slab_reference.cpp
   mesh.cpp
   mesh_topology.cpp
+  image_resample.cpp
 )
 target_include_directories(af_core PUBLIC ${PROJECT_SOURCE_DIR}/engine)
 target_link_libraries(af_core PUBLIC glm::glm af_warnings Threads::Threads)

@@ -121,6 +121,8 @@ Status FusionRenderer::updateSoftTissue(const Slab& slab, const TransferFunction
 void FusionRenderer::Impl::updateVisibleBricks() {
   SoftTissueGpu& s = *soft;
   s.visibleBrickCorners.clear();
+  s.visibleVoxelMin = Vec3(std::numeric_limits<double>::infinity());
+  s.visibleVoxelMax = -s.visibleVoxelMin;
   const BrickRange& b = s.bricks;
   for (int64_t z = 0; z < b.bricks.z; ++z)
     for (int64_t y = 0; y < b.bricks.y; ++y)
@@ -130,6 +132,8 @@ void FusionRenderer::Impl::updateVisibleBricks() {
         const Vec3 lo = Vec3(double(x), double(y), double(z)) * double(b.brickSize) - 0.5;
         const Vec3 hi = glm::min(lo + double(b.brickSize) + 1.0,
                                  Vec3(double(s.dims.x), double(s.dims.y), double(s.dims.z)) - 0.5);
+        s.visibleVoxelMin = glm::min(s.visibleVoxelMin, lo);
+        s.visibleVoxelMax = glm::max(s.visibleVoxelMax, hi);
         for (int c = 0; c < 8; ++c)
           s.visibleBrickCorners.push_back(transformPoint(
               s.fixedFromVoxel, {(c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z}));
@@ -141,6 +145,18 @@ SliceGeometry FusionRenderer::Impl::buildSlices(const geometry::CarmGeometry& g)
   std::vector<HalfSpace> region = gridHalfSpaces(s.dims, s.fixedFromVoxel);
   const std::vector<HalfSpace> slabPlanes = slabHalfSpaces(s.slab);
   region.insert(region.end(), slabPlanes.begin(), slabPlanes.end());
+  if (s.cull) {
+    // Clip the slices to the box of the bricks the TF can see: the air around the head costs
+    // no fragments. The box is axis-aligned in the volume's voxel frame.
+    if (!(s.visibleVoxelMin.x <= s.visibleVoxelMax.x)) return {};
+    const Vec3 extent = s.visibleVoxelMax - s.visibleVoxelMin;
+    const Mat4 shift = glm::translate(Mat4(1.0), s.visibleVoxelMin + 0.5 * extent);
+    const Dims3 boxDims{1, 1, 1};
+    Mat4 boxFromUnit = shift * glm::scale(Mat4(1.0), extent);
+    // gridHalfSpaces takes a grid whose outer faces are [-0.5, n - 0.5]: a 1^3 grid mapped onto
+    // the box (unit coordinate u in [-0.5, 0.5] -> min + (u + 0.5) * extent).
+    for (const HalfSpace& h : gridHalfSpaces(boxDims, s.fixedFromVoxel * boxFromUnit)) region.push_back(h);
+  }
   const Vec3 ray = -g.detectorNormalWorld;  // source towards detector
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   // Depth range of the TF-visible bricks that touch the slab (or of the whole grid without culling).

@@ -49,6 +49,7 @@ struct SoftTissueGpu {
   vk::Image tfTable;
   BrickRange bricks;
   std::vector<Vec3> visibleBrickCorners;  // 8 fixed-world corners per brick visible under the TF
+  Vec3 visibleVoxelMin{0.0}, visibleVoxelMax{-1.0};  // voxel-space box of those bricks (empty: min > max)
 };
 
 // Pipelines are created on first use, so an absent layer costs nothing.

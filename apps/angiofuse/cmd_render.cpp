@@ -1,0 +1,67 @@
+// angiofuse render --scene SCENE.json --out IMAGE.png: one fused frame, headless.
+#include <filesystem>
+#include <memory>
+
+#include "apps/angiofuse/commands.h"
+#include "apps/angiofuse/json_output.h"
+#include "io/image_io.h"
+#include "scene/scene_loader.h"
+#include "vk/context.h"
+
+namespace af::app {
+
+namespace {
+struct RenderArgs {
+  std::string scene, out, masks;
+};
+
+// The three stencil regions as 8-bit masks (255 inside).
+void writeRegionMasks(const std::vector<uint8_t>& stencil, int w, int h, const std::string& dir) {
+  ensureDirectory(dir);
+  const char* names[3] = {"region_background.png", "region_vessel.png", "region_slab.png"};
+  for (int r = 0; r < 3; ++r) {
+    Image mask(w, h);
+    for (size_t i = 0; i < stencil.size(); ++i) mask.pixels[i] = stencil[i] == r ? 1.0f : 0.0f;
+    check(io::writePng(mask, (std::filesystem::path(dir) / names[r]).string(), {0.0, 1.0}));
+  }
+}
+}  // namespace
+
+void registerRenderCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("render", "Render a scene (mesh + slab + fluoroscopy) headless to PNG");
+  auto a = std::make_shared<RenderArgs>();
+  cmd->add_option("--scene", a->scene, "scene JSON (see engine/scene/scene.h)")->required();
+  cmd->add_option("--out", a->out, "output PNG")->required();
+  cmd->add_option("--masks", a->masks, "also write the three stencil-region masks to this folder");
+  cmd->callback([a] {
+    const scene::Scene s = unwrap(scene::loadScene(a->scene));
+    scene::SceneResources resources = unwrap(scene::loadSceneResources(s));
+    auto ctx = unwrap(vk::Context::create({}));
+    auto renderer = unwrap(scene::SceneRenderer::create(*ctx, s, resources));
+    std::optional<Image> frame = resources.stillFrame;
+    if (!frame && resources.fluoro) {
+      auto next = unwrap(resources.fluoro->next());
+      if (next) frame = std::move(next->image);
+    }
+    if (!frame) frame = Image(s.carm.detectorWidthPx, s.carm.detectorHeightPx);  // no fluoroscopy: black
+    const render::FusionFrame out = unwrap(renderer->renderFrame(s, &*frame));
+    check(io::writePng(out.rgb, a->out, {0.0, 1.0}));
+    const std::vector<uint8_t> stencil = unwrap(renderer->fusion().readStencil());
+    if (!a->masks.empty()) writeRegionMasks(stencil, out.rgb.width, out.rgb.height, a->masks);
+    size_t counts[3] = {0, 0, 0};
+    for (uint8_t v : stencil) ++counts[std::min<uint8_t>(v, 2)];
+    const render::FusionTimings& t = out.timings;
+    printResult({{"out", a->out},
+                 {"width", out.rgb.width},
+                 {"height", out.rgb.height},
+                 {"device", ctx->deviceName()},
+                 {"region_pixels", {{"background", counts[0]}, {"vessel", counts[1]}, {"slab", counts[2]}}},
+                 {"slices_drawn", t.slicesDrawn},
+                 {"slices_culled", t.slicesCulled},
+                 {"gpu_ms", {{"fluoro", t.fluoroProcessMs}, {"mesh", t.meshMs}, {"slab", t.slabMs},
+                             {"blend", t.blendMs}, {"copy", t.copyMs}, {"total", t.gpuTotalMs}}},
+                 {"cpu_ms", t.cpuTotalMs}});
+  });
+}
+
+}  // namespace af::app

@@ -1,0 +1,97 @@
+// Scene: what the fused view shows. Layers (vessel mesh, registered soft-tissue volume,
+// fluoroscopy source), the C-arm pose, the slab, the transfer function and the per-region
+// fluoroscopy settings, plus change tracking so a frame redoes only what changed.
+//
+// JSON (paths relative to the scene file's folder; every section optional except "carm"):
+//   {
+//     "carm": { ...a pose, see geometry/carm_pose_json.h... },
+//     "mesh": {"file": "vessels.ply", "rgb": [0.85, 0.12, 0.1], "ambient": 0.3},
+//     "soft_tissue": {"file": "ct.nii.gz",
+//                     "moving_from_fixed": [[..4..] x4] | "transform_file": "T.json",
+//                     "transfer_function": "ct_soft_tissue" | "mr" | [{"value", "rgb", "extinction_per_mm"}...],
+//                     "slab": {"center_mm": [x, y, z], "normal": [x, y, z], "thickness_mm": 20},
+//                     "samples_per_voxel": 2, "cull_transparent_slices": true},
+//     "fluoro": {"file": "frames/ | frame.png | run.avi", "fps": 15},
+//     "blend": {"background": {"layer_weight": 0, "fluoro_weight": 0.6, "processed": false},
+//               "vessel": {...}, "slab": {...},
+//               "temporal_weight": 0.5, "sharpen": 1.0, "tint": [1, 1, 1]}
+//   }
+// Unknown keys are errors, so a misspelt setting is never silently ignored.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/fluoro_reference.h"
+#include "core/math.h"
+#include "core/result.h"
+#include "geometry/carm_pose.h"
+#include "render/slab_slices.h"
+#include "render/transfer_function.h"
+
+namespace af::scene {
+
+struct MeshLayer {
+  std::string file;
+  std::array<double, 3> rgb{0.85, 0.12, 0.1};
+  double ambient = 0.3;
+};
+
+struct SoftTissueLayer {
+  std::string file;
+  Mat4 movingFromFixed{1.0};
+  render::TransferFunction transferFunction = render::TransferFunction::ctSoftTissuePreset();
+  render::Slab slab;
+  double samplesPerVoxel = 2.0;
+  bool cullTransparentSlices = true;
+};
+
+struct FluoroLayer {
+  std::string file;
+  double framesPerSecond = 15.0;
+};
+
+// Revision counters: each setter bumps the counter of what it changed.
+struct SceneRevisions {
+  uint64_t carm = 0, slab = 0, transferFunction = 0, mesh = 0, softTissue = 0, blend = 0;
+  bool layersDifferFrom(const SceneRevisions& o) const {
+    return carm != o.carm || slab != o.slab || transferFunction != o.transferFunction || mesh != o.mesh ||
+           softTissue != o.softTissue;
+  }
+};
+
+class Scene {
+ public:
+  std::optional<MeshLayer> mesh;
+  std::optional<SoftTissueLayer> softTissue;
+  std::optional<FluoroLayer> fluoro;
+  geometry::CarmPose carm;
+  std::string calibrationFile;
+  FluoroBlendSettings blend = defaultBlend();
+
+  static FluoroBlendSettings defaultBlend();
+
+  // Mutators that keep the change tracking right.
+  void setCarm(const geometry::CarmPose& pose) { carm = pose; ++revisions_.carm; }
+  void setSlab(const render::Slab& slab) { softTissue->slab = slab; ++revisions_.slab; }
+  void setTransferFunction(const render::TransferFunction& tf) { softTissue->transferFunction = tf; ++revisions_.transferFunction; }
+  void setBlend(const FluoroBlendSettings& b) { blend = b; ++revisions_.blend; }
+  void touchMesh() { ++revisions_.mesh; }
+  void touchSoftTissue() { ++revisions_.softTissue; }
+  const SceneRevisions& revisions() const { return revisions_; }
+
+ private:
+  SceneRevisions revisions_;
+};
+
+// Parses a scene; relative file paths resolve against baseDir. sourceName names it in messages.
+Result<Scene> sceneFromJson(const nlohmann::json& json, const std::string& sourceName, const std::string& baseDir);
+Result<Scene> loadScene(const std::string& path);
+nlohmann::json sceneToJson(const Scene& scene);
+Status saveScene(const Scene& scene, const std::string& path);
+
+}  // namespace af::scene

@@ -1,0 +1,204 @@
+#include <filesystem>
+
+#include "geometry/carm_pose_json.h"
+#include "geometry/json_util.h"
+#include "io/image_io.h"
+#include "io/transform_json.h"
+#include "scene/scene.h"
+
+namespace af::scene {
+
+namespace ju = geometry::json_util;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string resolve(const std::string& baseDir, const std::string& file) {
+  if (file.empty() || fs::path(file).is_absolute() || baseDir.empty()) return file;
+  return (fs::path(baseDir) / file).string();
+}
+
+Result<std::string> getFile(const nlohmann::json& o, const std::string& what, const std::string& baseDir) {
+  if (!o.contains("file") || !o["file"].is_string() || o["file"].get<std::string>().empty())
+    return ju::fileError(what + ": \"file\" must be a non-empty string");
+  return resolve(baseDir, o["file"].get<std::string>());
+}
+
+Result<RegionBlend> parseRegion(const nlohmann::json& o, const std::string& what, RegionBlend r) {
+  AF_TRY(ju::checkKeys(o, {"layer_weight", "fluoro_weight", "processed"}, what));
+  if (o.contains("layer_weight")) { AF_ASSIGN(r.layerWeight, ju::getNumber(o, "layer_weight", what)); }
+  if (o.contains("fluoro_weight")) { AF_ASSIGN(r.fluoroWeight, ju::getNumber(o, "fluoro_weight", what)); }
+  if (o.contains("processed")) {
+    if (!o["processed"].is_boolean()) return ju::fileError(what + ": \"processed\" must be true or false");
+    r.useProcessed = o["processed"].get<bool>();
+  }
+  return r;
+}
+
+Result<FluoroBlendSettings> parseBlend(const nlohmann::json& o, const std::string& what) {
+  AF_TRY(ju::checkKeys(o, {"background", "vessel", "slab", "temporal_weight", "sharpen", "tint"}, what));
+  FluoroBlendSettings b = Scene::defaultBlend();
+  const char* names[3] = {"background", "vessel", "slab"};
+  for (int r = 0; r < 3; ++r)
+    if (o.contains(names[r])) {
+      if (!o[names[r]].is_object()) return ju::fileError(what + "." + names[r] + " must be an object");
+      AF_ASSIGN(b.regions[size_t(r)], parseRegion(o[names[r]], what + "." + names[r], b.regions[size_t(r)]));
+    }
+  if (o.contains("temporal_weight")) { AF_ASSIGN(b.temporalWeight, ju::getNumber(o, "temporal_weight", what)); }
+  if (o.contains("sharpen")) { AF_ASSIGN(b.sharpenAmount, ju::getNumber(o, "sharpen", what)); }
+  if (o.contains("tint")) AF_TRY(ju::getNumbers(o, "tint", b.tint.data(), 3, what));
+  if (!(b.temporalWeight > 0.0 && b.temporalWeight <= 1.0)) return ju::fileError(what + ".temporal_weight must be in (0, 1]");
+  if (!(b.sharpenAmount >= 0.0 && b.sharpenAmount <= 20.0)) return ju::fileError(what + ".sharpen must be in [0, 20]");
+  return b;
+}
+
+Result<render::TransferFunction> parseTransferFunction(const nlohmann::json& v, const std::string& what) {
+  if (v.is_string()) {
+    const std::string name = v.get<std::string>();
+    if (name == "ct_soft_tissue") return render::TransferFunction::ctSoftTissuePreset();
+    if (name == "mr") return render::TransferFunction::mrPreset();
+    return ju::fileError(what + ": unknown transfer function preset '" + name + "' (ct_soft_tissue, mr)");
+  }
+  auto tf = render::TransferFunction::fromJson(v);
+  if (!tf.ok()) return tf.error().withContext(what);
+  return tf;
+}
+
+Result<SoftTissueLayer> parseSoftTissue(const nlohmann::json& o, const std::string& what, const std::string& baseDir) {
+  AF_TRY(ju::checkKeys(o, {"file", "moving_from_fixed", "transform_file", "transfer_function", "slab",
+                           "samples_per_voxel", "cull_transparent_slices"}, what));
+  SoftTissueLayer s;
+  AF_ASSIGN(s.file, getFile(o, what, baseDir));
+  if (o.contains("moving_from_fixed") && o.contains("transform_file"))
+    return ju::fileError(what + ": give either \"moving_from_fixed\" or \"transform_file\", not both");
+  if (o.contains("moving_from_fixed")) { AF_ASSIGN(s.movingFromFixed, io::matrixFromJson(o["moving_from_fixed"], what + ".moving_from_fixed")); }
+  if (o.contains("transform_file")) {
+    if (!o["transform_file"].is_string()) return ju::fileError(what + ".transform_file must be a string");
+    AF_ASSIGN(s.movingFromFixed, io::readTransformFile(resolve(baseDir, o["transform_file"].get<std::string>())));
+  }
+  if (o.contains("transfer_function")) { AF_ASSIGN(s.transferFunction, parseTransferFunction(o["transfer_function"], what + ".transfer_function")); }
+  if (o.contains("slab")) {
+    const auto& sl = o["slab"];
+    const std::string w = what + ".slab";
+    if (!sl.is_object()) return ju::fileError(w + " must be an object");
+    AF_TRY(ju::checkKeys(sl, {"center_mm", "normal", "thickness_mm"}, w));
+    if (sl.contains("center_mm")) { AF_ASSIGN(s.slab.centerMm, ju::getVec3(sl, "center_mm", w)); }
+    if (sl.contains("normal")) { AF_ASSIGN(s.slab.normal, ju::getVec3(sl, "normal", w)); }
+    if (sl.contains("thickness_mm")) { AF_ASSIGN(s.slab.thicknessMm, ju::getNumber(sl, "thickness_mm", w)); }
+    auto valid = render::validateSlab(s.slab);
+    if (!valid.ok()) return ju::fileError(w + ": " + valid.error().message);
+  }
+  if (o.contains("samples_per_voxel")) { AF_ASSIGN(s.samplesPerVoxel, ju::getNumber(o, "samples_per_voxel", what)); }
+  if (!(s.samplesPerVoxel >= 0.25 && s.samplesPerVoxel <= 16.0))
+    return ju::fileError(what + ".samples_per_voxel must be in [0.25, 16]");
+  if (o.contains("cull_transparent_slices")) {
+    if (!o["cull_transparent_slices"].is_boolean()) return ju::fileError(what + ".cull_transparent_slices must be a boolean");
+    s.cullTransparentSlices = o["cull_transparent_slices"].get<bool>();
+  }
+  return s;
+}
+
+}  // namespace
+
+FluoroBlendSettings Scene::defaultBlend() {
+  // Seed 000 figure 3: the vessel region gets the sharpened, temporally smoothed frame over the
+  // mesh colour; the background keeps the frame at reduced intensity; over the slab the
+  // fluoroscopy is dimmed so the soft tissue reads.
+  FluoroBlendSettings b;
+  b.regions[size_t(FusionRegion::Background)] = {0.0, 0.7, false};
+  b.regions[size_t(FusionRegion::Vessel)] = {0.55, 0.6, true};
+  b.regions[size_t(FusionRegion::Slab)] = {1.0, 0.25, false};
+  b.temporalWeight = 0.5;
+  b.sharpenAmount = 1.0;
+  return b;
+}
+
+Result<Scene> sceneFromJson(const nlohmann::json& j, const std::string& src, const std::string& baseDir) {
+  if (!j.is_object()) return ju::fileError(src + ": a scene must be a JSON object");
+  AF_TRY(ju::checkKeys(j, {"carm", "mesh", "soft_tissue", "fluoro", "blend"}, src));
+  Scene s;
+  if (!j.contains("carm")) return ju::fileError(src + ": \"carm\" (the C-arm pose) is required");
+  AF_ASSIGN(geometry::CarmPoseFile pose, geometry::carmPoseFromJson(j["carm"], src + " carm", baseDir));
+  s.carm = pose.pose;
+  s.calibrationFile = pose.calibrationPath;
+  if (j.contains("mesh")) {
+    const auto& m = j["mesh"];
+    const std::string what = src + " mesh";
+    if (!m.is_object()) return ju::fileError(what + " must be an object");
+    AF_TRY(ju::checkKeys(m, {"file", "rgb", "ambient"}, what));
+    MeshLayer layer;
+    AF_ASSIGN(layer.file, getFile(m, what, baseDir));
+    if (m.contains("rgb")) AF_TRY(ju::getNumbers(m, "rgb", layer.rgb.data(), 3, what));
+    if (m.contains("ambient")) { AF_ASSIGN(layer.ambient, ju::getNumber(m, "ambient", what)); }
+    for (double c : layer.rgb)
+      if (c < 0.0 || c > 1.0) return ju::fileError(what + ".rgb must be in [0, 1]");
+    if (layer.ambient < 0.0 || layer.ambient > 1.0) return ju::fileError(what + ".ambient must be in [0, 1]");
+    s.mesh = layer;
+  }
+  if (j.contains("soft_tissue")) {
+    if (!j["soft_tissue"].is_object()) return ju::fileError(src + " soft_tissue must be an object");
+    AF_ASSIGN(s.softTissue, parseSoftTissue(j["soft_tissue"], src + " soft_tissue", baseDir));
+  }
+  if (j.contains("fluoro")) {
+    const auto& f = j["fluoro"];
+    const std::string what = src + " fluoro";
+    if (!f.is_object()) return ju::fileError(what + " must be an object");
+    AF_TRY(ju::checkKeys(f, {"file", "fps"}, what));
+    FluoroLayer layer;
+    AF_ASSIGN(layer.file, getFile(f, what, baseDir));
+    if (f.contains("fps")) { AF_ASSIGN(layer.framesPerSecond, ju::getNumber(f, "fps", what)); }
+    if (!(layer.framesPerSecond > 0.0 && layer.framesPerSecond <= 1000.0)) return ju::fileError(what + ".fps must be in (0, 1000]");
+    s.fluoro = layer;
+  }
+  if (j.contains("blend")) {
+    if (!j["blend"].is_object()) return ju::fileError(src + " blend must be an object");
+    AF_ASSIGN(s.blend, parseBlend(j["blend"], src + " blend"));
+  }
+  return s;
+}
+
+Result<Scene> loadScene(const std::string& path) {
+  AF_ASSIGN(std::string text, ju::readTextFile(path));
+  auto json = ju::parseJson(text);
+  if (!json.ok()) return json.error().withContext("scene '" + path + "'");
+  return sceneFromJson(*json, "scene '" + path + "'", fs::path(path).parent_path().string());
+}
+
+nlohmann::json sceneToJson(const Scene& s) {
+  nlohmann::json j;
+  j["carm"] = geometry::carmPoseToJson(s.carm, s.calibrationFile);
+  if (s.mesh) j["mesh"] = {{"file", s.mesh->file}, {"rgb", s.mesh->rgb}, {"ambient", s.mesh->ambient}};
+  if (s.softTissue) {
+    const SoftTissueLayer& t = *s.softTissue;
+    nlohmann::json rows = nlohmann::json::array();
+    for (const auto& r : toRowMajor(t.movingFromFixed)) rows.push_back({r[0], r[1], r[2], r[3]});
+    j["soft_tissue"] = {{"file", t.file},
+                        {"moving_from_fixed", rows},
+                        {"transfer_function", t.transferFunction.toJson()},
+                        {"slab", {{"center_mm", {t.slab.centerMm.x, t.slab.centerMm.y, t.slab.centerMm.z}},
+                                  {"normal", {t.slab.normal.x, t.slab.normal.y, t.slab.normal.z}},
+                                  {"thickness_mm", t.slab.thicknessMm}}},
+                        {"samples_per_voxel", t.samplesPerVoxel},
+                        {"cull_transparent_slices", t.cullTransparentSlices}};
+  }
+  if (s.fluoro) j["fluoro"] = {{"file", s.fluoro->file}, {"fps", s.fluoro->framesPerSecond}};
+  nlohmann::json blend;
+  const char* names[3] = {"background", "vessel", "slab"};
+  for (int r = 0; r < 3; ++r)
+    blend[names[r]] = {{"layer_weight", s.blend.regions[size_t(r)].layerWeight},
+                       {"fluoro_weight", s.blend.regions[size_t(r)].fluoroWeight},
+                       {"processed", s.blend.regions[size_t(r)].useProcessed}};
+  blend["temporal_weight"] = s.blend.temporalWeight;
+  blend["sharpen"] = s.blend.sharpenAmount;
+  blend["tint"] = s.blend.tint;
+  j["blend"] = blend;
+  return j;
+}
+
+Status saveScene(const Scene& scene, const std::string& path) {
+  const std::string tmp = io::tempPathFor(path);
+  AF_TRY(ju::writeTextFile(tmp, sceneToJson(scene).dump(2) + "\n"));
+  return io::commitTempFile(tmp, path);
+}
+
+}  // namespace af::scene
