@@ -1,6 +1,8 @@
 #include "io/frame_files.h"
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <opencv2/core.hpp>
@@ -14,6 +16,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
+constexpr int kMaxFramePx = 16384;
+
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   return s;
@@ -22,6 +26,37 @@ std::string lower(std::string s) {
 bool isVideoExtension(const std::string& ext) {
   static const char* kVideo[] = {".avi", ".mp4", ".mkv", ".mov", ".mpg", ".mpeg", ".webm"};
   return std::any_of(std::begin(kVideo), std::end(kVideo), [&](const char* e) { return ext == e; });
+}
+bool isFrameExtension(const std::string& ext) { return ext == ".png" || ext == ".tif" || ext == ".tiff"; }
+
+Status checkRate(double fps) {
+  if (!(fps > 0.0 && fps <= 1000.0))
+    return makeError(ErrorCode::InvalidArgument, "frame rate must be in (0, 1000] frames per second, got " + std::to_string(fps));
+  return {};
+}
+
+// Natural order: runs of digits compare by value (then by length, so "01" < "1" stays total).
+bool naturalLess(const std::string& a, const std::string& b) {
+  size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (std::isdigit((unsigned char)a[i]) && std::isdigit((unsigned char)b[j])) {
+      size_t ie = i, je = j;
+      while (ie < a.size() && std::isdigit((unsigned char)a[ie])) ++ie;
+      while (je < b.size() && std::isdigit((unsigned char)b[je])) ++je;
+      size_t is = i, js = j;  // skip leading zeros for the value comparison
+      while (is + 1 < ie && a[is] == '0') ++is;
+      while (js + 1 < je && b[js] == '0') ++js;
+      if (ie - is != je - js) return ie - is < je - js;
+      const int c = a.compare(is, ie - is, b, js, je - js);
+      if (c != 0) return c < 0;
+      if (ie - i != je - j) return ie - i > je - j;
+      i = ie, j = je;
+    } else {
+      if (a[i] != b[j]) return (unsigned char)a[i] < (unsigned char)b[j];
+      ++i, ++j;
+    }
+  }
+  return a.size() - i < b.size() - j;
 }
 
 Image toGrey(const Image& image) {
@@ -33,19 +68,28 @@ Image toGrey(const Image& image) {
   return grey;
 }
 
+std::string sizeText(int w, int h) { return std::to_string(w) + " x " + std::to_string(h); }
+
 class ImageSequenceSource final : public FrameSource {
  public:
-  ImageSequenceSource(std::vector<std::string> files, double fps, int w, int h)
-      : files_(std::move(files)), fps_(fps), width_(w), height_(h) {}
+  ImageSequenceSource(std::vector<std::string> files, double fps, Image first)
+      : files_(std::move(files)), fps_(fps), width_(first.width), height_(first.height), first_(std::move(first)) {}
   Result<std::optional<FluoroFrame>> next() override {
     if (index_ >= files_.size()) return std::optional<FluoroFrame>{};
-    auto image = readImage(files_[index_]);
-    if (!image.ok()) return image.error();
-    if (image->width != width_ || image->height != height_)
-      return makeError(ErrorCode::InvalidFile, "frame '" + files_[index_] + "' is " + std::to_string(image->width) +
-                                                   " x " + std::to_string(image->height) + ", the sequence is " +
-                                                   std::to_string(width_) + " x " + std::to_string(height_));
-    FluoroFrame f{toGrey(*image), int(index_), double(index_) / fps_};
+    Image image;
+    if (index_ == 0 && first_.width > 0) {
+      image = std::move(first_);  // already decoded by openFrameSource
+      first_ = Image();
+    } else {
+      auto read = readImage(files_[index_]);
+      if (!read.ok()) return read.error();
+      image = std::move(read).value();
+    }
+    if (image.width != width_ || image.height != height_)
+      return makeError(ErrorCode::InvalidFile, "frame '" + files_[index_] + "' is " + sizeText(image.width, image.height) +
+                                                   ", the sequence (from '" + files_.front() + "') is " +
+                                                   sizeText(width_, height_));
+    FluoroFrame f{toGrey(image), int(index_), double(index_) / fps_};
     ++index_;
     return std::optional<FluoroFrame>(std::move(f));
   }
@@ -59,6 +103,7 @@ class ImageSequenceSource final : public FrameSource {
   size_t index_ = 0;
   double fps_;
   int width_, height_;
+  Image first_;
 };
 
 class VideoSource final : public FrameSource {
@@ -68,14 +113,25 @@ class VideoSource final : public FrameSource {
   Result<std::optional<FluoroFrame>> next() override {
     cv::Mat mat;
     if (!capture_.read(mat) || mat.empty()) return std::optional<FluoroFrame>{};
+    if (mat.cols != width_ || mat.rows != height_)
+      return makeError(ErrorCode::InvalidFile, "video '" + path_ + "' frame " + std::to_string(index_) + " is " +
+                                                   sizeText(mat.cols, mat.rows) + ", not " + sizeText(width_, height_));
+    const bool wide = mat.depth() == CV_16U;
+    if (!wide && mat.depth() != CV_8U)
+      return makeError(ErrorCode::Unsupported, "video '" + path_ + "' decodes to neither 8- nor 16-bit samples");
     Image image(mat.cols, mat.rows);
-    const double scale = mat.depth() == CV_16U ? 1.0 / 65535.0 : 1.0 / 255.0;
+    const int ch = mat.channels();
+    const double scale = wide ? 1.0 / 65535.0 : 1.0 / 255.0;
+    // Decoders hand out BGR even for grey sources; luma weights keep colour videos sensible.
+    const double weights[3] = {0.114, 0.587, 0.299};
     for (int y = 0; y < mat.rows; ++y)
       for (int x = 0; x < mat.cols; ++x) {
         double v = 0.0;
-        for (int c = 0; c < mat.channels(); ++c)
-          v += mat.depth() == CV_16U ? mat.ptr<uint16_t>(y)[x * mat.channels() + c] : mat.ptr<uint8_t>(y)[x * mat.channels() + c];
-        image.at(x, y) = float(v * scale / mat.channels());
+        for (int c = 0; c < ch; ++c) {
+          const double s = wide ? mat.ptr<uint16_t>(y)[x * ch + c] : mat.ptr<uint8_t>(y)[x * ch + c];
+          v += (ch >= 3 ? (c < 3 ? weights[c] : 0.0) : 1.0 / ch) * s;
+        }
+        image.at(x, y) = float(v * scale);
       }
     FluoroFrame f{std::move(image), index_, double(index_) / fps_};
     ++index_;
@@ -94,19 +150,36 @@ class VideoSource final : public FrameSource {
   int width_, height_;
 };
 
+Status checkFrame(const Image& frame, int width, int height, bool closed, const std::string& what) {
+  if (closed) return makeError(ErrorCode::InvalidArgument, "writing " + what + ": the writer is already closed");
+  if (frame.width != width || frame.height != height || frame.channels != 1)
+    return makeError(ErrorCode::InvalidArgument, "writing " + what + ": frame is " + sizeText(frame.width, frame.height) +
+                                                     " with " + std::to_string(frame.channels) + " channel(s), expected " +
+                                                     sizeText(width, height) + " grey");
+  return {};
+}
+
 class ImageSequenceWriter final : public FrameWriter {
  public:
-  explicit ImageSequenceWriter(std::string dir) : dir_(std::move(dir)) {}
+  ImageSequenceWriter(std::string dir, int w, int h, int bits) : dir_(std::move(dir)), width_(w), height_(h), bits_(bits) {}
   Status write(const Image& frame) override {
+    AF_TRY(checkFrame(frame, width_, height_, closed_, "frame folder '" + dir_ + "'"));
     char name[32];
-    std::snprintf(name, sizeof(name), "frame_%05d.png", count_++);
-    return writePng(frame, (fs::path(dir_) / name).string(), {0.0, 1.0}, 16);
+    std::snprintf(name, sizeof(name), "frame_%05d.png", count_);
+    AF_TRY(writePng(frame, (fs::path(dir_) / name).string(), {0.0, 1.0}, bits_));
+    ++count_;
+    return {};
   }
-  Status close() override { return {}; }
+  Status close() override {
+    closed_ = true;
+    return {};
+  }
 
  private:
   std::string dir_;
+  int width_, height_, bits_;
   int count_ = 0;
+  bool closed_ = false;
 };
 
 class VideoWriter final : public FrameWriter {
@@ -121,18 +194,30 @@ class VideoWriter final : public FrameWriter {
     }
   }
   Status write(const Image& frame) override {
-    if (frame.width != width_ || frame.height != height_)
-      return makeError(ErrorCode::InvalidArgument, "frame size differs from the video's");
+    AF_TRY(checkFrame(frame, width_, height_, closed_, "video '" + path_ + "'"));
     cv::Mat mat(height_, width_, CV_8UC1);
     for (int y = 0; y < height_; ++y)
-      for (int x = 0; x < width_; ++x)
-        mat.at<uint8_t>(y, x) = uint8_t(std::clamp(frame.at(x, y), 0.0f, 1.0f) * 255.0f + 0.5f);
-    writer_.write(mat);
+      for (int x = 0; x < width_; ++x) {
+        const float v = frame.at(x, y);
+        mat.at<uint8_t>(y, x) = uint8_t(std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f : 0.0f);
+      }
+    try {
+      writer_.write(mat);
+    } catch (const cv::Exception& e) {
+      return makeError(ErrorCode::IoError, "writing video '" + path_ + "': " + e.what());
+    }
+    ++count_;
     return {};
   }
   Status close() override {
+    if (closed_) return makeError(ErrorCode::InvalidArgument, "video '" + path_ + "' is already closed");
     writer_.release();
     closed_ = true;
+    if (count_ == 0) {  // a video without frames does not decode; do not leave one behind
+      std::error_code ec;
+      fs::remove(tmp_, ec);
+      return makeError(ErrorCode::InvalidArgument, "video '" + path_ + "' got no frames; nothing written");
+    }
     return commitTempFile(tmp_, path_);
   }
 
@@ -140,54 +225,79 @@ class VideoWriter final : public FrameWriter {
   cv::VideoWriter writer_;
   std::string tmp_, path_;
   int width_, height_;
+  int count_ = 0;
   bool closed_ = false;
 };
 
+Result<std::unique_ptr<FrameSource>> openSequence(std::vector<std::string> files, double fps) {
+  auto first = readImage(files.front());
+  if (!first.ok()) return first.error();
+  return std::unique_ptr<FrameSource>(new ImageSequenceSource(std::move(files), fps, std::move(first).value()));
+}
+
 }  // namespace
 
+Result<std::vector<std::string>> listFrameFiles(const std::string& folder) {
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) return makeError(ErrorCode::IoError, "no frame folder at '" + folder + "'");
+  std::vector<std::string> files;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || name[0] == '.') continue;
+    if (entry.is_regular_file(ec) && isFrameExtension(lower(entry.path().extension().string())))
+      files.push_back(entry.path().string());
+  }
+  if (ec) return makeError(ErrorCode::IoError, "cannot list frame folder '" + folder + "': " + ec.message());
+  if (files.empty()) return makeError(ErrorCode::InvalidFile, "frame folder '" + folder + "' holds no .png/.tif frames");
+  std::sort(files.begin(), files.end(), naturalLess);
+  return files;
+}
+
 Result<std::unique_ptr<FrameSource>> openFrameSource(const std::string& path, double fps) {
-  if (!(fps > 0.0 && fps <= 1000.0)) return makeError(ErrorCode::InvalidArgument, "frame rate must be in (0, 1000]");
+  AF_TRY(checkRate(fps));
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
-    std::vector<std::string> files;
-    for (const auto& entry : fs::directory_iterator(path, ec)) {
-      const std::string ext = lower(entry.path().extension().string());
-      if (entry.is_regular_file() && (ext == ".png" || ext == ".tif" || ext == ".tiff")) files.push_back(entry.path().string());
-    }
-    if (files.empty()) return makeError(ErrorCode::InvalidFile, "frame folder '" + path + "' holds no .png/.tif frames");
-    std::sort(files.begin(), files.end());
-    auto first = readImage(files.front());
-    if (!first.ok()) return first.error();
-    return std::unique_ptr<FrameSource>(new ImageSequenceSource(std::move(files), fps, first->width, first->height));
+    AF_ASSIGN(std::vector<std::string> files, listFrameFiles(path));
+    return openSequence(std::move(files), fps);
   }
   if (!fs::is_regular_file(path, ec)) return makeError(ErrorCode::IoError, "no frame folder or video at '" + path + "'");
-  if (!isVideoExtension(lower(fs::path(path).extension().string())))
-    return makeError(ErrorCode::Unsupported, "'" + path + "' is neither a frame folder nor a video file");
+  const std::string ext = lower(fs::path(path).extension().string());
+  if (isFrameExtension(ext)) return openSequence({path}, fps);
+  if (!isVideoExtension(ext))
+    return makeError(ErrorCode::Unsupported, "'" + path + "' is neither a frame folder, a PNG/TIFF frame nor a video file");
+  // FFmpeg, then OpenCV's own MJPEG reader; never CAP_ANY, whose GStreamer and image-pattern
+  // back-ends print errors of their own for files they cannot read.
   cv::VideoCapture capture;
-  try {
-    capture.open(path);
-  } catch (const cv::Exception& e) {
-    return makeError(ErrorCode::InvalidFile, "cannot open video '" + path + "': " + e.what());
+  for (const int backend : {int(cv::CAP_FFMPEG), int(cv::CAP_OPENCV_MJPEG)}) {
+    try {
+      if (capture.open(path, backend)) break;
+    } catch (const cv::Exception& e) {
+      return makeError(ErrorCode::InvalidFile, "cannot open video '" + path + "': " + e.what());
+    }
   }
   if (!capture.isOpened()) return makeError(ErrorCode::InvalidFile, "cannot decode video '" + path + "'");
   const int w = int(capture.get(cv::CAP_PROP_FRAME_WIDTH)), h = int(capture.get(cv::CAP_PROP_FRAME_HEIGHT));
-  if (w < 1 || h < 1 || w > 16384 || h > 16384)
-    return makeError(ErrorCode::InvalidFile, "video '" + path + "' reports an invalid frame size");
+  if (w < 1 || h < 1 || w > kMaxFramePx || h > kMaxFramePx)
+    return makeError(ErrorCode::InvalidFile, "video '" + path + "' reports an invalid frame size " + sizeText(w, h));
   const double fileFps = capture.get(cv::CAP_PROP_FPS);
   return std::unique_ptr<FrameSource>(
-      new VideoSource(std::move(capture), path, fileFps > 0.0 && fileFps < 1000.0 ? fileFps : fps, w, h));
+      new VideoSource(std::move(capture), path, fileFps > 0.0 && fileFps <= 1000.0 ? fileFps : fps, w, h));
 }
 
-Result<std::unique_ptr<FrameWriter>> createFrameWriter(const std::string& path, int width, int height, double fps) {
-  if (width < 1 || height < 1) return makeError(ErrorCode::InvalidArgument, "frame size must be positive");
+Result<std::unique_ptr<FrameWriter>> createFrameWriter(const std::string& path, int width, int height, double fps,
+                                                       int pngBits) {
+  if (width < 1 || height < 1 || width > kMaxFramePx || height > kMaxFramePx)
+    return makeError(ErrorCode::InvalidArgument, "frame size must be 1.." + std::to_string(kMaxFramePx) + " pixels per side");
+  AF_TRY(checkRate(fps));
   const std::string ext = lower(fs::path(path).extension().string());
   if (!isVideoExtension(ext)) {
+    if (pngBits != 8 && pngBits != 16) return makeError(ErrorCode::InvalidArgument, "PNG frames are 8 or 16 bit");
     std::error_code ec;
     fs::create_directories(path, ec);
     if (!fs::is_directory(path, ec)) return makeError(ErrorCode::IoError, "cannot create frame folder '" + path + "'");
-    return std::unique_ptr<FrameWriter>(new ImageSequenceWriter(path));
+    return std::unique_ptr<FrameWriter>(new ImageSequenceWriter(path, width, height, pngBits));
   }
-  if (ext != ".avi") return makeError(ErrorCode::Unsupported, "video output is written as .avi (MJPG)");
+  if (ext != ".avi") return makeError(ErrorCode::Unsupported, "video output is written as .avi (MJPG), not '" + ext + "'");
   const std::string tmp = tempPathFor(path);
   cv::VideoWriter writer;
   try {
@@ -195,7 +305,7 @@ Result<std::unique_ptr<FrameWriter>> createFrameWriter(const std::string& path, 
   } catch (const cv::Exception& e) {
     return makeError(ErrorCode::IoError, "cannot create video '" + path + "': " + e.what());
   }
-  if (!writer.isOpened()) return makeError(ErrorCode::IoError, "cannot create video '" + path + "'");
+  if (!writer.isOpened()) return makeError(ErrorCode::IoError, "cannot create video '" + path + "' (folder missing?)");
   return std::unique_ptr<FrameWriter>(new VideoWriter(std::move(writer), tmp, path, width, height));
 }
 
