@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "apps/angiofuse/commands.h"
 
@@ -15,6 +16,23 @@ int main(int argc, char** argv) {
   af::app::registerPhantomCommand(app);
   af::app::registerCarmCommand(app);
   af::app::registerDemoCommand(app);
+  af::app::registerRenderCommand(app);
+  af::app::registerSegmentCommand(app);
+  af::app::registerDrrCommand(app);
+  af::app::registerFluoroCommand(app);
+  if (argc > 1 && argv[1][0] != '-') {
+    // CLI11 would only say "a subcommand is required": name the word it did not know.
+    bool known = false;
+    std::string names;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      known = known || sub->get_name() == argv[1];
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::fprintf(stderr, "angiofuse: error: unknown command '%s' (commands: %s)\n", argv[1], names.c_str());
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,140 @@
+// End to end through the angiofuse command line: every subcommand's JSON contract on small
+// inputs, bad input giving a clear message and a non-zero exit, and the fused image of the demo
+// scene against its golden image.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "golden/cli_runner.h"
+#include "io/image_io.h"
+#include "support/test_paths.h"
+
+using namespace af;
+namespace fs = std::filesystem;
+
+namespace {
+void requireOk(const test::CliResult& r) {
+  INFO("stderr: " << r.err);
+  REQUIRE(r.exitCode == 0);
+  REQUIRE(r.json().is_object());
+}
+void requireFailure(const test::CliResult& r, const std::string& fragment) {
+  INFO("stdout: " << r.out << "\nstderr: " << r.err);
+  CHECK(r.exitCode != 0);
+  CHECK(r.exitCode < 128);  // an error exit, not a crash
+  CHECK(r.err.find(fragment) != std::string::npos);
+}
+}  // namespace
+
+TEST_CASE("cli: phantom, info, segment, carm and drr produce their JSON contracts", "[golden][cli]") {
+  const std::string dir = test::makeTempDir("golden-cli");
+  auto phantom = test::runCli("phantom --kind angio --size 64 --out " + dir + "/angio.nii.gz --mask " + dir + "/mask.nii.gz");
+  requireOk(phantom);
+  auto info = test::runCli("info --in " + dir + "/angio.nii.gz");
+  requireOk(info);
+  CHECK(info.json()["dims"] == nlohmann::json::array({64, 64, 64}));
+  CHECK(info.json()["voxel_type"] == "uint16");
+
+  auto ct = test::runCli("phantom --kind ct --size 64 --out " + dir + "/ct.nii.gz");
+  requireOk(ct);
+  CHECK(test::runCli("info --in " + dir + "/ct.nii.gz").json()["voxel_type"] == "int16");
+
+  auto segment = test::runCli("segment --in " + dir + "/angio.nii.gz --out " + dir + "/vessels.ply --lower 1450 --upper 2000");
+  requireOk(segment);
+  const auto s = segment.json();
+  for (const char* key : {"lower", "upper", "vessel_voxels", "triangles", "vertices", "watertight", "milliseconds"})
+    CHECK(s.contains(key));
+  CHECK(s["watertight"] == true);
+  CHECK(fs::file_size(dir + "/vessels.ply") > 1000);
+
+  auto carm = test::runCli("carm --primary 0 --secondary 0 --sid 1200 --sod 800 --detector-px 101 101 --pixel-mm 0.5 --point 0 0 0 --point 10 0 0");
+  requireOk(carm);
+  const auto c = carm.json();
+  REQUIRE(c["points_px"].size() == 2);
+  CHECK(c["points_px"][0][0].get<double>() == Approx(50.0));
+  // +x (patient right) maps to decreasing u at 0/0: 10 mm * SID/SOD / pitch = 30 px.
+  CHECK(c["points_px"][1][0].get<double>() == Approx(50.0 - 30.0));
+  CHECK(c.contains("view"));
+  CHECK(c.contains("projection"));
+
+  std::ofstream(dir + "/pose.json") << R"({"primary_deg": 20, "secondary_deg": 5, "sid_mm": 1200, "sod_mm": 800,
+                                          "detector_px": [96, 96], "pixel_mm": 3.0})";
+  auto drr = test::runCli("drr --in " + dir + "/ct.nii.gz --carm " + dir + "/pose.json --out " + dir + "/drr.png");
+  requireOk(drr);
+  CHECK(fs::exists(dir + "/drr.png"));
+}
+
+TEST_CASE("cli: bad input gets a message naming the problem and a non-zero exit", "[golden][cli]") {
+  const std::string dir = test::makeTempDir("golden-bad");
+  requireFailure(test::runCli("info --in " + dir + "/missing.nii.gz"), "missing.nii.gz");
+  std::ofstream(dir + "/garbage.nii") << "this is not a NIfTI header";
+  requireFailure(test::runCli("info --in " + dir + "/garbage.nii"), "garbage.nii");
+  requireFailure(test::runCli("carm --primary 0 --secondary 0 --sid 800 --sod 900 --detector-px 10 10 --pixel-mm 1"), "sod");
+  requireFailure(test::runCli("carm --primary nan --secondary 0 --sid 1200 --sod 800 --detector-px 10 10 --pixel-mm 1"), "primary");
+  requireFailure(test::runCli("carm --primary 0 --secondary 0 --sid 1200 --sod 800 --detector-px 10 10 --pixel-mm 0"), "pixel");
+  requireFailure(test::runCli("phantom --kind bone --out " + dir + "/x.nii.gz"), "kind");
+  requireFailure(test::runCli("phantom --kind ct --size 3 --out " + dir + "/x.nii.gz"), "size");
+  CHECK_FALSE(fs::exists(dir + "/x.nii.gz"));
+  std::ofstream(dir + "/scene.json") << R"({"carm": {"primary_deg": 0}})";
+  requireFailure(test::runCli("render --scene " + dir + "/scene.json --out " + dir + "/out.png"), "scene");
+  std::ofstream(dir + "/scene2.json") << R"({"carm": {"primary_deg": 0, "secondary_deg": 0, "sid_mm": 1200, "sod_mm": 800,
+      "detector_px": [64, 64], "pixel_mm": 1}, "mesh": {"file": "nothere.ply"}})";
+  requireFailure(test::runCli("render --scene " + dir + "/scene2.json --out " + dir + "/out.png"), "nothere.ply");
+  CHECK_FALSE(fs::exists(dir + "/out.png"));
+  requireFailure(test::runCli("no-such-command"), "no-such-command");
+}
+
+TEST_CASE("cli: the demo runs the whole chain and its fused scene matches the golden image", "[golden][demo]") {
+  const std::string dir = test::makeTempDir("golden-demo");
+  auto demo = test::runCli("demo --size small --frames 4 --out " + dir);
+  requireOk(demo);
+  const auto d = demo.json();
+  CHECK(d["registration"]["converged"] == true);
+  CHECK(d["registration"]["mean_tre_mm"].get<double>() < 0.5);
+  CHECK(d["segmentation"]["triangles"].get<int>() > 1000);
+  CHECK(d["fused_run"]["frames"] == 4);
+  for (const char* f : {"angio.nii.gz", "ct.nii.gz", "vessels.ply", "mip_ap.png", "fused/frame_000.png", "fused/frame_003.png",
+                        "region_background.png", "region_vessel.png", "region_slab.png", "timing.json", "scene.json"})
+    CHECK(fs::exists(dir + "/" + f));
+
+  auto render = test::runCli("render --scene " + dir + "/scene.json --out " + dir + "/rendered.png");
+  requireOk(render);
+  const auto r = render.json();
+  CHECK(r["region_pixels"]["vessel"].get<int>() > 0);
+  CHECK(r["region_pixels"]["slab"].get<int>() > 0);
+
+  const std::string golden = test::testDataDir() + "/../golden/data/demo_small_scene.png";
+  if (std::getenv("AF_UPDATE_GOLDEN")) fs::copy_file(dir + "/rendered.png", golden, fs::copy_options::overwrite_existing);
+  auto expected = io::readImage(golden);
+  auto actual = io::readImage(dir + "/rendered.png");
+  REQUIRE(expected.ok());
+  REQUIRE(actual.ok());
+  REQUIRE(expected->pixels.size() == actual->pixels.size());
+  double sum = 0.0;
+  size_t large = 0;
+  for (size_t i = 0; i < expected->pixels.size(); ++i) {
+    const double e = std::abs(double(expected->pixels[i]) - actual->pixels[i]);
+    sum += e;
+    large += e > 0.1;
+  }
+  // Per-image tolerance: lavapipe reproduces the image exactly; another driver may differ in
+  // rasterization at edges and filter precision, so allow 1% mean and 1% of samples off by 0.1.
+  CHECK(sum / double(expected->pixels.size()) < 0.01);
+  CHECK(double(large) / double(expected->pixels.size()) < 0.01);
+}
+
+TEST_CASE("cli: info reads every file of ../shared/data", "[golden][shared-data]") {
+  AF_REQUIRE_SHARED_DATA();
+  struct Expect { const char* name; std::vector<int> dims; };
+  const Expect files[] = {{"avm_angio.nii.gz", {337, 319, 154}}, {"stroke_T1.nii.gz", {124, 160, 140}},
+                          {"stroke_T2.nii.gz", {124, 160, 140}}, {"stroke_FLAIR.nii.gz", {124, 160, 140}},
+                          {"head_mr.nii.gz", {160, 232, 160}}, {"dicom_mr_series", {640, 640, 44}}};
+  for (const Expect& e : files) {
+    auto r = test::runCli("info --in " + test::sharedDataFile(e.name));
+    INFO(e.name << ": " << r.err);
+    REQUIRE(r.exitCode == 0);
+    CHECK(r.json()["dims"] == nlohmann::json(e.dims));
+  }
+}

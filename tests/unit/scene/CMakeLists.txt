@@ -1,0 +1,3 @@
+add_executable(test_scene test_scene.cpp)
+target_link_libraries(test_scene PRIVATE af_test_main af_scene)
+af_add_catch_test(scene test_scene)

@@ -1,0 +1,114 @@
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "scene/scene.h"
+#include "support/test_paths.h"
+
+using namespace af;
+
+namespace {
+nlohmann::json minimalScene() {
+  return nlohmann::json::parse(R"({
+    "carm": {"primary_deg": 30, "secondary_deg": -10, "sid_mm": 1200, "sod_mm": 800,
+             "detector_px": [256, 256], "pixel_mm": 0.6},
+    "mesh": {"file": "vessels.ply", "rgb": [0.9, 0.1, 0.1]},
+    "soft_tissue": {"file": "ct.nii.gz", "transfer_function": "ct_soft_tissue",
+                    "moving_from_fixed": [[1,0,0,5],[0,1,0,-3],[0,0,1,2],[0,0,0,1]],
+                    "slab": {"center_mm": [0, 10, 0], "normal": [0, 1, 0], "thickness_mm": 15}},
+    "fluoro": {"file": "frames", "fps": 30},
+    "blend": {"vessel": {"layer_weight": 0.4, "fluoro_weight": 0.8, "processed": true}, "sharpen": 2.0}
+  })");
+}
+}  // namespace
+
+TEST_CASE("scene JSON parses every section and resolves paths against the scene folder", "[scene]") {
+  auto s = scene::sceneFromJson(minimalScene(), "test scene", "/data/case1");
+  REQUIRE(s.ok());
+  CHECK(s->carm.primaryDeg == 30.0);
+  CHECK(s->carm.detectorWidthPx == 256);
+  REQUIRE(s->mesh);
+  CHECK(s->mesh->file == "/data/case1/vessels.ply");
+  REQUIRE(s->softTissue);
+  CHECK(s->softTissue->file == "/data/case1/ct.nii.gz");
+  CHECK(s->softTissue->movingFromFixed[3][0] == 5.0);  // row-major [0][3] is the x translation
+  CHECK(s->softTissue->slab.thicknessMm == 15.0);
+  REQUIRE(s->fluoro);
+  CHECK(s->fluoro->framesPerSecond == 30.0);
+  CHECK(s->blend.regions[1].layerWeight == 0.4);
+  CHECK(s->blend.regions[1].useProcessed);
+  CHECK(s->blend.sharpenAmount == 2.0);
+  // Unset sections keep the defaults.
+  CHECK(s->blend.regions[0].fluoroWeight == scene::Scene::defaultBlend().regions[0].fluoroWeight);
+}
+
+TEST_CASE("scene JSON round-trips through save and load", "[scene]") {
+  const std::string dir = test::makeTempDir("scene");
+  auto s = scene::sceneFromJson(minimalScene(), "test scene", dir).value();
+  const std::string path = dir + "/scene.json";
+  REQUIRE(scene::saveScene(s, path).ok());
+  auto back = scene::loadScene(path);
+  REQUIRE(back.ok());
+  CHECK(back->carm.secondaryDeg == -10.0);
+  CHECK(back->softTissue->file == s.softTissue->file);
+  CHECK(back->softTissue->transferFunction.table() == s.softTissue->transferFunction.table());
+  CHECK(back->softTissue->movingFromFixed == s.softTissue->movingFromFixed);
+  CHECK(back->blend.regions[1].fluoroWeight == s.blend.regions[1].fluoroWeight);
+}
+
+TEST_CASE("bad scenes are refused with a message naming the problem", "[scene]") {
+  auto expectError = [](nlohmann::json j, const std::string& fragment) {
+    auto s = scene::sceneFromJson(j, "bad scene", "");
+    REQUIRE_FALSE(s.ok());
+    INFO(s.error().message);
+    CHECK(s.error().message.find(fragment) != std::string::npos);
+  };
+  nlohmann::json j = minimalScene();
+  j["mesh"]["colour"] = {1, 0, 0};
+  expectError(j, "colour");
+  j = minimalScene();
+  j.erase("carm");
+  expectError(j, "carm");
+  j = minimalScene();
+  j["soft_tissue"]["slab"]["thickness_mm"] = -2;
+  expectError(j, "thickness");
+  j = minimalScene();
+  j["soft_tissue"]["slab"]["normal"] = {0, 0, 0};
+  expectError(j, "normal");
+  j = minimalScene();
+  j["soft_tissue"]["transfer_function"] = "rainbow";
+  expectError(j, "rainbow");
+  j = minimalScene();
+  j["soft_tissue"]["moving_from_fixed"][3] = {0, 0, 1, 1};
+  expectError(j, "last row");
+  j = minimalScene();
+  j["blend"]["temporal_weight"] = 0;
+  expectError(j, "temporal_weight");
+  j = minimalScene();
+  j["carm"]["sod_mm"] = 1300;
+  expectError(j, "sod");
+  j = minimalScene();
+  j["fluoro"]["fps"] = 0;
+  expectError(j, "fps");
+  CHECK_FALSE(scene::loadScene("/nonexistent/scene.json").ok());
+}
+
+TEST_CASE("change tracking separates 3-D layer changes from blend-only changes", "[scene]") {
+  scene::Scene s = scene::sceneFromJson(minimalScene(), "t", "").value();
+  const scene::SceneRevisions before = s.revisions();
+  FluoroBlendSettings b = s.blend;
+  b.sharpenAmount = 0.5;
+  s.setBlend(b);
+  CHECK_FALSE(s.revisions().layersDifferFrom(before));  // only the fluoroscopy blend reruns
+  geometry::CarmPose pose = s.carm;
+  pose.primaryDeg += 1.0;
+  s.setCarm(pose);
+  CHECK(s.revisions().layersDifferFrom(before));
+  const scene::SceneRevisions afterCarm = s.revisions();
+  render::Slab slab = s.softTissue->slab;
+  slab.centerMm.y += 2.0;
+  s.setSlab(slab);
+  CHECK(s.revisions().layersDifferFrom(afterCarm));
+  CHECK(s.revisions().slab == afterCarm.slab + 1);
+}
