@@ -11,6 +11,7 @@ endif()
 
 option(AF_BUILD_TESTS "Build the test suites" ON)
 option(AF_BUILD_VIEWER "Build the GLFW viewer" ON)
+option(AF_FUZZ "libFuzzer build (clang): engine compiled with fuzzer-no-link,address,undefined; build target af_fuzz_all (tools/fuzz.sh)" OFF)
 set(AF_SANITIZER "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or 'thread' (TSan)")
 
 # Every dependency is a Debian 12 package (tools/install-deps.sh); nothing is downloaded.
@@ -47,12 +48,20 @@ elseif(NOT AF_SANITIZER STREQUAL "")
   message(FATAL_ERROR "AF_SANITIZER must be '', 'address' or 'thread'")
 endif()
 
+if(AF_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "AF_FUZZ needs clang (CC=clang CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 include(cmake/Shaders.cmake)
 
 # Modules, in dependency order: core <- io, vk <- geometry, registration, segmentation <- render,
 # scene <- apps.
 set(AF_DEV_SKIP "" CACHE STRING "temporary: modules left out")
-foreach(module core io vk geometry sim registration segmentation render fluoro)
+foreach(module core io vk geometry sim registration segmentation render fluoro scene)
   if(NOT module IN_LIST AF_DEV_SKIP)
     add_subdirectory(engine/${module})
   endif()
@@ -65,4 +74,8 @@ endif()
 if(AF_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(AF_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -5,7 +5,23 @@ add_executable(angiofuse
   angiofuse/cmd_phantom.cpp
   angiofuse/cmd_carm.cpp
   angiofuse/cmd_demo.cpp
+  angiofuse/cmd_render.cpp
+  angiofuse/cmd_segment.cpp
+  angiofuse/cmd_drr.cpp
+  angiofuse/cmd_fluoro.cpp
+  angiofuse/cmd_register.cpp
 )
 target_include_directories(angiofuse PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(angiofuse PRIVATE af_render af_geometry af_sim af_io af_vk af_core
+target_link_libraries(angiofuse PRIVATE af_session af_registration af_fluoro af_segmentation af_scene af_render af_geometry af_sim af_io af_vk af_core
   CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# The phantom session shared by the demo and the trace tool.
+add_library(af_session STATIC session/phantom_session.cpp)
+target_include_directories(af_session PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(af_session PUBLIC af_fluoro af_segmentation af_registration af_render af_sim af_core
+  nlohmann_json::nlohmann_json PRIVATE af_warnings)
+
+add_executable(angiofuse-trace trace/main.cpp trace/trace_report.cpp)
+target_include_directories(angiofuse-trace PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(angiofuse-trace PRIVATE af_session af_scene af_io af_vk CLI11::CLI11 opencv_core opencv_imgproc
+  opencv_imgcodecs af_warnings)

@@ -1,18 +1,24 @@
-// angiofuse demo: the whole chain headless on generated phantoms. Writes volumes, images and
-// timing.json to --out; prints the same summary on stdout.
+// angiofuse demo: the whole chain headless on generated phantoms: phantoms, MI registration of
+// the CT to the 3DRA, vessel segmentation and mesh, GPU MIPs, and a fluoroscopy run with a
+// moving C-arm and an advancing guidewire fused with the vessel mesh and a CT slab. Writes
+// volumes, the mesh, images, the stencil-region masks of one frame, a scene file for
+// `angiofuse render`, and timing.json to --out; prints the same summary on stdout.
 #include <chrono>
-#include <functional>
+#include <cstdio>
 #include <memory>
 
 #include "apps/angiofuse/commands.h"
 #include "apps/angiofuse/json_output.h"
+#include "apps/session/phantom_session.h"
 #include "core/log.h"
 #include "core/parallel_projection.h"
+#include "geometry/carm_pose_json.h"
 #include "io/image_io.h"
+#include "io/mesh_io.h"
 #include "io/transform_json.h"
 #include "io/volume_reader.h"
 #include "render/projection_renderer.h"
-#include "sim/phantom.h"
+#include "scene/scene.h"
 #include "vk/context.h"
 #include "vk/volume_texture.h"
 
@@ -23,9 +29,14 @@ namespace {
 struct DemoArgs {
   std::string out = "demo-out";
   std::string size = "small";
+  int frames = 0;  // 0: 30 for seed size, 12 for small
 };
 
-// Runs named stages, recording wall time per stage in the timing JSON.
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Runs named stages, recording wall time per stage.
 class StageTimer {
  public:
   template <typename F>
@@ -34,25 +45,45 @@ class StageTimer {
     logInfo("demo: " + name);
     if constexpr (std::is_void_v<decltype(f())>) {
       f();
-      record(name, start);
+      stages_[name + "_ms"] = msSince(start);
     } else {
       auto r = f();
-      record(name, start);
+      stages_[name + "_ms"] = msSince(start);
       return r;
     }
   }
   nlohmann::json json() const { return stages_; }
 
  private:
-  void record(const std::string& name, std::chrono::steady_clock::time_point start) {
-    stages_[name + "_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  }
   nlohmann::json stages_ = nlohmann::json::object();
 };
 
-// The CT/MR ground truth of the demo: 6 degrees about an oblique axis and 8 mm.
-Mat4 demoMovingFromFixed() {
-  return rigidFromRotationVector(glm::normalize(Vec3(0.3, 1.0, 0.2)) * degToRad(6.0), {8.0, -5.0, 4.0});
+nlohmann::json writeMips(const vk::Context& ctx, const Volume& angio, int imageSize, const std::string& dir,
+                         StageTimer& timer) {
+  auto renderer = unwrap(render::ProjectionRenderer::create(ctx));
+  auto texture = unwrap(vk::uploadVolume(ctx, angio));
+  struct View { const char* name; Vec3 direction; };
+  const View views[] = {{"mip_ap", {0, 1, 0}}, {"mip_lateral", {-1, 0, 0}}, {"mip_oblique", {0.5, 0.8, -0.33}}};
+  nlohmann::json mips = nlohmann::json::array();
+  const double stepMm = 0.5 * angio.spacingMm().x;
+  for (const View& view : views) {
+    const ParallelProjection setup = unwrap(makeParallelProjection(angio, view.direction, {0, 0, 1}, imageSize, imageSize, stepMm));
+    render::ProjectionTiming timing;
+    const Image image = timer.run(view.name, [&] { return unwrap(renderer.render(texture, setup, ProjectionMode::Maximum, &timing)); });
+    check(io::writePng(image, dir + view.name + ".png", io::autoWindow(image)));
+    mips.push_back({{"file", std::string(view.name) + ".png"}, {"gpu_ms", timing.gpuMs}, {"total_ms", timing.totalMs},
+                    {"width", imageSize}, {"height", imageSize}, {"step_mm", stepMm}});
+  }
+  return mips;
+}
+
+void writeRegionMasks(const std::vector<uint8_t>& stencil, int w, int h, const std::string& dir) {
+  const char* names[3] = {"region_background.png", "region_vessel.png", "region_slab.png"};
+  for (int r = 0; r < 3; ++r) {
+    Image mask(w, h);
+    for (size_t i = 0; i < stencil.size(); ++i) mask.pixels[i] = stencil[i] == r ? 1.0f : 0.0f;
+    check(io::writePng(mask, dir + names[r], {0.0, 1.0}));
+  }
 }
 
 }  // namespace
@@ -61,57 +92,92 @@ void registerDemoCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("demo", "Run the whole chain headless on generated phantoms");
   auto a = std::make_shared<DemoArgs>();
   cmd->add_option("--out", a->out, "output folder (created)");
-  cmd->add_option("--size", a->size, "small (128 grid, quick) or seed (the seed paper's 256^3 / 256x256x198)")
+  cmd->add_option("--size", a->size, "small (128 grid, 256^2 detector) or seed (256^3 / 256x256x198, 512^2)")
       ->check(CLI::IsMember({"small", "seed"}));
+  cmd->add_option("--frames", a->frames, "fluoroscopy frames to fuse (default 12 small, 30 seed)")->check(CLI::Range(1, 1000));
   cmd->callback([a] {
     ensureDirectory(a->out);
     const std::string dir = a->out + "/";
-    const int gridSize = a->size == "seed" ? 256 : 128;
-    const int imageSize = a->size == "seed" ? 512 : 256;
+    const bool seed = a->size == "seed";
+    const int frames = a->frames > 0 ? a->frames : (seed ? 30 : 12);
     StageTimer timer;
     nlohmann::json result;
     result["size"] = a->size;
     result["out"] = a->out;
 
-    auto phantom = [&](sim::PhantomKind kind, const Mat4& movingFromFixed) {
-      sim::PhantomOptions o;
-      o.kind = kind;
-      o.size = gridSize;
-      o.movingFromFixed = movingFromFixed;
-      return unwrap(sim::generatePhantom(o));
-    };
-    const sim::Phantom angio = timer.run("phantom_angio", [&] { return phantom(sim::PhantomKind::Angio, Mat4(1.0)); });
-    const sim::Phantom ct = timer.run("phantom_ct", [&] { return phantom(sim::PhantomKind::Ct, demoMovingFromFixed()); });
-    const sim::Phantom mr = timer.run("phantom_mr", [&] { return phantom(sim::PhantomKind::Mr, demoMovingFromFixed()); });
-    timer.run("write_volumes", [&] {
-      check(io::writeVolume(angio.volume, dir + "angio.nii.gz"));
-      check(io::writeVolume(angio.vesselMask, dir + "angio_vessel_mask.nii.gz"));
-      check(io::writeVolume(ct.volume, dir + "ct.nii.gz"));
-      check(io::writeVolume(mr.volume, dir + "mr.nii.gz"));
-      check(io::writeTransformFile(demoMovingFromFixed(), dir + "ground_truth_moving_from_fixed.json"));
-    });
-
     auto ctx = timer.run("vulkan_init", [&] { return unwrap(vk::Context::create({})); });
     result["device"] = ctx->deviceName();
-    auto renderer = timer.run("pipelines", [&] { return unwrap(render::ProjectionRenderer::create(*ctx)); });
-    auto texture = timer.run("upload_angio", [&] { return unwrap(vk::uploadVolume(*ctx, angio.volume)); });
+    PhantomSessionOptions so;
+    so.gridSize = seed ? 256 : 128;
+    so.detectorWidthPx = so.detectorHeightPx = seed ? 512 : 256;
+    so.registerVolumes = true;
+    so.fluoroFrames = frames;
+    so.sweepDeg = 20.0;  // the C-arm rotates 20 degrees over the first half of the run, then stays
+    so.sweepFrames = std::max(2, frames / 2);
+    auto session = timer.run("session", [&] { return unwrap(buildPhantomSession(*ctx, so)); });
+    PhantomSession& s = *session;
+    result["session_ms"] = s.timingsMs;
+    result["registration"] = s.registration;
+    result["segmentation"] = {{"lower", s.vessels.lower}, {"upper", s.vessels.upper},
+                              {"vessel_voxels", s.vessels.hysteresis.vesselVoxels},
+                              {"triangles", s.vessels.mesh.triangleCount()}, {"vertices", s.vessels.mesh.vertexCount()},
+                              {"milliseconds", s.vessels.totalMs}};
 
-    struct View { const char* name; Vec3 direction; };
-    const View views[] = {{"mip_ap", {0, 1, 0}}, {"mip_lateral", {-1, 0, 0}}, {"mip_oblique", {0.5, 0.8, -0.33}}};
-    nlohmann::json mips = nlohmann::json::array();
-    const double stepMm = 0.5 * angio.volume.spacingMm().x;
-    for (const View& view : views) {
-      const ParallelProjection setup =
-          unwrap(makeParallelProjection(angio.volume, view.direction, {0, 0, 1}, imageSize, imageSize, stepMm));
-      render::ProjectionTiming timing;
-      const Image image = timer.run(std::string(view.name), [&] {
-        return unwrap(renderer.render(texture, setup, ProjectionMode::Maximum, &timing));
-      });
-      check(io::writePng(image, dir + view.name + ".png", io::autoWindow(image)));
-      mips.push_back({{"file", std::string(view.name) + ".png"}, {"gpu_ms", timing.gpuMs}, {"total_ms", timing.totalMs},
-                      {"width", imageSize}, {"height", imageSize}, {"step_mm", stepMm}});
+    timer.run("write_volumes", [&] {
+      check(io::writeVolume(s.angio.volume, dir + "angio.nii.gz"));
+      check(io::writeVolume(s.angio.vesselMask, dir + "angio_vessel_mask.nii.gz"));
+      check(io::writeVolume(s.ct.volume, dir + "ct.nii.gz"));
+      check(io::writeTransformFile(s.trueMovingFromFixed, dir + "ground_truth_moving_from_fixed.json"));
+      check(io::writeTransformFile(s.movingFromFixed, dir + "registered_moving_from_fixed.json", s.registration));
+      check(io::writeMesh(s.vessels.mesh, dir + "vessels.ply"));
+    });
+    result["mip"] = writeMips(*ctx, s.angio.volume, seed ? 512 : 256, dir, timer);
+
+    // The fused run: each frame's C-arm pose comes from the simulator (a primary sweep).
+    auto fusion = unwrap(render::FusionRenderer::create(*ctx, so.detectorWidthPx, so.detectorHeightPx));
+    check(fusion->setMesh(&s.vessels.mesh));
+    const render::SoftTissueLayer layer = s.softTissueLayer();
+    check(fusion->setSoftTissue(&layer));
+    const FluoroBlendSettings blend = scene::Scene::defaultBlend();
+    ensureDirectory(dir + "fused");
+    nlohmann::json frameTimes = nlohmann::json::array();
+    const auto runStart = std::chrono::steady_clock::now();
+    for (int i = 0; i < frames; ++i) {
+      const fluoro::SimulatedFrame sim = unwrap(s.fluoro->simulate(i));
+      const auto t0 = std::chrono::steady_clock::now();
+      // While the C-arm moves the layers follow it and the temporal filter restarts; once it
+      // stands, only the fluoroscopy blend runs and the recursive filter accumulates.
+      const bool moving = i < so.sweepFrames;
+      const render::FusionFrame fused = unwrap(fusion->render(sim.geometry, &sim.frame.image, blend, moving, moving));
+      const double fuseMs = msSince(t0);
+      char name[64];
+      std::snprintf(name, sizeof(name), "fused/frame_%03d.png", i);
+      check(io::writePng(fused.rgb, dir + name, {0.0, 1.0}));
+      if (i == 0) {
+        check(io::writePng(sim.frame.image, dir + "fluoro_frame_000.png", {0.0, 1.0}));
+        writeRegionMasks(unwrap(fusion->readStencil()), fused.rgb.width, fused.rgb.height, dir);
+        geometry::CarmPose pose = s.pose;
+        check(geometry::saveCarmPose(dir + "carm_frame_000.json", pose));
+      }
+      frameTimes.push_back({{"frame", i}, {"carm_moving", moving}, {"layers_rendered", fused.timings.layersRendered},
+                            {"guidewire_inserted_mm", sim.insertedMm}, {"drr_ms", sim.drrTotalMs}, {"fuse_ms", fuseMs},
+                            {"fuse_gpu_ms", fused.timings.gpuTotalMs}, {"slices", fused.timings.slicesDrawn}});
     }
-    result["mip"] = mips;
+    timer.run("scene_file", [&] {
+      // A scene of the first frame, for `angiofuse render --scene demo-out/scene.json`.
+      scene::Scene sc;
+      sc.carm = s.pose;
+      sc.mesh = scene::MeshLayer{"vessels.ply"};
+      scene::SoftTissueLayer st;
+      st.file = "ct.nii.gz";
+      st.movingFromFixed = s.movingFromFixed;
+      st.transferFunction = s.transferFunction;
+      st.slab = s.slab;
+      sc.softTissue = st;
+      sc.fluoro = scene::FluoroLayer{"fluoro_frame_000.png", 15.0};
+      check(scene::saveScene(sc, dir + "scene.json"));
+    });
+    result["fused_run"] = {{"frames", frames}, {"wall_ms", msSince(runStart)}, {"per_frame", frameTimes}};
     result["timing"] = timer.json();
     writeJsonFile(result, dir + "timing.json");
     printResult(result);

@@ -4,10 +4,13 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "core/result.h"
+#include "geometry/calibration.h"
+#include "geometry/carm_pose.h"
 
 namespace af::app {
 
@@ -32,5 +35,18 @@ void registerPhantomCommand(CLI::App& app);
 void registerCarmCommand(CLI::App& app);
 void registerDemoCommand(CLI::App& app);
 void registerSegmentCommand(CLI::App& app);
+void registerDrrCommand(CLI::App& app);
+void registerFluoroCommand(CLI::App& app);
+
+// A pose file (--carm POSE.json) with its calibration: the file's "calibration" entry unless
+// calibrationOverride is given. Throws CommandError naming the command and the file.
+struct CarmSetup {
+  geometry::CarmPose pose;
+  std::optional<geometry::CalibrationTable> calibration;
+  std::string calibrationPath;
+};
+CarmSetup loadCarmSetup(const std::string& command, const std::string& poseFile, const std::string& calibrationOverride);
+void registerRenderCommand(CLI::App& app);
+void registerRegisterCommand(CLI::App& app);
 
 }  // namespace af::app

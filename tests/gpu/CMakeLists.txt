@@ -10,3 +10,5 @@ add_executable(test_gpu
 target_include_directories(test_gpu PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(test_gpu PRIVATE Catch2::Catch2 af_test_main af_render af_vk af_geometry)
 af_add_catch_test(gpu test_gpu)
+add_subdirectory(fluoro)
+add_subdirectory(registration)

@@ -14,3 +14,8 @@ target_include_directories(bench_segmentation PRIVATE ${PROJECT_SOURCE_DIR}/engi
 # capture range (tools/bench/elastix_rigid.sh runs elastix on the same pair).
 add_executable(bench_registration bench_registration.cpp)
 target_link_libraries(bench_registration PRIVATE af_registration af_sim af_io af_vk af_core nlohmann_json::nlohmann_json)
+
+# GPU DRR through the C-arm: CT phantom vs the CPU reference, analytic spheres vs closed form;
+# tools/bench/plastimatch_drr.sh runs plastimatch on the same analytic phantom.
+add_executable(bench_drr bench_drr.cpp)
+target_link_libraries(bench_drr PRIVATE af_render af_geometry af_sim af_io af_vk af_core nlohmann_json::nlohmann_json af_warnings)

@@ -1,0 +1,105 @@
+#include "apps/session/phantom_session.h"
+
+#include <chrono>
+
+#include "core/log.h"
+#include "registration/registration.h"
+#include "registration/target_error.h"
+#include "segmentation/mesh_decimation.h"
+#include "vk/context.h"
+
+namespace af::app {
+
+namespace {
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+Mat4 sessionMovingFromFixed() {
+  return rigidFromRotationVector(glm::normalize(Vec3(0.3, 1.0, 0.2)) * degToRad(6.0), {8.0, -5.0, 4.0});
+}
+
+render::SoftTissueLayer PhantomSession::softTissueLayer() const {
+  render::SoftTissueLayer layer;
+  layer.volume = &ct.volume;
+  layer.movingFromFixed = movingFromFixed;
+  layer.transferFunction = transferFunction;
+  layer.slab = slab;
+  return layer;
+}
+
+Result<std::unique_ptr<PhantomSession>> buildPhantomSession(const vk::Context& ctx, const PhantomSessionOptions& o) {
+  auto s = std::make_unique<PhantomSession>();
+  auto t0 = std::chrono::steady_clock::now();
+  sim::PhantomOptions angio;
+  angio.kind = sim::PhantomKind::Angio;
+  angio.size = o.gridSize;
+  AF_ASSIGN(s->angio, sim::generatePhantom(angio));
+  s->timingsMs["phantom_angio"] = msSince(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  sim::PhantomOptions ct = angio;
+  ct.kind = sim::PhantomKind::Ct;
+  ct.movingFromFixed = s->trueMovingFromFixed = sessionMovingFromFixed();
+  AF_ASSIGN(s->ct, sim::generatePhantom(ct));
+  s->ctInFixedWorld = s->ct.volume;
+  s->ctInFixedWorld.setWorldFromVoxel(s->ct.fixedFromVoxel);
+  s->timingsMs["phantom_ct"] = msSince(t0);
+
+  s->movingFromFixed = s->trueMovingFromFixed;
+  if (o.registerVolumes) {
+    t0 = std::chrono::steady_clock::now();
+    registration::RegistrationOptions ro;
+    AF_ASSIGN(registration::RegistrationResult r, registration::registerRigid(s->angio.volume, s->ct.volume, ro, &ctx));
+    const auto tre = registration::targetRegistrationError(r.movingFromFixed, s->trueMovingFromFixed,
+                                                            registration::targetPointsInFixed(s->angio.volume));
+    s->movingFromFixed = r.movingFromFixed;
+    s->registration = {{"converged", r.converged}, {"evaluations", r.evaluations}, {"seconds", r.seconds},
+                       {"value", r.value}, {"mean_tre_mm", tre.meanMm}, {"max_tre_mm", tre.maxMm}};
+    s->timingsMs["registration"] = msSince(t0);
+    if (!r.converged) logWarn("registration did not converge; the fused slab may be misplaced");
+  }
+
+  seg::VesselSegmentationOptions so;
+  so.maxTriangles = o.maxTriangles;
+  AF_ASSIGN(s->vessels, seg::segmentVessels(s->angio.volume, so));
+  s->timingsMs["segmentation"] = s->vessels.totalMs;
+  // Moving frames draw a decimated mesh: llvmpipe's vertex and triangle set-up cost per
+  // triangle regardless of resolution, so the level of detail follows the resolution drop.
+  t0 = std::chrono::steady_clock::now();
+  s->previewMesh = s->vessels.mesh;
+  if (o.previewTriangles > 0 && int64_t(s->previewMesh.triangleCount()) > o.previewTriangles) {
+    seg::DecimationOptions d;
+    d.maxTriangles = o.previewTriangles;
+    AF_TRY(seg::decimateToBudget(s->previewMesh, d));
+    computeVertexNormals(s->previewMesh);
+  }
+  s->timingsMs["preview_mesh"] = msSince(t0);
+
+  geometry::CarmPose& pose = s->pose;
+  pose.primaryDeg = 20.0;
+  pose.secondaryDeg = 10.0;
+  pose.detectorWidthPx = o.detectorWidthPx;
+  pose.detectorHeightPx = o.detectorHeightPx;
+  pose.pixelPitchMm = Vec2(o.detectorMm / o.detectorWidthPx);
+  AF_TRY(geometry::validateCarmPose(pose));
+  // A 20 mm slab through the tumour, parallel to the detector at the start pose (the usual
+  // clinical set-up: the slab shows the anatomy around the pathology in the projection plane).
+  AF_ASSIGN(geometry::CarmGeometry startGeometry, geometry::computeCarmGeometry(pose));
+  s->slab = {{-28.0, 25.0, 28.0}, startGeometry.detectorNormalWorld, 20.0};
+
+  t0 = std::chrono::steady_clock::now();
+  fluoro::FluoroSimulatorOptions fo;
+  fo.frameCount = o.fluoroFrames;
+  fo.framesPerSecond = o.framesPerSecond;
+  AF_ASSIGN(fluoro::GuidewirePath path, fluoro::guidewirePathTo(s->angio.anatomy.vessels, fluoro::VesselTarget::Aneurysm));
+  const int sweepFrames = o.sweepFrames > 0 ? std::min(o.sweepFrames, o.fluoroFrames) : o.fluoroFrames;
+  const fluoro::PoseAtFrame sweep = fluoro::primarySweep(pose, o.sweepDeg, sweepFrames);
+  const fluoro::PoseAtFrame poses = [sweep, sweepFrames](int i) { return sweep(std::min(i, sweepFrames - 1)); };
+  AF_ASSIGN(s->fluoro, fluoro::FluoroSimulator::create(ctx, s->ctInFixedWorld, std::move(path), poses, std::nullopt, fo));
+  s->timingsMs["fluoro_setup"] = msSince(t0);
+  return s;
+}
+
+}  // namespace af::app

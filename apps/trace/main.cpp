@@ -1,0 +1,237 @@
+// angiofuse-trace: replays a scripted fusion session headless and reports frame times per
+// pass and category (still, fluoroscopy-only, moving), and the moving frames' error against
+// the full-resolution frame. Writes trace.json, trace.csv and two plots to --out; the summary
+// (keys in DESIGN.md) is the last output on stdout.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "apps/session/phantom_session.h"
+#include "apps/trace/trace_report.h"
+#include "core/image_resample.h"
+#include "core/log.h"
+#include "io/image_io.h"
+#include "scene/scene.h"
+#include "vk/context.h"
+
+using namespace af;
+
+namespace {
+
+struct TraceArgs {
+  std::string out = "trace-out";
+  std::string size = "small";
+  int width = 512, height = 512;
+  int framesPerPhase = 60;
+  double fps = 15.0;
+  int movingFactor = 2;  // reduced resolution divisor while moving
+};
+
+// Resident set size in MiB (Linux /proc), for the soak's flat-memory check.
+double residentMiB() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return -1.0;
+}
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+geometry::CarmGeometry geometryFor(const geometry::CarmPose& pose, int factor) {
+  geometry::CarmPose p = pose;
+  p.detectorWidthPx /= factor;
+  p.detectorHeightPx /= factor;
+  p.pixelPitchMm *= double(factor);
+  return geometry::computeCarmGeometry(p).value();
+}
+
+// Renders the moving frame at 1/factor resolution and brings it back to the detector grid.
+Result<render::FusionFrame> renderReduced(render::FusionRenderer& reduced, const geometry::CarmPose& pose, int factor,
+                                          const Image& fluoroFull, const FluoroBlendSettings& blend, int width, int height) {
+  const Image fluoroSmall = downsampleBox(fluoroFull, factor);
+  AF_ASSIGN(render::FusionFrame frame, reduced.render(geometryFor(pose, factor), &fluoroSmall, blend, true, true));
+  frame.rgb = upsampleBilinear(frame.rgb, width, height);
+  return frame;
+}
+
+void fill(trace::FrameRecord& r, const render::FusionFrame& f) {
+  const render::FusionTimings& t = f.timings;
+  r.gpuMs = t.gpuTotalMs;
+  r.fluoroMs = t.fluoroProcessMs;
+  r.meshMs = t.meshMs;
+  r.slabMs = t.slabMs;
+  r.blendMs = t.blendMs;
+  r.copyMs = t.copyMs;
+  r.slices = t.slicesDrawn;
+}
+
+int run(const TraceArgs& a) {
+  std::filesystem::create_directories(a.out);
+  auto ctx = vk::Context::create({});
+  if (!ctx.ok()) throw std::runtime_error(ctx.error().message);
+  app::PhantomSessionOptions so;
+  so.gridSize = a.size == "seed" ? 256 : 128;
+  so.detectorWidthPx = a.width;
+  so.detectorHeightPx = a.height;
+  so.fluoroFrames = std::min(a.framesPerPhase, 16);  // frames cycle; their simulation is not timed
+  so.framesPerSecond = a.fps;
+  auto session = app::buildPhantomSession(**ctx, so);
+  if (!session.ok()) throw std::runtime_error(session.error().message);
+  app::PhantomSession& s = **session;
+  const geometry::CarmPose pose = s.pose;
+
+  std::vector<Image> fluoroFrames;
+  for (int i = 0; i < so.fluoroFrames; ++i) fluoroFrames.push_back(s.fluoro->simulate(i).value().frame.image);
+
+  auto makeRenderer = [&](int factor) {
+    auto r = render::FusionRenderer::create(**ctx, a.width / factor, a.height / factor);
+    if (!r.ok()) throw std::runtime_error(r.error().message);
+    const Mesh& mesh = factor == 1 ? s.vessels.mesh : s.previewMesh;
+    if (auto st = (*r)->setMesh(&mesh); !st.ok()) throw std::runtime_error(st.error().message);
+    const render::SoftTissueLayer layer = s.softTissueLayer();
+    if (auto st = (*r)->setSoftTissue(&layer); !st.ok()) throw std::runtime_error(st.error().message);
+    return std::move(r).value();
+  };
+  auto full = makeRenderer(1);
+  auto reduced = makeRenderer(a.movingFactor);
+  const FluoroBlendSettings blend = scene::Scene::defaultBlend();
+  const geometry::CarmGeometry still = geometryFor(pose, 1);
+
+  std::vector<trace::FrameRecord> records;
+  int frameIndex = 0;
+  auto unwrapFrame = [](Result<render::FusionFrame> r) {
+    if (!r.ok()) throw std::runtime_error(r.error().message);
+    return std::move(r).value();
+  };
+  // Warm-up (pipeline JIT, first allocations) is not recorded.
+  unwrapFrame(full->render(still, &fluoroFrames[0], blend, true));
+  unwrapFrame(renderReduced(*reduced, pose, a.movingFactor, fluoroFrames[0], blend, a.width, a.height));
+
+  const double rssAfterWarmUp = residentMiB();
+  logInfo("trace: still frames (full resolution, full quality)");
+  for (int i = 0; i < a.framesPerPhase; ++i, ++frameIndex) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto f = unwrapFrame(full->render(still, &fluoroFrames[size_t(frameIndex) % fluoroFrames.size()], blend, true));
+    trace::FrameRecord r{frameIndex, "still", "still", msSince(t0)};
+    fill(r, f);
+    records.push_back(r);
+  }
+  logInfo("trace: fluoroscopy-only frames");
+  for (int i = 0; i < a.framesPerPhase; ++i, ++frameIndex) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto f = unwrapFrame(full->render(still, &fluoroFrames[size_t(frameIndex) % fluoroFrames.size()], blend, false));
+    trace::FrameRecord r{frameIndex, "fluoro_only", "fluoro_only", msSince(t0)};
+    fill(r, f);
+    records.push_back(r);
+  }
+  logInfo("trace: C-arm moving, then slab moving (reduced resolution)");
+  for (int phase = 0; phase < 2; ++phase) {
+    geometry::CarmPose moving = pose;
+    render::Slab slab = s.slab;
+    for (int i = 0; i < a.framesPerPhase; ++i, ++frameIndex) {
+      if (phase == 0) moving.primaryDeg = pose.primaryDeg + 0.5 * i;
+      else {
+        slab.centerMm = s.slab.centerMm + slab.normal * (0.5 * i - 10.0);
+        for (auto* r : {full.get(), reduced.get()})
+          if (auto st = r->updateSoftTissue(slab, s.transferFunction); !st.ok()) throw std::runtime_error(st.error().message);
+      }
+      const Image& fluoro = fluoroFrames[size_t(frameIndex) % fluoroFrames.size()];
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto f = unwrapFrame(renderReduced(*reduced, moving, a.movingFactor, fluoro, blend, a.width, a.height));
+      trace::FrameRecord r{frameIndex, phase == 0 ? "carm_moving" : "slab_moving", "moving", msSince(t0)};
+      fill(r, f);
+      if (i % 10 == 0) {  // the reference full frame, not part of the timing
+        const auto ref = unwrapFrame(full->render(geometryFor(moving, 1), &fluoro, blend, true, true));
+        const ImageDifference d = compareImages(f.rgb, ref.rgb);
+        r.errorMeanAbs = d.meanAbs;
+        r.errorPsnrDb = d.psnrDb;
+      }
+      records.push_back(r);
+    }
+  }
+  const double rssAfterSession = residentMiB();  // before the quality sweep adds renderers
+  for (auto* r : {full.get(), reduced.get()}) (void)r->updateSoftTissue(s.slab, s.transferFunction);
+
+  // Time against error for the resolution knob at the still pose.
+  std::vector<trace::QualityPoint> quality;
+  const auto reference = unwrapFrame(full->render(still, &fluoroFrames[0], blend, true, true));
+  for (int factor : {1, 2, 4}) {
+    auto renderer = factor == 1 ? nullptr : makeRenderer(factor);
+    std::vector<double> times;
+    render::FusionFrame frame;
+    for (int k = 0; k < 5; ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      frame = factor == 1 ? unwrapFrame(full->render(still, &fluoroFrames[0], blend, true, true))
+                          : unwrapFrame(renderReduced(*renderer, pose, factor, fluoroFrames[0], blend, a.width, a.height));
+      times.push_back(msSince(t0));
+    }
+    quality.push_back({"1/" + std::to_string(factor), trace::percentiles(times).p50,
+                       compareImages(frame.rgb, reference.rgb).meanAbs});
+  }
+
+  nlohmann::json summary = trace::summaryJson(records);
+  summary["rss_mib"] = {{"after_warm_up", rssAfterWarmUp}, {"after_session", rssAfterSession},
+                        {"growth_fraction", rssAfterWarmUp > 0 ? (rssAfterSession - rssAfterWarmUp) / rssAfterWarmUp : 0.0}};
+  summary["width"] = a.width;
+  summary["height"] = a.height;
+  summary["device"] = (*ctx)->deviceName();
+  summary["size"] = a.size;
+  summary["fps_target"] = a.fps;
+  summary["moving_resolution_divisor"] = a.movingFactor;
+  summary["mesh_triangles"] = s.vessels.mesh.triangleCount();
+  summary["preview_mesh_triangles"] = s.previewMesh.triangleCount();
+  summary["session_setup_ms"] = s.timingsMs;
+  nlohmann::json q = nlohmann::json::array();
+  for (const auto& p : quality) q.push_back({{"resolution", p.label}, {"p50_ms", p.ms}, {"mean_abs_error", p.meanAbsError}});
+  summary["time_against_error"] = q;
+  const std::string dir = a.out + "/";
+  nlohmann::json doc = summary;
+  doc["per_frame"] = nlohmann::json::array();
+  for (const auto& r : records)
+    doc["per_frame"].push_back({{"index", r.index}, {"phase", r.phase}, {"cpu_ms", r.cpuMs}, {"gpu_ms", r.gpuMs},
+                                {"mesh_ms", r.meshMs}, {"slab_ms", r.slabMs}, {"blend_ms", r.blendMs}});
+  for (const Status& st : {trace::writeCsv(records, dir + "trace.csv"), trace::plotFrameTimes(records, dir + "frame_times.png"),
+                           trace::plotTimeAgainstError(quality, dir + "time_against_error.png"),
+                           io::writePng(reference.rgb, dir + "reference_frame.png", {0, 1})})
+    if (!st.ok()) throw std::runtime_error(st.error().message);
+  {
+    const std::string tmp = io::tempPathFor(dir + "trace.json");
+    FILE* f = std::fopen(tmp.c_str(), "w");
+    if (!f) throw std::runtime_error("cannot write " + dir + "trace.json");
+    std::fputs(doc.dump(2).c_str(), f);
+    std::fclose(f);
+    if (auto st = io::commitTempFile(tmp, dir + "trace.json"); !st.ok()) throw std::runtime_error(st.error().message);
+  }
+  std::printf("%s\n", summary.dump(2).c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"angiofuse-trace: offline performance trace of the fused view"};
+  TraceArgs a;
+  app.add_option("--out", a.out, "output folder");
+  app.add_option("--size", a.size, "phantom size: small (128) or seed (256)")->check(CLI::IsMember({"small", "seed"}));
+  app.add_option("--width", a.width, "detector width in pixels")->check(CLI::Range(64, 4096));
+  app.add_option("--height", a.height, "detector height in pixels")->check(CLI::Range(64, 4096));
+  app.add_option("--frames", a.framesPerPhase, "frames per phase")->check(CLI::Range(1, 100000));
+  app.add_option("--fps", a.fps, "fluoroscopy frame rate")->check(CLI::IsMember({7.5, 15.0, 30.0}));
+  app.add_option("--moving-divisor", a.movingFactor, "resolution divisor while moving")->check(CLI::IsMember({1, 2, 4}));
+  try {
+    app.parse(argc, argv);
+    return run(a);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "angiofuse-trace: error: %s\n", e.what());
+    return 1;
+  }
+}

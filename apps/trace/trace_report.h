@@ -1,0 +1,40 @@
+// Per-frame records of a trace session, their statistics, and the CSV / JSON / plot outputs.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/result.h"
+
+namespace af::trace {
+
+struct FrameRecord {
+  int index = 0;
+  std::string phase;     // still, fluoro_only, carm_moving, slab_moving
+  std::string category;  // still, fluoro_only, moving (the DESIGN.md summary keys)
+  double cpuMs = 0.0;    // wall time of the whole frame (render + upsample)
+  double gpuMs = 0.0, fluoroMs = 0.0, meshMs = 0.0, slabMs = 0.0, blendMs = 0.0, copyMs = 0.0;
+  int slices = 0;
+  double errorMeanAbs = -1.0;  // against the full-resolution frame, where measured
+  double errorPsnrDb = -1.0;
+};
+
+struct Percentiles {
+  double p50 = 0, p95 = 0, p99 = 0, max = 0;
+  int count = 0;
+};
+Percentiles percentiles(std::vector<double> values);
+
+nlohmann::json summaryJson(const std::vector<FrameRecord>& frames);
+Status writeCsv(const std::vector<FrameRecord>& frames, const std::string& path);
+
+struct QualityPoint {
+  std::string label;
+  double ms = 0.0, meanAbsError = 0.0;
+};
+// Frame time over the session (one colour per phase) and time against error.
+Status plotFrameTimes(const std::vector<FrameRecord>& frames, const std::string& path);
+Status plotTimeAgainstError(const std::vector<QualityPoint>& points, const std::string& path);
+
+}  // namespace af::trace

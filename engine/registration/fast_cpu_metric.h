@@ -1,0 +1,27 @@
+// A fast CPU path for the joint histogram: the reference's lattice and binning rule, but the
+// moving volume converted once to float and sampled with inline float trilinear interpolation,
+// all cores. It is the fallback when no Vulkan device is present and the "plain C++" yardstick
+// for the compute path's speed (LAVAPIPE.md: 60 ms for a 256^3 evaluation on 2 threads).
+// Its histogram matches the double reference to within rounding (same argument as the GPU's).
+#pragma once
+
+#include <vector>
+
+#include "registration/metric_evaluator.h"
+
+namespace af::registration {
+
+class FastCpuMetricEvaluator final : public MetricEvaluator {
+ public:
+  explicit FastCpuMetricEvaluator(std::shared_ptr<const MetricLevel> level, int threads = 0);
+  Result<JointHistogram> histogram(const Mat4& movingFromFixed) override;
+  const MetricLevel& level() const override { return *level_; }
+  std::string backendName() const override { return "cpu-fast"; }
+
+ private:
+  std::shared_ptr<const MetricLevel> level_;
+  std::vector<float> moving_;  // physical values, x fastest
+  int threads_ = 1;
+};
+
+}  // namespace af::registration

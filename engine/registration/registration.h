@@ -1,0 +1,112 @@
+// Rigid 3-D/3-D registration by mutual information (seed 000, section 3.1): Powell + Brent
+// over 6 rigid parameters (rigid_parameters.h), coarse to fine on a 2x pyramid of both volumes,
+// each level's metric evaluated by the compute-shader joint histogram (or the fast CPU path
+// when no Vulkan context is given). Result: movingFromFixed (fixed world -> moving world).
+//
+// Per level l (coarsest first): fixed and moving volumes averaged 2^l times; a jittered
+// lattice of at most maxSamplesPerLevel fixed voxels (sample_lattice.h); the moving volume
+// resampled trilinearly at them; Powell with steps and tolerances proportional to the level's
+// fixed voxel size, so coarse levels move far and cheaply, and the finest level refines.
+//
+// Start: options.initialMovingFromFixed (identity or the user's rough alignment). With
+// prealignment Auto, the start is compared on the coarsest level against the same transform
+// translated so that the intensity centres of mass coincide; the better (higher metric,
+// or the only one with enough overlap) is used. That recovers volumes whose world origins
+// disagree by a lot. Centres of mass weight voxels by (value - min), so air counts as zero.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/volume.h"
+#include "registration/joint_histogram.h"
+
+namespace af::vk {
+class Context;
+}
+
+namespace af::registration {
+
+enum class PreAlignment { None, CentreOfMass, Auto };
+Result<PreAlignment> preAlignmentFromName(const std::string& name);  // none, com, auto
+const char* preAlignmentName(PreAlignment p);
+
+struct RegistrationOptions {
+  MetricKind metric = MetricKind::MutualInformation;
+  int bins = 64;
+  int levels = 0;                        // pyramid levels; 0: automaticLevelCount
+  int64_t maxSamplesPerLevel = 1 << 18;  // fixed samples per evaluation (lattice stride chosen to fit)
+  Mat4 initialMovingFromFixed = Mat4(1.0);
+  PreAlignment preAlignment = PreAlignment::Auto;
+  double minOverlapFraction = 0.1;
+  int maxIterationsPerLevel = 12;        // Powell sweeps
+  int maxEvaluationsPerLevel = 1500;
+  // Final-level convergence: an iteration moving < toleranceMm (at the volume radius, and in
+  // translation) and improving the metric by < relativeTolerance. Coarser levels scale
+  // toleranceMm by their voxel size ratio.
+  double toleranceMm = 0.05;
+  double relativeTolerance = 1e-5;
+  uint32_t samplingSeed = 1;             // jitter of the sample lattice
+  int cpuThreads = 0;                    // CPU backend only; 0: all cores
+};
+
+Status validateRegistrationOptions(const RegistrationOptions& options);
+
+struct RegistrationProgress {
+  int level = 0;           // pyramid level being optimised (levelCount - 1 is the coarsest)
+  int levelCount = 0;
+  int evaluations = 0;     // total so far
+  double value = 0.0;      // best metric so far at this level
+  bool levelFinished = false;
+  Mat4 movingFromFixed = Mat4(1.0);  // current best estimate
+};
+// Called after every metric evaluation and at the end of each level; returning false cancels
+// (the registration returns ErrorCode::Cancelled).
+using ProgressCallback = std::function<bool(const RegistrationProgress&)>;
+
+struct LevelReport {
+  int level = 0;
+  Dims3 fixedDims, movingDims;
+  double fixedSpacingMm = 0.0;  // smallest fixed voxel size at this level
+  int64_t samples = 0;          // lattice samples per evaluation
+  int strideVoxels = 1;
+  int evaluations = 0;
+  int iterations = 0;
+  double value = 0.0;
+  double overlapFraction = 0.0;
+  bool converged = false;
+  std::string stopReason;
+  double seconds = 0.0;
+};
+
+struct RegistrationResult {
+  Mat4 movingFromFixed = Mat4(1.0);
+  Mat4 startMovingFromFixed = Mat4(1.0);  // after prealignment
+  std::string preAlignmentUsed;           // "initial" or "centre_of_mass"
+  MetricKind metric = MetricKind::MutualInformation;
+  double value = 0.0;                     // metric at the result on the finest level
+  double overlapFraction = 0.0;
+  // MI / min(H(fixed), H(moving)) at the result on the finest level; results below 0.02 are
+  // refused (ErrorCode::NotConverged) as sharing no information.
+  double sharedInformation = 0.0;
+  int evaluations = 0;
+  double seconds = 0.0;
+  bool converged = false;  // the finest level met its tolerances (never true for a failed run)
+  std::string backend;     // "gpu" or "cpu"
+  std::vector<LevelReport> levels;  // in the order run (coarsest first)
+};
+
+// Checks both volumes can be registered: 3-D grids (>= 4 voxels per axis), finite invertible
+// geometry, finite voxels, non-constant intensities. Messages name the volume (fixedName, movingName).
+Status validateRegistrationInputs(const Volume& fixed, const Volume& moving, const std::string& fixedName = "fixed",
+                                  const std::string& movingName = "moving");
+
+// ctx == nullptr runs on the CPU (fast_cpu_metric.h, all cores): the fallback without a device.
+Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& moving, const RegistrationOptions& options,
+                                         const vk::Context* ctx, const ProgressCallback& progress = {});
+
+// Intensity centre of mass in world mm, voxels weighted by (value - min).
+Vec3 intensityCentreOfMass(const Volume& volume);
+
+}  // namespace af::registration

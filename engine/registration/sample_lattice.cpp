@@ -1,0 +1,73 @@
+#include "registration/sample_lattice.h"
+
+#include <algorithm>
+
+#include "shared/registration.h"
+
+namespace af::registration {
+
+std::array<int64_t, 3> SampleLattice::fixedVoxel(int64_t i, int64_t j, int64_t k) const {
+  const int64_t s = strideVoxels;
+  std::array<int64_t, 3> v{i * s, j * s, k * s};
+  if (s > 1) {
+    const uint32_t linear = uint32_t((k * dims.y + j) * dims.x + i);
+    const uint32_t h = gpu::registrationJitterHash(linear ^ jitterSeed);
+    const uint32_t us = uint32_t(s);
+    v[0] = std::min<int64_t>(v[0] + h % us, fixedDims.x - 1);
+    v[1] = std::min<int64_t>(v[1] + (h / us) % us, fixedDims.y - 1);
+    v[2] = std::min<int64_t>(v[2] + (h / (us * us)) % us, fixedDims.z - 1);
+  }
+  return v;
+}
+
+SampleLattice makeSampleLattice(const Dims3& fixedDims, int64_t maxSamples, uint32_t jitterSeed) {
+  SampleLattice l;
+  l.fixedDims = fixedDims;
+  l.jitterSeed = jitterSeed;
+  // s^3 must stay below 2^32 / s for the hash split; 32 is far beyond any useful stride.
+  for (int s = 1; s <= 32; ++s) {
+    l.strideVoxels = s;
+    l.dims = {(fixedDims.x + s - 1) / s, (fixedDims.y + s - 1) / s, (fixedDims.z + s - 1) / s};
+    if (maxSamples <= 0 || l.count() <= maxSamples) break;
+  }
+  return l;
+}
+
+Result<std::shared_ptr<const MetricLevel>> makeMetricLevel(Volume fixed, Volume moving, HistogramSpec spec,
+                                                           int64_t maxSamples, uint32_t jitterSeed) {
+  if (fixed.hasNonFinite())
+    return makeError(ErrorCode::NumericalFailure, "the fixed volume holds NaN or inf voxels");
+  if (moving.hasNonFinite())
+    return makeError(ErrorCode::NumericalFailure, "the moving volume holds NaN or inf voxels");
+  auto level = std::make_shared<MetricLevel>();
+  level->lattice = makeSampleLattice(fixed.dims(), maxSamples, jitterSeed);
+  spec.weightOne = weightOneForSamples(level->lattice.count());
+  if (spec.weightOne == 0)
+    return makeError(ErrorCode::InvalidArgument, "too many samples per evaluation for 32-bit histogram counts");
+  AF_TRY(validateHistogramSpec(spec));
+  const SampleLattice& l = level->lattice;
+  level->fixedBins.resize(size_t(l.count()));
+  for (int64_t k = 0; k < l.dims.z; ++k)
+    for (int64_t j = 0; j < l.dims.y; ++j)
+      for (int64_t i = 0; i < l.dims.x; ++i) {
+        const auto v = l.fixedVoxel(i, j, k);
+        level->fixedBins[size_t((k * l.dims.y + j) * l.dims.x + i)] =
+            uint8_t(fixedBinOf(fixed.valueAt(v[0], v[1], v[2]), spec.fixedRange, spec.bins));
+      }
+  level->fixed = std::move(fixed);
+  level->moving = std::move(moving);
+  level->spec = spec;
+  return std::shared_ptr<const MetricLevel>(std::move(level));
+}
+
+Mat4 movingTextureFromFixedVoxel(const MetricLevel& level, const Mat4& movingFromFixed) {
+  const Dims3& d = level.moving.dims();
+  Mat4 textureFromVoxel(1.0);
+  textureFromVoxel[0][0] = 1.0 / double(d.x);
+  textureFromVoxel[1][1] = 1.0 / double(d.y);
+  textureFromVoxel[2][2] = 1.0 / double(d.z);
+  textureFromVoxel[3] = Vec4(0.5 / double(d.x), 0.5 / double(d.y), 0.5 / double(d.z), 1.0);
+  return textureFromVoxel * level.moving.voxelFromWorld() * movingFromFixed * level.fixed.worldFromVoxel();
+}
+
+}  // namespace af::registration

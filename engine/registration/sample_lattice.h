@@ -1,0 +1,54 @@
+// Which fixed voxels a metric evaluation samples, and the per-level data that the GPU kernel
+// and the CPU reference share (the fixed bins of those voxels, the moving volume, the spec).
+//
+// A lattice takes one fixed voxel per cell of stride^3 voxels. With stride > 1 the voxel inside
+// its cell is picked by an integer hash of the cell index (jittered stratified sampling): a
+// regular sub-grid would alias with the moving grid and put ripples into the metric at
+// whole-voxel shifts; the hash is the same in C++ and GLSL (shared/registration.h), so both
+// paths sample exactly the same voxels. The sample set is fixed during an optimisation, so
+// the metric is a deterministic function of the transform (needed by Brent's line searches).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/volume.h"
+#include "registration/joint_histogram.h"
+
+namespace af::registration {
+
+struct SampleLattice {
+  Dims3 dims;              // lattice points per axis
+  int strideVoxels = 1;
+  uint32_t jitterSeed = 0;
+  Dims3 fixedDims;         // grid the lattice lives on
+
+  int64_t count() const { return dims.count(); }
+  // Fixed voxel of lattice point (i, j, k); the same rule as the kernel.
+  std::array<int64_t, 3> fixedVoxel(int64_t i, int64_t j, int64_t k) const;
+};
+
+// The smallest stride whose lattice has at most maxSamples points (maxSamples <= 0: stride 1).
+SampleLattice makeSampleLattice(const Dims3& fixedDims, int64_t maxSamples, uint32_t jitterSeed);
+
+// Everything one pyramid level's evaluations read. Shared (const) by the evaluators.
+struct MetricLevel {
+  Volume fixed;    // this level's fixed volume: its worldFromVoxel places the lattice
+  Volume moving;   // this level's moving volume (resampled under the transform)
+  SampleLattice lattice;
+  HistogramSpec spec;
+  std::vector<uint8_t> fixedBins;  // one per lattice point, x fastest
+};
+
+// Builds a level: lattice, weightOne for its sample count, and the fixed bins. Fails when the
+// spec is invalid (constant volume, bad bin count) or a volume holds NaN/inf voxels.
+Result<std::shared_ptr<const MetricLevel>> makeMetricLevel(Volume fixed, Volume moving, HistogramSpec spec,
+                                                           int64_t maxSamples, uint32_t jitterSeed);
+
+// Texture coordinate mapping of the moving grid: (voxel + 0.5) / dims (the sampler's
+// convention, so [0, 1] covers the grid's outer faces).
+Mat4 movingTextureFromFixedVoxel(const MetricLevel& level, const Mat4& movingFromFixed);
+
+}  // namespace af::registration

@@ -1,0 +1,108 @@
+#version 460
+// Joint histogram of (fixed bin, moving intensity) over a lattice of fixed voxels, the moving
+// volume resampled trilinearly (hardware linear filter, clamp to edge) under a rigid transform.
+//
+// Binning (engine/registration/joint_histogram.h has the full argument): fixed bins are
+// precomputed on the CPU once per level (the fixed volume is never resampled) and read packed
+// 4 per uint; the moving intensity t (in bin units) is spread linearly over bins floor(t) and
+// floor(t) + 1 with integer weights weightOne - w1 and w1. Integer sums make the result
+// independent of scheduling: bit-identical on every run.
+//
+// Speed on lavapipe (a workgroup runs as coroutines on one CPU thread, shared atomics are
+// scalar locked instructions): each sample costs ONE shared atomic. A cell (fixed bin, lower
+// moving bin) accumulates count << 20 + w1, from which the host rebuilds both bins:
+//   h[f][m] = weightOne * count[f][m] - w1sum[f][m] + w1sum[f][m - 1].
+// The packed fields hold at most 4095 samples, so a workgroup works in batches of
+// 64 x 63 = 4032 samples and after each batch adds the unpacked cells into its own slab of the
+// output buffer with plain loads and stores (the slab belongs to this workgroup alone: no
+// global atomics, no cache-line ping-pong between threads). The host sums the slabs.
+#extension GL_GOOGLE_include_directive : require
+#include "shared/registration.h"
+
+layout(local_size_x = AF_REGISTRATION_GROUP_SIZE) in;
+layout(constant_id = 0) const uint kBins = 64;
+
+layout(binding = 0) uniform sampler3D movingTex;
+layout(binding = 1, std430) readonly buffer FixedBins { uint fixedBins[]; };
+// Per workgroup: [outside, 0, 0, 0, (count, w1sum) per cell].
+layout(binding = 2, std430) buffer Slabs { uint slabs[]; };
+layout(push_constant) uniform Push { RegistrationHistogramPush p; };
+
+shared uint localCells[kBins * kBins];
+shared uint localOutside;
+
+const uint kCells = kBins * kBins;
+const uint kPerInvocation = AF_REGISTRATION_SAMPLES_PER_INVOCATION;
+const uint kBatch = AF_REGISTRATION_SAMPLES_PER_INVOCATION * AF_REGISTRATION_GROUP_SIZE;
+
+void main() {
+  const uint lid = gl_LocalInvocationID.x;
+  const uint slab = gl_WorkGroupID.x * p.slabWords;
+  for (uint c = lid; c < kCells; c += gl_WorkGroupSize.x) localCells[c] = 0u;
+  if (lid == 0u) localOutside = 0u;
+  barrier();
+
+  const vec3 r0 = p.textureFromFixedVoxelRow0.xyz, r1 = p.textureFromFixedVoxelRow1.xyz,
+             r2 = p.textureFromFixedVoxelRow2.xyz;
+  const vec3 offset = vec3(p.textureFromFixedVoxelRow0.w, p.textureFromFixedVoxelRow1.w, p.textureFromFixedVoxelRow2.w);
+  const vec3 stepX = vec3(r0.x, r1.x, r2.x);  // texture step per fixed voxel along x
+  const ivec3 fixedMax = ivec3(p.fixedMaxX, p.fixedMaxY, p.fixedMaxZ);
+  const int s = p.strideVoxels;
+  const uint us = uint(s);
+  const float maxBin = float(kBins - 1u);
+  const uint groupFirst = gl_WorkGroupID.x * p.samplesPerGroup;
+  const uint groupEnd = min(groupFirst + p.samplesPerGroup, p.totalSamples);
+  uint outsideHere = 0u;
+
+  for (uint batch = groupFirst; batch < groupEnd; batch += kBatch) {
+    // This invocation's run of consecutive lattice samples (x fastest).
+    uint linear = batch + lid * kPerInvocation;
+    const uint runEnd = min(linear + kPerInvocation, groupEnd);
+    int i = int(linear % uint(p.latticeX));
+    uint rowIndex = linear / uint(p.latticeX);
+    int j = int(rowIndex % uint(p.latticeY)), k = int(rowIndex / uint(p.latticeY));
+    vec3 rowBase = offset + float(j * s) * vec3(r0.y, r1.y, r2.y) + float(k * s) * vec3(r0.z, r1.z, r2.z);
+    for (; linear < runEnd; ++linear) {
+      vec3 tc = rowBase + float(i * s) * stepX;
+      if (s > 1) {
+        // Jittered voxel inside the cell (the same rule as SampleLattice::fixedVoxel).
+        const uint h = registrationJitterHash(linear ^ p.jitterSeed);
+        const ivec3 v0 = ivec3(i, j, k) * s;
+        const vec3 jitter = vec3(min(v0 + ivec3(h % us, (h / us) % us, (h / (us * us)) % us), fixedMax) - v0);
+        tc += jitter.x * stepX + jitter.y * vec3(r0.y, r1.y, r2.y) + jitter.z * vec3(r0.z, r1.z, r2.z);
+      }
+      const bool inside = all(greaterThanEqual(tc, vec3(0.0))) && all(lessThanEqual(tc, vec3(1.0)));
+      if (inside) {
+        const float t = clamp(textureLod(movingTex, tc, 0.0).r * p.binScale + p.binOffset, 0.0, maxBin);
+        const uint b0 = min(uint(t), kBins - 2u);
+        const uint w1 = uint((t - float(b0)) * float(p.weightOne) + 0.5);
+        const uint fixedBin = (fixedBins[linear >> 2u] >> ((linear & 3u) * 8u)) & 0xffu;
+        atomicAdd(localCells[fixedBin * kBins + b0], (1u << AF_REGISTRATION_COUNT_SHIFT) + w1);
+      } else {
+        ++outsideHere;
+      }
+      if (++i == p.latticeX) {
+        i = 0;
+        if (++j == p.latticeY) {
+          j = 0;
+          ++k;
+        }
+        rowBase = offset + float(j * s) * vec3(r0.y, r1.y, r2.y) + float(k * s) * vec3(r0.z, r1.z, r2.z);
+      }
+    }
+    barrier();
+    for (uint c = lid; c < kCells; c += gl_WorkGroupSize.x) {
+      const uint packed = localCells[c];
+      if (packed != 0u) {
+        const uint at = slab + AF_REGISTRATION_SLAB_HEADER_WORDS + 2u * c;
+        slabs[at] += packed >> AF_REGISTRATION_COUNT_SHIFT;
+        slabs[at + 1u] += packed & AF_REGISTRATION_FRACTION_MASK;
+        localCells[c] = 0u;
+      }
+    }
+    barrier();
+  }
+  if (outsideHere != 0u) atomicAdd(localOutside, outsideHere);
+  barrier();
+  if (lid == 0u) slabs[slab] = localOutside;
+}

@@ -1,0 +1,63 @@
+// Push constants of the joint-histogram kernel (shaders/registration/joint_histogram.comp) and
+// the integer rules that the CPU reference (engine/registration/cpu_metric.cpp) must reproduce
+// bit for bit: the jitter hash that picks a fixed voxel inside each lattice cell.
+#ifndef AF_SHARED_REGISTRATION_H
+#define AF_SHARED_REGISTRATION_H
+#include "shared/glsl_compat.h"
+#ifdef __cplusplus
+namespace af::gpu {
+using uint = uint32_t;  // GLSL's scalar name (an alias may be redeclared to the same type)
+}
+#endif
+AF_NAMESPACE_BEGIN
+struct RegistrationHistogramPush {
+  // Moving texture coordinate of fixed voxel v: tc = (dot(row0.xyz, v) + row0.w, row1.., row2..),
+  // i.e. the rows of textureFromMovingWorld * movingFromFixed * fixedWorldFromVoxel.
+  vec4 textureFromFixedVoxelRow0;
+  vec4 textureFromFixedVoxelRow1;
+  vec4 textureFromFixedVoxelRow2;
+  int latticeX;       // lattice points per row
+  int latticeY;
+  int latticeZ;
+  int strideVoxels;   // fixed voxels between lattice points (1: every voxel)
+  int fixedMaxX;      // last fixed voxel index per axis (jittered voxels are clamped to it)
+  int fixedMaxY;
+  int fixedMaxZ;
+  uint jitterSeed;
+  float binScale;     // moving bin coordinate t = textureSample * binScale + binOffset
+  float binOffset;
+  uint samplesPerGroup;  // contiguous lattice samples (x fastest) handled by one workgroup
+  uint totalSamples;     // latticeX * latticeY * latticeZ
+  uint weightOne;        // fixed-point weight of one sample (a power of two, <= 256)
+  uint slabWords;        // uints per workgroup slab in the output buffer
+  uint pad0;
+  uint pad1;
+};
+AF_NAMESPACE_END
+
+// Shared-memory cells pack (sample count << 20) + (sum of upper-bin weights): with weightOne
+// <= 256 and at most 4095 samples per batch neither field can overflow into the other.
+#define AF_REGISTRATION_COUNT_SHIFT 20
+#define AF_REGISTRATION_FRACTION_MASK 0xFFFFFu
+#define AF_REGISTRATION_SAMPLES_PER_INVOCATION 63
+#define AF_REGISTRATION_GROUP_SIZE 64
+#define AF_REGISTRATION_SLAB_HEADER_WORDS 4
+
+// lowbias32 (Chris Wellons): a well-mixed 32-bit integer hash, identical in C++ and GLSL.
+#ifdef __cplusplus
+namespace af::gpu {
+inline uint32_t registrationJitterHash(uint32_t x) {
+#else
+uint registrationJitterHash(uint x) {
+#endif
+  x ^= x >> 16;
+  x *= 0x7feb352dU;
+  x ^= x >> 15;
+  x *= 0x846ca68bU;
+  x ^= x >> 16;
+  return x;
+}
+#ifdef __cplusplus
+}  // namespace af::gpu
+#endif
+#endif

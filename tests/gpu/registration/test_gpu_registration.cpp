@@ -1,0 +1,127 @@
+// End-to-end rigid registration on the compute path: phantom pairs with known transforms
+// (CT-like and MR-like moving volumes against the 3DRA-like fixed one), the start-up case of
+// far-apart world origins, a user initial transform, progress and cancellation.
+#include <catch2/catch.hpp>
+
+#include "gpu/gpu_fixture.h"
+#include "gpu/registration/registration_fixtures.h"
+#include "registration/registration.h"
+#include "registration/target_error.h"
+
+using namespace af;
+using namespace af::registration;
+
+namespace {
+constexpr int kSize = 96;  // 2.1 mm (3DRA) and 2.4 mm (CT/MR) voxels: fast on lavapipe
+
+double meanTre(const RegistrationResult& r, const Mat4& truth, const Volume& fixed) {
+  return targetRegistrationError(r.movingFromFixed, truth, targetPointsInFixed(fixed)).meanMm;
+}
+}  // namespace
+
+TEST_CASE("CT-like and MR-like phantoms are registered to the 3DRA phantom within 0.5 mm", "[gpu][registration]") {
+  AF_REQUIRE_GPU();
+  const Mat4 truth = test::knownRigid(8.0, 10.0);
+  const sim::Phantom& fixed = test::cachedPhantom(sim::PhantomKind::Angio, kSize, Mat4(1.0));
+  for (sim::PhantomKind kind : {sim::PhantomKind::Ct, sim::PhantomKind::Mr}) {
+    for (MetricKind metric : {MetricKind::MutualInformation, MetricKind::NormalizedMutualInformation}) {
+      const sim::Phantom& moving = test::cachedPhantom(kind, kSize, truth);
+      RegistrationOptions o;
+      o.metric = metric;
+      auto r = registerRigid(fixed.volume, moving.volume, o, &test::gpu());
+      CAPTURE(sim::phantomKindName(kind), metricKindName(metric));
+      REQUIRE(r.ok());
+      const double tre = meanTre(*r, truth, fixed.volume);
+      CAPTURE(tre, r->evaluations, r->seconds);
+      CHECK(tre < 0.5);
+      CHECK(r->converged);
+      CHECK(r->backend == "gpu");
+      CHECK(r->levels.size() >= 2);
+      CHECK(r->sharedInformation > 0.1);
+    }
+  }
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}
+
+TEST_CASE("World origins far apart are recovered by the centre-of-mass pre-alignment", "[gpu][registration]") {
+  AF_REQUIRE_GPU();
+  // The CT's header puts its grid 400 mm away from the 3DRA's; the head is inside both.
+  const Vec3 originMm(250.0, -300.0, 120.0);
+  const Mat4 truth = glm::translate(Mat4(1.0), originMm) * test::knownRigid(8.0, 10.0);
+  const sim::Phantom& fixed = test::cachedPhantom(sim::PhantomKind::Angio, kSize, Mat4(1.0));
+  const sim::Phantom& moving = test::cachedPhantom(sim::PhantomKind::Ct, kSize, truth, originMm);
+  RegistrationOptions o;
+  auto r = registerRigid(fixed.volume, moving.volume, o, &test::gpu());
+  REQUIRE(r.ok());
+  CHECK(r->preAlignmentUsed == "centre_of_mass");
+  CHECK(meanTre(*r, truth, fixed.volume) < 0.5);
+  CHECK(r->converged);
+
+  o.preAlignment = PreAlignment::None;
+  auto refused = registerRigid(fixed.volume, moving.volume, o, &test::gpu());
+  REQUIRE_FALSE(refused.ok());
+  CHECK(refused.error().code == ErrorCode::InvalidArgument);
+  CHECK(refused.error().message.find("do not overlap") != std::string::npos);
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}
+
+TEST_CASE("A rough initial transform is refined without pre-alignment", "[gpu][registration]") {
+  AF_REQUIRE_GPU();
+  const Mat4 truth = test::knownRigid(8.0, 10.0);
+  const sim::Phantom& fixed = test::cachedPhantom(sim::PhantomKind::Angio, kSize, Mat4(1.0));
+  const sim::Phantom& moving = test::cachedPhantom(sim::PhantomKind::Mr, kSize, truth);
+  RegistrationOptions o;
+  o.preAlignment = PreAlignment::None;
+  o.initialMovingFromFixed = truth * test::knownRigid(-4.0, 6.0);  // a rough manual alignment
+  auto r = registerRigid(fixed.volume, moving.volume, o, &test::gpu());
+  REQUIRE(r.ok());
+  CHECK(r->preAlignmentUsed == "initial");
+  CHECK(meanTre(*r, truth, fixed.volume) < 0.5);
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}
+
+TEST_CASE("Progress is reported per evaluation and per level, and cancellation stops the run", "[gpu][registration]") {
+  AF_REQUIRE_GPU();
+  const Mat4 truth = test::knownRigid(8.0, 10.0);
+  const sim::Phantom& fixed = test::cachedPhantom(sim::PhantomKind::Angio, kSize, Mat4(1.0));
+  const sim::Phantom& moving = test::cachedPhantom(sim::PhantomKind::Ct, kSize, truth);
+  RegistrationOptions o;
+  o.levels = 2;
+  int calls = 0, levelsDone = 0, lastEvaluations = 0;
+  bool monotonic = true;
+  auto r = registerRigid(fixed.volume, moving.volume, o, &test::gpu(), [&](const RegistrationProgress& p) {
+    ++calls;
+    levelsDone += p.levelFinished ? 1 : 0;
+    monotonic = monotonic && p.evaluations >= lastEvaluations;
+    lastEvaluations = p.evaluations;
+    return true;
+  });
+  REQUIRE(r.ok());
+  CHECK(levelsDone == 2);
+  CHECK(calls > 50);
+  CHECK(monotonic);
+
+  int seen = 0;
+  auto cancelled = registerRigid(fixed.volume, moving.volume, o, &test::gpu(),
+                                 [&](const RegistrationProgress&) { return ++seen < 20; });
+  REQUIRE_FALSE(cancelled.ok());
+  CHECK(cancelled.error().code == ErrorCode::Cancelled);
+  CHECK(seen == 20);
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}
+
+TEST_CASE("A moving volume that does not show the anatomy is refused, not reported as registered",
+          "[gpu][registration]") {
+  AF_REQUIRE_GPU();
+  // The CT grid is centred 900 mm from the head: it images only air and noise.
+  const sim::Phantom& fixed = test::cachedPhantom(sim::PhantomKind::Angio, 64, Mat4(1.0));
+  const sim::Phantom& empty = test::cachedPhantom(sim::PhantomKind::Ct, 64, Mat4(1.0), Vec3(900.0, 0.0, 0.0));
+  RegistrationOptions o;
+  o.levels = 1;
+  o.maxEvaluationsPerLevel = 200;  // the metric is flat there; the budget only bounds the run time
+  auto r = registerRigid(fixed.volume, empty.volume, o, &test::gpu());
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.error().code == ErrorCode::NotConverged);
+  CHECK(r.error().message.find("no information") != std::string::npos);
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}

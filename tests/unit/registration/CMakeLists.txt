@@ -1,0 +1,9 @@
+add_executable(test_registration
+  test_joint_histogram.cpp
+  test_powell.cpp
+  test_pyramid.cpp
+  test_cpu_metric.cpp
+  test_registration_cpu.cpp
+)
+target_link_libraries(test_registration PRIVATE af_test_main af_registration af_sim af_warnings)
+af_add_catch_test(registration test_registration)
