@@ -5,6 +5,7 @@ add_library(af_vk STATIC
   image.cpp
   commands.cpp
   descriptors.cpp
+  pipeline_object.cpp
   kernel.cpp
   render_pass.cpp
   graphics_pipeline.cpp

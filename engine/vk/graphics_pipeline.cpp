@@ -8,8 +8,9 @@ namespace af::vk {
 
 GraphicsPipeline::GraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc, const RenderPass& pass,
                                    uint32_t subpass)
-    : device_(ctx.device()), name_(desc.name),
-      layout_(ctx, desc.bindings, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, desc.pushConstantBytes) {
+    : PipelineObject(ctx.device(), desc.name,
+                     PipelineLayout(ctx, desc.bindings, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
+                                    desc.pushConstantBytes)) {
   const VkShaderModule vert = createShaderModule(ctx, desc.vertexSpirv, desc.vertexBytes);
   VkShaderModule frag = VK_NULL_HANDLE;
   try {
@@ -93,25 +94,10 @@ GraphicsPipeline::GraphicsPipeline(const Context& ctx, const GraphicsPipelineDes
   info.layout = layout_.handle();
   info.renderPass = pass.handle();
   info.subpass = subpass;
-  const VkResult r = applyInjectedFault(vkCreateGraphicsPipelines(device_, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_));
+  const VkResult r = vkCreateGraphicsPipelines(device_, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_);
   vkDestroyShaderModule(device_, vert, nullptr);
   vkDestroyShaderModule(device_, frag, nullptr);
-  if (r < 0) {
-    if (pipeline_) vkDestroyPipeline(device_, pipeline_, nullptr);
-    pipeline_ = VK_NULL_HANDLE;
-    throw VulkanError(r, "vkCreateGraphicsPipelines(" + name_ + ")", __FILE__, __LINE__);
-  }
-}
-
-GraphicsPipeline& GraphicsPipeline::operator=(GraphicsPipeline&& o) noexcept {
-  if (this != &o) {
-    reset();
-    device_ = std::exchange(o.device_, VK_NULL_HANDLE);
-    name_ = std::move(o.name_);
-    layout_ = std::move(o.layout_);
-    pipeline_ = std::exchange(o.pipeline_, VK_NULL_HANDLE);
-  }
-  return *this;
+  adoptCreated(r, "vkCreateGraphicsPipelines");
 }
 
 void GraphicsPipeline::bind(VkCommandBuffer cmd, std::initializer_list<DescriptorRef> refs, const void* push) const {
@@ -119,12 +105,6 @@ void GraphicsPipeline::bind(VkCommandBuffer cmd, std::initializer_list<Descripto
   layout_.push(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, refs, push, "pipeline " + name_);
 }
 
-void GraphicsPipeline::reset() {
-  if (device_ && pipeline_) vkDestroyPipeline(device_, pipeline_, nullptr);
-  pipeline_ = VK_NULL_HANDLE;
-  layout_.reset();
-  device_ = VK_NULL_HANDLE;
-}
 
 void setViewport(VkCommandBuffer cmd, uint32_t width, uint32_t height) {
   const VkViewport viewport{0.0f, 0.0f, float(width), float(height), 0.0f, 1.0f};

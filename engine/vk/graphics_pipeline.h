@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "vk/descriptors.h"
+#include "vk/pipeline_object.h"
 
 namespace af::vk {
 
@@ -48,27 +49,13 @@ struct GraphicsPipelineDesc {
   std::vector<uint32_t> specialization;  // fragment-stage constants, constant_id i = value i
 };
 
-class GraphicsPipeline {
+class GraphicsPipeline : public PipelineObject {
  public:
   GraphicsPipeline() = default;
   GraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc, const RenderPass& pass, uint32_t subpass);
-  ~GraphicsPipeline() { reset(); }
-  GraphicsPipeline(GraphicsPipeline&& o) noexcept { *this = std::move(o); }
-  GraphicsPipeline& operator=(GraphicsPipeline&& o) noexcept;
-  GraphicsPipeline(const GraphicsPipeline&) = delete;
-  GraphicsPipeline& operator=(const GraphicsPipeline&) = delete;
 
   // Binds the pipeline, pushes descriptors and constants (vertex + fragment stages).
   void bind(VkCommandBuffer cmd, std::initializer_list<DescriptorRef> refs, const void* pushConstants) const;
-  const std::string& name() const { return name_; }
-  bool valid() const { return pipeline_ != VK_NULL_HANDLE; }
-  void reset();
-
- private:
-  VkDevice device_ = VK_NULL_HANDLE;
-  std::string name_;
-  PipelineLayout layout_;
-  VkPipeline pipeline_ = VK_NULL_HANDLE;
 };
 
 // Sets a full-framebuffer viewport (depth 0..1) and scissor.

@@ -6,8 +6,8 @@
 namespace af::vk {
 
 Kernel::Kernel(const Context& ctx, const KernelDesc& desc)
-    : device_(ctx.device()), name_(desc.name),
-      layout_(ctx, desc.bindings, VK_SHADER_STAGE_COMPUTE_BIT, desc.pushConstantBytes) {
+    : PipelineObject(ctx.device(), desc.name,
+                     PipelineLayout(ctx, desc.bindings, VK_SHADER_STAGE_COMPUTE_BIT, desc.pushConstantBytes)) {
   const VkShaderModule module = createShaderModule(ctx, desc.spirv, desc.spirvBytes);
   const Specialization spec(desc.specialization);
   VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
@@ -17,24 +17,9 @@ Kernel::Kernel(const Context& ctx, const KernelDesc& desc)
   info.stage.pName = "main";
   info.stage.pSpecializationInfo = spec.info();
   info.layout = layout_.handle();
-  const VkResult r = applyInjectedFault(vkCreateComputePipelines(device_, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_));
+  const VkResult r = vkCreateComputePipelines(device_, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_);
   vkDestroyShaderModule(device_, module, nullptr);
-  if (r < 0) {
-    if (pipeline_) vkDestroyPipeline(device_, pipeline_, nullptr);
-    pipeline_ = VK_NULL_HANDLE;
-    throw VulkanError(r, "vkCreateComputePipelines(" + name_ + ")", __FILE__, __LINE__);
-  }
-}
-
-Kernel& Kernel::operator=(Kernel&& o) noexcept {
-  if (this != &o) {
-    reset();
-    device_ = std::exchange(o.device_, VK_NULL_HANDLE);
-    name_ = std::move(o.name_);
-    layout_ = std::move(o.layout_);
-    pipeline_ = std::exchange(o.pipeline_, VK_NULL_HANDLE);
-  }
-  return *this;
+  adoptCreated(r, "vkCreateComputePipelines");
 }
 
 void Kernel::dispatch(VkCommandBuffer cmd, std::initializer_list<DescriptorRef> refs, const void* push,
@@ -44,11 +29,5 @@ void Kernel::dispatch(VkCommandBuffer cmd, std::initializer_list<DescriptorRef> 
   vkCmdDispatch(cmd, gx, gy, gz);
 }
 
-void Kernel::reset() {
-  if (device_ && pipeline_) vkDestroyPipeline(device_, pipeline_, nullptr);
-  pipeline_ = VK_NULL_HANDLE;
-  layout_.reset();
-  device_ = VK_NULL_HANDLE;
-}
 
 }  // namespace af::vk

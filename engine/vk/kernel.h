@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "vk/descriptors.h"
+#include "vk/pipeline_object.h"
 
 namespace af::vk {
 
@@ -25,27 +26,14 @@ struct KernelDesc {
   std::vector<uint32_t> specialization;  // constant_id i gets value i
 };
 
-class Kernel {
+class Kernel : public PipelineObject {
  public:
   Kernel() = default;
   Kernel(const Context& ctx, const KernelDesc& desc);
-  ~Kernel() { reset(); }
-  Kernel(Kernel&& o) noexcept { *this = std::move(o); }
-  Kernel& operator=(Kernel&& o) noexcept;
-  Kernel(const Kernel&) = delete;
-  Kernel& operator=(const Kernel&) = delete;
 
   // Binds the pipeline, pushes the descriptors (in binding order) and constants, dispatches.
   void dispatch(VkCommandBuffer cmd, std::initializer_list<DescriptorRef> refs, const void* pushConstants,
                 uint32_t groupsX, uint32_t groupsY = 1, uint32_t groupsZ = 1) const;
-  const std::string& name() const { return name_; }
-  void reset();
-
- private:
-  VkDevice device_ = VK_NULL_HANDLE;
-  std::string name_;
-  PipelineLayout layout_;
-  VkPipeline pipeline_ = VK_NULL_HANDLE;
 };
 
 }  // namespace af::vk

@@ -40,6 +40,7 @@ namespace {
 
 struct Args {
   std::string mode = "register", kind = "ct", out;
+  std::string data = "../shared/data";  // --kind stroke reads stroke_T1 (fixed) and stroke_T2 (moving)
   int size = 256, trials = 6;
   double angleDeg = 8.0, shiftMm = 10.0;
   uint32_t seed = 1;
@@ -186,6 +187,7 @@ int main(int argc, char** argv) {
     if (k == "--mode") a.mode = v;
     else if (k == "--kind") a.kind = v;
     else if (k == "--out") a.out = v;
+    else if (k == "--data") a.data = v;
     else if (k == "--size") a.size = std::atoi(v.c_str());
     else if (k == "--trials") a.trials = std::atoi(v.c_str());
     else if (k == "--angle") a.angleDeg = std::atof(v.c_str());
@@ -255,13 +257,30 @@ int main(int argc, char** argv) {
     out["runs"] = rows;
   } else if (a.mode == "capture") {
     // Random axis and direction per trial; rotation angle and shift grow together up to
-    // 25 degrees and 35 mm (the 3DRA-CT capture range that Ruijters et al. 2011 report).
-    const sim::Phantom moving = phantom(kind, a.size, Mat4(1.0));
+    // 25 degrees and 35 mm (the 3DRA-CT capture range that Ruijters et al. 2011 report), or up
+    // to 10 degrees / 10 mm for the real co-registered MR pair (--kind stroke: T2 onto T1,
+    // truth = identity), the goal for real multimodal pairs.
+    const bool stroke = a.kind == "stroke";
+    Volume fixedVolume, movingVolume;
+    if (stroke) {
+      auto t1 = io::readVolume(a.data + "/stroke_T1.nii.gz"), t2 = io::readVolume(a.data + "/stroke_T2.nii.gz");
+      if (!t1.ok() || !t2.ok()) {
+        std::fprintf(stderr, "%s\n", (!t1.ok() ? t1.error() : t2.error()).message.c_str());
+        return 1;
+      }
+      fixedVolume = std::move(t1).value();
+      movingVolume = std::move(t2).value();
+    } else {
+      fixedVolume = fixed.volume;
+      movingVolume = phantom(kind, a.size, Mat4(1.0)).volume;
+    }
+    const std::vector<Vec3> capturePoints = stroke ? targetPointsInFixed(fixedVolume) : points;
+    const double maxAngleDeg = stroke ? 10.0 : 25.0, maxShiftMm = stroke ? 10.0 : 35.0;
     std::mt19937 rng(a.seed);
     std::normal_distribution<double> gauss;
     json rows = json::array();
     for (double fraction : {0.2, 0.4, 0.6, 0.8, 1.0}) {
-      const double angle = 25.0 * fraction, shift = 35.0 * fraction;
+      const double angle = maxAngleDeg * fraction, shift = maxShiftMm * fraction;
       int success = 0;
       std::vector<double> tres;
       double seconds = 0.0;
@@ -270,15 +289,15 @@ int main(int argc, char** argv) {
         // The perturbation moves the moving volume's header: moving world' = P * moving world,
         // so the truth becomes P (the phantom itself is at identity).
         const Mat4 p = rigid(axis, angle, dir, shift);
-        Volume m = moving.volume;
-        m.setWorldFromVoxel(glm::translate(Mat4(1.0), moving.volume.centerWorld()) * p *
-                            glm::translate(Mat4(1.0), -moving.volume.centerWorld()) * m.worldFromVoxel());
-        const Mat4 t2 = glm::translate(Mat4(1.0), moving.volume.centerWorld()) * p *
-                        glm::translate(Mat4(1.0), -moving.volume.centerWorld());
+        Volume m = movingVolume;
+        m.setWorldFromVoxel(glm::translate(Mat4(1.0), movingVolume.centerWorld()) * p *
+                            glm::translate(Mat4(1.0), -movingVolume.centerWorld()) * m.worldFromVoxel());
+        const Mat4 t2 = glm::translate(Mat4(1.0), movingVolume.centerWorld()) * p *
+                        glm::translate(Mat4(1.0), -movingVolume.centerWorld());
         RegistrationOptions o;
         o.samplingSeed = a.seed + uint32_t(t);
-        auto r = registerRigid(fixed.volume, m, o, &ctx);
-        const double tre = r.ok() ? targetRegistrationError(r->movingFromFixed, t2, points).meanMm : 1e9;
+        auto r = registerRigid(fixedVolume, m, o, &ctx);
+        const double tre = r.ok() ? targetRegistrationError(r->movingFromFixed, t2, capturePoints).meanMm : 1e9;
         if (r.ok()) seconds += r->seconds;
         tres.push_back(tre);
         success += tre < 1.0 ? 1 : 0;
