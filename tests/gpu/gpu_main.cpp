@@ -5,12 +5,15 @@
 
 #include <cstdio>
 
+#include "support/test_paths.h"
+
 namespace af::test {
 void destroyGpuContext();
 int unexpectedValidationMessages();
 }  // namespace af::test
 
 int main(int argc, char* argv[]) {
+  if (af::test::sharedDataRequiredButMissing()) return af::test::kSkipExitCode;
   int result = Catch::Session().run(argc, argv);
   const int messages = af::test::unexpectedValidationMessages();
   af::test::destroyGpuContext();

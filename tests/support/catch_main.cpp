@@ -4,18 +4,9 @@
 #define CATCH_CONFIG_RUNNER
 #include <catch2/catch.hpp>
 
-#include <cstdio>
-#include <cstdlib>
-
 #include "support/test_paths.h"
 
 int main(int argc, char* argv[]) {
-  const char* require = std::getenv("AF_REQUIRE_SHARED_DATA");
-  if (require && std::string(require) == "1" && af::test::sharedDataDir().empty()) {
-    std::fprintf(stderr,
-                 "\n*** SKIPPED: ../shared/data is missing (set AF_SHARED_DATA); the tests that "
-                 "read real volumes did not run ***\n\n");
-    return 77;
-  }
+  if (af::test::sharedDataRequiredButMissing()) return af::test::kSkipExitCode;
   return Catch::Session().run(argc, argv);
 }

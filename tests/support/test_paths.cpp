@@ -1,6 +1,7 @@
 #include "support/test_paths.h"
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -21,6 +22,15 @@ std::string sharedDataDir() {
 std::string sharedDataFile(const std::string& name) {
   const std::string dir = sharedDataDir();
   return dir.empty() ? "" : dir + "/" + name;
+}
+
+bool sharedDataRequiredButMissing() {
+  const char* require = std::getenv("AF_REQUIRE_SHARED_DATA");
+  if (!require || std::string(require) != "1" || !sharedDataDir().empty()) return false;
+  std::fprintf(stderr,
+               "\n*** SKIPPED: ../shared/data is missing (set AF_SHARED_DATA); the tests that read real "
+               "volumes did not run ***\n\n");
+  return true;
 }
 
 std::string makeTempDir(const std::string& prefix) {

@@ -11,6 +11,11 @@ std::string testDataDir();
 std::string sharedDataDir();
 // Full path of a file in ../shared/data, or "" when the folder is missing.
 std::string sharedDataFile(const std::string& name);
+// For test mains: true (after a loud message on stderr) when this binary was registered as a
+// shared-data test (AF_REQUIRE_SHARED_DATA=1) and the folder is missing; main() then exits 77,
+// which ctest reports as skipped.
+bool sharedDataRequiredButMissing();
+constexpr int kSkipExitCode = 77;
 // A fresh temporary directory for one test's outputs.
 std::string makeTempDir(const std::string& prefix);
 
