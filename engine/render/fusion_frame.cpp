@@ -33,12 +33,12 @@ void FusionRenderer::Impl::recordFluoro(VkCommandBuffer cmd, const FluoroBlendSe
   push.temporalWeight = reset ? 1.0f : float(blend.temporalWeight);
   push.sharpenAmount = float(blend.sharpenAmount);
   const uint32_t gx = (targets.width + 7) / 8, gy = (targets.height + 7) / 8;
-  pipelines.fluoroProcess.dispatch(cmd,
-                                   {vk::DescriptorRef::storageBuffer(raw), vk::DescriptorRef::storageBuffer(state[stateIndex]),
-                                    vk::DescriptorRef::storageBuffer(state[1 - stateIndex]),
-                                    vk::DescriptorRef::storageBuffer(processed)},
-                                   &push, gx, gy);
-  stateIndex = 1 - stateIndex;
+  const auto refs = {vk::DescriptorRef::storageBuffer(raw), vk::DescriptorRef::storageBuffer(state),
+                     vk::DescriptorRef::storageBuffer(processed)};
+  pipelines.temporal.dispatch(cmd, refs, &push, gx, gy);
+  vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+  pipelines.unsharp.dispatch(cmd, refs, &push, gx, gy);
   stateValid = true;
 }
 

@@ -29,9 +29,7 @@ struct FusionRenderer::Impl {
   FusionTargets targets;
   FusionPipelines pipelines;
   vk::Sampler linear;
-  vk::Buffer uniforms, raw, processed, readback;
-  vk::Buffer state[2];        // temporal filter history, ping-pong
-  int stateIndex = 0;         // the buffer holding the current history
+  vk::Buffer uniforms, raw, state, processed, readback;
   vk::Buffer sliceVertices;
   vk::TimestampQueries queries;
   std::optional<MeshLayerGpu> mesh;

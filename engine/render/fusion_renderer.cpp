@@ -26,14 +26,15 @@ Result<std::unique_ptr<FusionRenderer>> FusionRenderer::create(const vk::Context
     impl->uniforms = vk::Buffer(ctx, sizeof(gpu::FusionUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, vk::MemoryUse::Upload);
     impl->raw = vk::Buffer(ctx, pixelBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Upload);
     std::memset(impl->raw.mapped(), 0, pixelBytes);
-    for (vk::Buffer& b : impl->state) b = vk::Buffer(ctx, pixelBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal);
+    impl->state = vk::Buffer(ctx, pixelBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal);
     impl->processed = vk::Buffer(ctx, pixelBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                                  vk::MemoryUse::DeviceLocal);
     impl->readback = vk::Buffer(ctx, impl->pixelCount() * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUse::Readback);
     impl->queries = vk::TimestampQueries(ctx, kTsCount);
     // The blend and fluoroscopy stages run in every frame; the layer pipelines wait for layers.
     for (int r = 0; r < 3; ++r) impl->pipelines.blend[r] = createBlendPipeline(ctx, impl->targets.clearPass, r);
-    impl->pipelines.fluoroProcess = createFluoroKernel(ctx);
+    impl->pipelines.temporal = createFluoroKernel(ctx, 0);
+    impl->pipelines.unsharp = createFluoroKernel(ctx, 1);
   } catch (const vk::VulkanError& e) {
     return makeError(ErrorCode::DeviceLost, std::string("creating the fusion renderer failed: ") + e.what());
   }

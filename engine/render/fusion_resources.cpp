@@ -128,14 +128,14 @@ vk::GraphicsPipeline createBlendPipeline(const vk::Context& ctx, const vk::Rende
   return vk::GraphicsPipeline(ctx, d, pass, 2);
 }
 
-vk::Kernel createFluoroKernel(const vk::Context& ctx) {
+vk::Kernel createFluoroKernel(const vk::Context& ctx, int pass) {
   vk::KernelDesc d;
-  d.name = "fluoro temporal filter + unsharp mask";
+  d.name = pass == 0 ? "fluoro temporal filter" : "fluoro unsharp mask";
   d.spirv = k_fluoro_process_comp_spv;
   d.spirvBytes = sizeof(k_fluoro_process_comp_spv);
-  d.bindings = {vk::BindingType::StorageBuffer, vk::BindingType::StorageBuffer, vk::BindingType::StorageBuffer,
-                vk::BindingType::StorageBuffer};
+  d.bindings = {vk::BindingType::StorageBuffer, vk::BindingType::StorageBuffer, vk::BindingType::StorageBuffer};
   d.pushConstantBytes = sizeof(gpu::FluoroPush);
+  d.specialization = {uint32_t(pass)};
   return vk::Kernel(ctx, d);
 }
 

@@ -56,12 +56,12 @@ struct SoftTissueGpu {
 struct FusionPipelines {
   vk::GraphicsPipeline mesh, slice;
   vk::GraphicsPipeline blend[3];
-  vk::Kernel fluoroProcess;
+  vk::Kernel temporal, unsharp;
 };
 vk::GraphicsPipeline createMeshPipeline(const vk::Context& ctx, const vk::RenderPass& pass);
 vk::GraphicsPipeline createSlicePipeline(const vk::Context& ctx, const vk::RenderPass& pass);
 vk::GraphicsPipeline createBlendPipeline(const vk::Context& ctx, const vk::RenderPass& pass, int region);
-vk::Kernel createFluoroKernel(const vk::Context& ctx);
+vk::Kernel createFluoroKernel(const vk::Context& ctx, int pass);
 
 // The TF table as a 256 x 1 RGBA32F image in SHADER_READ_ONLY_OPTIMAL.
 vk::Image uploadTransferTable(const vk::Context& ctx, const TransferFunction& tf);
