@@ -176,6 +176,31 @@ int run(const TraceArgs& a) {
                        compareImages(frame.rgb, reference.rgb).meanAbs});
   }
 
+  // Time against error for the slab's sampling density (slices per voxel), full resolution,
+  // against 4 samples per voxel.
+  std::vector<trace::QualityPoint> slabQuality;
+  {
+    std::vector<std::pair<double, render::FusionFrame>> frames;
+    for (double spv : {4.0, 2.0, 1.0, 0.5}) {
+      auto r = render::FusionRenderer::create(**ctx, a.width, a.height);
+      if (!r.ok()) throw std::runtime_error(r.error().message);
+      if (auto st = (*r)->setMesh(&s.vessels.mesh); !st.ok()) throw std::runtime_error(st.error().message);
+      render::SoftTissueLayer layer = s.softTissueLayer();
+      layer.samplesPerVoxel = spv;
+      if (auto st = (*r)->setSoftTissue(&layer); !st.ok()) throw std::runtime_error(st.error().message);
+      std::vector<double> times;
+      render::FusionFrame frame;
+      for (int k = 0; k < 3; ++k) {
+        const auto t0 = std::chrono::steady_clock::now();
+        frame = unwrapFrame((*r)->render(still, &fluoroFrames[0], blend, true, true));
+        times.push_back(msSince(t0));
+      }
+      frames.push_back({spv, frame});
+      slabQuality.push_back({std::to_string(spv).substr(0, 3) + " spv", trace::percentiles(times).p50,
+                             compareImages(frame.rgb, frames.front().second.rgb).meanAbs});
+    }
+  }
+
   nlohmann::json summary = trace::summaryJson(records);
   summary["rss_mib"] = {{"after_warm_up", rssAfterWarmUp}, {"after_session", rssAfterSession},
                         {"growth_fraction", rssAfterWarmUp > 0 ? (rssAfterSession - rssAfterWarmUp) / rssAfterWarmUp : 0.0}};
@@ -191,6 +216,9 @@ int run(const TraceArgs& a) {
   nlohmann::json q = nlohmann::json::array();
   for (const auto& p : quality) q.push_back({{"resolution", p.label}, {"p50_ms", p.ms}, {"mean_abs_error", p.meanAbsError}});
   summary["time_against_error"] = q;
+  nlohmann::json sq = nlohmann::json::array();
+  for (const auto& p : slabQuality) sq.push_back({{"samples_per_voxel", p.label}, {"p50_ms", p.ms}, {"mean_abs_error_vs_4spv", p.meanAbsError}});
+  summary["slab_sampling_time_against_error"] = sq;
   const std::string dir = a.out + "/";
   nlohmann::json doc = summary;
   doc["per_frame"] = nlohmann::json::array();
@@ -199,6 +227,7 @@ int run(const TraceArgs& a) {
                                 {"mesh_ms", r.meshMs}, {"slab_ms", r.slabMs}, {"blend_ms", r.blendMs}});
   for (const Status& st : {trace::writeCsv(records, dir + "trace.csv"), trace::plotFrameTimes(records, dir + "frame_times.png"),
                            trace::plotTimeAgainstError(quality, dir + "time_against_error.png"),
+                           trace::plotTimeAgainstError(slabQuality, dir + "slab_sampling_time_against_error.png"),
                            io::writePng(reference.rgb, dir + "reference_frame.png", {0, 1})})
     if (!st.ok()) throw std::runtime_error(st.error().message);
   {
