@@ -29,6 +29,7 @@ struct TraceArgs {
   int framesPerPhase = 60;
   double fps = 15.0;
   int movingFactor = 2;  // reduced resolution divisor while moving
+  double movingSamplesPerVoxel = 1.0;  // slab slices per voxel while moving
 };
 
 // Resident set size in MiB (Linux /proc), for the soak's flat-memory check.
@@ -95,7 +96,9 @@ int run(const TraceArgs& a) {
     if (!r.ok()) throw std::runtime_error(r.error().message);
     const Mesh& mesh = factor == 1 ? s.vessels.mesh : s.previewMesh;
     if (auto st = (*r)->setMesh(&mesh); !st.ok()) throw std::runtime_error(st.error().message);
-    const render::SoftTissueLayer layer = s.softTissueLayer();
+    render::SoftTissueLayer layer = s.softTissueLayer();
+    // Preview quality while moving: the reduced frame also takes one slice per voxel.
+    if (factor != 1) layer.samplesPerVoxel = a.movingSamplesPerVoxel;
     if (auto st = (*r)->setSoftTissue(&layer); !st.ok()) throw std::runtime_error(st.error().message);
     return std::move(r).value();
   };
@@ -172,21 +175,24 @@ int run(const TraceArgs& a) {
                           : unwrapFrame(renderReduced(*renderer, pose, factor, fluoroFrames[0], blend, a.width, a.height));
       times.push_back(msSince(t0));
     }
-    quality.push_back({"1/" + std::to_string(factor), trace::percentiles(times).p50,
+    quality.push_back({"1/" + std::to_string(factor) + (factor == 1 ? "" : " preview"), trace::percentiles(times).p50,
                        compareImages(frame.rgb, reference.rgb).meanAbs});
   }
 
-  // Time against error for the slab's sampling density (slices per voxel), full resolution,
-  // against 4 samples per voxel.
+  // Time against error for the slab's sampling density (slices per voxel), point-sampled and
+  // pre-integrated, full resolution, against 8 point samples per voxel.
   std::vector<trace::QualityPoint> slabQuality;
   {
     std::vector<std::pair<double, render::FusionFrame>> frames;
-    for (double spv : {4.0, 2.0, 1.0, 0.5}) {
+    const std::pair<double, bool> settings[] = {{8.0, false}, {4.0, false}, {2.0, false}, {1.0, false}, {0.5, false},
+                                                {2.0, true}, {1.0, true}, {0.5, true}};
+    for (auto [spv, preintegrated] : settings) {
       auto r = render::FusionRenderer::create(**ctx, a.width, a.height);
       if (!r.ok()) throw std::runtime_error(r.error().message);
       if (auto st = (*r)->setMesh(&s.vessels.mesh); !st.ok()) throw std::runtime_error(st.error().message);
       render::SoftTissueLayer layer = s.softTissueLayer();
       layer.samplesPerVoxel = spv;
+      layer.preintegrated = preintegrated;
       if (auto st = (*r)->setSoftTissue(&layer); !st.ok()) throw std::runtime_error(st.error().message);
       std::vector<double> times;
       render::FusionFrame frame;
@@ -196,7 +202,8 @@ int run(const TraceArgs& a) {
         times.push_back(msSince(t0));
       }
       frames.push_back({spv, frame});
-      slabQuality.push_back({std::to_string(spv).substr(0, 3) + " spv", trace::percentiles(times).p50,
+      slabQuality.push_back({std::to_string(spv).substr(0, 3) + (preintegrated ? " spv pre-int" : " spv"),
+                             trace::percentiles(times).p50,
                              compareImages(frame.rgb, frames.front().second.rgb).meanAbs});
     }
   }
@@ -210,6 +217,7 @@ int run(const TraceArgs& a) {
   summary["size"] = a.size;
   summary["fps_target"] = a.fps;
   summary["moving_resolution_divisor"] = a.movingFactor;
+  summary["moving_samples_per_voxel"] = a.movingSamplesPerVoxel;
   summary["mesh_triangles"] = s.vessels.mesh.triangleCount();
   summary["preview_mesh_triangles"] = s.previewMesh.triangleCount();
   summary["session_setup_ms"] = s.timingsMs;
@@ -217,7 +225,7 @@ int run(const TraceArgs& a) {
   for (const auto& p : quality) q.push_back({{"resolution", p.label}, {"p50_ms", p.ms}, {"mean_abs_error", p.meanAbsError}});
   summary["time_against_error"] = q;
   nlohmann::json sq = nlohmann::json::array();
-  for (const auto& p : slabQuality) sq.push_back({{"samples_per_voxel", p.label}, {"p50_ms", p.ms}, {"mean_abs_error_vs_4spv", p.meanAbsError}});
+  for (const auto& p : slabQuality) sq.push_back({{"samples_per_voxel", p.label}, {"p50_ms", p.ms}, {"mean_abs_error_vs_8spv", p.meanAbsError}});
   summary["slab_sampling_time_against_error"] = sq;
   const std::string dir = a.out + "/";
   nlohmann::json doc = summary;
@@ -254,6 +262,8 @@ int main(int argc, char** argv) {
   app.add_option("--frames", a.framesPerPhase, "frames per phase")->check(CLI::Range(1, 100000));
   app.add_option("--fps", a.fps, "fluoroscopy frame rate")->check(CLI::IsMember({7.5, 15.0, 30.0}));
   app.add_option("--moving-divisor", a.movingFactor, "resolution divisor while moving")->check(CLI::IsMember({1, 2, 4}));
+  app.add_option("--moving-samples-per-voxel", a.movingSamplesPerVoxel, "slab slices per voxel while moving")
+      ->check(CLI::Range(0.25, 16.0));
   try {
     app.parse(argc, argv);
     return run(a);

@@ -24,10 +24,18 @@ std::vector<int> referenceSlabComposite(const SlabReferenceInput& in, const std:
         for (const auto& h : in.halfSpaces) inside = inside && glm::dot(h.first, p) <= h.second;
         if (!inside) continue;
         const double value = sampleTrilinear(*in.volume, transformPoint(voxelFromFixed, p));
-        const std::array<double, 4> c = in.classify(value);
-        const double alpha = -std::expm1(-c[3] * dsMm);
+        std::array<double, 4> premultiplied;
+        if (in.classifySegment) {
+          const Vec3 back = p + ray * (dsMm / glm::length(ray));
+          premultiplied = in.classifySegment(value, sampleTrilinear(*in.volume, transformPoint(voxelFromFixed, back)), dsMm);
+        } else {
+          const std::array<double, 4> c = in.classify(value);
+          const double a = -std::expm1(-c[3] * dsMm);
+          premultiplied = {c[0] * a, c[1] * a, c[2] * a, a};
+        }
+        const double alpha = premultiplied[3];
         if (!(alpha > 0.0)) continue;
-        for (int k = 0; k < 3; ++k) layer.at(x, y, k) = float(c[size_t(k)] * alpha + (1.0 - alpha) * layer.at(x, y, k));
+        for (int k = 0; k < 3; ++k) layer.at(x, y, k) = float(premultiplied[size_t(k)] + (1.0 - alpha) * layer.at(x, y, k));
         layer.at(x, y, 3) = float(alpha + (1.0 - alpha) * layer.at(x, y, 3));
         ++contributions[i];
       }

@@ -22,8 +22,11 @@ struct SlabReferenceInput {
   std::vector<double> sliceDepthsMm;
   Vec3 sourceMm, centralRay;
   double sliceSpacingMm = 0.5;
-  // (r, g, b, tau) at a physical value.
+  // (r, g, b, tau) at a physical value (point classification).
   std::function<std::array<double, 4>(double)> classify;
+  // Pre-integrated classification instead, when set: premultiplied (r, g, b, alpha) of the
+  // segment from the front value to the back value (sampled ds further along the ray).
+  std::function<std::array<double, 4>(double front, double back, double dsMm)> classifySegment;
   // World point of pixel (x, y) on the detector.
   std::function<Vec3(int, int)> pixelWorld;
   int width = 0, height = 0;

@@ -57,7 +57,7 @@ void FusionRenderer::Impl::recordLayers(VkCommandBuffer cmd, uint32_t sliceVerte
   vkCmdNextSubpass(cmd, VK_SUBPASS_CONTENTS_INLINE);
   // Subpass 1: the slab, all slices in one draw (primitive order = back-to-front blend order).
   if (soft && sliceVertexCount > 0) {
-    pipelines.slice.bind(cmd,
+    (soft->preintegrated ? pipelines.slicePreintegrated : pipelines.slice).bind(cmd,
                          {vk::DescriptorRef::uniformBuffer(uniforms),
                           vk::DescriptorRef::sampledImage(soft->texture.image.view(), linear.handle()),
                           vk::DescriptorRef::sampledImage(soft->tfTable.view(), linear.handle())},
@@ -120,8 +120,7 @@ Result<FusionFrame> FusionRenderer::render(const geometry::CarmGeometry& geometr
     m.fillUniforms(geometry, blend, u);
     std::memcpy(m.uniforms.mapped(), &u, sizeof(u));
 
-    vk::OneShot once(*m.ctx);
-    const VkCommandBuffer cmd = once.cmd();
+    const VkCommandBuffer cmd = m.commands.begin();
     m.queries.resetQueries(cmd);
     // The previous frame's fragment reads of the fluoroscopy buffers precede this frame's writes.
     vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
@@ -163,14 +162,15 @@ Result<FusionFrame> FusionRenderer::render(const geometry::CarmGeometry& geometr
     vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
                       VK_ACCESS_2_HOST_READ_BIT);
     m.queries.write(cmd, kTsCopy, VK_PIPELINE_STAGE_2_COPY_BIT);
-    once.submitAndWait();
+    m.commands.submitAndWait();
     m.readback.invalidate();
-    timings.fluoroProcessMs = m.queries.millisecondsBetween(kTsStart, kTsFluoro);
-    timings.meshMs = m.queries.millisecondsBetween(kTsFluoro, kTsMesh);
-    timings.slabMs = m.queries.millisecondsBetween(kTsMesh, kTsSlab);
-    timings.blendMs = m.queries.millisecondsBetween(kTsSlab, kTsBlend);
-    timings.copyMs = m.queries.millisecondsBetween(kTsBlend, kTsCopy);
-    timings.gpuTotalMs = m.queries.millisecondsBetween(kTsStart, kTsCopy);
+    m.queries.fetchAll();
+    timings.fluoroProcessMs = m.queries.elapsedMs(kTsStart, kTsFluoro);
+    timings.meshMs = m.queries.elapsedMs(kTsFluoro, kTsMesh);
+    timings.slabMs = m.queries.elapsedMs(kTsMesh, kTsSlab);
+    timings.blendMs = m.queries.elapsedMs(kTsSlab, kTsBlend);
+    timings.copyMs = m.queries.elapsedMs(kTsBlend, kTsCopy);
+    timings.gpuTotalMs = m.queries.elapsedMs(kTsStart, kTsCopy);
   } catch (const vk::VulkanError& e) {
     return makeError(ErrorCode::DeviceLost, std::string("fusion frame failed: ") + e.what());
   }
@@ -178,8 +178,13 @@ Result<FusionFrame> FusionRenderer::render(const geometry::CarmGeometry& geometr
   FusionFrame frame;
   frame.rgb = Image(int(m.targets.width), int(m.targets.height), 3);
   const uint8_t* px = m.readback.as<uint8_t>();
-  for (size_t i = 0; i < m.pixelCount(); ++i)
-    for (int c = 0; c < 3; ++c) frame.rgb.pixels[i * 3 + c] = float(px[i * 4 + c]) / 255.0f;
+  float* out = frame.rgb.pixels.data();
+  constexpr float kInv255 = 1.0f / 255.0f;
+  for (size_t i = 0, n = m.pixelCount(); i < n; ++i, px += 4, out += 3) {
+    out[0] = float(px[0]) * kInv255;
+    out[1] = float(px[1]) * kInv255;
+    out[2] = float(px[2]) * kInv255;
+  }
   timings.cpuTotalMs = since(t0);
   frame.timings = timings;
   return frame;

@@ -32,6 +32,7 @@ struct FusionRenderer::Impl {
   vk::Buffer uniforms, raw, state, processed, readback;
   vk::Buffer sliceVertices;
   vk::TimestampQueries queries;
+  vk::ReusableCommands commands;  // one command buffer and fence for every frame
   std::optional<MeshLayerGpu> mesh;
   std::optional<SoftTissueGpu> soft;
   bool haveLayer = false;     // a layer image from an earlier frame is stored

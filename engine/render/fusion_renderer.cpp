@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "render/fusion_impl.h"
+#include "render/preintegration.h"
 #include "shared/fluoro.h"
 #include "shared/fusion.h"
 #include "vk/context.h"
@@ -31,6 +32,7 @@ Result<std::unique_ptr<FusionRenderer>> FusionRenderer::create(const vk::Context
                                  vk::MemoryUse::DeviceLocal);
     impl->readback = vk::Buffer(ctx, impl->pixelCount() * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUse::Readback);
     impl->queries = vk::TimestampQueries(ctx, kTsCount);
+    impl->commands = vk::ReusableCommands(ctx);
     // The blend and fluoroscopy stages run in every frame; the layer pipelines wait for layers.
     for (int r = 0; r < 3; ++r) impl->pipelines.blend[r] = createBlendPipeline(ctx, impl->targets.clearPass, r);
     impl->pipelines.temporal = createFluoroKernel(ctx, 0);
@@ -90,9 +92,11 @@ Status FusionRenderer::setSoftTissue(const SoftTissueLayer* layer) {
   const Vec3 spacing = layer->volume->spacingMm();
   s.sliceSpacingMm = std::min({spacing.x, spacing.y, spacing.z}) / layer->samplesPerVoxel;
   s.cull = layer->cullTransparentSlices;
+  s.preintegrated = layer->preintegrated;
   s.bricks = computeBrickRange(*layer->volume, 8);
   try {
-    if (!impl_->pipelines.slice.valid()) impl_->pipelines.slice = createSlicePipeline(*impl_->ctx, impl_->targets.clearPass);
+    vk::GraphicsPipeline& pipeline = s.preintegrated ? impl_->pipelines.slicePreintegrated : impl_->pipelines.slice;
+    if (!pipeline.valid()) pipeline = createSlicePipeline(*impl_->ctx, impl_->targets.clearPass, s.preintegrated);
   } catch (const vk::VulkanError& e) {
     return makeError(ErrorCode::DeviceLost, std::string("creating the slab pipeline failed: ") + e.what());
   }
@@ -108,7 +112,12 @@ Status FusionRenderer::updateSoftTissue(const Slab& slab, const TransferFunction
   const bool tfChanged = !s.tf || s.tf->points().size() != tf.points().size() || s.tf->table() != tf.table();
   if (tfChanged) {
     try {
-      s.tfTable = uploadTransferTable(*impl_->ctx, tf);
+      if (s.preintegrated) {
+        const PreintegrationTable table = PreintegrationTable::build(tf, s.sliceSpacingMm);
+        s.tfTable = uploadTransferTable(*impl_->ctx, table.table(), PreintegrationTable::kSize, PreintegrationTable::kSize);
+      } else {
+        s.tfTable = uploadTransferTable(*impl_->ctx, tf.table(), TransferFunction::kTableSize, 1);
+      }
     } catch (const vk::VulkanError& e) {
       return makeError(ErrorCode::DeviceLost, std::string("uploading the transfer function failed: ") + e.what());
     }
@@ -203,7 +212,7 @@ void FusionRenderer::Impl::fillUniforms(const geometry::CarmGeometry& g, const F
     // t = ((value - min) / range * (n - 1) + 0.5) / n with value = sample * valueScale + valueOffset.
     const double scale = soft->texture.valueScale * (n - 1.0) / (range * n);
     const double offset = ((soft->texture.valueOffset - tf.valueMin()) * (n - 1.0) / range + 0.5) / n;
-    u.valueToTf = {float(scale), float(offset), 0, 0};
+    u.valueToTf = {float(scale), float(offset), float(soft->sliceSpacingMm), 0};
     u.sliceParams = v4(-g.detectorNormalWorld, soft->sliceSpacingMm);
   }
   auto weights = [&](auto field) {

@@ -34,6 +34,9 @@ struct SoftTissueLayer {
   Slab slab;
   double samplesPerVoxel = 2.0;      // slice spacing = min voxel spacing / samplesPerVoxel
   bool cullTransparentSlices = true; // skip slices outside bricks visible under the TF
+  // Classify each slice's whole segment (front and back samples) from a pre-integrated table
+  // instead of one point sample: better quality at the same number of slices.
+  bool preintegrated = false;
 };
 
 struct FusionTimings {

@@ -93,9 +93,10 @@ vk::GraphicsPipeline createMeshPipeline(const vk::Context& ctx, const vk::Render
   return vk::GraphicsPipeline(ctx, d, pass, 0);
 }
 
-vk::GraphicsPipeline createSlicePipeline(const vk::Context& ctx, const vk::RenderPass& pass) {
+vk::GraphicsPipeline createSlicePipeline(const vk::Context& ctx, const vk::RenderPass& pass, bool preintegrated) {
   vk::GraphicsPipelineDesc d;
-  d.name = "fusion slab slices";
+  d.name = preintegrated ? "fusion slab slices (pre-integrated)" : "fusion slab slices";
+  d.specialization = {preintegrated ? 1u : 0u};
   d.vertexSpirv = k_slice_vert_spv;
   d.vertexBytes = sizeof(k_slice_vert_spv);
   d.fragmentSpirv = k_slice_frag_spv;
@@ -139,11 +140,10 @@ vk::Kernel createFluoroKernel(const vk::Context& ctx, int pass) {
   return vk::Kernel(ctx, d);
 }
 
-vk::Image uploadTransferTable(const vk::Context& ctx, const TransferFunction& tf) {
-  const std::vector<float> table = tf.table();
-  vk::Image image(ctx, {VK_IMAGE_TYPE_2D, VK_FORMAT_R32G32B32A32_SFLOAT, {uint32_t(TransferFunction::kTableSize), 1, 1},
+vk::Image uploadTransferTable(const vk::Context& ctx, const std::vector<float>& rgba, uint32_t width, uint32_t height) {
+  vk::Image image(ctx, {VK_IMAGE_TYPE_2D, VK_FORMAT_R32G32B32A32_SFLOAT, {width, height, 1},
                         VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, VK_IMAGE_ASPECT_COLOR_BIT});
-  vk::uploadImage(ctx, image, table.data(), table.size() * sizeof(float), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+  vk::uploadImage(ctx, image, rgba.data(), rgba.size() * sizeof(float), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                   VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT);
   return image;
 }

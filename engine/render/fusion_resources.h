@@ -44,6 +44,7 @@ struct SoftTissueGpu {
   Dims3 dims;
   double sliceSpacingMm = 0.5;
   bool cull = true;
+  bool preintegrated = false;
   Slab slab;
   std::optional<TransferFunction> tf;
   vk::Image tfTable;
@@ -54,16 +55,17 @@ struct SoftTissueGpu {
 
 // Pipelines are created on first use, so an absent layer costs nothing.
 struct FusionPipelines {
-  vk::GraphicsPipeline mesh, slice;
+  vk::GraphicsPipeline mesh, slice, slicePreintegrated;
   vk::GraphicsPipeline blend[3];
   vk::Kernel temporal, unsharp;
 };
 vk::GraphicsPipeline createMeshPipeline(const vk::Context& ctx, const vk::RenderPass& pass);
-vk::GraphicsPipeline createSlicePipeline(const vk::Context& ctx, const vk::RenderPass& pass);
+vk::GraphicsPipeline createSlicePipeline(const vk::Context& ctx, const vk::RenderPass& pass, bool preintegrated);
 vk::GraphicsPipeline createBlendPipeline(const vk::Context& ctx, const vk::RenderPass& pass, int region);
 vk::Kernel createFluoroKernel(const vk::Context& ctx, int pass);
 
-// The TF table as a 256 x 1 RGBA32F image in SHADER_READ_ONLY_OPTIMAL.
-vk::Image uploadTransferTable(const vk::Context& ctx, const TransferFunction& tf);
+// The TF table (256 x 1) or the pre-integrated table (256 x 256) as an RGBA32F image in
+// SHADER_READ_ONLY_OPTIMAL.
+vk::Image uploadTransferTable(const vk::Context& ctx, const std::vector<float>& rgba, uint32_t width, uint32_t height);
 
 }  // namespace af::render

@@ -10,7 +10,7 @@
 //                     "moving_from_fixed": [[..4..] x4] | "transform_file": "T.json",
 //                     "transfer_function": "ct_soft_tissue" | "mr" | [{"value", "rgb", "extinction_per_mm"}...],
 //                     "slab": {"center_mm": [x, y, z], "normal": [x, y, z], "thickness_mm": 20},
-//                     "samples_per_voxel": 2, "cull_transparent_slices": true},
+//                     "samples_per_voxel": 2, "cull_transparent_slices": true, "preintegrated": false},
 //     "fluoro": {"file": "frames/ | frame.png | run.avi", "fps": 15},
 //     "blend": {"background": {"layer_weight": 0, "fluoro_weight": 0.6, "processed": false},
 //               "vessel": {...}, "slab": {...},
@@ -48,6 +48,7 @@ struct SoftTissueLayer {
   render::Slab slab;
   double samplesPerVoxel = 2.0;
   bool cullTransparentSlices = true;
+  bool preintegrated = false;
 };
 
 struct FluoroLayer {

@@ -66,7 +66,7 @@ Result<render::TransferFunction> parseTransferFunction(const nlohmann::json& v, 
 
 Result<SoftTissueLayer> parseSoftTissue(const nlohmann::json& o, const std::string& what, const std::string& baseDir) {
   AF_TRY(ju::checkKeys(o, {"file", "moving_from_fixed", "transform_file", "transfer_function", "slab",
-                           "samples_per_voxel", "cull_transparent_slices"}, what));
+                           "samples_per_voxel", "cull_transparent_slices", "preintegrated"}, what));
   SoftTissueLayer s;
   AF_ASSIGN(s.file, getFile(o, what, baseDir));
   if (o.contains("moving_from_fixed") && o.contains("transform_file"))
@@ -94,6 +94,10 @@ Result<SoftTissueLayer> parseSoftTissue(const nlohmann::json& o, const std::stri
   if (o.contains("cull_transparent_slices")) {
     if (!o["cull_transparent_slices"].is_boolean()) return ju::fileError(what + ".cull_transparent_slices must be a boolean");
     s.cullTransparentSlices = o["cull_transparent_slices"].get<bool>();
+  }
+  if (o.contains("preintegrated")) {
+    if (!o["preintegrated"].is_boolean()) return ju::fileError(what + ".preintegrated must be a boolean");
+    s.preintegrated = o["preintegrated"].get<bool>();
   }
   return s;
 }
@@ -179,7 +183,8 @@ nlohmann::json sceneToJson(const Scene& s) {
                                   {"normal", {t.slab.normal.x, t.slab.normal.y, t.slab.normal.z}},
                                   {"thickness_mm", t.slab.thicknessMm}}},
                         {"samples_per_voxel", t.samplesPerVoxel},
-                        {"cull_transparent_slices", t.cullTransparentSlices}};
+                        {"cull_transparent_slices", t.cullTransparentSlices},
+                        {"preintegrated", t.preintegrated}};
   }
   if (s.fluoro) j["fluoro"] = {{"file", s.fluoro->file}, {"fps", s.fluoro->framesPerSecond}};
   nlohmann::json blend;

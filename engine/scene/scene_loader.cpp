@@ -57,6 +57,7 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(const vk::Context& 
     layer.slab = scene.softTissue->slab;
     layer.samplesPerVoxel = scene.softTissue->samplesPerVoxel;
     layer.cullTransparentSlices = scene.softTissue->cullTransparentSlices;
+    layer.preintegrated = scene.softTissue->preintegrated;
     AF_TRY(sr->fusion_->setSoftTissue(&layer));
   }
   return sr;

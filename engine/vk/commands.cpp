@@ -47,6 +47,65 @@ void OneShot::submitAndWait() {
   submitted_ = false;
 }
 
+ReusableCommands::ReusableCommands(const Context& ctx) : ctx_(&ctx) {
+  VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  alloc.commandPool = ctx.commandPool();
+  alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  alloc.commandBufferCount = 1;
+  VK_CHECK(vkAllocateCommandBuffers(ctx.device(), &alloc, &cmd_));
+  VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  try {
+    VK_CHECK(vkCreateFence(ctx.device(), &fenceInfo, nullptr, &fence_));
+  } catch (...) {
+    reset();
+    throw;
+  }
+}
+
+ReusableCommands& ReusableCommands::operator=(ReusableCommands&& o) noexcept {
+  if (this != &o) {
+    reset();
+    ctx_ = std::exchange(o.ctx_, nullptr);
+    cmd_ = std::exchange(o.cmd_, VK_NULL_HANDLE);
+    fence_ = std::exchange(o.fence_, VK_NULL_HANDLE);
+  }
+  return *this;
+}
+
+VkCommandBuffer ReusableCommands::begin() {
+  VK_CHECK(vkResetFences(ctx_->device(), 1, &fence_));
+  VK_CHECK(vkResetCommandBuffer(cmd_, 0));
+  VkCommandBufferBeginInfo info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  info.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  VK_CHECK(vkBeginCommandBuffer(cmd_, &info));
+  return cmd_;
+}
+
+void ReusableCommands::submitAndWait() {
+  VK_CHECK(vkEndCommandBuffer(cmd_));
+  VkCommandBufferSubmitInfo cmdInfo{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+  cmdInfo.commandBuffer = cmd_;
+  VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+  submit.commandBufferInfoCount = 1;
+  submit.pCommandBufferInfos = &cmdInfo;
+  VK_CHECK(vkQueueSubmit2(ctx_->queue(), 1, &submit, fence_));
+  VK_CHECK(vkWaitForFences(ctx_->device(), 1, &fence_, VK_TRUE, UINT64_MAX));
+}
+
+void ReusableCommands::reset() {
+  if (!ctx_) return;
+  if (fence_) {
+    // A submission that failed half-way may still run: wait before freeing (returns at once
+    // after a device loss).
+    vkWaitForFences(ctx_->device(), 1, &fence_, VK_TRUE, UINT64_MAX);
+    vkDestroyFence(ctx_->device(), fence_, nullptr);
+  }
+  if (cmd_) vkFreeCommandBuffers(ctx_->device(), ctx_->commandPool(), 1, &cmd_);
+  fence_ = VK_NULL_HANDLE;
+  cmd_ = VK_NULL_HANDLE;
+  ctx_ = nullptr;
+}
+
 void imageBarrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout oldLayout,
                   VkImageLayout newLayout, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
                   VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess) {
@@ -146,6 +205,16 @@ double TimestampQueries::millisecondsBetween(uint32_t first, uint32_t second) co
   VK_CHECK(vkGetQueryPoolResults(device_, pool_, second, 1, sizeof(b), &b, sizeof(b),
                                  VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
   return double(b - a) * periodNs_ * 1e-6;
+}
+
+void TimestampQueries::fetchAll() {
+  values_.assign(count_, 0);
+  VK_CHECK(vkGetQueryPoolResults(device_, pool_, 0, count_, count_ * sizeof(uint64_t), values_.data(), sizeof(uint64_t),
+                                 VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+}
+
+double TimestampQueries::elapsedMs(uint32_t first, uint32_t second) const {
+  return double(values_[second] - values_[first]) * periodNs_ * 1e-6;
 }
 
 void TimestampQueries::reset() {

@@ -32,6 +32,28 @@ class OneShot {
   bool submitted_ = false;
 };
 
+// One primary command buffer and fence kept for a renderer's frames: begin() waits for nothing
+// (the previous submission was waited on), resets both and starts recording; submitAndWait()
+// submits and waits on the fence. Saves the allocation of a buffer and a fence per frame.
+class ReusableCommands {
+ public:
+  ReusableCommands() = default;
+  explicit ReusableCommands(const Context& ctx);
+  ~ReusableCommands() { reset(); }
+  ReusableCommands(ReusableCommands&& o) noexcept { *this = std::move(o); }
+  ReusableCommands& operator=(ReusableCommands&& o) noexcept;
+  ReusableCommands(const ReusableCommands&) = delete;
+  ReusableCommands& operator=(const ReusableCommands&) = delete;
+  VkCommandBuffer begin();
+  void submitAndWait();
+  void reset();
+
+ private:
+  const Context* ctx_ = nullptr;
+  VkCommandBuffer cmd_ = VK_NULL_HANDLE;
+  VkFence fence_ = VK_NULL_HANDLE;
+};
+
 void imageBarrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout oldLayout,
                   VkImageLayout newLayout, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
                   VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess);
@@ -58,6 +80,9 @@ class TimestampQueries {
   void write(VkCommandBuffer cmd, uint32_t index, VkPipelineStageFlags2 stage);
   // Milliseconds between two written queries (waits for their results).
   double millisecondsBetween(uint32_t first, uint32_t second) const;
+  // Reads every query once (waiting), then elapsed() answers from those values.
+  void fetchAll();
+  double elapsedMs(uint32_t first, uint32_t second) const;
   void reset();
 
  private:
@@ -65,6 +90,7 @@ class TimestampQueries {
   VkQueryPool pool_ = VK_NULL_HANDLE;
   uint32_t count_ = 0;
   double periodNs_ = 1.0;
+  std::vector<uint64_t> values_;
 };
 
 }  // namespace af::vk

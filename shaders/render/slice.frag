@@ -1,17 +1,22 @@
 #version 460
 // Classifies one slab sample and composites it with the over operator (fixed-function
-// blending, back to front). The transfer function holds colour and an extinction coefficient
-// tau (1/mm); the sample's opacity is 1 - exp(-tau * ds) with ds the length of this ray between
-// two slice planes (spacing / cos of the ray's angle to the central ray), so opacity is correct
-// for any slice spacing and across the cone. Fully transparent samples are discarded so the
-// stencil keeps its earlier label there. core/slab_reference.cpp mirrors this in double.
+// blending, back to front). ds is the length of this ray between two slice planes (spacing /
+// cos of the ray's angle to the central ray), so opacity is right for any slice spacing and
+// across the cone. Fully transparent samples are discarded so the stencil keeps its earlier
+// label there. core/slab_reference.cpp mirrors both variants in double.
+//   kPreintegrated = 0: point classification; the table holds colour and an extinction
+//     coefficient tau (1/mm) and alpha = 1 - exp(-tau ds).
+//   kPreintegrated = 1: the segment from this slice (front) to the next farther one (back) is
+//     classified as a whole from the pre-integrated table (render/preintegration.h), indexed by
+//     the front and back samples, its alpha corrected from the table's length D to ds.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/fusion.h"
+layout(constant_id = 0) const int kPreintegrated = 0;
 layout(location = 0) in vec3 textureCoord;
 layout(location = 1) in vec3 worldPosition;
 layout(binding = 0, std140) uniform Frame { FusionUniforms u; };
 layout(binding = 1) uniform sampler3D softTissue;
-layout(binding = 2) uniform sampler2D transferFunction;  // 1 row: rgb, tau
+layout(binding = 2) uniform sampler2D transferFunction;  // point: 256 x 1 (rgb, tau); pre-integrated: 256 x 256
 layout(location = 0) out vec4 color;
 
 float oneMinusExpNeg(float x) {
@@ -19,13 +24,30 @@ float oneMinusExpNeg(float x) {
   return x < 1e-3 ? x * (1.0 - x * (0.5 - x / 6.0)) : 1.0 - exp(-x);
 }
 
+float minusLogOneMinus(float a) {
+  // -log(1 - a), accurate for the tiny opacities where 1 - a rounds in float.
+  return a < 1e-3 ? a * (1.0 + a * (0.5 + a / 3.0)) : -log(1.0 - a);
+}
+
 void main() {
-  const float value = textureLod(softTissue, textureCoord, 0.0).r;
-  const float t = value * u.valueToTf.x + u.valueToTf.y;
-  const vec4 tf = textureLod(transferFunction, vec2(t, 0.5), 0.0);
   const vec3 ray = worldPosition - u.sourceMm.xyz;
-  const float ds = u.sliceParams.w * length(ray) / dot(ray, u.sliceParams.xyz);
-  const float alpha = oneMinusExpNeg(tf.a * ds);
-  if (alpha <= 0.0) discard;
-  color = vec4(tf.rgb * alpha, alpha);
+  const float rayLength = length(ray);
+  const float ds = u.sliceParams.w * rayLength / dot(ray, u.sliceParams.xyz);
+  const float front = textureLod(softTissue, textureCoord, 0.0).r * u.valueToTf.x + u.valueToTf.y;
+  if (kPreintegrated == 0) {
+    const vec4 tf = textureLod(transferFunction, vec2(front, 0.5), 0.0);
+    const float alpha = oneMinusExpNeg(tf.a * ds);
+    if (alpha <= 0.0) discard;
+    color = vec4(tf.rgb * alpha, alpha);
+  } else {
+    const vec3 backWorld = worldPosition + ray * (ds / rayLength);
+    const vec3 backCoord = (u.textureFromWorld * vec4(backWorld, 1.0)).xyz;
+    const float back = textureLod(softTissue, backCoord, 0.0).r * u.valueToTf.x + u.valueToTf.y;
+    const vec4 segment = textureLod(transferFunction, vec2(front, back), 0.0);
+    if (segment.a <= 0.0) discard;
+    // alpha' = 1 - (1 - alpha)^(ds / D); the colour follows the opacity.
+    const float ratio = ds / u.valueToTf.z;
+    const float alpha = segment.a >= 1.0 ? 1.0 : oneMinusExpNeg(minusLogOneMinus(segment.a) * ratio);
+    color = vec4(segment.rgb * (alpha / segment.a), alpha);
+  }
 }

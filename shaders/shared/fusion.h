@@ -9,7 +9,8 @@ struct FusionUniforms {
   mat4 textureFromWorld;     // fixed (3DRA) world -> soft-tissue texture coordinates
   vec4 sourceMm;             // X-ray focal spot (headlight for the mesh shading)
   vec4 meshColor;            // rgb (premultiplied, alpha 1), a: ambient term
-  vec4 valueToTf;            // x: scale, y: offset mapping the texture sample to tf coordinate
+  vec4 valueToTf;            // x: scale, y: offset mapping the texture sample to tf coordinate;
+                             // z: segment length D of the pre-integrated table (mm)
   vec4 sliceParams;          // xyz: central-ray direction (source to detector), w: slice spacing mm
   vec4 framebuffer;          // x: width, y: height
   // Fluoroscopy blend per stencil region r = background (0), vessel (1), slab (2):

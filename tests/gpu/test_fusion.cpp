@@ -11,6 +11,7 @@
 #include "gpu/fusion_scene.h"
 #include "gpu/gpu_fixture.h"
 #include "render/fusion_renderer.h"
+#include "render/preintegration.h"
 
 using namespace af;
 
@@ -154,10 +155,12 @@ TEST_CASE("fusion: slab compositing matches the CPU reference and respects mesh 
   CHECK(withAround != alone);  // the front half of the slab dims and tints the mesh
   CHECK(withAround[0] < alone[0]);
 
-  // Full image against the CPU compositor (mesh depths from the CPU rasterizer).
+  // Full image against the CPU compositor, point and pre-integrated classification.
+  for (bool preintegrated : {false, true}) {
   auto renderer = render::FusionRenderer::create(ctx, g.widthPx, g.heightPx).value();
   auto layer = tissueLayer(tissue, around);
   layer.cullTransparentSlices = false;  // the reference composites every slice plane
+  layer.preintegrated = preintegrated;
   REQUIRE(renderer->setSoftTissue(&layer).ok());
   FluoroBlendSettings blend;
   for (auto& r : blend.regions) r = {1.0, 0.0, false};
@@ -180,6 +183,9 @@ TEST_CASE("fusion: slab compositing matches the CPU reference and respects mesh 
   for (int k = int(std::floor((centreDepth + 60) / spacing)); k >= int(std::ceil((centreDepth - 60) / spacing)); --k)
     in.sliceDepthsMm.push_back(k * spacing);
   in.classify = [&](double v) { return layer.transferFunction.tableLookup(v); };
+  const render::PreintegrationTable table = render::PreintegrationTable::build(layer.transferFunction, spacing);
+  if (preintegrated)
+    in.classifySegment = [&](double f, double b, double ds) { return table.lookup(f, b, ds, layer.transferFunction); };
   in.pixelWorld = [&](int x, int y) { return geometry::pixelToDetectorPointWorld(g, Vec2(x, y)); };
   in.width = g.widthPx;
   in.height = g.heightPx;
@@ -197,12 +203,13 @@ TEST_CASE("fusion: slab compositing matches the CPU reference and respects mesh 
     }
     labelMismatch += (contributions[i] > 0) != (stencil[i] == uint8_t(FusionRegion::Slab));
   }
-  INFO("max " << maxError << " mean " << sumError / (4.0 * stencil.size()) << " label mismatches " << labelMismatch);
+  INFO((preintegrated ? "pre-integrated" : "point") << " max " << maxError << " mean " << sumError / (4.0 * stencil.size()) << " label mismatches " << labelMismatch);
   // Same planes and classification; differences: float vs double sample positions, 8-bit sampler
   // weights, half-float attachment (1e-3 relative) and rasterization at polygon edges.
   CHECK(maxError < 0.02);
   CHECK(sumError / (4.0 * stencil.size()) < 2e-3);
   CHECK(labelMismatch <= int(0.01 * stencil.size()));
+  }
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
 
