@@ -130,8 +130,16 @@ Status FusionRenderer::updateSoftTissue(const Slab& slab, const TransferFunction
 void FusionRenderer::Impl::updateVisibleBricks() {
   SoftTissueGpu& s = *soft;
   s.visibleBrickCorners.clear();
-  s.visibleVoxelMin = Vec3(std::numeric_limits<double>::infinity());
-  s.visibleVoxelMax = -s.visibleVoxelMin;
+  s.visibleHull.clear();
+  // A k-DOP hugs the head far better than a box: its diagonal faces cut the box's air corners,
+  // about a fifth of a face-on slice's area for an ellipsoid.
+  const Vec3 directions[9] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {1, -1, 0},
+                              {1, 0, 1}, {1, 0, -1}, {0, 1, 1}, {0, 1, -1}};
+  double dMin[9], dMax[9];
+  for (int d = 0; d < 9; ++d) {
+    dMin[d] = std::numeric_limits<double>::infinity();
+    dMax[d] = -dMin[d];
+  }
   const BrickRange& b = s.bricks;
   for (int64_t z = 0; z < b.bricks.z; ++z)
     for (int64_t y = 0; y < b.bricks.y; ++y)
@@ -141,12 +149,27 @@ void FusionRenderer::Impl::updateVisibleBricks() {
         const Vec3 lo = Vec3(double(x), double(y), double(z)) * double(b.brickSize) - 0.5;
         const Vec3 hi = glm::min(lo + double(b.brickSize) + 1.0,
                                  Vec3(double(s.dims.x), double(s.dims.y), double(s.dims.z)) - 0.5);
-        s.visibleVoxelMin = glm::min(s.visibleVoxelMin, lo);
-        s.visibleVoxelMax = glm::max(s.visibleVoxelMax, hi);
-        for (int c = 0; c < 8; ++c)
-          s.visibleBrickCorners.push_back(transformPoint(
-              s.fixedFromVoxel, {(c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z}));
+        for (int c = 0; c < 8; ++c) {
+          const Vec3 corner((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
+          s.visibleBrickCorners.push_back(transformPoint(s.fixedFromVoxel, corner));
+          for (int d = 0; d < 9; ++d) {
+            const double p = glm::dot(directions[d], corner);
+            dMin[d] = std::min(dMin[d], p);
+            dMax[d] = std::max(dMax[d], p);
+          }
+        }
       }
+  if (s.visibleBrickCorners.empty()) return;
+  // d . v <= max with v = M x + t (voxelFromFixed) is (M^T d) . x <= max - d . t; likewise -d.
+  const Mat4 voxelFromFixed = glm::inverse(s.fixedFromVoxel);
+  const Mat3 m(voxelFromFixed);
+  const Vec3 t(voxelFromFixed[3]);
+  for (int d = 0; d < 9; ++d) {
+    const Vec3 n = glm::transpose(m) * directions[d];
+    const double len = glm::length(n);
+    s.visibleHull.push_back({n / len, (dMax[d] - glm::dot(directions[d], t)) / len});
+    s.visibleHull.push_back({-n / len, (glm::dot(directions[d], t) - dMin[d]) / len});
+  }
 }
 
 SliceGeometry FusionRenderer::Impl::buildSlices(const geometry::CarmGeometry& g) const {
@@ -155,16 +178,10 @@ SliceGeometry FusionRenderer::Impl::buildSlices(const geometry::CarmGeometry& g)
   const std::vector<HalfSpace> slabPlanes = slabHalfSpaces(s.slab);
   region.insert(region.end(), slabPlanes.begin(), slabPlanes.end());
   if (s.cull) {
-    // Clip the slices to the box of the bricks the TF can see: the air around the head costs
-    // no fragments. The box is axis-aligned in the volume's voxel frame.
-    if (!(s.visibleVoxelMin.x <= s.visibleVoxelMax.x)) return {};
-    const Vec3 extent = s.visibleVoxelMax - s.visibleVoxelMin;
-    const Mat4 shift = glm::translate(Mat4(1.0), s.visibleVoxelMin + 0.5 * extent);
-    const Dims3 boxDims{1, 1, 1};
-    Mat4 boxFromUnit = shift * glm::scale(Mat4(1.0), extent);
-    // gridHalfSpaces takes a grid whose outer faces are [-0.5, n - 0.5]: a 1^3 grid mapped onto
-    // the box (unit coordinate u in [-0.5, 0.5] -> min + (u + 0.5) * extent).
-    for (const HalfSpace& h : gridHalfSpaces(boxDims, s.fixedFromVoxel * boxFromUnit)) region.push_back(h);
+    // Clip the slices to the hull of the bricks the TF can see: the air around the head costs
+    // no fragments.
+    if (s.visibleHull.empty()) return {};
+    region.insert(region.end(), s.visibleHull.begin(), s.visibleHull.end());
   }
   const Vec3 ray = -g.detectorNormalWorld;  // source towards detector
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;

@@ -50,7 +50,9 @@ struct SoftTissueGpu {
   vk::Image tfTable;
   BrickRange bricks;
   std::vector<Vec3> visibleBrickCorners;  // 8 fixed-world corners per brick visible under the TF
-  Vec3 visibleVoxelMin{0.0}, visibleVoxelMax{-1.0};  // voxel-space box of those bricks (empty: min > max)
+  // Fixed-world half-spaces of the 18-DOP (axes and face diagonals of the voxel frame) around
+  // those bricks; empty when no brick is visible.
+  std::vector<HalfSpace> visibleHull;
 };
 
 // Pipelines are created on first use, so an absent layer costs nothing.
