@@ -74,6 +74,8 @@ void FusionRenderer::Impl::recordLayers(VkCommandBuffer cmd, uint32_t sliceVerte
 
 void FusionRenderer::Impl::recordBlend(VkCommandBuffer cmd) {
   for (int r = 0; r < 3; ++r) {
+    if (regionScissor[r].extent.width == 0 || regionScissor[r].extent.height == 0) continue;  // no such pixel
+    vkCmdSetScissor(cmd, 0, 1, &regionScissor[r]);
     pipelines.blend[r].bind(cmd,
                             {vk::DescriptorRef::uniformBuffer(uniforms), vk::DescriptorRef::inputAttachment(targets.layer.view()),
                              vk::DescriptorRef::storageBuffer(raw), vk::DescriptorRef::storageBuffer(processed)},
@@ -115,6 +117,21 @@ Result<FusionFrame> FusionRenderer::render(const geometry::CarmGeometry& geometr
                                      vk::MemoryUse::Upload);
       if (bytes) std::memcpy(m.sliceVertices.mapped(), slices.trianglesMm.data(), bytes);
       sliceVertexCount = uint32_t(slices.trianglesMm.size());
+      std::vector<Vec3> corners(slices.trianglesMm.begin(), slices.trianglesMm.end());
+      m.regionScissor[size_t(FusionRegion::Slab)] = projectedScissor(geometry, corners.data(), corners.size());
+    }
+    if (renderLayers) {
+      m.regionScissor[size_t(FusionRegion::Background)] = {{0, 0}, {m.targets.width, m.targets.height}};
+      if (!m.soft) m.regionScissor[size_t(FusionRegion::Slab)] = {{0, 0}, {0, 0}};
+      if (m.mesh) {
+        Vec3 box[8];
+        for (int c = 0; c < 8; ++c)
+          box[c] = {(c & 1) ? m.mesh->boundsMaxMm.x : m.mesh->boundsMinMm.x, (c & 2) ? m.mesh->boundsMaxMm.y : m.mesh->boundsMinMm.y,
+                    (c & 4) ? m.mesh->boundsMaxMm.z : m.mesh->boundsMinMm.z};
+        m.regionScissor[size_t(FusionRegion::Vessel)] = projectedScissor(geometry, box, 8);
+      } else {
+        m.regionScissor[size_t(FusionRegion::Vessel)] = {{0, 0}, {0, 0}};
+      }
     }
     gpu::FusionUniforms u{};
     m.fillUniforms(geometry, blend, u);

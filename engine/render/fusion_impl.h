@@ -38,6 +38,9 @@ struct FusionRenderer::Impl {
   bool haveLayer = false;     // a layer image from an earlier frame is stored
   bool haveFrame = false;     // a fluoroscopy frame has been uploaded
   bool stateValid = false;    // the temporal filter has a history
+  // Screen rectangles of the vessel and slab regions of the stored layer: their blend draws
+  // rasterize only there (the background draw covers the framebuffer).
+  VkRect2D regionScissor[3]{};
 
   size_t pixelCount() const { return size_t(targets.width) * targets.height; }
   void updateVisibleBricks();

@@ -67,6 +67,7 @@ Status FusionRenderer::setMesh(const Mesh* mesh, const std::array<double, 3>& rg
                                        VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
     gpuMesh.indexCount = uint32_t(mesh->indices.size());
     gpuMesh.rgb = rgb;
+    meshBounds(*mesh, gpuMesh.boundsMinMm, gpuMesh.boundsMaxMm);
     gpuMesh.ambient = ambient;
     if (!impl_->pipelines.mesh.valid()) impl_->pipelines.mesh = createMeshPipeline(*impl_->ctx, impl_->targets.clearPass);
     impl_->mesh = std::move(gpuMesh);

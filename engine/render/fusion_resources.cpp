@@ -9,6 +9,9 @@
 #include "render/slice.vert.h"
 #include "shared/fluoro.h"
 #include "shared/fusion.h"
+#include <algorithm>
+#include <cmath>
+
 #include "vk/context.h"
 #include "vk/vk_check.h"
 
@@ -138,6 +141,25 @@ vk::Kernel createFluoroKernel(const vk::Context& ctx, int pass) {
   d.pushConstantBytes = sizeof(gpu::FluoroPush);
   d.specialization = {uint32_t(pass)};
   return vk::Kernel(ctx, d);
+}
+
+VkRect2D projectedScissor(const geometry::CarmGeometry& g, const Vec3* points, size_t count) {
+  const VkRect2D full{{0, 0}, {uint32_t(g.widthPx), uint32_t(g.heightPx)}};
+  if (count == 0) return {{0, 0}, {0, 0}};
+  double u0 = 1e30, v0 = 1e30, u1 = -1e30, v1 = -1e30;
+  for (size_t i = 0; i < count; ++i) {
+    const geometry::ProjectedPoint p = geometry::project(g, points[i]);
+    if (!p.inFront()) return full;
+    u0 = std::min(u0, p.pixel.x);
+    v0 = std::min(v0, p.pixel.y);
+    u1 = std::max(u1, p.pixel.x);
+    v1 = std::max(v1, p.pixel.y);
+  }
+  // Pixel (i, j) covers [i - 0.5, i + 0.5]; one more pixel of margin for rasterization rules.
+  const int x0 = std::clamp(int(std::floor(u0)) - 1, 0, g.widthPx), y0 = std::clamp(int(std::floor(v0)) - 1, 0, g.heightPx);
+  const int x1 = std::clamp(int(std::ceil(u1)) + 2, 0, g.widthPx), y1 = std::clamp(int(std::ceil(v1)) + 2, 0, g.heightPx);
+  if (x1 <= x0 || y1 <= y0) return {{0, 0}, {0, 0}};
+  return {{x0, y0}, {uint32_t(x1 - x0), uint32_t(y1 - y0)}};
 }
 
 vk::Image uploadTransferTable(const vk::Context& ctx, const std::vector<float>& rgba, uint32_t width, uint32_t height) {

@@ -4,6 +4,7 @@
 
 #include <optional>
 
+#include "geometry/carm_geometry.h"
 #include "render/slab_slices.h"
 #include "render/transfer_function.h"
 #include "vk/buffer.h"
@@ -35,7 +36,12 @@ struct MeshLayerGpu {
   uint32_t indexCount = 0;
   std::array<double, 3> rgb{};
   double ambient = 0.3;
+  Vec3 boundsMinMm{0.0}, boundsMaxMm{0.0};  // world AABB, for the vessel region's scissor
 };
+
+// Pixel rectangle covering the projection of world points (one pixel of margin), clamped to the
+// framebuffer; the whole framebuffer when a point lies at or behind the source.
+VkRect2D projectedScissor(const geometry::CarmGeometry& g, const Vec3* points, size_t count);
 
 struct SoftTissueGpu {
   vk::VolumeTexture texture;
