@@ -5,6 +5,7 @@ add_library(af_io STATIC
   raw_volume.cpp
   dicom_slice_header.cpp
   dicom_series.cpp
+  subprocess.cpp
   volume_reader.cpp
   image_io.cpp
   transform_json.cpp

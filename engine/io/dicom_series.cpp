@@ -6,22 +6,40 @@
 #include <gdcmTrace.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cmath>
 #include <cstdlib>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <new>
+#include <optional>
 #include <sstream>
 
 #include "core/log.h"
 #include "io/dicom_slice_header.h"
 #include "io/file_util.h"
+#include "io/subprocess.h"
 
 namespace af::io {
 
 namespace fs = std::filesystem;
 
 namespace {
+
+// Set while the parsing runs in the forked child: log lines and "now parsing file X" go to the
+// parent over the pipe (the child must not take the logger's lock, which another thread of the
+// parent may have held at fork time), so that an abort can name the file.
+ChildChannel* gChannel = nullptr;
+
+void note(const std::string& message) {
+  if (gChannel) gChannel->send('N', message);
+  else logInfo(message);
+}
+void parsing(const std::string& path) {
+  if (gChannel) gChannel->send('F', path);
+}
 
 Error seriesError(const std::string& folder, const std::string& problem) {
   return makeError(ErrorCode::InvalidFile, "'" + folder + "': " + problem);
@@ -44,6 +62,111 @@ Result<std::vector<std::string>> listFiles(const std::string& folder) {
   std::sort(files.begin(), files.end());
   return files;
 }
+
+// GDCM believes element lengths: an element claiming 700 MB in a 1 kB file makes it allocate
+// and zero 700 MB (in the child, but still seconds and memory for nothing). So before GDCM
+// sees a Part 10 file ("DICM" at offset 128), its elements are walked (little-endian transfer
+// syntaxes, explicit or implicit VR; sequences and items are entered, not skipped) up to Pixel
+// Data, and a defined length running past the end of the file is an error: the file is a
+// corrupt DICOM image, not something to skip. Pixel Data itself is checked by the slice header
+// code (with its own message) before any pixels are read. Anything this walk does not
+// understand (no preamble, big endian, deflate, garbage) is left to GDCM in the child.
+uint16_t rd16(const std::vector<uint8_t>& b, size_t at) { return uint16_t(b[at] | (b[at + 1] << 8)); }
+uint32_t rd32(const std::vector<uint8_t>& b, size_t at) {
+  return uint32_t(b[at]) | (uint32_t(b[at + 1]) << 8) | (uint32_t(b[at + 2]) << 16) | (uint32_t(b[at + 3]) << 24);
+}
+
+// What the walk saw of Pixel Data: its declared length and the bytes the file has after its
+// element header (found = false when the walk stopped before it or did not run).
+struct PixelDataClaim {
+  bool found = false;
+  uint64_t length = 0, remaining = 0;
+};
+
+bool walkElementLengths(const std::string& path, std::string& whyNot, PixelDataClaim* pixels) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return true;  // the readers report unreadable files themselves
+  std::fseek(f, 0, SEEK_END);
+  const long end = std::ftell(f);
+  std::fseek(f, 0, SEEK_SET);
+  if (end <= 0) {
+    std::fclose(f);
+    return true;
+  }
+  const uint64_t fileBytes = uint64_t(end);
+  std::vector<uint8_t> b(size_t(std::min<uint64_t>(fileBytes, uint64_t(16) << 20)));
+  b.resize(std::fread(b.data(), 1, b.size(), f));
+  std::fclose(f);
+  if (b.size() < 132 || std::memcmp(&b[128], "DICM", 4) != 0) return true;
+  size_t at = 132;
+  auto isUpper = [](uint8_t c) { return c >= 'A' && c <= 'Z'; };
+  // The VRs with a 2-byte length; every other VR, unknown ones included (as GDCM reads them),
+  // has 2 reserved bytes and a 4-byte length.
+  auto longForm = [](uint8_t a, uint8_t c) {
+    static const char* kShort[] = {"AE", "AS", "AT", "CS", "DA", "DS", "DT", "FL", "FD", "IS", "LO",
+                                   "LT", "PN", "SH", "SL", "SS", "ST", "TM", "UI", "UL", "US"};
+    for (const char* l : kShort)
+      if (a == uint8_t(l[0]) && c == uint8_t(l[1])) return false;
+    return true;
+  };
+  bool explicitVr = b.size() >= at + 6 && isUpper(b[at + 4]) && isUpper(b[at + 5]);
+  bool inMeta = true;
+  std::string transferSyntax;
+  while (at + 8 <= b.size()) {
+    const uint16_t group = rd16(b, at), element = rd16(b, at + 2);
+    if (inMeta && group != 0x0002) {
+      inMeta = false;
+      // Big endian or deflated data sets are not walked; implicit VR little endian is "1.2.840.10008.1.2".
+      if (transferSyntax.rfind("1.2.840.10008.1.2.2", 0) == 0 || transferSyntax.rfind("1.2.840.10008.1.2.1.99", 0) == 0)
+        return true;
+      if (!transferSyntax.empty()) explicitVr = transferSyntax != "1.2.840.10008.1.2";
+    }
+    if (group == 0xfffe) {  // item and delimiters: tag + 4-byte length, contents are elements
+      at += 8;
+      continue;
+    }
+    uint64_t length = 0;
+    size_t header = 8;
+    bool sequence = false;
+    if (explicitVr || inMeta) {
+      const uint8_t v0 = b[at + 4], v1 = b[at + 5];
+      if (!isUpper(v0) || !isUpper(v1)) return true;  // not what this walk understands
+      if (longForm(v0, v1)) {
+        if (at + 12 > b.size()) return true;
+        length = rd32(b, at + 8);
+        header = 12;
+      } else {
+        length = rd16(b, at + 6);
+      }
+      sequence = v0 == 'S' && v1 == 'Q';
+    } else {
+      length = rd32(b, at + 4);
+    }
+    if ((length == 0xffffffffu || sequence) && !(group == 0x7fe0 && element == 0x0010)) {  // walk inside it
+      at += header;
+      continue;
+    }
+    if (group == 0x7fe0 && element == 0x0010) {  // checked against Rows x Columns later
+      if (pixels) *pixels = {true, length, fileBytes - std::min<uint64_t>(fileBytes, at + header)};
+      return true;
+    }
+    if (uint64_t(at) + header + length > fileBytes) {
+      char tag[16];
+      std::snprintf(tag, sizeof tag, "(%04x,%04x)", group, element);
+      whyNot = "corrupt DICOM: element " + std::string(tag) + " claims " + std::to_string(length) + " bytes but the file has " +
+               std::to_string(fileBytes - at - header) + " left";
+      return false;
+    }
+    if (inMeta && group == 0x0002 && element == 0x0010) {
+      transferSyntax.assign(reinterpret_cast<const char*>(&b[at + header]), size_t(std::min<uint64_t>(length, b.size() - at - header)));
+      while (!transferSyntax.empty() && (transferSyntax.back() == '\0' || transferSyntax.back() == ' ')) transferSyntax.pop_back();
+    }
+    at += header + size_t(length);
+  }
+  return true;
+}
+
+bool elementLengthsFitFile(const std::string& path, std::string& whyNot) { return walkElementLengths(path, whyNot, nullptr); }
 
 // Checks that every slice agrees with the first on what makes them one grid.
 Status checkConsistent(const std::string& folder, const std::vector<SliceHeader>& slices) {
@@ -136,6 +259,18 @@ void storeSlice(const std::vector<char>& pixels, const SliceHeader& s, bool toPh
 }
 
 Result<std::vector<char>> readSlicePixels(const SliceHeader& s) {
+  parsing(s.path);
+  {
+    // Pixel Data that holds enough for Rows x Columns but claims far more than the file has:
+    // GDCM would allocate (and zero) the claimed length, up to 4 GB, before padding it.
+    std::string ignored;
+    PixelDataClaim claim;
+    walkElementLengths(s.path, ignored, &claim);
+    if (claim.found && claim.length != 0xffffffffu && claim.length > claim.remaining)
+      return makeError(ErrorCode::InvalidFile, "'" + s.path + "': Pixel Data claims " + std::to_string(claim.length) +
+                                                   " bytes but the file has " + std::to_string(claim.remaining) +
+                                                   " after its header (truncated or corrupt)");
+  }
   const uint64_t expected = uint64_t(s.rows) * uint64_t(s.columns) * uint64_t(s.bitsAllocated / 8);
   gdcm::ImageReader reader;
   reader.SetFileName(s.path.c_str());
@@ -186,7 +321,7 @@ Result<Volume> assemble(const std::string& folder, std::vector<SliceHeader> slic
   VoxelType type = first.bitsAllocated == 8 ? (widen8 ? VoxelType::Int16 : VoxelType::UInt8)
                                             : (first.pixelRepresentation ? VoxelType::Int16 : VoxelType::UInt16);
   if (!sameRescale) {
-    logInfo("'" + folder + "': rescale slope/intercept differ between slices; converting to float32 physical values");
+    note("'" + folder + "': rescale slope/intercept differ between slices; converting to float32 physical values");
     type = VoxelType::Float32;
   }
   const Dims3 dims{first.columns, first.rows, int64_t(slices.size())};
@@ -208,9 +343,11 @@ Result<Volume> readSeriesUnchecked(const std::string& folder, const std::string&
   std::vector<std::string> skipped;
   for (const std::string& path : files) {
     std::string whyNot;
+    parsing(path);
+    if (!elementLengthsFitFile(path, whyNot)) return makeError(ErrorCode::InvalidFile, "'" + path + "': " + whyNot);
     AF_ASSIGN(auto header, readSliceHeader(path, whyNot));
     if (!header) {
-      logInfo("DICOM series '" + folder + "': skipping '" + fileName(path) + "': " + whyNot);
+      note("DICOM series '" + folder + "': skipping '" + fileName(path) + "': " + whyNot);
       skipped.push_back(fileName(path) + " (" + whyNot + ")");
       continue;
     }
@@ -246,6 +383,9 @@ Result<Volume> guarded(const std::string& what, F&& body) {
   gdcm::Trace::SetDebug(false);
   try {
     return body();
+  } catch (const std::bad_alloc&) {
+    return makeError(ErrorCode::InvalidFile, "'" + what + "': DICOM parsing needed more memory than the files can hold "
+                                             "(a length field claims more than the file has?)");
   } catch (const std::exception& e) {
     return makeError(ErrorCode::InvalidFile, "'" + what + "': DICOM parsing failed: " + e.what());
   } catch (...) {
@@ -253,16 +393,187 @@ Result<Volume> guarded(const std::string& what, F&& body) {
   }
 }
 
+
+// --- Running the parse in a child process ---------------------------------------------------
+// Debian's GDCM keeps its assert()s: a malformed file can abort() deep inside it (for example
+// gdcmFileMetaInformation.cxx `is.good()`), killing the whole application. So the parse runs in
+// a forked child (io/subprocess.h) that sends back one of
+//   'F' path   the file it starts parsing (so that an abort can name it), any number
+//   'N' text   a log line, any number
+//   'E' int32 ErrorCode, message            the Result error, or
+//   'V' dims 3 x int64, type uint8, worldFromVoxel 16 doubles (column-major), slope, intercept
+//   'B' voxel bytes                          the volume (V then B)
+// and the parent checks every length and value against the engine's limits before it
+// allocates. The price: one fork per series read (page tables of the caller are copied; a few
+// ms even for a large process) and, briefly, the volume twice in memory (child and parent).
+
+constexpr uint64_t kMaxTextMessage = 1 << 20;
+constexpr uint64_t kVolumeHeaderBytes = 3 * 8 + 1 + 16 * 8 + 2 * 8;
+
+template <typename T>
+void put(std::string& out, const T& v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+template <typename T>
+T take(const char*& p) {
+  T v;
+  std::memcpy(&v, p, sizeof v);
+  p += sizeof v;
+  return v;
+}
+
+void sendResult(ChildChannel& channel, const Result<Volume>& result) {
+  if (!result.ok()) {
+    std::string payload;
+    put(payload, int32_t(result.error().code));
+    payload += result.error().message;
+    channel.send('E', payload);
+    return;
+  }
+  const Volume& v = result.value();
+  std::string header;
+  put(header, v.dims().x);
+  put(header, v.dims().y);
+  put(header, v.dims().z);
+  put(header, uint8_t(v.type()));
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) put(header, double(v.worldFromVoxel()[c][r]));
+  put(header, v.rescaleSlope());
+  put(header, v.rescaleIntercept());
+  if (channel.send('V', header)) channel.send('B', v.bytes().data(), v.bytes().size());
+}
+
+Error parserError(const std::string& what, const std::string& problem) {
+  return makeError(ErrorCode::InvalidFile, "'" + what + "': malformed DICOM: " + problem);
+}
+
+// Decodes the 'V' header and allocates the volume only after the dims pass validateDims and the
+// announced byte count matches them exactly.
+Result<Volume> receiveVolume(ChildProcess& child, const std::string& what, uint64_t headerBytes) {
+  if (headerBytes != kVolumeHeaderBytes) return parserError(what, "bad volume header from the parser process");
+  char buf[kVolumeHeaderBytes];
+  AF_TRY(child.readPayload(buf, headerBytes));
+  const char* p = buf;
+  Dims3 dims;
+  dims.x = take<int64_t>(p);
+  dims.y = take<int64_t>(p);
+  dims.z = take<int64_t>(p);
+  const uint8_t typeCode = take<uint8_t>(p);
+  Mat4 worldFromVoxel(1.0);
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) worldFromVoxel[c][r] = take<double>(p);
+  const double slope = take<double>(p);
+  const double intercept = take<double>(p);
+  AF_TRY(validateDims(dims, "'" + what + "'"));
+  if (typeCode > uint8_t(VoxelType::Float32)) return parserError(what, "bad voxel type from the parser process");
+  const VoxelType type = VoxelType(typeCode);
+  char tag = 0;
+  uint64_t bytes = 0;
+  AF_ASSIGN(const bool more, child.nextHeader(tag, bytes));
+  if (!more || tag != 'B' || bytes != uint64_t(dims.count()) * voxelTypeSize(type))
+    return parserError(what, "voxel data from the parser process does not match its dims");
+  auto created = Volume::create(dims, type, worldFromVoxel, slope, intercept);
+  if (!created.ok()) return created.error().withContext("'" + what + "'");
+  Volume volume = std::move(created).value();
+  AF_TRY(child.readPayload(volume.bytes().data(), bytes));
+  return volume;
+}
+
+std::string signalText(int sig) {
+  const char* name = ::strsignal(sig);
+  return std::to_string(sig) + (name ? std::string(", ") + name : std::string());
+}
+
+// The child's memory budget: the volume (at most the files' pixel bytes, twice when converted to
+// float32, and compressed slices decode to more than they take on disk) plus GDCM's own
+// working memory. 16 x the folder's bytes + 256 MiB covers lossless and typical lossy ratios.
+uint64_t childMemoryBudget(const std::string& folder) {
+  uint64_t bytes = 0;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    std::error_code e2;
+    if (entry.is_regular_file(e2)) bytes += entry.file_size(e2);
+  }
+  return (uint64_t(256) << 20) + 16 * bytes;
+}
+
+template <typename F>
+Result<Volume> isolated(const std::string& what, const std::string& folder, F&& body) {
+  auto started = ChildProcess::start(
+      [&](ChildChannel& channel) {
+        gChannel = &channel;
+        sendResult(channel, guarded(what, body));
+        gChannel = nullptr;
+      },
+      childMemoryBudget(folder));
+  if (!started.ok()) return started.error().withContext("'" + what + "'");
+  ChildProcess child = std::move(started).value();
+  std::string lastFile = what;
+  std::optional<Result<Volume>> answer;
+  std::optional<Error> protocolError;
+  while (!answer && !protocolError) {
+    char tag = 0;
+    uint64_t bytes = 0;
+    auto header = child.nextHeader(tag, bytes);
+    if (!header.ok()) {
+      protocolError = header.error();
+      break;
+    }
+    if (!header.value()) break;  // end of stream without an answer: the exit status says why
+    if (tag == 'V') {
+      auto volume = receiveVolume(child, what, bytes);
+      if (!volume.ok()) protocolError = volume.error();
+      else answer = std::move(volume);
+      break;
+    }
+    if ((tag != 'F' && tag != 'N' && tag != 'E') || bytes > kMaxTextMessage || (tag == 'E' && bytes < 4)) {
+      protocolError = parserError(what, "unexpected message from the parser process");
+      break;
+    }
+    std::string text(size_t(bytes), '\0');
+    if (auto s = child.readPayload(text.data(), bytes); !s.ok()) {
+      protocolError = s.error();
+      break;
+    }
+    if (tag == 'F') {
+      lastFile = text;
+    } else if (tag == 'N') {
+      logInfo(text);
+    } else {
+      int32_t code = 0;
+      std::memcpy(&code, text.data(), 4);
+      if (code < 0 || code > int32_t(ErrorCode::Cancelled)) code = int32_t(ErrorCode::InvalidFile);
+      answer = Result<Volume>(makeError(ErrorCode(code), text.substr(4)));
+    }
+  }
+  const ChildExit exit = child.finish(protocolError.has_value());
+  if (exit.timedOut)
+    return parserError(what, "parser stopped responding for " + std::to_string(kChildSilenceLimitMs / 1000) +
+                                 " s on '" + lastFile + "' and was stopped");
+  // A SIGKILL after a protocol error is our own; any other signal is the parser dying.
+  if (exit.signaled && !(protocolError && exit.signal == SIGKILL))
+    return parserError(what, "parser aborted (signal " + signalText(exit.signal) + ") on '" + lastFile + "'");
+  if (protocolError) return protocolError->message.find("'" + what + "'") == std::string::npos
+                                ? protocolError->withContext("'" + what + "'") : *protocolError;
+  if (!answer || exit.exitCode != 0)
+    return parserError(what, "parser process exited with status " + std::to_string(exit.exitCode) +
+                                 " without an answer on '" + lastFile + "'");
+  return std::move(*answer);
+}
+
 }  // namespace
 
 Result<Volume> readDicomSeries(const std::string& folder, const std::string& seriesUid) {
-  return guarded(folder, [&] { return readSeriesUnchecked(folder, seriesUid); });
+  return isolated(folder, folder, [&] { return readSeriesUnchecked(folder, seriesUid); });
 }
 
 Result<Volume> readDicomSeriesOfFile(const std::string& file) {
-  return guarded(file, [&]() -> Result<Volume> {
+  const fs::path parentFolder = fs::path(file).parent_path();
+  return isolated(file, parentFolder.empty() ? std::string(".") : parentFolder.string(), [&]() -> Result<Volume> {
     if (!isRegularFile(file)) return makeError(ErrorCode::IoError, "'" + file + "': file does not exist");
     std::string whyNot;
+    parsing(file);
+    if (!elementLengthsFitFile(file, whyNot)) return makeError(ErrorCode::InvalidFile, "'" + file + "': " + whyNot);
     AF_ASSIGN(auto header, readSliceHeader(file, whyNot));
     if (!header) return makeError(ErrorCode::InvalidFile, "'" + file + "': not a DICOM image (" + whyNot + ")");
     const fs::path parent = fs::path(file).parent_path();

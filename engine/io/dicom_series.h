@@ -23,6 +23,16 @@
 // Rescale slope/intercept come from the slices; if they differ between slices the volume is
 // converted to float32 physical values (slope 1, intercept 0), since one pair cannot describe it.
 // MONOCHROME1 is loaded as stored (not inverted); colour and multi-frame files are Unsupported.
+//
+// Isolation: Debian builds GDCM with assert() enabled, and some malformed files abort() inside
+// it (no exception to catch). So every call parses in a forked child process (io/subprocess.h)
+// that sends the volume or the error back over a pipe; the parent validates the sizes before it
+// allocates and turns a child killed by a signal into InvalidFile "malformed DICOM: parser
+// aborted (signal N, name) on '<file>'", naming the file the child was reading. A child silent
+// for 60 s is killed ("parser stopped responding"). There is deliberately no in-process
+// fallback: the engine targets Linux only, and an in-process path would bring the abort back
+// exactly where it matters. Costs: one fork per call (the caller's page tables are copied, a few
+// ms), and the volume is briefly in memory twice (child and parent).
 #pragma once
 
 #include <string>

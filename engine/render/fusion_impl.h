@@ -25,6 +25,9 @@ inline double since(std::chrono::steady_clock::time_point t0) {
 }  // namespace fusion_detail
 
 struct FusionRenderer::Impl {
+  // A frame whose fence wait failed may still be running: wait for it before any member (the
+  // layers below are declared after `commands`, so they would be destroyed first) is freed.
+  ~Impl() { commands.reset(); }
   const vk::Context* ctx = nullptr;
   FusionTargets targets;
   FusionPipelines pipelines;

@@ -68,11 +68,16 @@ ReusableCommands& ReusableCommands::operator=(ReusableCommands&& o) noexcept {
     ctx_ = std::exchange(o.ctx_, nullptr);
     cmd_ = std::exchange(o.cmd_, VK_NULL_HANDLE);
     fence_ = std::exchange(o.fence_, VK_NULL_HANDLE);
+    pending_ = std::exchange(o.pending_, false);
   }
   return *this;
 }
 
 VkCommandBuffer ReusableCommands::begin() {
+  if (pending_) {  // the last wait failed: the fence may still be in use
+    VK_CHECK(vkWaitForFences(ctx_->device(), 1, &fence_, VK_TRUE, UINT64_MAX));
+    pending_ = false;
+  }
   VK_CHECK(vkResetFences(ctx_->device(), 1, &fence_));
   VK_CHECK(vkResetCommandBuffer(cmd_, 0));
   VkCommandBufferBeginInfo info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
@@ -89,17 +94,20 @@ void ReusableCommands::submitAndWait() {
   submit.commandBufferInfoCount = 1;
   submit.pCommandBufferInfos = &cmdInfo;
   VK_CHECK(vkQueueSubmit2(ctx_->queue(), 1, &submit, fence_));
+  pending_ = true;
   VK_CHECK(vkWaitForFences(ctx_->device(), 1, &fence_, VK_TRUE, UINT64_MAX));
+  pending_ = false;
 }
 
 void ReusableCommands::reset() {
   if (!ctx_) return;
   if (fence_) {
-    // A submission that failed half-way may still run: wait before freeing (returns at once
-    // after a device loss).
-    vkWaitForFences(ctx_->device(), 1, &fence_, VK_TRUE, UINT64_MAX);
+    // A submission whose wait failed may still run: wait before freeing (returns at once
+    // after a device loss). Never wait on a fence nothing was submitted with.
+    if (pending_) vkWaitForFences(ctx_->device(), 1, &fence_, VK_TRUE, UINT64_MAX);
     vkDestroyFence(ctx_->device(), fence_, nullptr);
   }
+  pending_ = false;
   if (cmd_) vkFreeCommandBuffers(ctx_->device(), ctx_->commandPool(), 1, &cmd_);
   fence_ = VK_NULL_HANDLE;
   cmd_ = VK_NULL_HANDLE;

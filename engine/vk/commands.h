@@ -52,6 +52,9 @@ class ReusableCommands {
   const Context* ctx_ = nullptr;
   VkCommandBuffer cmd_ = VK_NULL_HANDLE;
   VkFence fence_ = VK_NULL_HANDLE;
+  // A submission was made and not yet waited on. Only then may reset() wait on the fence: an
+  // unsubmitted fence (never used, or a failed vkQueueSubmit2) would block forever.
+  bool pending_ = false;
 };
 
 void imageBarrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout oldLayout,

@@ -42,4 +42,10 @@ VkResult applyInjectedFault(VkResult real) {
   return real;
 }
 
+VkResult takeInjectedFault() {
+  if (gFaultCountdown.load(std::memory_order_relaxed) <= 0) return VK_SUCCESS;
+  if (gFaultCountdown.fetch_sub(1) == 1) return gFaultResult.load();
+  return VK_SUCCESS;
+}
+
 }  // namespace af::vk

@@ -24,11 +24,16 @@ class VulkanError : public std::runtime_error {
 // with the given VkResult instead of the real one (0 = disarmed).
 void injectFaultAfter(int callsFromNow, VkResult result);
 VkResult applyInjectedFault(VkResult real);
+// The same countdown, taken before the call: returns the injected result when the fault is due
+// (VK_CHECK then skips the real call, so an injected failure creates nothing, as a real one
+// would not; wrapping an already-made call would leak the object it created), else VK_SUCCESS.
+VkResult takeInjectedFault();
 
 }  // namespace af::vk
 
 #define VK_CHECK(expr)                                                              \
   do {                                                                              \
-    const VkResult afVkResult_ = ::af::vk::applyInjectedFault(expr);                \
+    VkResult afVkResult_ = ::af::vk::takeInjectedFault();                          \
+    if (afVkResult_ == VK_SUCCESS) afVkResult_ = (expr);                            \
     if (afVkResult_ < 0) throw ::af::vk::VulkanError(afVkResult_, #expr, __FILE__, __LINE__); \
   } while (0)

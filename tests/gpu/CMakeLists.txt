@@ -12,3 +12,4 @@ target_link_libraries(test_gpu PRIVATE Catch2::Catch2 af_test_main af_render af_
 af_add_catch_test(gpu test_gpu)
 add_subdirectory(fluoro)
 add_subdirectory(registration)
+add_subdirectory(stress)

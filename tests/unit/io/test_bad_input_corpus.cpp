@@ -20,6 +20,22 @@ namespace {
 
 std::string badDir() { return test::testDataDir() + "/bad"; }
 
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitizerBuild = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+constexpr bool kSanitizerBuild = true;
+#else
+constexpr bool kSanitizerBuild = false;
+#endif
+#else
+constexpr bool kSanitizerBuild = false;
+#endif
+
+bool needsAddressSpaceCap(const std::string& name) {
+  return name == "dicom_gdcm_huge_allocation" || name == "dicom_gdcm_large_allocation";
+}
+
 // Entry name -> a fragment its error message must contain.
 const std::map<std::string, std::string>& expectedMessages() {
   static const std::map<std::string, std::string> m = {
@@ -112,6 +128,22 @@ const std::map<std::string, std::string>& expectedMessages() {
       {"dicom_non_dicom_only", "no DICOM image files (3 files skipped"},
       {"dicom_single_file_truncated", "IM1.dcm': file has 68 bytes of pixel data, fewer than the 128"},
       {"not_dicom.dcm", "not a DICOM image"},
+      // GDCM assert()s (Debian keeps them): the parse runs in a child process, whose abort is
+      // reported with the file it was reading.
+      {"dicom_gdcm_abort_meta_element", "IM1.dcm': corrupt DICOM: element (0002,0002) claims 775040561 bytes but the file has 664 left"},
+      // meta_element and meta_compat are now refused before GDCM sees them (an element runs
+      // past the end of the file); the explicit_prevalue pair still aborts GDCM in the child.
+      {"dicom_gdcm_abort_meta_compat", "IM1.dcm': corrupt DICOM: element (0028,0100) claims 2 bytes but the file has 1 left"},
+      {"dicom_gdcm_abort_explicit_prevalue_104", "malformed DICOM: parser aborted (signal 6"},
+      {"dicom_gdcm_abort_explicit_prevalue_144", "malformed DICOM: parser aborted (signal 6"},
+      // Found by fuzz_dicom: GDCM allocated and zeroed the 775 MB this 834-byte file claims.
+      {"dicom_element_length_past_eof", "corrupt DICOM: element (0002,0002) claims 775040561 bytes"},
+      // Found by fuzz_dicom: GDCM misreads a zeroed tail as a 1.28 GB element; the child's
+      // address-space cap turns the allocation into a quick failure (GDCM: "not a DICOM file").
+      {"dicom_gdcm_huge_allocation", "no DICOM image files (1 files skipped: IM1.dcm (not a DICOM file))"},
+      {"dicom_gdcm_large_allocation", "no DICOM image files (1 files skipped: IM1.dcm (not a DICOM file))"},
+      // Found by a mutation run: enough pixels for 8 x 8, but Pixel Data claims 3.7 GB.
+      {"dicom_pixel_data_length_past_eof", "IM1.dcm': Pixel Data claims 3724542080 bytes but the file has 128"},
   };
   return m;
 }
@@ -144,7 +176,9 @@ TEST_CASE("every bad-corpus entry is refused with a message naming it, quickly, 
     CHECK_FALSE(message.empty());
     CHECK_THAT(message, Catch::Contains(path));
     // Every entry is tiny: anything slow or large means a header's claim was believed.
-    CHECK(ms < 1000.0);
+    // (Two entries are fast only through the DICOM child's RLIMIT_AS cap, which sanitizer
+    // builds cannot use: there GDCM really zeroes the hundreds of MB it was told about.)
+    if (!(kSanitizerBuild && needsAddressSpaceCap(name))) CHECK(ms < 1000.0);
     CHECK(test::largestAllocation() < (size_t(16) << 20));
     auto expected = expectedMessages().find(name);
     CHECK(expected != expectedMessages().end());  // a new entry needs an expectation (and README line)

@@ -1,0 +1,20 @@
+# libFuzzer targets, one per reader (AF_FUZZ=ON, clang only; see tools/fuzz.sh). The engine
+# libraries are compiled with -fsanitize=fuzzer-no-link,address,undefined by the top-level
+# AF_FUZZ block; each target links the fuzzer runtime.
+set(AF_FUZZ_TARGETS nifti dicom raw scene calibration pose transform frames ply)
+add_custom_target(af_fuzz_all)
+foreach(name ${AF_FUZZ_TARGETS})
+  add_executable(fuzz_${name} fuzz_${name}.cpp)
+  target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR}/engine ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  add_dependencies(af_fuzz_all fuzz_${name})
+endforeach()
+target_link_libraries(fuzz_nifti PRIVATE af_io)
+target_link_libraries(fuzz_dicom PRIVATE af_io)
+target_link_libraries(fuzz_raw PRIVATE af_io)
+target_link_libraries(fuzz_transform PRIVATE af_io)
+target_link_libraries(fuzz_frames PRIVATE af_io)
+target_link_libraries(fuzz_ply PRIVATE af_io)
+target_link_libraries(fuzz_calibration PRIVATE af_geometry)
+target_link_libraries(fuzz_pose PRIVATE af_geometry)
+target_link_libraries(fuzz_scene PRIVATE af_scene)
