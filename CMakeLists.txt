@@ -10,7 +10,6 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(AF_BUILD_TESTS "Build the test suites" ON)
-option(AF_BUILD_VIEWER "Build the GLFW viewer" ON)
 option(AF_FUZZ "libFuzzer build (clang): engine compiled with fuzzer-no-link,address,undefined; build target af_fuzz_all (tools/fuzz.sh)" OFF)
 set(AF_SANITIZER "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or 'thread' (TSan)")
 
@@ -58,18 +57,13 @@ endif()
 
 include(cmake/Shaders.cmake)
 
-# Modules, in dependency order: core <- io, vk <- geometry, registration, segmentation <- render,
-# scene <- apps.
-set(AF_DEV_SKIP "" CACHE STRING "temporary: modules left out")
+# Modules, in dependency order: core <- io, vk <- geometry, sim, registration, segmentation
+# <- render <- fluoro, scene <- apps.
 foreach(module core io vk geometry sim registration segmentation render fluoro scene)
-  if(NOT module IN_LIST AF_DEV_SKIP)
-    add_subdirectory(engine/${module})
-  endif()
+  add_subdirectory(engine/${module})
 endforeach()
-if(NOT "apps" IN_LIST AF_DEV_SKIP)
-  add_subdirectory(apps)
-  add_subdirectory(tools/bench)
-endif()
+add_subdirectory(apps)
+add_subdirectory(tools/bench)
 
 if(AF_BUILD_TESTS)
   enable_testing()

@@ -23,7 +23,7 @@ endfunction()
 
 add_subdirectory(unit/core)
 foreach(module io sim geometry segmentation fluoro registration scene stress)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${module}/CMakeLists.txt AND NOT module IN_LIST AF_DEV_SKIP)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${module}/CMakeLists.txt)
     add_subdirectory(unit/${module})
   endif()
 endforeach()
