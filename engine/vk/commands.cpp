@@ -7,46 +7,6 @@
 
 namespace af::vk {
 
-OneShot::OneShot(const Context& ctx) : ctx_(ctx) {
-  VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-  alloc.commandPool = ctx.commandPool();
-  alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  alloc.commandBufferCount = 1;
-  VK_CHECK(vkAllocateCommandBuffers(ctx.device(), &alloc, &cmd_));
-  VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-  try {
-    VK_CHECK(vkCreateFence(ctx.device(), &fenceInfo, nullptr, &fence_));
-    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    VK_CHECK(vkBeginCommandBuffer(cmd_, &begin));
-  } catch (...) {
-    if (fence_) vkDestroyFence(ctx.device(), fence_, nullptr);
-    vkFreeCommandBuffers(ctx.device(), ctx.commandPool(), 1, &cmd_);
-    throw;
-  }
-}
-
-OneShot::~OneShot() {
-  // A submitted buffer is only freed after its fence signalled; if the wait threw (device
-  // lost), the device is unusable anyway and the fence wait below returns at once.
-  if (submitted_) vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE, UINT64_MAX);
-  vkDestroyFence(ctx_.device(), fence_, nullptr);
-  vkFreeCommandBuffers(ctx_.device(), ctx_.commandPool(), 1, &cmd_);
-}
-
-void OneShot::submitAndWait() {
-  VK_CHECK(vkEndCommandBuffer(cmd_));
-  VkCommandBufferSubmitInfo cmdInfo{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
-  cmdInfo.commandBuffer = cmd_;
-  VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
-  submit.commandBufferInfoCount = 1;
-  submit.pCommandBufferInfos = &cmdInfo;
-  VK_CHECK(vkQueueSubmit2(ctx_.queue(), 1, &submit, fence_));
-  submitted_ = true;
-  VK_CHECK(vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE, UINT64_MAX));
-  submitted_ = false;
-}
-
 ReusableCommands::ReusableCommands(const Context& ctx) : ctx_(&ctx) {
   VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
   alloc.commandPool = ctx.commandPool();

@@ -14,24 +14,6 @@ namespace af::vk {
 
 class Context;
 
-// Records into a fresh primary command buffer; submitAndWait() submits it with a fence and
-// waits on that fence (not on the device), then the command buffer is freed.
-class OneShot {
- public:
-  explicit OneShot(const Context& ctx);
-  ~OneShot();
-  OneShot(const OneShot&) = delete;
-  OneShot& operator=(const OneShot&) = delete;
-  VkCommandBuffer cmd() const { return cmd_; }
-  void submitAndWait();
-
- private:
-  const Context& ctx_;
-  VkCommandBuffer cmd_ = VK_NULL_HANDLE;
-  VkFence fence_ = VK_NULL_HANDLE;
-  bool submitted_ = false;
-};
-
 // One primary command buffer and fence kept for a renderer's frames: begin() waits for nothing
 // (the previous submission was waited on), resets both and starts recording; submitAndWait()
 // submits and waits on the fence. Saves the allocation of a buffer and a fence per frame.
@@ -55,6 +37,19 @@ class ReusableCommands {
   // A submission was made and not yet waited on. Only then may reset() wait on the fence: an
   // unsubmitted fence (never used, or a failed vkQueueSubmit2) would block forever.
   bool pending_ = false;
+};
+
+// Records into a fresh primary command buffer; submitAndWait() submits it with a fence and
+// waits on that fence (not on the device), then the command buffer is freed.
+class OneShot {
+ public:
+  explicit OneShot(const Context& ctx) : commands_(ctx), cmd_(commands_.begin()) {}
+  VkCommandBuffer cmd() const { return cmd_; }
+  void submitAndWait() { commands_.submitAndWait(); }
+
+ private:
+  ReusableCommands commands_;
+  VkCommandBuffer cmd_;
 };
 
 void imageBarrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout oldLayout,
