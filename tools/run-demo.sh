@@ -4,5 +4,5 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${1:-$root/demo-out}
-"$root/tools/build.sh"
+"$root/tools/build.sh" >&2  # keep stdout for the demo's JSON
 "$root/build/apps/angiofuse" demo --out "$out" --size "${ANGIOFUSE_DEMO_SIZE:-seed}"
