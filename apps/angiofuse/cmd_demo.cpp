@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "core/timing.h"
 #include "apps/angiofuse/commands.h"
 #include "apps/angiofuse/json_output.h"
 #include "apps/session/phantom_session.h"
@@ -32,10 +33,6 @@ struct DemoArgs {
   int frames = 0;  // 0: 30 for seed size, 12 for small
 };
 
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
 // Runs named stages, recording wall time per stage.
 class StageTimer {
  public:
@@ -45,10 +42,10 @@ class StageTimer {
     logInfo("demo: " + name);
     if constexpr (std::is_void_v<decltype(f())>) {
       f();
-      stages_[name + "_ms"] = msSince(start);
+      stages_[name + "_ms"] = millisecondsSince(start);
     } else {
       auto r = f();
-      stages_[name + "_ms"] = msSince(start);
+      stages_[name + "_ms"] = millisecondsSince(start);
       return r;
     }
   }
@@ -75,15 +72,6 @@ nlohmann::json writeMips(const vk::Context& ctx, const Volume& angio, int imageS
                     {"width", imageSize}, {"height", imageSize}, {"step_mm", stepMm}});
   }
   return mips;
-}
-
-void writeRegionMasks(const std::vector<uint8_t>& stencil, int w, int h, const std::string& dir) {
-  const char* names[3] = {"region_background.png", "region_vessel.png", "region_slab.png"};
-  for (int r = 0; r < 3; ++r) {
-    Image mask(w, h);
-    for (size_t i = 0; i < stencil.size(); ++i) mask.pixels[i] = stencil[i] == r ? 1.0f : 0.0f;
-    check(io::writePng(mask, dir + names[r], {0.0, 1.0}));
-  }
 }
 
 }  // namespace
@@ -149,7 +137,7 @@ void registerDemoCommand(CLI::App& app) {
       // stands, only the fluoroscopy blend runs and the recursive filter accumulates.
       const bool moving = i < so.sweepFrames;
       const render::FusionFrame fused = unwrap(fusion->render(sim.geometry, &sim.frame.image, blend, moving, moving));
-      const double fuseMs = msSince(t0);
+      const double fuseMs = millisecondsSince(t0);
       char name[64];
       std::snprintf(name, sizeof(name), "fused/frame_%03d.png", i);
       check(io::writePng(fused.rgb, dir + name, {0.0, 1.0}));
@@ -177,7 +165,7 @@ void registerDemoCommand(CLI::App& app) {
       sc.fluoro = scene::FluoroLayer{"fluoro_frame_000.png", 15.0};
       check(scene::saveScene(sc, dir + "scene.json"));
     });
-    result["fused_run"] = {{"frames", frames}, {"wall_ms", msSince(runStart)}, {"per_frame", frameTimes}};
+    result["fused_run"] = {{"frames", frames}, {"wall_ms", millisecondsSince(runStart)}, {"per_frame", frameTimes}};
     result["timing"] = timer.json();
     writeJsonFile(result, dir + "timing.json");
     printResult(result);

@@ -15,16 +15,6 @@ struct RenderArgs {
   std::string scene, out, masks;
 };
 
-// The three stencil regions as 8-bit masks (255 inside).
-void writeRegionMasks(const std::vector<uint8_t>& stencil, int w, int h, const std::string& dir) {
-  ensureDirectory(dir);
-  const char* names[3] = {"region_background.png", "region_vessel.png", "region_slab.png"};
-  for (int r = 0; r < 3; ++r) {
-    Image mask(w, h);
-    for (size_t i = 0; i < stencil.size(); ++i) mask.pixels[i] = stencil[i] == r ? 1.0f : 0.0f;
-    check(io::writePng(mask, (std::filesystem::path(dir) / names[r]).string(), {0.0, 1.0}));
-  }
-}
 }  // namespace
 
 void registerRenderCommand(CLI::App& app) {

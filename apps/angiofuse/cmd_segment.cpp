@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 
+#include "core/timing.h"
 #include "apps/angiofuse/commands.h"
 #include "apps/angiofuse/json_output.h"
 #include "core/mesh_topology.h"
@@ -29,7 +30,6 @@ struct SegmentArgs {
 };
 
 using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 void runSegment(const SegmentArgs& a) {
   const auto start = Clock::now();
@@ -45,7 +45,7 @@ void runSegment(const SegmentArgs& a) {
 
   auto t = Clock::now();
   const Volume volume = unwrap(io::readVolume(a.in));
-  const double readMs = msSince(t);
+  const double readMs = millisecondsSince(t);
   auto segmented = seg::segmentVessels(volume, o);
   if (!segmented.ok()) throw CommandError("segmenting '" + a.in + "': " + segmented.error().message);
   const seg::VesselSegmentation& s = segmented.value();
@@ -53,10 +53,10 @@ void runSegment(const SegmentArgs& a) {
   t = Clock::now();
   check(io::writeMesh(s.mesh, a.out, format));
   if (!a.labels.empty()) check(io::writeVolume(s.hysteresis.labels, a.labels));
-  const double writeMs = msSince(t);
+  const double writeMs = millisecondsSince(t);
   t = Clock::now();
   const MeshTopology topo = analyzeTopology(s.mesh);
-  const double topologyMs = msSince(t);
+  const double topologyMs = millisecondsSince(t);
 
   nlohmann::json r;
   r["in"] = a.in;
@@ -95,7 +95,7 @@ void runSegment(const SegmentArgs& a) {
   r["read_ms"] = readMs;
   r["write_ms"] = writeMs;
   r["topology_ms"] = topologyMs;
-  r["wall_ms"] = msSince(start);
+  r["wall_ms"] = millisecondsSince(start);
   printResult(r);
 }
 

@@ -44,4 +44,14 @@ void ensureDirectory(const std::string& path) {
     throw CommandError("cannot create output folder '" + path + "'");
 }
 
+void writeRegionMasks(const std::vector<uint8_t>& stencil, int width, int height, const std::string& dir) {
+  ensureDirectory(dir);
+  const char* names[3] = {"region_background.png", "region_vessel.png", "region_slab.png"};
+  for (int r = 0; r < 3; ++r) {
+    Image mask(width, height);
+    for (size_t i = 0; i < stencil.size(); ++i) mask.pixels[i] = stencil[i] == r ? 1.0f : 0.0f;
+    check(io::writePng(mask, (std::filesystem::path(dir) / names[r]).string(), {0.0, 1.0}));
+  }
+}
+
 }  // namespace af::app

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/math.h"
 
@@ -16,5 +18,8 @@ void printResult(const nlohmann::json& result);
 void writeJsonFile(const nlohmann::json& doc, const std::string& path);
 // Creates a folder (and parents) for outputs or throws CommandError naming it.
 void ensureDirectory(const std::string& path);
+// The fused frame's three stencil regions as 8-bit masks (255 inside) in dir:
+// region_background.png, region_vessel.png, region_slab.png.
+void writeRegionMasks(const std::vector<uint8_t>& stencil, int width, int height, const std::string& dir);
 
 }  // namespace af::app

@@ -1,3 +1,4 @@
+#include "core/timing.h"
 #include "apps/session/phantom_session.h"
 
 #include <chrono>
@@ -11,9 +12,6 @@
 namespace af::app {
 
 namespace {
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 }  // namespace
 
 Mat4 sessionMovingFromFixed() {
@@ -36,7 +34,7 @@ Result<std::unique_ptr<PhantomSession>> buildPhantomSession(const vk::Context& c
   angio.kind = sim::PhantomKind::Angio;
   angio.size = o.gridSize;
   AF_ASSIGN(s->angio, sim::generatePhantom(angio));
-  s->timingsMs["phantom_angio"] = msSince(t0);
+  s->timingsMs["phantom_angio"] = millisecondsSince(t0);
 
   t0 = std::chrono::steady_clock::now();
   sim::PhantomOptions ct = angio;
@@ -45,7 +43,7 @@ Result<std::unique_ptr<PhantomSession>> buildPhantomSession(const vk::Context& c
   AF_ASSIGN(s->ct, sim::generatePhantom(ct));
   s->ctInFixedWorld = s->ct.volume;
   s->ctInFixedWorld.setWorldFromVoxel(s->ct.fixedFromVoxel);
-  s->timingsMs["phantom_ct"] = msSince(t0);
+  s->timingsMs["phantom_ct"] = millisecondsSince(t0);
 
   s->movingFromFixed = s->trueMovingFromFixed;
   if (o.registerVolumes) {
@@ -57,7 +55,7 @@ Result<std::unique_ptr<PhantomSession>> buildPhantomSession(const vk::Context& c
     s->movingFromFixed = r.movingFromFixed;
     s->registration = {{"converged", r.converged}, {"evaluations", r.evaluations}, {"seconds", r.seconds},
                        {"value", r.value}, {"mean_tre_mm", tre.meanMm}, {"max_tre_mm", tre.maxMm}};
-    s->timingsMs["registration"] = msSince(t0);
+    s->timingsMs["registration"] = millisecondsSince(t0);
     if (!r.converged) logWarn("registration did not converge; the fused slab may be misplaced");
   }
 
@@ -75,7 +73,7 @@ Result<std::unique_ptr<PhantomSession>> buildPhantomSession(const vk::Context& c
     AF_TRY(seg::decimateToBudget(s->previewMesh, d));
     computeVertexNormals(s->previewMesh);
   }
-  s->timingsMs["preview_mesh"] = msSince(t0);
+  s->timingsMs["preview_mesh"] = millisecondsSince(t0);
 
   geometry::CarmPose& pose = s->pose;
   pose.primaryDeg = 20.0;
@@ -98,7 +96,7 @@ Result<std::unique_ptr<PhantomSession>> buildPhantomSession(const vk::Context& c
   const fluoro::PoseAtFrame sweep = fluoro::primarySweep(pose, o.sweepDeg, sweepFrames);
   const fluoro::PoseAtFrame poses = [sweep, sweepFrames](int i) { return sweep(std::min(i, sweepFrames - 1)); };
   AF_ASSIGN(s->fluoro, fluoro::FluoroSimulator::create(ctx, s->ctInFixedWorld, std::move(path), poses, std::nullopt, fo));
-  s->timingsMs["fluoro_setup"] = msSince(t0);
+  s->timingsMs["fluoro_setup"] = millisecondsSince(t0);
   return s;
 }
 

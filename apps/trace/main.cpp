@@ -10,6 +10,7 @@
 #include <fstream>
 #include <string>
 
+#include "core/timing.h"
 #include "apps/session/phantom_session.h"
 #include "apps/trace/trace_report.h"
 #include "core/image_resample.h"
@@ -39,10 +40,6 @@ double residentMiB() {
   while (std::getline(status, line))
     if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
   return -1.0;
-}
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 geometry::CarmGeometry geometryFor(const geometry::CarmPose& pose, int factor) {
@@ -122,7 +119,7 @@ int run(const TraceArgs& a) {
   for (int i = 0; i < a.framesPerPhase; ++i, ++frameIndex) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto f = unwrapFrame(full->render(still, &fluoroFrames[size_t(frameIndex) % fluoroFrames.size()], blend, true));
-    trace::FrameRecord r{frameIndex, "still", "still", msSince(t0)};
+    trace::FrameRecord r{frameIndex, "still", "still", millisecondsSince(t0)};
     fill(r, f);
     records.push_back(r);
   }
@@ -130,7 +127,7 @@ int run(const TraceArgs& a) {
   for (int i = 0; i < a.framesPerPhase; ++i, ++frameIndex) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto f = unwrapFrame(full->render(still, &fluoroFrames[size_t(frameIndex) % fluoroFrames.size()], blend, false));
-    trace::FrameRecord r{frameIndex, "fluoro_only", "fluoro_only", msSince(t0)};
+    trace::FrameRecord r{frameIndex, "fluoro_only", "fluoro_only", millisecondsSince(t0)};
     fill(r, f);
     records.push_back(r);
   }
@@ -148,7 +145,7 @@ int run(const TraceArgs& a) {
       const Image& fluoro = fluoroFrames[size_t(frameIndex) % fluoroFrames.size()];
       const auto t0 = std::chrono::steady_clock::now();
       const auto f = unwrapFrame(renderReduced(*reduced, moving, a.movingFactor, fluoro, blend, a.width, a.height));
-      trace::FrameRecord r{frameIndex, phase == 0 ? "carm_moving" : "slab_moving", "moving", msSince(t0)};
+      trace::FrameRecord r{frameIndex, phase == 0 ? "carm_moving" : "slab_moving", "moving", millisecondsSince(t0)};
       fill(r, f);
       if (i % 10 == 0) {  // the reference full frame, not part of the timing
         const auto ref = unwrapFrame(full->render(geometryFor(moving, 1), &fluoro, blend, true, true));
@@ -173,7 +170,7 @@ int run(const TraceArgs& a) {
       const auto t0 = std::chrono::steady_clock::now();
       frame = factor == 1 ? unwrapFrame(full->render(still, &fluoroFrames[0], blend, true, true))
                           : unwrapFrame(renderReduced(*renderer, pose, factor, fluoroFrames[0], blend, a.width, a.height));
-      times.push_back(msSince(t0));
+      times.push_back(millisecondsSince(t0));
     }
     quality.push_back({"1/" + std::to_string(factor) + (factor == 1 ? "" : " preview"), trace::percentiles(times).p50,
                        compareImages(frame.rgb, reference.rgb).meanAbs});
@@ -199,7 +196,7 @@ int run(const TraceArgs& a) {
       for (int k = 0; k < 3; ++k) {
         const auto t0 = std::chrono::steady_clock::now();
         frame = unwrapFrame((*r)->render(still, &fluoroFrames[0], blend, true, true));
-        times.push_back(msSince(t0));
+        times.push_back(millisecondsSince(t0));
       }
       frames.push_back({spv, frame});
       slabQuality.push_back({std::to_string(spv).substr(0, 3) + (preintegrated ? " spv pre-int" : " spv"),

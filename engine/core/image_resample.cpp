@@ -40,6 +40,15 @@ Image upsampleBilinear(const Image& in, int w, int h) {
   return out;
 }
 
+Image luminance(const Image& image) {
+  if (image.channels == 1) return image;
+  Image grey(image.width, image.height);
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x)
+      grey.at(x, y) = 0.299f * image.at(x, y, 0) + 0.587f * image.at(x, y, 1) + 0.114f * image.at(x, y, 2);
+  return grey;
+}
+
 ImageDifference compareImages(const Image& a, const Image& b) {
   ImageDifference d;
   const size_t n = std::min(a.pixels.size(), b.pixels.size());

@@ -11,6 +11,9 @@ Image downsampleBox(const Image& image, int factor);
 // Bilinear interpolation to width x height, pixel centres aligned (clamp to edge).
 Image upsampleBilinear(const Image& image, int width, int height);
 
+// One-channel luma (Rec. 601 weights) of a colour image; a one-channel image is returned as is.
+Image luminance(const Image& image);
+
 struct ImageDifference {
   double meanAbs = 0.0, rms = 0.0, maxAbs = 0.0;
   double psnrDb = 0.0;  // for values in [0, 1]

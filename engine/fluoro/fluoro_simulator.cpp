@@ -1,3 +1,4 @@
+#include "core/timing.h"
 #include "fluoro/fluoro_simulator.h"
 
 #include <chrono>
@@ -9,10 +10,6 @@
 namespace af::fluoro {
 
 namespace {
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 double wrapDeg(double a) {
   a = std::remainder(a, 360.0);  // [-180, 180]
@@ -128,7 +125,7 @@ Result<SimulatedFrame> FluoroSimulator::simulate(int frameIndex) const {
   out.frame.image = displayFromCounts(out.counts, options_.photonsPerPixel, window_);
   out.frame.index = frameIndex;
   out.frame.timeSeconds = double(frameIndex) / options_.framesPerSecond;
-  out.frameMs = msSince(t0);
+  out.frameMs = millisecondsSince(t0);
   return out;
 }
 

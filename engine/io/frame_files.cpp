@@ -1,3 +1,4 @@
+#include "core/image_resample.h"
 #include "io/frame_files.h"
 
 #include <algorithm>
@@ -59,15 +60,6 @@ bool naturalLess(const std::string& a, const std::string& b) {
   return a.size() - i < b.size() - j;
 }
 
-Image toGrey(const Image& image) {
-  if (image.channels == 1) return image;
-  Image grey(image.width, image.height);
-  for (int y = 0; y < image.height; ++y)
-    for (int x = 0; x < image.width; ++x)
-      grey.at(x, y) = 0.299f * image.at(x, y, 0) + 0.587f * image.at(x, y, 1) + 0.114f * image.at(x, y, 2);
-  return grey;
-}
-
 std::string sizeText(int w, int h) { return std::to_string(w) + " x " + std::to_string(h); }
 
 class ImageSequenceSource final : public FrameSource {
@@ -89,7 +81,7 @@ class ImageSequenceSource final : public FrameSource {
       return makeError(ErrorCode::InvalidFile, "frame '" + files_[index_] + "' is " + sizeText(image.width, image.height) +
                                                    ", the sequence (from '" + files_.front() + "') is " +
                                                    sizeText(width_, height_));
-    FluoroFrame f{toGrey(image), int(index_), double(index_) / fps_};
+    FluoroFrame f{luminance(image), int(index_), double(index_) / fps_};
     ++index_;
     return std::optional<FluoroFrame>(std::move(f));
   }

@@ -202,7 +202,7 @@ Result<FusionFrame> FusionRenderer::render(const geometry::CarmGeometry& geometr
     out[1] = float(px[1]) * kInv255;
     out[2] = float(px[2]) * kInv255;
   }
-  timings.cpuTotalMs = since(t0);
+  timings.cpuTotalMs = millisecondsSince(t0);
   frame.timings = timings;
   return frame;
 }

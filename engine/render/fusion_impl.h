@@ -5,6 +5,7 @@
 #include <chrono>
 #include <optional>
 
+#include "core/timing.h"
 #include "render/fusion_renderer.h"
 #include "render/fusion_resources.h"
 #include "shared/fluoro.h"
@@ -18,9 +19,6 @@ inline gpu::mat4 m4(const Mat4& m) {
   gpu::mat4 r;
   for (int c = 0; c < 4; ++c) r.columns[c] = {float(m[c][0]), float(m[c][1]), float(m[c][2]), float(m[c][3])};
   return r;
-}
-inline double since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 }  // namespace fusion_detail
 

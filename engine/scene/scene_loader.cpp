@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "core/image_resample.h"
 #include "geometry/calibration_json.h"
 #include "io/frame_files.h"
 #include "io/image_io.h"
@@ -28,14 +29,7 @@ Result<SceneResources> loadSceneResources(const Scene& scene) {
     const std::string ext = std::filesystem::path(scene.fluoro->file).extension().string();
     if (ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".PNG") {
       AF_ASSIGN(Image image, io::readImage(scene.fluoro->file));
-      if (image.channels != 1) {  // colour file: use its luminance
-        Image grey(image.width, image.height);
-        for (int y = 0; y < image.height; ++y)
-          for (int x = 0; x < image.width; ++x)
-            grey.at(x, y) = 0.299f * image.at(x, y, 0) + 0.587f * image.at(x, y, 1) + 0.114f * image.at(x, y, 2);
-        image = grey;
-      }
-      r.stillFrame = std::move(image);
+      r.stillFrame = luminance(image);  // a colour file contributes its luma
     } else {
       AF_ASSIGN(r.fluoro, io::openFrameSource(scene.fluoro->file, scene.fluoro->framesPerSecond));
     }

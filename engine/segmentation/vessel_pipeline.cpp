@@ -1,3 +1,4 @@
+#include "core/timing.h"
 #include "segmentation/vessel_pipeline.h"
 
 #include <chrono>
@@ -12,7 +13,6 @@ namespace af::seg {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 std::string num(double v) {
   std::ostringstream s;
@@ -41,7 +41,7 @@ Result<VesselSegmentation> segmentVessels(const Volume& volume, const VesselSegm
   r.lower = o.lower ? *o.lower : r.automatic->lower;
   r.upper = o.upper ? *o.upper : r.automatic->upper;
   AF_TRY(validateThresholds(r.lower, r.upper));
-  r.thresholdsMs = msSince(t);
+  r.thresholdsMs = millisecondsSince(t);
 
   t = Clock::now();
   HysteresisOptions ho;
@@ -51,7 +51,7 @@ Result<VesselSegmentation> segmentVessels(const Volume& volume, const VesselSegm
   ho.minComponentVoxels = o.minComponentVoxels;
   ho.threads = o.threads;
   AF_ASSIGN(r.hysteresis, hysteresisSegment(volume, ho));
-  r.hysteresisMs = msSince(t);
+  r.hysteresisMs = millisecondsSince(t);
   if (r.hysteresis.seedVoxels == 0) {
     const ValueRange range = volume.valueRange();
     return makeError(ErrorCode::InvalidArgument, "segmentation: no voxel reaches the upper threshold " + num(r.upper) +
@@ -69,24 +69,24 @@ Result<VesselSegmentation> segmentVessels(const Volume& volume, const VesselSegm
     mo.computeNormals = o.computeNormals;
     mo.mask = &r.hysteresis.labels;
     AF_ASSIGN(r.mesh, extractIsoSurface(volume, r.lower, mo));
-    r.meshMs = msSince(t);
+    r.meshMs = millisecondsSince(t);
     if (o.smoothIterations > 0) {
       t = Clock::now();
       TaubinOptions so;
       so.iterations = o.smoothIterations;
       so.threads = o.threads;
       AF_TRY(taubinSmooth(r.mesh, so));
-      r.smoothMs = msSince(t);
+      r.smoothMs = millisecondsSince(t);
     }
     if (o.maxTriangles > 0) {
       t = Clock::now();
       DecimationOptions d;
       d.maxTriangles = o.maxTriangles;
       AF_TRY(decimateToBudget(r.mesh, d));
-      r.decimateMs = msSince(t);
+      r.decimateMs = millisecondsSince(t);
     }
   }
-  r.totalMs = msSince(start);
+  r.totalMs = millisecondsSince(start);
   return r;
 }
 

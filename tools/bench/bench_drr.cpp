@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/timing.h"
 #include "core/perspective_projection.h"
 #include "geometry/carm_geometry.h"
 #include "io/volume_reader.h"
@@ -35,9 +36,6 @@ using namespace af;
 
 namespace {
 
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -245,7 +243,7 @@ int main(int argc, char** argv) {
     const geometry::CarmGeometry g = frontal(pixels, 0.8);  // 410 mm panel: the whole head
     auto t0 = std::chrono::steady_clock::now();
     const Image reference = referenceLineIntegrals(ct.volume, render::perspectiveFromCarm(g, referenceStepMm), att);
-    out["ct"]["cpu_reference_ms"] = msSince(t0);
+    out["ct"]["cpu_reference_ms"] = millisecondsSince(t0);
     out["ct"]["reference_step_mm"] = referenceStepMm;
     out["ct"]["grid"] = {ct.volume.dims().x, ct.volume.dims().y, ct.volume.dims().z};
     nlohmann::json rows = nlohmann::json::array();
@@ -262,7 +260,7 @@ int main(int argc, char** argv) {
   // Analytic spheres on a 256^3 grid of 0.8 mm, 0.6 mm detector pixels (0.4 mm at the isocenter).
   auto t0 = std::chrono::steady_clock::now();
   const Volume phantom = voxelizeSpheres(256, 0.8);
-  out["analytic"]["voxelize_ms"] = msSince(t0);
+  out["analytic"]["voxelize_ms"] = millisecondsSince(t0);
   auto tex = vk::uploadVolume(**ctx, phantom).value();
   const geometry::CarmGeometry g = frontal(pixels, 0.6);
   const Image truth = analyticTruth(render::perspectiveFromCarm(g, 1.0));
@@ -278,7 +276,7 @@ int main(int argc, char** argv) {
   if (!skipCpuReference) {
     t0 = std::chrono::steady_clock::now();
     const Image cpuFine = referenceLineIntegrals(phantom, render::perspectiveFromCarm(g, referenceStepMm), att);
-    out["analytic"]["cpu_reference_ms"] = msSince(t0);
+    out["analytic"]["cpu_reference_ms"] = millisecondsSince(t0);
     out["analytic"]["cpu_reference_error_vs_analytic_fraction_of_max"] = errorsJson(compare(cpuFine, truth));
   }
   out["analytic"]["runs"] = rows;

@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/timing.h"
 #include "core/parallel_projection.h"
 #include "core/perspective_projection.h"
 #include "render/drr_renderer.h"
@@ -23,10 +24,6 @@
 using namespace af;
 
 namespace {
-
-double ms(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 struct ErrorStats {
   double maxAbs = 0.0, rms = 0.0;
@@ -90,7 +87,7 @@ int main(int argc, char** argv) {
   const ParallelProjection fine = makeParallelProjection(angio.volume, {0, 1, 0}, {0, 0, 1}, pixels, pixels, 0.25 * voxelMm).value();
   auto t0 = std::chrono::steady_clock::now();
   const Image mipReference = referenceProjection(angio.volume, fine, ProjectionMode::Maximum);
-  out["mip_cpu_reference_ms_quarter_voxel"] = ms(t0);
+  out["mip_cpu_reference_ms_quarter_voxel"] = millisecondsSince(t0);
   const double range = angio.volume.valueRange().max - angio.volume.valueRange().min;
   for (double stepVoxels : {2.0, 1.0, 0.5, 0.25}) {
     const ParallelProjection setup = makeParallelProjection(angio.volume, {0, 1, 0}, {0, 0, 1}, pixels, pixels, stepVoxels * voxelMm).value();
@@ -104,7 +101,7 @@ int main(int argc, char** argv) {
     }
     t0 = std::chrono::steady_clock::now();
     const Image sameSamples = referenceProjection(angio.volume, setup, ProjectionMode::Maximum);
-    const double cpuMs = ms(t0);
+    const double cpuMs = millisecondsSince(t0);
     const ErrorStats vsFine = compare(image, mipReference), vsSame = compare(image, sameSamples);
     mip.push_back({{"step_voxels", stepVoxels}, {"gpu_ms_median", median(gpuMs)}, {"total_ms_median", median(totalMs)},
                    {"cpu_reference_ms", cpuMs},
@@ -124,7 +121,7 @@ int main(int argc, char** argv) {
   const auto att = AttenuationMap::fromHounsfield();
   t0 = std::chrono::steady_clock::now();
   const Image drrReference = referenceLineIntegrals(ct.volume, frontalCarm(pixels, 1200, 800, 300, 0.1), att);
-  out["drr_cpu_reference_ms_step_0.1mm"] = ms(t0);
+  out["drr_cpu_reference_ms_step_0.1mm"] = millisecondsSince(t0);
   double maxDepth = 0.0;
   for (float v : drrReference.pixels) maxDepth = std::max(maxDepth, double(v));
   nlohmann::json drrRuns = nlohmann::json::array();
@@ -140,7 +137,7 @@ int main(int argc, char** argv) {
     }
     t0 = std::chrono::steady_clock::now();
     const Image cpuSame = referenceLineIntegrals(ct.volume, p, att);
-    const double cpuMs = ms(t0);
+    const double cpuMs = millisecondsSince(t0);
     const ErrorStats vsFine = compare(image, drrReference), vsSame = compare(image, cpuSame);
     drrRuns.push_back({{"step_mm", stepMm}, {"gpu_ms_median", median(gpuMs)}, {"total_ms_median", median(totalMs)},
                        {"cpu_reference_ms", cpuMs},

@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/timing.h"
 #include "io/transform_json.h"
 #include "io/volume_reader.h"
 #include "registration/cpu_metric.h"
@@ -45,10 +46,6 @@ struct Args {
   double angleDeg = 8.0, shiftMm = 10.0;
   uint32_t seed = 1;
 };
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 Mat4 rigid(const Vec3& axis, double angleDeg, const Vec3& direction, double shiftMm) {
   return rigidFromRotationVector(glm::normalize(axis) * degToRad(angleDeg), glm::normalize(direction) * shiftMm);
@@ -111,7 +108,7 @@ EvalTiming timeEvaluator(MetricEvaluator& e, const Mat4& t, int repeat) {
     const double c0 = processCpuMs();
     const auto t0 = std::chrono::steady_clock::now();
     r.value = e.evaluate(t, MetricKind::MutualInformation);
-    r.wallMs = std::min(r.wallMs, msSince(t0));
+    r.wallMs = std::min(r.wallMs, millisecondsSince(t0));
     r.cpuMs = std::min(r.cpuMs, processCpuMs() - c0);
   }
   return r;
