@@ -48,7 +48,7 @@ void registerRenderCommand(CLI::App& app) {
                  {"region_pixels", {{"background", counts[0]}, {"vessel", counts[1]}, {"slab", counts[2]}}},
                  {"slices_drawn", t.slicesDrawn},
                  {"slices_culled", t.slicesCulled},
-                 {"gpu_ms", {{"fluoro", t.fluoroProcessMs}, {"mesh", t.meshMs}, {"slab", t.slabMs},
+                 {"gpu_ms", {{"mesh", t.meshMs}, {"slab", t.slabMs},
                              {"blend", t.blendMs}, {"copy", t.copyMs}, {"total", t.gpuTotalMs}}},
                  {"cpu_ms", t.cpuTotalMs}});
   });

@@ -62,7 +62,6 @@ Result<render::FusionFrame> renderReduced(render::FusionRenderer& reduced, const
 void fill(trace::FrameRecord& r, const render::FusionFrame& f) {
   const render::FusionTimings& t = f.timings;
   r.gpuMs = t.gpuTotalMs;
-  r.fluoroMs = t.fluoroProcessMs;
   r.meshMs = t.meshMs;
   r.slabMs = t.slabMs;
   r.blendMs = t.blendMs;

@@ -1,5 +1,6 @@
 // CPU references (double precision) of the fluoroscopy processing and the per-region blend of
-// the fusion pass (shaders/render/fluoro_process.comp and fluoro_blend.frag).
+// the fusion pass (shaders/render/fluoro_blend.frag, which keeps the filter's history after
+// sharpening: the same result for a linear filter, checked against these references).
 #pragma once
 
 #include <array>

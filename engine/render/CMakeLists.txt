@@ -11,7 +11,7 @@ add_library(af_render STATIC
   fusion_frame.cpp
 )
 af_add_shaders(af_render render
-  project.comp drr.comp fluoro_process.comp
+  project.comp drr.comp
   mesh.vert mesh.frag slice.vert slice.frag fullscreen.vert fluoro_blend.frag)
 target_include_directories(af_render PUBLIC ${PROJECT_SOURCE_DIR}/engine ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(af_render PUBLIC af_core af_vk af_geometry nlohmann_json::nlohmann_json)

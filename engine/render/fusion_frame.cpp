@@ -1,4 +1,5 @@
 // FusionRenderer: the per-frame path (record, submit, read back) and the test readbacks.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <glm/gtc/packing.hpp>
@@ -26,21 +27,6 @@ Status validateBlend(const FluoroBlendSettings& b) {
   return {};
 }
 }  // namespace
-
-void FusionRenderer::Impl::recordFluoro(VkCommandBuffer cmd, const FluoroBlendSettings& blend, bool reset) {
-  gpu::FluoroPush push{};
-  push.size = {int32_t(targets.width), int32_t(targets.height)};
-  push.temporalWeight = reset ? 1.0f : float(blend.temporalWeight);
-  push.sharpenAmount = float(blend.sharpenAmount);
-  const uint32_t gx = (targets.width + 7) / 8, gy = (targets.height + 7) / 8;
-  const auto refs = {vk::DescriptorRef::storageBuffer(raw), vk::DescriptorRef::storageBuffer(state),
-                     vk::DescriptorRef::storageBuffer(processed)};
-  pipelines.temporal.dispatch(cmd, refs, &push, gx, gy);
-  vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
-  pipelines.unsharp.dispatch(cmd, refs, &push, gx, gy);
-  stateValid = true;
-}
 
 void FusionRenderer::Impl::recordLayers(VkCommandBuffer cmd, uint32_t sliceVertexCount) {
   // Subpass 0: the vessel mesh.
@@ -73,16 +59,14 @@ void FusionRenderer::Impl::recordLayers(VkCommandBuffer cmd, uint32_t sliceVerte
 }
 
 void FusionRenderer::Impl::recordBlend(VkCommandBuffer cmd) {
-  for (int r = 0; r < 3; ++r) {
-    if (regionScissor[r].extent.width == 0 || regionScissor[r].extent.height == 0) continue;  // no such pixel
-    vkCmdSetScissor(cmd, 0, 1, &regionScissor[r]);
-    pipelines.blend[r].bind(cmd,
-                            {vk::DescriptorRef::uniformBuffer(uniforms), vk::DescriptorRef::inputAttachment(targets.layer.view()),
-                             vk::DescriptorRef::storageBuffer(raw), vk::DescriptorRef::storageBuffer(processed)},
-                            nullptr);
-    vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, uint32_t(r));
-    vkCmdDraw(cmd, 3, 1, 0, 0);
-  }
+  // One full-screen triangle: every pixel is processed and blended exactly once.
+  pipelines.blend.bind(cmd,
+                       {vk::DescriptorRef::uniformBuffer(uniforms), vk::DescriptorRef::inputAttachment(targets.layer.view()),
+                        vk::DescriptorRef::inputAttachment(targets.depthStencil.stencilView(),
+                                                           VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL),
+                        vk::DescriptorRef::storageBuffer(raw), vk::DescriptorRef::storageBuffer(history)},
+                       nullptr);
+  vkCmdDraw(cmd, 3, 1, 0, 0);
 }
 
 Result<FusionFrame> FusionRenderer::render(const geometry::CarmGeometry& geometry, const Image* fluoroFrame,
@@ -117,38 +101,23 @@ Result<FusionFrame> FusionRenderer::render(const geometry::CarmGeometry& geometr
                                      vk::MemoryUse::Upload);
       if (bytes) std::memcpy(m.sliceVertices.mapped(), slices.trianglesMm.data(), bytes);
       sliceVertexCount = uint32_t(slices.trianglesMm.size());
-      std::vector<Vec3> corners(slices.trianglesMm.begin(), slices.trianglesMm.end());
-      m.regionScissor[size_t(FusionRegion::Slab)] = projectedScissor(geometry, corners.data(), corners.size());
     }
-    if (renderLayers) {
-      m.regionScissor[size_t(FusionRegion::Background)] = {{0, 0}, {m.targets.width, m.targets.height}};
-      if (!m.soft) m.regionScissor[size_t(FusionRegion::Slab)] = {{0, 0}, {0, 0}};
-      if (m.mesh) {
-        Vec3 box[8];
-        for (int c = 0; c < 8; ++c)
-          box[c] = {(c & 1) ? m.mesh->boundsMaxMm.x : m.mesh->boundsMinMm.x, (c & 2) ? m.mesh->boundsMaxMm.y : m.mesh->boundsMinMm.y,
-                    (c & 4) ? m.mesh->boundsMaxMm.z : m.mesh->boundsMinMm.z};
-        m.regionScissor[size_t(FusionRegion::Vessel)] = projectedScissor(geometry, box, 8);
-      } else {
-        m.regionScissor[size_t(FusionRegion::Vessel)] = {{0, 0}, {0, 0}};
-      }
-    }
+    // The filter advances once per new image (and starts from the first one).
+    const bool advanceFilter = fluoroFrame != nullptr || !m.stateValid;
+    const bool resetFilter = resetTemporal || !m.stateValid;
     gpu::FusionUniforms u{};
-    m.fillUniforms(geometry, blend, u);
+    m.fillUniforms(geometry, blend, advanceFilter, resetFilter, u);
     std::memcpy(m.uniforms.mapped(), &u, sizeof(u));
 
     const VkCommandBuffer cmd = m.commands.begin();
     m.queries.resetQueries(cmd);
-    // The previous frame's fragment reads of the fluoroscopy buffers precede this frame's writes.
-    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+    // The previous frame's reads and writes of the filter history precede this frame's.
+    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT,
+                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT |
+                          VK_ACCESS_2_TRANSFER_READ_BIT,
+                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
     m.queries.write(cmd, kTsStart, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
-    if (fluoroFrame || !m.stateValid) m.recordFluoro(cmd, blend, resetTemporal || !m.stateValid);
-    m.queries.write(cmd, kTsFluoro, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
-    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
 
     VkClearValue clears[3]{};
     clears[1].depthStencil = {1.0f, 0};
@@ -182,8 +151,7 @@ Result<FusionFrame> FusionRenderer::render(const geometry::CarmGeometry& geometr
     m.commands.submitAndWait();
     m.readback.invalidate();
     m.queries.fetchAll();
-    timings.fluoroProcessMs = m.queries.elapsedMs(kTsStart, kTsFluoro);
-    timings.meshMs = m.queries.elapsedMs(kTsFluoro, kTsMesh);
+    timings.meshMs = m.queries.elapsedMs(kTsStart, kTsMesh);
     timings.slabMs = m.queries.elapsedMs(kTsMesh, kTsSlab);
     timings.blendMs = m.queries.elapsedMs(kTsSlab, kTsBlend);
     timings.copyMs = m.queries.elapsedMs(kTsBlend, kTsCopy);
@@ -192,6 +160,7 @@ Result<FusionFrame> FusionRenderer::render(const geometry::CarmGeometry& geometr
     return makeError(ErrorCode::DeviceLost, std::string("fusion frame failed: ") + e.what());
   }
   m.haveLayer = true;
+  m.stateValid = true;
   FusionFrame frame;
   frame.rgb = Image(int(m.targets.width), int(m.targets.height), 3);
   const uint8_t* px = m.readback.as<uint8_t>();
@@ -256,16 +225,17 @@ Result<Image> FusionRenderer::readProcessedFluoro() {
   try {
     vk::Buffer out(*m.ctx, m.pixelCount() * sizeof(float), VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUse::Readback);
     vk::OneShot once(*m.ctx);
-    vk::memoryBarrier(once.cmd(), VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+    vk::memoryBarrier(once.cmd(), VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                       VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
     const VkBufferCopy region{0, 0, m.pixelCount() * sizeof(float)};
-    vkCmdCopyBuffer(once.cmd(), m.processed.handle(), out.handle(), 1, &region);
+    vkCmdCopyBuffer(once.cmd(), m.history.handle(), out.handle(), 1, &region);
     vk::memoryBarrier(once.cmd(), VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                       VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
     once.submitAndWait();
     out.invalidate();
     Image image(width(), height());
-    std::memcpy(image.pixels.data(), out.mapped(), m.pixelCount() * sizeof(float));
+    const float* history = out.as<float>();
+    for (size_t i = 0; i < m.pixelCount(); ++i) image.pixels[i] = std::clamp(history[i], 0.0f, 1.0f);  // as the shader does
     return image;
   } catch (const vk::VulkanError& e) {
     return makeError(ErrorCode::DeviceLost, std::string("reading the processed frame failed: ") + e.what());

@@ -8,7 +8,6 @@
 #include "core/timing.h"
 #include "render/fusion_renderer.h"
 #include "render/fusion_resources.h"
-#include "shared/fluoro.h"
 #include "shared/fusion.h"
 
 namespace af::render {
@@ -30,7 +29,7 @@ struct FusionRenderer::Impl {
   FusionTargets targets;
   FusionPipelines pipelines;
   vk::Sampler linear;
-  vk::Buffer uniforms, raw, state, processed, readback;
+  vk::Buffer uniforms, raw, history, readback;  // history: the recursive filter's state
   vk::Buffer sliceVertices;
   vk::TimestampQueries queries;
   vk::ReusableCommands commands;  // one command buffer and fence for every frame
@@ -39,15 +38,12 @@ struct FusionRenderer::Impl {
   bool haveLayer = false;     // a layer image from an earlier frame is stored
   bool haveFrame = false;     // a fluoroscopy frame has been uploaded
   bool stateValid = false;    // the temporal filter has a history
-  // Screen rectangles of the vessel and slab regions of the stored layer: their blend draws
-  // rasterize only there (the background draw covers the framebuffer).
-  VkRect2D regionScissor[3]{};
 
   size_t pixelCount() const { return size_t(targets.width) * targets.height; }
   void updateVisibleBricks();
-  void fillUniforms(const geometry::CarmGeometry& g, const FluoroBlendSettings& blend, gpu::FusionUniforms& u) const;
+  void fillUniforms(const geometry::CarmGeometry& g, const FluoroBlendSettings& blend, bool advanceFilter,
+                    bool resetFilter, gpu::FusionUniforms& u) const;
   SliceGeometry buildSlices(const geometry::CarmGeometry& g) const;
-  void recordFluoro(VkCommandBuffer cmd, const FluoroBlendSettings& blend, bool reset);
   void recordLayers(VkCommandBuffer cmd, uint32_t sliceVertexCount);
   void recordBlend(VkCommandBuffer cmd);
   Result<vk::Buffer> readAttachment(const vk::Image& image, VkImageAspectFlags aspect, VkImageLayout layout,

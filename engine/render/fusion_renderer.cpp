@@ -6,7 +6,6 @@
 
 #include "render/fusion_impl.h"
 #include "render/preintegration.h"
-#include "shared/fluoro.h"
 #include "shared/fusion.h"
 #include "vk/context.h"
 #include "vk/vk_check.h"
@@ -18,6 +17,9 @@ using namespace fusion_detail;
 
 Result<std::unique_ptr<FusionRenderer>> FusionRenderer::create(const vk::Context& ctx, int widthPx, int heightPx) {
   if (widthPx < 1 || heightPx < 1) return makeError(ErrorCode::InvalidArgument, "fusion image size must be positive");
+  if (!ctx.fragmentStores())
+    return makeError(ErrorCode::DeviceUnavailable, ctx.deviceName() + " cannot write storage buffers from fragment shaders "
+                                                   "(fragmentStoresAndAtomics), which the fluoroscopy filter needs");
   auto impl = std::make_unique<Impl>();
   impl->ctx = &ctx;
   AF_ASSIGN(impl->targets, createFusionTargets(ctx, uint32_t(widthPx), uint32_t(heightPx)));
@@ -27,16 +29,13 @@ Result<std::unique_ptr<FusionRenderer>> FusionRenderer::create(const vk::Context
     impl->uniforms = vk::Buffer(ctx, sizeof(gpu::FusionUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, vk::MemoryUse::Upload);
     impl->raw = vk::Buffer(ctx, pixelBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Upload);
     std::memset(impl->raw.mapped(), 0, pixelBytes);
-    impl->state = vk::Buffer(ctx, pixelBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal);
-    impl->processed = vk::Buffer(ctx, pixelBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
-                                 vk::MemoryUse::DeviceLocal);
+    impl->history = vk::Buffer(ctx, pixelBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                               vk::MemoryUse::DeviceLocal);
     impl->readback = vk::Buffer(ctx, impl->pixelCount() * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUse::Readback);
     impl->queries = vk::TimestampQueries(ctx, kTsCount);
     impl->commands = vk::ReusableCommands(ctx);
-    // The blend and fluoroscopy stages run in every frame; the layer pipelines wait for layers.
-    for (int r = 0; r < 3; ++r) impl->pipelines.blend[r] = createBlendPipeline(ctx, impl->targets.clearPass, r);
-    impl->pipelines.temporal = createFluoroKernel(ctx, 0);
-    impl->pipelines.unsharp = createFluoroKernel(ctx, 1);
+    // The blend (with the fluoroscopy filters) runs in every frame; the layer pipelines wait for layers.
+    impl->pipelines.blend = createBlendPipeline(ctx, impl->targets.clearPass);
   } catch (const vk::VulkanError& e) {
     return makeError(ErrorCode::DeviceLost, std::string("creating the fusion renderer failed: ") + e.what());
   }
@@ -67,7 +66,6 @@ Status FusionRenderer::setMesh(const Mesh* mesh, const std::array<double, 3>& rg
                                        VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
     gpuMesh.indexCount = uint32_t(mesh->indices.size());
     gpuMesh.rgb = rgb;
-    meshBounds(*mesh, gpuMesh.boundsMinMm, gpuMesh.boundsMaxMm);
     gpuMesh.ambient = ambient;
     if (!impl_->pipelines.mesh.valid()) impl_->pipelines.mesh = createMeshPipeline(*impl_->ctx, impl_->targets.clearPass);
     impl_->mesh = std::move(gpuMesh);
@@ -218,7 +216,7 @@ SliceGeometry FusionRenderer::Impl::buildSlices(const geometry::CarmGeometry& g)
 }
 
 void FusionRenderer::Impl::fillUniforms(const geometry::CarmGeometry& g, const FluoroBlendSettings& b,
-                                        gpu::FusionUniforms& u) const {
+                                        bool advanceFilter, bool resetFilter, gpu::FusionUniforms& u) const {
   u.clipFromWorld = m4(g.clipFromWorld);
   u.sourceMm = v4(g.sourceWorld);
   u.framebuffer = {float(targets.width), float(targets.height), 0, 0};
@@ -240,6 +238,7 @@ void FusionRenderer::Impl::fillUniforms(const geometry::CarmGeometry& g, const F
   u.fluoroWeight = weights([](const RegionBlend& r) { return r.fluoroWeight; });
   u.useProcessed = weights([](const RegionBlend& r) { return r.useProcessed ? 1.0 : 0.0; });
   u.fluoroTint = {float(b.tint[0]), float(b.tint[1]), float(b.tint[2]), 1.0f};
+  u.fluoroFilter = {resetFilter ? 1.0f : float(b.temporalWeight), float(b.sharpenAmount), advanceFilter ? 1.0f : 0.0f, 0.0f};
 }
 
 }  // namespace af::render

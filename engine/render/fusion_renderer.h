@@ -40,7 +40,7 @@ struct SoftTissueLayer {
 };
 
 struct FusionTimings {
-  double fluoroProcessMs = 0, meshMs = 0, slabMs = 0, blendMs = 0, copyMs = 0;  // GPU timestamps
+  double meshMs = 0, slabMs = 0, blendMs = 0, copyMs = 0;  // GPU timestamps; blend includes the fluoroscopy filters
   double gpuTotalMs = 0;
   double cpuTotalMs = 0;  // record + submit + wait + read back
   int slicesDrawn = 0, slicesCulled = 0;

@@ -1,13 +1,11 @@
 #include "render/fusion_resources.h"
 
 #include "render/fluoro_blend.frag.h"
-#include "render/fluoro_process.comp.h"
 #include "render/fullscreen.vert.h"
 #include "render/mesh.frag.h"
 #include "render/mesh.vert.h"
 #include "render/slice.frag.h"
 #include "render/slice.vert.h"
-#include "shared/fluoro.h"
 #include "shared/fusion.h"
 #include <algorithm>
 #include <cmath>
@@ -17,7 +15,7 @@
 
 namespace af::render {
 
-static_assert(sizeof(gpu::FusionUniforms) == 2 * 64 + 9 * 16, "FusionUniforms must match std140");
+static_assert(sizeof(gpu::FusionUniforms) == 2 * 64 + 10 * 16, "FusionUniforms must match std140");
 
 namespace {
 std::vector<vk::AttachmentDesc> attachments(VkFormat depthFormat, bool load) {
@@ -40,7 +38,8 @@ std::vector<vk::AttachmentDesc> attachments(VkFormat depthFormat, bool load) {
 std::vector<vk::SubpassDesc> subpasses() {
   vk::SubpassDesc mesh{{0}, {}, 1, false};
   vk::SubpassDesc slab{{0}, {}, 1, false};
-  vk::SubpassDesc blend{{2}, {0}, 1, true};
+  // The blend reads the layer colour and the stencil labels (attachment 1's stencil aspect).
+  vk::SubpassDesc blend{.colors = {2}, .inputs = {0, 1}, .inputAspects = {0, VK_IMAGE_ASPECT_STENCIL_BIT}};
   return {mesh, slab, blend};
 }
 }  // namespace
@@ -65,7 +64,8 @@ Result<FusionTargets> createFusionTargets(const vk::Context& ctx, uint32_t width
                                   VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                               VK_IMAGE_ASPECT_COLOR_BIT});
     t.depthStencil = vk::Image(ctx, {VK_IMAGE_TYPE_2D, t.depthFormat, extent,
-                                     VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                                     VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_INPUT_ATTACHMENT_BIT |
+                                         VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                                      VK_IMAGE_ASPECT_DEPTH_BIT | VK_IMAGE_ASPECT_STENCIL_BIT});
     t.output = vk::Image(ctx, {VK_IMAGE_TYPE_2D, kOutputFormat, extent,
                                VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
@@ -116,50 +116,16 @@ vk::GraphicsPipeline createSlicePipeline(const vk::Context& ctx, const vk::Rende
   return vk::GraphicsPipeline(ctx, d, pass, 1);
 }
 
-vk::GraphicsPipeline createBlendPipeline(const vk::Context& ctx, const vk::RenderPass& pass, int region) {
+vk::GraphicsPipeline createBlendPipeline(const vk::Context& ctx, const vk::RenderPass& pass) {
   vk::GraphicsPipelineDesc d;
-  d.name = "fusion fluoroscopy blend " + std::to_string(region);
+  d.name = "fusion fluoroscopy blend";
   d.vertexSpirv = k_fullscreen_vert_spv;
   d.vertexBytes = sizeof(k_fullscreen_vert_spv);
   d.fragmentSpirv = k_fluoro_blend_frag_spv;
   d.fragmentBytes = sizeof(k_fluoro_blend_frag_spv);
-  d.stencilTest = true;  // reference = region: each pixel is drawn by exactly one of the three
-  d.stencil = {VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_COMPARE_OP_EQUAL, 0xff, 0x00,
-               uint32_t(region)};
-  d.bindings = {vk::BindingType::UniformBuffer, vk::BindingType::InputAttachment, vk::BindingType::StorageBuffer,
-                vk::BindingType::StorageBuffer};
-  d.specialization = {uint32_t(region)};
+  d.bindings = {vk::BindingType::UniformBuffer, vk::BindingType::InputAttachment, vk::BindingType::InputAttachment,
+                vk::BindingType::StorageBuffer, vk::BindingType::StorageBuffer};
   return vk::GraphicsPipeline(ctx, d, pass, 2);
-}
-
-vk::Kernel createFluoroKernel(const vk::Context& ctx, int pass) {
-  vk::KernelDesc d;
-  d.name = pass == 0 ? "fluoro temporal filter" : "fluoro unsharp mask";
-  d.spirv = k_fluoro_process_comp_spv;
-  d.spirvBytes = sizeof(k_fluoro_process_comp_spv);
-  d.bindings = {vk::BindingType::StorageBuffer, vk::BindingType::StorageBuffer, vk::BindingType::StorageBuffer};
-  d.pushConstantBytes = sizeof(gpu::FluoroPush);
-  d.specialization = {uint32_t(pass)};
-  return vk::Kernel(ctx, d);
-}
-
-VkRect2D projectedScissor(const geometry::CarmGeometry& g, const Vec3* points, size_t count) {
-  const VkRect2D full{{0, 0}, {uint32_t(g.widthPx), uint32_t(g.heightPx)}};
-  if (count == 0) return {{0, 0}, {0, 0}};
-  double u0 = 1e30, v0 = 1e30, u1 = -1e30, v1 = -1e30;
-  for (size_t i = 0; i < count; ++i) {
-    const geometry::ProjectedPoint p = geometry::project(g, points[i]);
-    if (!p.inFront()) return full;
-    u0 = std::min(u0, p.pixel.x);
-    v0 = std::min(v0, p.pixel.y);
-    u1 = std::max(u1, p.pixel.x);
-    v1 = std::max(v1, p.pixel.y);
-  }
-  // Pixel (i, j) covers [i - 0.5, i + 0.5]; one more pixel of margin for rasterization rules.
-  const int x0 = std::clamp(int(std::floor(u0)) - 1, 0, g.widthPx), y0 = std::clamp(int(std::floor(v0)) - 1, 0, g.heightPx);
-  const int x1 = std::clamp(int(std::ceil(u1)) + 2, 0, g.widthPx), y1 = std::clamp(int(std::ceil(v1)) + 2, 0, g.heightPx);
-  if (x1 <= x0 || y1 <= y0) return {{0, 0}, {0, 0}};
-  return {{x0, y0}, {uint32_t(x1 - x0), uint32_t(y1 - y0)}};
 }
 
 vk::Image uploadTransferTable(const vk::Context& ctx, const std::vector<float>& rgba, uint32_t width, uint32_t height) {

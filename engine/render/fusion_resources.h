@@ -20,7 +20,7 @@ namespace af::render {
 constexpr VkFormat kLayerFormat = VK_FORMAT_R16G16B16A16_SFLOAT;  // premultiplied layer colour
 constexpr VkFormat kOutputFormat = VK_FORMAT_R8G8B8A8_UNORM;
 
-enum TimestampSlot : uint32_t { kTsStart, kTsFluoro, kTsMesh, kTsSlab, kTsBlend, kTsCopy, kTsCount };
+enum TimestampSlot : uint32_t { kTsStart, kTsMesh, kTsSlab, kTsBlend, kTsCopy, kTsCount };
 
 struct FusionTargets {
   uint32_t width = 0, height = 0;
@@ -36,12 +36,7 @@ struct MeshLayerGpu {
   uint32_t indexCount = 0;
   std::array<double, 3> rgb{};
   double ambient = 0.3;
-  Vec3 boundsMinMm{0.0}, boundsMaxMm{0.0};  // world AABB, for the vessel region's scissor
 };
-
-// Pixel rectangle covering the projection of world points (one pixel of margin), clamped to the
-// framebuffer; the whole framebuffer when a point lies at or behind the source.
-VkRect2D projectedScissor(const geometry::CarmGeometry& g, const Vec3* points, size_t count);
 
 struct SoftTissueGpu {
   vk::VolumeTexture texture;
@@ -64,13 +59,11 @@ struct SoftTissueGpu {
 // Pipelines are created on first use, so an absent layer costs nothing.
 struct FusionPipelines {
   vk::GraphicsPipeline mesh, slice, slicePreintegrated;
-  vk::GraphicsPipeline blend[3];
-  vk::Kernel temporal, unsharp;
+  vk::GraphicsPipeline blend;
 };
 vk::GraphicsPipeline createMeshPipeline(const vk::Context& ctx, const vk::RenderPass& pass);
 vk::GraphicsPipeline createSlicePipeline(const vk::Context& ctx, const vk::RenderPass& pass, bool preintegrated);
-vk::GraphicsPipeline createBlendPipeline(const vk::Context& ctx, const vk::RenderPass& pass, int region);
-vk::Kernel createFluoroKernel(const vk::Context& ctx, int pass);
+vk::GraphicsPipeline createBlendPipeline(const vk::Context& ctx, const vk::RenderPass& pass);
 
 // The TF table (256 x 1) or the pre-integrated table (256 x 256) as an RGBA32F image in
 // SHADER_READ_ONLY_OPTIMAL.

@@ -178,6 +178,9 @@ Status Context::createDevice(const ContextOptions& options) {
   features12.hostQueryReset = VK_TRUE;
   VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
   features.pNext = &features12;
+  VkPhysicalDeviceFeatures offered{};
+  vkGetPhysicalDeviceFeatures(physicalDevice_, &offered);
+  features.features.fragmentStoresAndAtomics = offered.fragmentStoresAndAtomics;
 
   VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
   info.pNext = &features;
@@ -189,6 +192,7 @@ Status Context::createDevice(const ContextOptions& options) {
   if (r != VK_SUCCESS)
     return makeError(ErrorCode::DeviceUnavailable, std::string("vkCreateDevice on ") +
                                                        properties_.deviceName + " failed: " + resultName(r));
+  fragmentStores_ = offered.fragmentStoresAndAtomics == VK_TRUE;
   vkGetDeviceQueue(device_, queueFamily_, 0, &queue_);
   cmdPushDescriptorSet = reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(
       vkGetDeviceProcAddr(device_, "vkCmdPushDescriptorSetKHR"));

@@ -49,6 +49,8 @@ class Context {
   std::string deviceName() const { return properties_.deviceName; }
   bool isCpuDevice() const { return properties_.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU; }
   bool validationEnabled() const { return validation_; }
+  // Optional features enabled on the device when it offers them.
+  bool fragmentStores() const { return fragmentStores_; }  // storage writes from fragment shaders
 
   uint32_t findMemoryType(uint32_t typeBits, VkMemoryPropertyFlags required,
                           VkMemoryPropertyFlags preferred = 0) const;
@@ -82,6 +84,7 @@ class Context {
   VkPhysicalDeviceProperties properties_{};
   VkPhysicalDeviceMemoryProperties memoryProperties_{};
   bool validation_ = false;
+  bool fragmentStores_ = false;
 
   std::atomic<int> errors_{0}, warnings_{0};
   mutable std::mutex messagesMutex_;

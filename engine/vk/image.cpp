@@ -32,6 +32,12 @@ Image::Image(const Context& ctx, const ImageDesc& desc) : device_(ctx.device()),
     viewInfo.format = desc.format;
     viewInfo.subresourceRange = {desc.aspect, 0, 1, 0, 1};
     VK_CHECK(vkCreateImageView(device_, &viewInfo, nullptr, &view_));
+    if ((desc.aspect & VK_IMAGE_ASPECT_STENCIL_BIT) && desc.aspect != VK_IMAGE_ASPECT_STENCIL_BIT) {
+      viewInfo.subresourceRange.aspectMask = VK_IMAGE_ASPECT_STENCIL_BIT;
+      VK_CHECK(vkCreateImageView(device_, &viewInfo, nullptr, &stencilView_));
+    } else if (desc.aspect == VK_IMAGE_ASPECT_STENCIL_BIT) {
+      stencilView_ = view_;  // owned once, through view_
+    }
   } catch (...) {
     reset();
     throw;
@@ -44,6 +50,7 @@ Image& Image::operator=(Image&& o) noexcept {
     device_ = std::exchange(o.device_, VK_NULL_HANDLE);
     image_ = std::exchange(o.image_, VK_NULL_HANDLE);
     view_ = std::exchange(o.view_, VK_NULL_HANDLE);
+    stencilView_ = std::exchange(o.stencilView_, VK_NULL_HANDLE);
     memory_ = std::exchange(o.memory_, VK_NULL_HANDLE);
     desc_ = o.desc_;
   }
@@ -52,10 +59,12 @@ Image& Image::operator=(Image&& o) noexcept {
 
 void Image::reset() {
   if (!device_) return;
+  if (stencilView_ && stencilView_ != view_) vkDestroyImageView(device_, stencilView_, nullptr);
   if (view_) vkDestroyImageView(device_, view_, nullptr);
   if (image_) vkDestroyImage(device_, image_, nullptr);
   if (memory_) vkFreeMemory(device_, memory_, nullptr);
   view_ = VK_NULL_HANDLE;
+  stencilView_ = VK_NULL_HANDLE;
   image_ = VK_NULL_HANDLE;
   memory_ = VK_NULL_HANDLE;
   device_ = VK_NULL_HANDLE;

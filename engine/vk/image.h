@@ -1,4 +1,5 @@
-// Image: move-only owner of a 2-D or 3-D VkImage, its memory and a full view.
+// Image: move-only owner of a 2-D or 3-D VkImage, its memory and a full view (plus a
+// stencil-only view for depth-stencil images, which input attachments and samplers need).
 // Sampler: move-only owner of a VkSampler.
 #pragma once
 
@@ -30,6 +31,7 @@ class Image {
 
   VkImage handle() const { return image_; }
   VkImageView view() const { return view_; }
+  VkImageView stencilView() const { return stencilView_; }  // null unless the image has a stencil aspect
   const ImageDesc& desc() const { return desc_; }
   void reset();
 
@@ -37,6 +39,7 @@ class Image {
   VkDevice device_ = VK_NULL_HANDLE;
   VkImage image_ = VK_NULL_HANDLE;
   VkImageView view_ = VK_NULL_HANDLE;
+  VkImageView stencilView_ = VK_NULL_HANDLE;
   VkDeviceMemory memory_ = VK_NULL_HANDLE;
   ImageDesc desc_;
 };

@@ -38,12 +38,16 @@ RenderPass::RenderPass(const Context& ctx, const std::vector<AttachmentDesc>& at
   std::vector<std::vector<VkAttachmentReference>> colorRefs(subpasses.size()), inputRefs(subpasses.size());
   std::vector<VkAttachmentReference> depthRefs(subpasses.size());
   std::vector<VkSubpassDescription> subs;
+  std::vector<VkInputAttachmentAspectReference> aspectRefs;
   for (size_t s = 0; s < subpasses.size(); ++s) {
     const SubpassDesc& sd = subpasses[s];
     for (uint32_t c : sd.colors) colorRefs[s].push_back({c, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL});
-    for (uint32_t i : sd.inputs) {
+    for (size_t k = 0; k < sd.inputs.size(); ++k) {
+      const uint32_t i = sd.inputs[k];
       const bool ds = attachments[i].depthStencil;
       inputRefs[s].push_back({i, ds ? VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL : VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
+      if (k < sd.inputAspects.size() && sd.inputAspects[k] != 0)
+        aspectRefs.push_back({uint32_t(s), uint32_t(k), sd.inputAspects[k]});
     }
     VkSubpassDescription d{};
     d.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
@@ -69,7 +73,11 @@ RenderPass::RenderPass(const Context& ctx, const std::vector<AttachmentDesc>& at
   deps.push_back({uint32_t(subpasses.size() - 1), VK_SUBPASS_EXTERNAL, kFragmentStages,
                   VK_PIPELINE_STAGE_TRANSFER_BIT | kFragmentStages, kAttachmentAccess,
                   VK_ACCESS_TRANSFER_READ_BIT | kAttachmentAccess, 0});
+  VkRenderPassInputAttachmentAspectCreateInfo aspects{VK_STRUCTURE_TYPE_RENDER_PASS_INPUT_ATTACHMENT_ASPECT_CREATE_INFO};
+  aspects.aspectReferenceCount = uint32_t(aspectRefs.size());
+  aspects.pAspectReferences = aspectRefs.data();
   VkRenderPassCreateInfo info{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+  info.pNext = aspectRefs.empty() ? nullptr : &aspects;
   info.attachmentCount = uint32_t(descs.size());
   info.pAttachments = descs.data();
   info.subpassCount = uint32_t(subs.size());

@@ -20,6 +20,8 @@ struct FusionUniforms {
   vec4 fluoroWeight;
   vec4 useProcessed;
   vec4 fluoroTint;           // rgb multiplier of the grey fluoroscopy value
+  vec4 fluoroFilter;         // x: weight a of the new frame in the recursive filter (1: reset),
+                             // y: unsharp-mask gain k, z: 1 when this frame brings a new image
 };
 AF_NAMESPACE_END
 #endif
