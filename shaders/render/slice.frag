@@ -29,13 +29,22 @@ float minusLogOneMinus(float a) {
   return a < 1e-3 ? a * (1.0 + a * (0.5 + a / 3.0)) : -log(1.0 - a);
 }
 
+vec4 pointClassification(float t) {
+  // The 256 x 1 table filtered linearly with clamp-to-edge, by hand: two texel fetches instead
+  // of the four a 2-D bilinear lookup gathers (llvmpipe does not special-case one-row images).
+  const float x = clamp(t * 256.0 - 0.5, 0.0, 255.0);
+  const int i0 = int(x);
+  const int i1 = min(i0 + 1, 255);
+  return mix(texelFetch(transferFunction, ivec2(i0, 0), 0), texelFetch(transferFunction, ivec2(i1, 0), 0), x - float(i0));
+}
+
 void main() {
   const vec3 ray = worldPosition - u.sourceMm.xyz;
   const float rayLength = length(ray);
   const float ds = u.sliceParams.w * rayLength / dot(ray, u.sliceParams.xyz);
   const float front = textureLod(softTissue, textureCoord, 0.0).r * u.valueToTf.x + u.valueToTf.y;
   if (kPreintegrated == 0) {
-    const vec4 tf = textureLod(transferFunction, vec2(front, 0.5), 0.0);
+    const vec4 tf = pointClassification(front);
     const float alpha = oneMinusExpNeg(tf.a * ds);
     if (alpha <= 0.0) discard;
     color = vec4(tf.rgb * alpha, alpha);
