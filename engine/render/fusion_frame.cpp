@@ -33,6 +33,8 @@ void FusionRenderer::Impl::recordLayers(VkCommandBuffer cmd, uint32_t sliceVerte
   if (mesh) {
     pipelines.mesh.bind(cmd, {vk::DescriptorRef::uniformBuffer(uniforms)}, nullptr);
     vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, uint32_t(FusionRegion::Vessel));
+    vkCmdSetCullMode(cmd, mesh->closedOutward ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE);
+    vkCmdSetFrontFace(cmd, meshFrontFace);
     const VkDeviceSize offset = 0;
     const VkBuffer vb = mesh->vertices.handle();
     vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
@@ -91,6 +93,7 @@ Result<FusionFrame> FusionRenderer::render(const geometry::CarmGeometry& geometr
   timings.layersRendered = renderLayers;
   uint32_t sliceVertexCount = 0;
   try {
+    if (renderLayers) m.meshFrontFace = frontFaceTowardsSource(geometry);
     if (renderLayers && m.soft) {
       const SliceGeometry slices = m.buildSlices(geometry);
       timings.slicesDrawn = int(slices.sliceDepthsMm.size());

@@ -38,6 +38,7 @@ struct FusionRenderer::Impl {
   bool haveLayer = false;     // a layer image from an earlier frame is stored
   bool haveFrame = false;     // a fluoroscopy frame has been uploaded
   bool stateValid = false;    // the temporal filter has a history
+  VkFrontFace meshFrontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;  // of this frame's C-arm geometry
 
   size_t pixelCount() const { return size_t(targets.width) * targets.height; }
   void updateVisibleBricks();

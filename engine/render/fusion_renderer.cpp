@@ -4,6 +4,7 @@
 #include <cstring>
 #include <limits>
 
+#include "core/mesh_topology.h"
 #include "render/fusion_impl.h"
 #include "render/preintegration.h"
 #include "shared/fusion.h"
@@ -46,6 +47,7 @@ FusionRenderer::FusionRenderer(std::unique_ptr<Impl> impl) : impl_(std::move(imp
 FusionRenderer::~FusionRenderer() = default;
 int FusionRenderer::width() const { return int(impl_->targets.width); }
 int FusionRenderer::height() const { return int(impl_->targets.height); }
+bool FusionRenderer::meshBackFacesCulled() const { return impl_->mesh && impl_->mesh->closedOutward; }
 
 Status FusionRenderer::setMesh(const Mesh* mesh, const std::array<double, 3>& rgb, double ambient) {
   impl_->mesh.reset();
@@ -67,6 +69,7 @@ Status FusionRenderer::setMesh(const Mesh* mesh, const std::array<double, 3>& rg
     gpuMesh.indexCount = uint32_t(mesh->indices.size());
     gpuMesh.rgb = rgb;
     gpuMesh.ambient = ambient;
+    gpuMesh.closedOutward = analyzeTopology(*mesh).consistentlyOriented() && enclosedVolumeMm3(*mesh) > 0.0;
     if (!impl_->pipelines.mesh.valid()) impl_->pipelines.mesh = createMeshPipeline(*impl_->ctx, impl_->targets.clearPass);
     impl_->mesh = std::move(gpuMesh);
   } catch (const vk::VulkanError& e) {

@@ -59,6 +59,8 @@ class FusionRenderer {
 
   // Layers; nullptr / empty removes them (their pipelines are never created).
   Status setMesh(const Mesh* mesh, const std::array<double, 3>& rgb = {0.85, 0.12, 0.1}, double ambient = 0.3);
+  // True when the current mesh is closed and outward, so its back faces are culled.
+  bool meshBackFacesCulled() const;
   Status setSoftTissue(const SoftTissueLayer* layer);
   // Slab or transfer-function changes without re-uploading the volume.
   Status updateSoftTissue(const Slab& slab, const TransferFunction& tf);

@@ -90,6 +90,7 @@ vk::GraphicsPipeline createMeshPipeline(const vk::Context& ctx, const vk::Render
   d.vertexStride = 6 * sizeof(float);
   d.attributes = {{0, VK_FORMAT_R32G32B32_SFLOAT, 0}, {1, VK_FORMAT_R32G32B32_SFLOAT, 3 * sizeof(float)}};
   d.depthTest = d.depthWrite = true;
+  d.dynamicCulling = true;  // back faces of a closed, outward mesh are culled (fusion_frame.cpp)
   d.stencilTest = true;
   d.stencil = {VK_STENCIL_OP_KEEP, VK_STENCIL_OP_REPLACE, VK_STENCIL_OP_KEEP, VK_COMPARE_OP_ALWAYS, 0xff, 0xff, 1};
   d.bindings = {vk::BindingType::UniformBuffer};
@@ -126,6 +127,20 @@ vk::GraphicsPipeline createBlendPipeline(const vk::Context& ctx, const vk::Rende
   d.bindings = {vk::BindingType::UniformBuffer, vk::BindingType::InputAttachment, vk::BindingType::InputAttachment,
                 vk::BindingType::StorageBuffer, vk::BindingType::StorageBuffer};
   return vk::GraphicsPipeline(ctx, d, pass, 2);
+}
+
+VkFrontFace frontFaceTowardsSource(const geometry::CarmGeometry& g) {
+  // A small triangle at the isocenter, facing the source, projected to pixels (= framebuffer
+  // coordinates, y down). Vulkan's signed area is a = -1/2 sum(x_i y_i+1 - x_i+1 y_i): a
+  // counter-clockwise front face needs a > 0, i.e. a negative shoelace sum.
+  const Vec3 towardsSource = glm::normalize(g.sourceWorld - g.isocenterWorld);
+  Vec3 t1 = g.detectorUWorld * 10.0, t2 = g.detectorVWorld * 10.0;
+  if (glm::dot(glm::cross(t1, t2), towardsSource) < 0.0) std::swap(t1, t2);
+  const Vec2 q0 = geometry::project(g, g.isocenterWorld).pixel;
+  const Vec2 q1 = geometry::project(g, g.isocenterWorld + t1).pixel;
+  const Vec2 q2 = geometry::project(g, g.isocenterWorld + t2).pixel;
+  const double shoelace = (q1.x - q0.x) * (q2.y - q0.y) - (q1.y - q0.y) * (q2.x - q0.x);
+  return shoelace < 0.0 ? VK_FRONT_FACE_COUNTER_CLOCKWISE : VK_FRONT_FACE_CLOCKWISE;
 }
 
 vk::Image uploadTransferTable(const vk::Context& ctx, const std::vector<float>& rgba, uint32_t width, uint32_t height) {

@@ -36,7 +36,14 @@ struct MeshLayerGpu {
   uint32_t indexCount = 0;
   std::array<double, 3> rgb{};
   double ambient = 0.3;
+  // Closed, manifold and facing outward: every back face is hidden behind a front face of the
+  // same mesh, so back faces are culled (half the triangles never reach the rasterizer).
+  bool closedOutward = false;
 };
+
+// The Vulkan front-face winding under which a triangle that faces the X-ray source (outward
+// normal (b - a) x (c - a) towards it) is front-facing in this C-arm's framebuffer.
+VkFrontFace frontFaceTowardsSource(const geometry::CarmGeometry& g);
 
 struct SoftTissueGpu {
   vk::VolumeTexture texture;

@@ -37,6 +37,7 @@ struct GraphicsPipelineDesc {
   std::vector<VertexAttribute> attributes;
   VkCullModeFlags cullMode = VK_CULL_MODE_NONE;
   VkFrontFace frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+  bool dynamicCulling = false;  // cull mode and front face set per draw (vkCmdSetCullMode/FrontFace)
   bool depthTest = false;
   bool depthWrite = false;
   VkCompareOp depthCompare = VK_COMPARE_OP_LESS;

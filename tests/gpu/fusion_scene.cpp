@@ -19,20 +19,26 @@ geometry::CarmGeometry smallCarm(double primaryDeg, double secondaryDeg, int pix
 }
 
 Mesh sphereMesh(const Vec3& c, double r, int rings, int segments) {
+  // A closed UV sphere (one vertex per pole), triangles outward and counter-clockwise seen
+  // from outside, so the fusion pass culls its back faces.
   Mesh m;
-  for (int i = 0; i <= rings; ++i) {
-    const double theta = kPi * double(i) / rings;
-    for (int j = 0; j < segments; ++j) {
-      const double phi = 2.0 * kPi * double(j) / segments;
-      const Vec3 n(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
-      m.positionsMm.push_back(glm::vec3(c + r * n));
-      m.normals.push_back(glm::vec3(n));
-    }
+  auto addVertex = [&](double theta, double phi) {
+    const Vec3 n(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+    m.positionsMm.push_back(glm::vec3(c + r * n));
+    m.normals.push_back(glm::vec3(n));
+  };
+  addVertex(0.0, 0.0);
+  for (int i = 1; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) addVertex(kPi * double(i) / rings, 2.0 * kPi * double(j) / segments);
+  addVertex(kPi, 0.0);
+  const uint32_t north = 0, south = uint32_t(m.positionsMm.size() - 1);
+  auto idx = [&](int i, int j) { return uint32_t(1 + (i - 1) * segments + (j % segments)); };  // ring i in 1..rings-1
+  for (int j = 0; j < segments; ++j) {
+    m.indices.insert(m.indices.end(), {north, idx(1, j), idx(1, j + 1)});
+    m.indices.insert(m.indices.end(), {south, idx(rings - 1, j + 1), idx(rings - 1, j)});
   }
-  auto idx = [&](int i, int j) { return uint32_t(i * segments + (j % segments)); };
-  for (int i = 0; i < rings; ++i)
+  for (int i = 1; i + 1 < rings; ++i)
     for (int j = 0; j < segments; ++j) {
-      // Outward and counter-clockwise seen from outside.
       m.indices.insert(m.indices.end(), {idx(i, j), idx(i + 1, j), idx(i + 1, j + 1)});
       m.indices.insert(m.indices.end(), {idx(i, j), idx(i + 1, j + 1), idx(i, j + 1)});
     }

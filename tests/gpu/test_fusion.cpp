@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "core/fluoro_reference.h"
+#include "core/mesh_topology.h"
 #include "core/slab_reference.h"
 #include "gpu/fusion_scene.h"
 #include "gpu/gpu_fixture.h"
@@ -116,6 +117,43 @@ TEST_CASE("fusion: mesh silhouette and S1 labels match the CPU projection of the
     }
     INFO("pose " << primary << " / " << secondary);
     CHECK(iou(gpuMask, cpuMask) > 0.98);
+  }
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}
+
+TEST_CASE("fusion: back faces of a closed mesh are culled without changing the image", "[gpu][fusion]") {
+  AF_REQUIRE_GPU();
+  vk::Context& ctx = test::gpu();
+  const Mesh closed = test::sphereMesh({3, -2, 5}, 12);
+  REQUIRE(analyzeTopology(closed).consistentlyOriented());
+  for (auto [primary, secondary] : {std::pair{0.0, 0.0}, {60.0, 25.0}, {-120.0, -35.0}, {180.0, 0.0}}) {
+    const auto g = test::smallCarm(primary, secondary);
+    // The same sphere opened by removing the triangle farthest from the source: it is hidden
+    // behind the front of the sphere, so both images must agree, but only the closed one is culled.
+    Mesh open = closed;
+    size_t farthest = 0;
+    double farthestDistance = -1.0;
+    for (size_t t = 0; t < open.indices.size(); t += 3) {
+      const Vec3 centre = (Vec3(open.positionsMm[open.indices[t]]) + Vec3(open.positionsMm[open.indices[t + 1]]) +
+                           Vec3(open.positionsMm[open.indices[t + 2]])) / 3.0;
+      const double d = glm::length(centre - g.sourceWorld);
+      if (d > farthestDistance) farthestDistance = d, farthest = t;
+    }
+    open.indices.erase(open.indices.begin() + std::ptrdiff_t(farthest), open.indices.begin() + std::ptrdiff_t(farthest) + 3);
+    const Image frame = test::testFluoroFrame(g.widthPx, g.heightPx, 0);
+    std::vector<float> images[2];
+    std::vector<uint8_t> stencils[2];
+    for (int variant = 0; variant < 2; ++variant) {
+      auto renderer = render::FusionRenderer::create(ctx, g.widthPx, g.heightPx).value();
+      REQUIRE(renderer->setMesh(variant == 0 ? &closed : &open).ok());
+      CHECK(renderer->meshBackFacesCulled() == (variant == 0));
+      images[variant] = renderer->render(g, &frame, testBlend(), true).value().rgb.pixels;
+      stencils[variant] = renderer->readStencil().value();
+    }
+    INFO("pose " << primary << " / " << secondary);
+    CHECK(std::count(stencils[0].begin(), stencils[0].end(), uint8_t(FusionRegion::Vessel)) > 100);
+    CHECK(stencils[0] == stencils[1]);
+    CHECK(images[0] == images[1]);
   }
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
