@@ -39,8 +39,8 @@ Result<JointHistogram> CpuMetricEvaluator::histogram(const Mat4& movingFromFixed
     for (int64_t row = t; row < rows; row += threads) {
       const int64_t j = row % lat.dims.y, k = row / lat.dims.y;
       for (int64_t i = 0; i < lat.dims.x; ++i) {
-        const auto v = lat.fixedVoxel(i, j, k);
-        const Vec4 tc = tcFromVoxel * Vec4(double(v[0]), double(v[1]), double(v[2]), 1.0);
+        const auto v = lat.fixedPoint(i, j, k);
+        const Vec4 tc = tcFromVoxel * Vec4(v[0], v[1], v[2], 1.0);
         if (tc.x < 0.0 || tc.y < 0.0 || tc.z < 0.0 || tc.x > 1.0 || tc.y > 1.0 || tc.z > 1.0) {
           ++part.outside;
           continue;

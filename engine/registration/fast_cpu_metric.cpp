@@ -45,7 +45,7 @@ Result<JointHistogram> FastCpuMetricEvaluator::histogram(const Mat4& movingFromF
     for (int64_t row = first; row < last; ++row) {
       const int64_t j = row % lat.dims.y, k = row / lat.dims.y;
       for (int64_t i = 0; i < lat.dims.x; ++i) {
-        const auto v = lat.fixedVoxel(i, j, k);
+        const auto v = lat.fixedPoint(i, j, k);
         const float fv[3] = {float(v[0]), float(v[1]), float(v[2])};
         float p[3];
         bool in = true;

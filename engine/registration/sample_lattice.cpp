@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/sampling.h"
 #include "shared/registration.h"
 
 namespace af::registration {
@@ -18,6 +19,16 @@ std::array<int64_t, 3> SampleLattice::fixedVoxel(int64_t i, int64_t j, int64_t k
     v[2] = std::min<int64_t>(v[2] + (h / (us * us)) % us, fixedDims.z - 1);
   }
   return v;
+}
+
+std::array<double, 3> SampleLattice::fixedPoint(int64_t i, int64_t j, int64_t k) const {
+  const std::array<int64_t, 3> v = fixedVoxel(i, j, k);
+  const uint32_t linear = uint32_t((k * dims.y + j) * dims.x + i);
+  const std::array<float, 3> offset = gpu::registrationSubvoxelOffset(linear ^ jitterSeed);
+  const int64_t last[3] = {fixedDims.x - 1, fixedDims.y - 1, fixedDims.z - 1};
+  std::array<double, 3> p{};
+  for (int r = 0; r < 3; ++r) p[size_t(r)] = std::clamp(double(v[size_t(r)]) + double(offset[size_t(r)]), 0.0, double(last[r]));
+  return p;
 }
 
 SampleLattice makeSampleLattice(const Dims3& fixedDims, int64_t maxSamples, uint32_t jitterSeed) {
@@ -50,9 +61,9 @@ Result<std::shared_ptr<const MetricLevel>> makeMetricLevel(Volume fixed, Volume 
   for (int64_t k = 0; k < l.dims.z; ++k)
     for (int64_t j = 0; j < l.dims.y; ++j)
       for (int64_t i = 0; i < l.dims.x; ++i) {
-        const auto v = l.fixedVoxel(i, j, k);
+        const auto p = l.fixedPoint(i, j, k);
         level->fixedBins[size_t((k * l.dims.y + j) * l.dims.x + i)] =
-            uint8_t(fixedBinOf(fixed.valueAt(v[0], v[1], v[2]), spec.fixedRange, spec.bins));
+            uint8_t(fixedBinOf(sampleTrilinear(fixed, Vec3(p[0], p[1], p[2])), spec.fixedRange, spec.bins));
       }
   level->fixed = std::move(fixed);
   level->moving = std::move(moving);

@@ -7,6 +7,16 @@
 // whole-voxel shifts; the hash is the same in C++ and GLSL (shared/registration.h), so both
 // paths sample exactly the same voxels. The sample set is fixed during an optimisation, so
 // the metric is a deterministic function of the transform (needed by Brent's line searches).
+//
+// Each sample then sits at a sub-voxel offset from its voxel (a second hash, multiples of 1/1024
+// voxel in (-1/2, 1/2) per axis, exact in float), and the fixed value there is interpolated
+// too. On-grid samples make MI a biased function of sub-voxel shifts: at whole-voxel alignment
+// the moving values are raw voxels, elsewhere trilinear averages of noisy neighbours, and that
+// changing smoothing moved the self-registration optimum 0.02-0.05 mm off the identity (MI at
+// the identity was a local minimum, measured on the 24^3 CT phantom). With both volumes sampled
+// at the same random sub-voxel points that bias averages out; self-registration errors fell from
+// 0.06-0.09 to 0.03-0.05 mm (what is left comes from the hard fixed / spread moving binning) and
+// the seed pair's TRE from 0.063 / 0.109 mm (CT / MR) to 0.028 / 0.029 mm.
 #pragma once
 
 #include <array>
@@ -28,6 +38,9 @@ struct SampleLattice {
   int64_t count() const { return dims.count(); }
   // Fixed voxel of lattice point (i, j, k); the same rule as the kernel.
   std::array<int64_t, 3> fixedVoxel(int64_t i, int64_t j, int64_t k) const;
+  // Continuous fixed-voxel position of the sample: fixedVoxel plus its sub-voxel offset,
+  // clamped to the grid's centres [0, dims - 1]; the same rule as the kernel.
+  std::array<double, 3> fixedPoint(int64_t i, int64_t j, int64_t k) const;
 };
 
 // The smallest stride whose lattice has at most maxSamples points (maxSamples <= 0: stride 1).

@@ -64,11 +64,17 @@ void main() {
     vec3 rowBase = offset + float(j * s) * vec3(r0.y, r1.y, r2.y) + float(k * s) * vec3(r0.z, r1.z, r2.z);
     for (; linear < runEnd; ++linear) {
       vec3 tc = rowBase + float(i * s) * stepX;
-      if (s > 1) {
-        // Jittered voxel inside the cell (the same rule as SampleLattice::fixedVoxel).
-        const uint h = registrationJitterHash(linear ^ p.jitterSeed);
+      {
+        // Jittered voxel inside the cell and its sub-voxel offset, clamped to the grid (the same
+        // rule as SampleLattice::fixedPoint).
         const ivec3 v0 = ivec3(i, j, k) * s;
-        const vec3 jitter = vec3(min(v0 + ivec3(h % us, (h / us) % us, (h / (us * us)) % us), fixedMax) - v0);
+        ivec3 voxel = v0;
+        if (s > 1) {
+          const uint h = registrationJitterHash(linear ^ p.jitterSeed);
+          voxel = min(v0 + ivec3(h % us, (h / us) % us, (h / (us * us)) % us), fixedMax);
+        }
+        const vec3 point = clamp(vec3(voxel) + registrationSubvoxelOffset(linear ^ p.jitterSeed), vec3(0.0), vec3(fixedMax));
+        const vec3 jitter = point - vec3(v0);
         tc += jitter.x * stepX + jitter.y * vec3(r0.y, r1.y, r2.y) + jitter.z * vec3(r0.z, r1.z, r2.z);
       }
       const bool inside = all(greaterThanEqual(tc, vec3(0.0))) && all(lessThanEqual(tc, vec3(1.0)));

@@ -60,4 +60,22 @@ uint registrationJitterHash(uint x) {
 #ifdef __cplusplus
 }  // namespace af::gpu
 #endif
+
+// Sub-voxel offset of a sample (engine/registration/sample_lattice.h): three 10-bit fields of a
+// second hash, (n + 1/2) / 1024 - 1/2 per axis, exact in float.
+#ifdef __cplusplus
+#include <array>
+namespace af::gpu {
+inline std::array<float, 3> registrationSubvoxelOffset(uint32_t key) {
+  const uint32_t h = registrationJitterHash(key ^ 0x5bd1e995U);
+  auto field = [h](int shift) { return (float((h >> shift) & 1023U) + 0.5f) / 1024.0f - 0.5f; };
+  return {field(0), field(10), field(20)};
+}
+}  // namespace af::gpu
+#else
+vec3 registrationSubvoxelOffset(uint key) {
+  const uint h = registrationJitterHash(key ^ 0x5bd1e995U);
+  return (vec3(uvec3(h, h >> 10u, h >> 20u) & 1023u) + 0.5) / 1024.0 - 0.5;
+}
+#endif
 #endif

@@ -68,20 +68,23 @@ void selfRegistration(const Vec3& origin, int size, int starts, uint32_t seed, d
 
 }  // namespace
 
-// What the registration achieves today (measured: about 1 % of a voxel, see docs/RELIABILITY.md):
-// the joint histogram's fixed-point weights (weightOne <= 256) make the metric flat within a
-// small fraction of a voxel, so Powell stops anywhere on that plateau.
-TEST_CASE("Self-registration from random starts returns the identity to 2 % of a voxel", "[stress][registration]") {
-  selfRegistration(Vec3(0.0), 24, 3, 7, -0.02);
+// What the registration achieves today (measured 0.029-0.048 mm = 0.3-0.5 % of the 9.6 mm
+// voxel, docs/RELIABILITY.md). The residue is the metric's, not the optimiser's: with the hard
+// fixed bins and the linearly spread moving bins, MI's maximum sits a few hundredths of a mm
+// off the identity (profile measured along x: MI(+0.01 mm) > MI(0)). Before the sub-voxel
+// sampling offsets (sample_lattice.h) the identity was a local minimum and errors were 0.06-0.09 mm.
+TEST_CASE("Self-registration from random starts returns the identity to 1 % of a voxel", "[stress][registration]") {
+  selfRegistration(Vec3(0.0), 24, 3, 7, -0.01);
 }
 
-TEST_CASE("Self-registration at a 1e5 mm origin returns the identity to 2 % of a voxel", "[stress][registration]") {
-  selfRegistration(Vec3(1e5, -1e5, 1e5), 24, 2, 11, -0.02);
+TEST_CASE("Self-registration at a 1e5 mm origin returns the identity to 1 % of a voxel", "[stress][registration]") {
+  selfRegistration(Vec3(1e5, -1e5, 1e5), 24, 2, 11, -0.01);
 }
 
-// The requirement (1e-3 mm). Hidden: it fails today (errors ~0.08 mm at 9.6 mm voxels);
+// The requirement (1e-3 mm). Hidden: it fails today (errors 0.03-0.05 mm at 9.6 mm voxels);
 // run with `test_stress "[.strict]"`.
 TEST_CASE("Self-registration returns the identity to 1e-3 mm", "[.strict][stress][registration]") {
   selfRegistration(Vec3(0.0), 24, 3, 7, 1e-3);
   selfRegistration(Vec3(1e5, -1e5, 1e5), 24, 2, 11, 1e-3);
 }
+
