@@ -21,7 +21,7 @@ target_include_directories(af_session PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(af_session PUBLIC af_fluoro af_segmentation af_registration af_render af_sim af_core
   nlohmann_json::nlohmann_json PRIVATE af_warnings)
 
-add_executable(angiofuse-trace trace/main.cpp trace/trace_report.cpp)
+add_executable(angiofuse-trace trace/main.cpp trace/trace_report.cpp trace/trace_frames.cpp trace/soak.cpp)
 target_include_directories(angiofuse-trace PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(angiofuse-trace PRIVATE af_session af_scene af_io af_vk CLI11::CLI11 opencv_core opencv_imgproc
   opencv_imgcodecs af_warnings)

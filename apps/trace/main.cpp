@@ -12,14 +12,20 @@
 
 #include "core/timing.h"
 #include "apps/session/phantom_session.h"
+#include "apps/trace/soak.h"
+#include "apps/trace/trace_frames.h"
 #include "apps/trace/trace_report.h"
 #include "core/image_resample.h"
 #include "core/log.h"
 #include "io/image_io.h"
 #include "scene/scene.h"
 #include "vk/context.h"
+#include "vk/vk_check.h"
 
 using namespace af;
+using trace::geometryFor;
+using trace::renderReduced;
+using trace::residentMiB;
 
 namespace {
 
@@ -31,32 +37,15 @@ struct TraceArgs {
   double fps = 15.0;
   int movingFactor = 2;  // reduced resolution divisor while moving
   double movingSamplesPerVoxel = 1.0;  // slab slices per voxel while moving
+  double soakMinutes = 0.0;            // > 0: run the soak script (soak.h) instead of the trace
+  int injectFaultAfter = 0;            // > 0: the N-th Vulkan call after the warm-up fails (testing)
+  std::string injectFault = "device_lost";
 };
 
-// Resident set size in MiB (Linux /proc), for the soak's flat-memory check.
-double residentMiB() {
-  std::ifstream status("/proc/self/status");
-  std::string line;
-  while (std::getline(status, line))
-    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-  return -1.0;
-}
-
-geometry::CarmGeometry geometryFor(const geometry::CarmPose& pose, int factor) {
-  geometry::CarmPose p = pose;
-  p.detectorWidthPx /= factor;
-  p.detectorHeightPx /= factor;
-  p.pixelPitchMm *= double(factor);
-  return geometry::computeCarmGeometry(p).value();
-}
-
-// Renders the moving frame at 1/factor resolution and brings it back to the detector grid.
-Result<render::FusionFrame> renderReduced(render::FusionRenderer& reduced, const geometry::CarmPose& pose, int factor,
-                                          const Image& fluoroFull, const FluoroBlendSettings& blend, int width, int height) {
-  const Image fluoroSmall = downsampleBox(fluoroFull, factor);
-  AF_ASSIGN(render::FusionFrame frame, reduced.render(geometryFor(pose, factor), &fluoroSmall, blend, true, true));
-  frame.rgb = upsampleBilinear(frame.rgb, width, height);
-  return frame;
+VkResult faultResult(const std::string& name) {
+  if (name == "device_lost") return VK_ERROR_DEVICE_LOST;
+  if (name == "out_of_device_memory") return VK_ERROR_OUT_OF_DEVICE_MEMORY;
+  return VK_ERROR_OUT_OF_HOST_MEMORY;
 }
 
 void fill(trace::FrameRecord& r, const render::FusionFrame& f) {
@@ -112,6 +101,19 @@ int run(const TraceArgs& a) {
   // Warm-up (pipeline JIT, first allocations) is not recorded.
   unwrapFrame(full->render(still, &fluoroFrames[0], blend, true));
   unwrapFrame(renderReduced(*reduced, pose, a.movingFactor, fluoroFrames[0], blend, a.width, a.height));
+
+  // Faults are armed after the warm-up, so they hit the session's frames (the soak's or the trace's).
+  if (a.injectFaultAfter > 0) vk::injectFaultAfter(a.injectFaultAfter, faultResult(a.injectFault));
+  if (a.soakMinutes > 0.0) {
+    trace::SoakOptions so;
+    so.minutes = a.soakMinutes;
+    so.fps = a.fps;
+    so.width = a.width;
+    so.height = a.height;
+    so.movingFactor = a.movingFactor;
+    so.out = a.out;
+    return trace::runSoak(so, s, fluoroFrames, {full.get(), reduced.get()}, blend);
+  }
 
   const double rssAfterWarmUp = residentMiB();
   logInfo("trace: still frames (full resolution, full quality)");
@@ -234,14 +236,7 @@ int run(const TraceArgs& a) {
                            trace::plotTimeAgainstError(slabQuality, dir + "slab_sampling_time_against_error.png"),
                            io::writePng(reference.rgb, dir + "reference_frame.png", {0, 1})})
     if (!st.ok()) throw std::runtime_error(st.error().message);
-  {
-    const std::string tmp = io::tempPathFor(dir + "trace.json");
-    FILE* f = std::fopen(tmp.c_str(), "w");
-    if (!f) throw std::runtime_error("cannot write " + dir + "trace.json");
-    std::fputs(doc.dump(2).c_str(), f);
-    std::fclose(f);
-    if (auto st = io::commitTempFile(tmp, dir + "trace.json"); !st.ok()) throw std::runtime_error(st.error().message);
-  }
+  if (auto st = trace::writeJsonAtomic(doc, dir + "trace.json"); !st.ok()) throw std::runtime_error(st.error().message);
   std::printf("%s\n", summary.dump(2).c_str());
   return 0;
 }
@@ -260,6 +255,13 @@ int main(int argc, char** argv) {
   app.add_option("--moving-divisor", a.movingFactor, "resolution divisor while moving")->check(CLI::IsMember({1, 2, 4}));
   app.add_option("--moving-samples-per-voxel", a.movingSamplesPerVoxel, "slab slices per voxel while moving")
       ->check(CLI::Range(0.25, 16.0));
+  app.add_option("--soak-minutes", a.soakMinutes,
+                 "run the soak script for this much session time instead of the trace (exit 3: a criterion failed)")
+      ->check(CLI::Range(0.5, 600.0));
+  app.add_option("--inject-fault-after", a.injectFaultAfter, "testing: fail the N-th Vulkan call after the warm-up")
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--inject-fault", a.injectFault, "testing: the injected failure")
+      ->check(CLI::IsMember({"device_lost", "out_of_device_memory", "out_of_host_memory"}));
   try {
     app.parse(argc, argv);
     return run(a);

@@ -13,6 +13,19 @@
 
 namespace af::trace {
 
+Status writeJsonAtomic(const nlohmann::json& doc, const std::string& path) {
+  const std::string tmp = io::tempPathFor(path);
+  FILE* f = std::fopen(tmp.c_str(), "w");
+  if (!f) return makeError(ErrorCode::IoError, "cannot write " + path);
+  const std::string text = doc.dump(2);
+  const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  if (std::fclose(f) != 0 || !written) {
+    std::remove(tmp.c_str());
+    return makeError(ErrorCode::IoError, "writing " + path + " failed");
+  }
+  return io::commitTempFile(tmp, path);
+}
+
 Percentiles percentiles(std::vector<double> v) {
   Percentiles p;
   p.count = int(v.size());

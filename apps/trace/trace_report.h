@@ -28,6 +28,8 @@ Percentiles percentiles(std::vector<double> values);
 
 nlohmann::json summaryJson(const std::vector<FrameRecord>& frames);
 Status writeCsv(const std::vector<FrameRecord>& frames, const std::string& path);
+// Writes the document through a temporary file renamed into place (no half-written JSON).
+Status writeJsonAtomic(const nlohmann::json& doc, const std::string& path);
 
 struct QualityPoint {
   std::string label;

@@ -1,7 +1,8 @@
 add_executable(test_golden cli_runner.cpp test_cli.cpp)
 target_include_directories(test_golden PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(test_golden PRIVATE af_test_main af_io nlohmann_json::nlohmann_json)
-target_compile_definitions(test_golden PRIVATE AF_CLI_PATH="$<TARGET_FILE:angiofuse>")
-add_dependencies(test_golden angiofuse)
+target_compile_definitions(test_golden PRIVATE AF_CLI_PATH="$<TARGET_FILE:angiofuse>"
+  AF_TRACE_PATH="$<TARGET_FILE:angiofuse-trace>")
+add_dependencies(test_golden angiofuse angiofuse-trace)
 af_add_catch_test(golden test_golden "~[shared-data]")
 af_add_shared_data_test(golden_shared_data test_golden "[shared-data]")

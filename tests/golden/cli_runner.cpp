@@ -12,6 +12,7 @@
 namespace af::test {
 
 std::string cliPath() { return AF_CLI_PATH; }
+std::string tracePath() { return AF_TRACE_PATH; }
 
 nlohmann::json CliResult::json() const {
   try {
@@ -21,12 +22,14 @@ nlohmann::json CliResult::json() const {
   }
 }
 
-CliResult runCli(const std::string& args) {
+CliResult runCli(const std::string& args) { return runProgram(cliPath(), args); }
+
+CliResult runProgram(const std::string& program, const std::string& args) {
   static int counter = 0;
   const std::string dir = makeTempDir("cli");
   const std::string outFile = dir + "/out" + std::to_string(counter) + ".txt";
   const std::string errFile = dir + "/err" + std::to_string(counter++) + ".txt";
-  const std::string command = cliPath() + " " + args + " >" + outFile + " 2>" + errFile + " </dev/null";
+  const std::string command = program + " " + args + " >" + outFile + " 2>" + errFile + " </dev/null";
   const int status = std::system(command.c_str());
   CliResult r;
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);

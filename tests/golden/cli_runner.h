@@ -15,6 +15,9 @@ struct CliResult {
 
 // args are passed through the shell: quote paths with spaces yourself.
 CliResult runCli(const std::string& args);
+// The same for another program of the project (e.g. tracePath()).
+CliResult runProgram(const std::string& program, const std::string& args);
 std::string cliPath();
+std::string tracePath();  // angiofuse-trace
 
 }  // namespace af::test

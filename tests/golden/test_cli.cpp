@@ -138,3 +138,43 @@ TEST_CASE("cli: info reads every file of ../shared/data", "[golden][shared-data]
     CHECK(r.json()["dims"] == nlohmann::json(e.dims));
   }
 }
+
+TEST_CASE("trace: an injected Vulkan fault mid-session is reported and leaves no trace.json", "[golden][trace][faults]") {
+  for (const std::string fault : {"device_lost", "out_of_device_memory", "out_of_host_memory"}) {
+    const std::string dir = test::makeTempDir("trace-fault-" + fault);
+    const test::CliResult r = test::runProgram(test::tracePath(), "--out " + dir + " --size small --width 64 --height 64 --frames 3 "
+                                               "--inject-fault-after 25 --inject-fault " + fault);
+    INFO(fault << ": " << r.err);
+    CHECK(r.exitCode == 1);
+    CHECK(r.err.find("angiofuse-trace: error: fusion frame failed") != std::string::npos);
+    CHECK(r.err.find(fault == "device_lost" ? "VK_ERROR_DEVICE_LOST"
+                                            : (fault == "out_of_device_memory" ? "VK_ERROR_OUT_OF_DEVICE_MEMORY"
+                                                                               : "VK_ERROR_OUT_OF_HOST_MEMORY")) != std::string::npos);
+    CHECK_FALSE(fs::exists(dir + "/trace.json"));
+  }
+}
+
+TEST_CASE("trace: a short soak judges every frame after the warm-up cycle and reports memory", "[golden][trace]") {
+  const std::string dir = test::makeTempDir("trace-soak");
+  // 0.5 min at 30 fps: 900 frames, the first 600 (one 20 s script cycle) are the warm-up.
+  const test::CliResult r =
+      test::runProgram(test::tracePath(), "--out " + dir + " --size small --width 64 --height 64 --fps 30 --soak-minutes 0.5");
+  INFO(r.err);
+  CHECK((r.exitCode == 0 || r.exitCode == 3));  // 3: ran, but a timing or memory criterion failed
+  const nlohmann::json j = r.json();
+  REQUIRE(j.is_object());
+  CHECK(j["frames"] == 900);
+  CHECK(j["warm_up_frames"] == 600);
+  int judged = 0;
+  for (const char* category : {"fluoro_only", "moving", "still"}) {
+    REQUIRE(j["categories"].contains(category));
+    judged += j["categories"][category]["frames"].get<int>();
+  }
+  CHECK(judged == 300);
+  CHECK(j["rss_mib"]["after_warm_up"].get<double>() > 0.0);
+  CHECK(j["memory_flat"].is_boolean());
+  // The exit status is the verdict: 0 exactly when both criteria hold.
+  CHECK((r.exitCode == 0) == (j["memory_flat"].get<bool>() && j["no_frame_over_3x_median"].get<bool>()));
+  CHECK(fs::exists(dir + "/soak.csv"));
+  CHECK(fs::exists(dir + "/soak.json"));
+}

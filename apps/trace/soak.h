@@ -1,0 +1,37 @@
+// The soak (issue 7): a long scripted session replayed as fast as the renderer goes, checking
+// that memory stays flat and that no frame is much slower than its category's median.
+//
+// Script, in session time at the fluoroscopy rate, repeated every 20 s: the C-arm sweeps for
+// 2 s (primary angle, a triangle wave of +-15 degrees about the start pose), one full-quality
+// still frame, fluoroscopy-only frames to 10 s, the slab moves for 1 s (its centre oscillates
+// +-8 mm along its normal), one still frame, fluoroscopy-only frames to 20 s. At 30 fps 30 minutes
+// are 54,000 frames; the first cycle is the warm-up and is not judged.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "apps/session/phantom_session.h"
+#include "render/fusion_renderer.h"
+
+namespace af::trace {
+
+struct SoakOptions {
+  double minutes = 30.0;  // session time
+  double fps = 30.0;
+  int width = 512, height = 512;
+  int movingFactor = 2;
+  std::string out;  // folder for soak.json, soak.csv, soak_frame_times.png
+};
+
+struct SoakRenderers {
+  render::FusionRenderer* full = nullptr;
+  render::FusionRenderer* reduced = nullptr;
+};
+
+// Returns 0 when memory grew at most 1% and no judged frame took more than 3x its category's
+// median, 3 when the session ran but a criterion failed; throws on a frame or output error.
+int runSoak(const SoakOptions& o, app::PhantomSession& s, const std::vector<Image>& fluoroFrames,
+            const SoakRenderers& r, const FluoroBlendSettings& blend);
+
+}  // namespace af::trace
