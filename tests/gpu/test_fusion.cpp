@@ -251,6 +251,79 @@ TEST_CASE("fusion: slab compositing matches the CPU reference and respects mesh 
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
 
+TEST_CASE("fusion: slab samples composite in front of the mesh like the CPU reference", "[gpu][fusion]") {
+  AF_REQUIRE_GPU();
+  vk::Context& ctx = test::gpu();
+  // The whole image against the double compositor that starts from the mesh colour and takes
+  // only the samples in front of the CPU mesh depth, with a slab oblique to the view.
+  for (auto [primary, secondary] : {std::pair{0.0, 0.0}, {30.0, 20.0}}) {
+    const auto g = test::smallCarm(primary, secondary);
+    const Volume tissue = test::tissueBall({0, 0, 0});
+    const Mesh mesh = test::sphereMesh({2, 0, 3}, 9);
+    const Vec3 ray = -g.detectorNormalWorld;
+    const render::Slab slab{{0, 0, 0}, {0.2, 1.0, 0.1}, 30.0};  // oblique to the view
+    FluoroBlendSettings blend;
+    for (auto& r : blend.regions) r = {1.0, 0.0, false};
+    const Image frame(g.widthPx, g.heightPx);
+    auto meshOnly = render::FusionRenderer::create(ctx, g.widthPx, g.heightPx).value();
+    REQUIRE(meshOnly->setMesh(&mesh).ok());
+    REQUIRE(meshOnly->render(g, &frame, blend, true).ok());
+    Image cpuLayer = meshOnly->readLayer().value();
+
+    auto fused = render::FusionRenderer::create(ctx, g.widthPx, g.heightPx).value();
+    REQUIRE(fused->setMesh(&mesh).ok());
+    auto layer = tissueLayer(tissue, slab);
+    layer.cullTransparentSlices = false;
+    REQUIRE(fused->setSoftTissue(&layer).ok());
+    REQUIRE(fused->render(g, &frame, blend, true).ok());
+    const Image gpuLayer = fused->readLayer().value();
+
+    SlabReferenceInput in;
+    in.volume = &tissue;
+    std::vector<render::HalfSpace> region = render::gridHalfSpaces(tissue.dims(), tissue.worldFromVoxel());
+    for (const auto& h : render::slabHalfSpaces(slab)) region.push_back(h);
+    for (const auto& h : region) in.halfSpaces.push_back({h.normal, h.offset});
+    in.sourceMm = g.sourceWorld;
+    in.centralRay = ray;
+    const double spacing = 2.0 / layer.samplesPerVoxel;
+    in.sliceSpacingMm = spacing;
+    const double centreDepth = glm::dot(-g.sourceWorld, ray);
+    for (int k = int(std::floor((centreDepth + 60) / spacing)); k >= int(std::ceil((centreDepth - 60) / spacing)); --k)
+      in.sliceDepthsMm.push_back(k * spacing);
+    in.classify = [&](double v) { return layer.transferFunction.tableLookup(v); };
+    in.pixelWorld = [&](int x, int y) { return geometry::pixelToDetectorPointWorld(g, Vec2(x, y)); };
+    in.width = g.widthPx;
+    in.height = g.heightPx;
+    const std::vector<double> meshDepth = test::rasterizeMeshDepth(g, mesh);
+    referenceSlabComposite(in, meshDepth, cpuLayer);
+
+    // Compare where the CPU and GPU meshes agree on coverage for the pixel and its neighbours
+    // (silhouettes differ by rasterization rules).
+    const int w = g.widthPx, h = g.heightPx;
+    auto covered = [&](int x, int y) { return std::isfinite(meshDepth[size_t(y * w + x)]); };
+    double maxError = 0.0;
+    int compared = 0, inFrontOfMesh = 0;
+    for (int y = 1; y + 1 < h; ++y)
+      for (int x = 1; x + 1 < w; ++x) {
+        const bool c = covered(x, y);
+        if (covered(x - 1, y) != c || covered(x + 1, y) != c || covered(x, y - 1) != c || covered(x, y + 1) != c) continue;
+        const size_t i = size_t(y * w + x);
+        for (int ch = 0; ch < 4; ++ch)
+          maxError = std::max(maxError, double(std::abs(cpuLayer.pixels[i * 4 + ch] - gpuLayer.pixels[i * 4 + ch])));
+        ++compared;
+        inFrontOfMesh += c && std::abs(cpuLayer.pixels[i * 4 + 1] - meshOnly->readLayer().value().pixels[i * 4 + 1]) > 0.01f;
+      }
+    INFO("pose " << primary << "/" << secondary << ": max error " << maxError << " over " << compared << " pixels, "
+                 << inFrontOfMesh << " mesh pixels tinted by the slab");
+    CHECK(compared > w * h / 2);
+    CHECK(inFrontOfMesh > 50);
+    CHECK(maxError < 0.02);  // the bound of the slab-only comparison above
+    WARN("slab over mesh, pose " << primary << "/" << secondary << ": max error " << maxError << " over " << compared
+                                 << " pixels, " << inFrontOfMesh << " mesh pixels tinted");
+  }
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}
+
 TEST_CASE("fusion: a fluoroscopy-only frame reuses the cached layers and equals a full re-render", "[gpu][fusion]") {
   AF_REQUIRE_GPU();
   vk::Context& ctx = test::gpu();
