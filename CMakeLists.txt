@@ -34,6 +34,7 @@ find_package(GDCM REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc videoio)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(glfw3 REQUIRED)  # the viewer's window (engine/platform only)
 
 add_library(af_warnings INTERFACE)
 target_compile_options(af_warnings INTERFACE -Wall -Wextra -Wno-missing-field-initializers)
@@ -58,8 +59,8 @@ endif()
 include(cmake/Shaders.cmake)
 
 # Modules, in dependency order: core <- io, vk <- geometry, sim, registration, segmentation
-# <- render <- fluoro, scene <- apps.
-foreach(module core io vk geometry sim registration segmentation render fluoro scene)
+# <- render <- fluoro, scene <- apps; platform (GLFW window) <- the viewer only.
+foreach(module core io vk platform geometry sim registration segmentation render fluoro scene)
   add_subdirectory(engine/${module})
 endforeach()
 add_subdirectory(apps)

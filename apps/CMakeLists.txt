@@ -15,13 +15,19 @@ target_include_directories(angiofuse PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(angiofuse PRIVATE af_session af_registration af_fluoro af_segmentation af_scene af_render af_geometry af_sim af_io af_vk af_core
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 
-# The phantom session shared by the demo and the trace tool.
-add_library(af_session STATIC session/phantom_session.cpp)
+# The phantom session shared by the demo, the trace tool and the viewer, and their frame helpers.
+add_library(af_session STATIC session/phantom_session.cpp session/frame_helpers.cpp)
 target_include_directories(af_session PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(af_session PUBLIC af_fluoro af_segmentation af_registration af_render af_sim af_core
   nlohmann_json::nlohmann_json PRIVATE af_warnings)
 
-add_executable(angiofuse-trace trace/main.cpp trace/trace_report.cpp trace/trace_frames.cpp trace/soak.cpp)
+add_executable(angiofuse-trace trace/main.cpp trace/trace_report.cpp trace/soak.cpp)
 target_include_directories(angiofuse-trace PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(angiofuse-trace PRIVATE af_session af_scene af_io af_vk CLI11::CLI11 opencv_core opencv_imgproc
   opencv_imgcodecs af_warnings)
+
+# The interactive viewer: the phantom session in a GLFW window (engine/platform), the fused view
+# presented through a swapchain; --frames N runs N frames and prints a JSON summary.
+add_executable(angiofuse-viewer viewer/main.cpp viewer/viewer_session.cpp)
+target_include_directories(angiofuse-viewer PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(angiofuse-viewer PRIVATE af_session af_scene af_platform af_vk CLI11::CLI11 af_warnings)

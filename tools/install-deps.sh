@@ -8,6 +8,7 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-tools spirv-tools
   libglm-dev libglfw3-dev libopencv-dev catch2 zlib1g-dev
   libnifti2-dev libgdcm-dev libgdcm-tools nlohmann-json3-dev libcli11-dev
+  xvfb xauth  # a display for the viewer's tests
 )
 # Peers measured beside angiofuse in benchmarks; only with --peers (tests do not need them).
 peers=(python3-vtk9 python3-skimage elastix plastimatch python3-numpy python3-nibabel)

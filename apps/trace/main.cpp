@@ -13,7 +13,7 @@
 #include "core/timing.h"
 #include "apps/session/phantom_session.h"
 #include "apps/trace/soak.h"
-#include "apps/trace/trace_frames.h"
+#include "apps/session/frame_helpers.h"
 #include "apps/trace/trace_report.h"
 #include "core/image_resample.h"
 #include "core/log.h"
@@ -23,9 +23,9 @@
 #include "vk/vk_check.h"
 
 using namespace af;
-using trace::geometryFor;
-using trace::renderReduced;
-using trace::residentMiB;
+using app::geometryFor;
+using app::renderReduced;
+using app::residentMiB;
 
 namespace {
 

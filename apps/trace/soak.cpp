@@ -8,12 +8,16 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "apps/trace/trace_frames.h"
+#include "apps/session/frame_helpers.h"
 #include "apps/trace/trace_report.h"
 #include "core/log.h"
 #include "core/timing.h"
 
 namespace af::trace {
+
+using app::geometryFor;
+using app::renderReduced;
+using app::residentMiB;
 
 namespace {
 

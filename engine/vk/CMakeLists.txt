@@ -10,6 +10,7 @@ add_library(af_vk STATIC
   render_pass.cpp
   graphics_pipeline.cpp
   volume_texture.cpp
+  swapchain.cpp
 )
 target_include_directories(af_vk PUBLIC ${PROJECT_SOURCE_DIR}/engine)
 target_link_libraries(af_vk PUBLIC af_core Vulkan::Vulkan)

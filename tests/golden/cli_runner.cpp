@@ -13,6 +13,7 @@ namespace af::test {
 
 std::string cliPath() { return AF_CLI_PATH; }
 std::string tracePath() { return AF_TRACE_PATH; }
+std::string viewerPath() { return AF_VIEWER_PATH; }
 
 nlohmann::json CliResult::json() const {
   try {

@@ -18,6 +18,7 @@ CliResult runCli(const std::string& args);
 // The same for another program of the project (e.g. tracePath()).
 CliResult runProgram(const std::string& program, const std::string& args);
 std::string cliPath();
-std::string tracePath();  // angiofuse-trace
+std::string tracePath();   // angiofuse-trace
+std::string viewerPath();  // angiofuse-viewer
 
 }  // namespace af::test

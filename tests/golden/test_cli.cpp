@@ -178,3 +178,53 @@ TEST_CASE("trace: a short soak judges every frame after the warm-up cycle and re
   CHECK(fs::exists(dir + "/soak.csv"));
   CHECK(fs::exists(dir + "/soak.json"));
 }
+
+namespace {
+// The viewer needs a display: Xvfb (tools/install-deps.sh installs it) provides one in tests.
+bool haveXvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0; }
+std::string underXvfb() { return "xvfb-run -a -s '-screen 0 640x480x24' " + test::viewerPath(); }
+}  // namespace
+
+TEST_CASE("viewer: without a display it says so and exits non-zero", "[golden][viewer]") {
+  const test::CliResult r = test::runProgram("env -u DISPLAY -u WAYLAND_DISPLAY " + test::viewerPath(), "--frames 5 --width 64 --height 64");
+  INFO(r.err);
+  CHECK(r.exitCode == 1);
+  CHECK(r.err.find("angiofuse-viewer: error: no display") != std::string::npos);
+}
+
+TEST_CASE("viewer: a scripted window session renders every frame kind, validation-clean", "[golden][viewer]") {
+  if (!haveXvfb()) {
+    WARN("SKIPPED: xvfb-run is not installed (tools/install-deps.sh installs xvfb); the viewer's window is untested");
+    return;
+  }
+  const test::CliResult r = test::runProgram(underXvfb(), "--frames 60 --width 128 --height 128 --validation");
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  const nlohmann::json j = r.json();
+  REQUIRE(j.is_object());
+  CHECK(j["frames"] == 60);
+  CHECK(j["validation"] == true);
+  int total = 0;
+  for (const char* category : {"fluoro_only", "moving", "still"}) {
+    REQUIRE(j.contains(category));
+    CHECK(j[category]["frames"].get<int>() > 0);
+    total += j[category]["frames"].get<int>();
+  }
+  CHECK(total == 60);
+}
+
+TEST_CASE("viewer: an injected Vulkan fault stops it with the error named", "[golden][viewer][faults]") {
+  if (!haveXvfb()) {
+    WARN("SKIPPED: xvfb-run is not installed (tools/install-deps.sh installs xvfb)");
+    return;
+  }
+  for (const std::string fault : {"device_lost", "out_of_device_memory"}) {
+    const test::CliResult r = test::runProgram(underXvfb(), "--frames 60 --width 64 --height 64 --validation "
+                                                            "--inject-fault-after 30 --inject-fault " + fault);
+    INFO(fault << ": " << r.err);
+    CHECK(r.exitCode == 1);
+    CHECK(r.err.find("angiofuse-viewer: error:") != std::string::npos);
+    CHECK(r.err.find(fault == "device_lost" ? "VK_ERROR_DEVICE_LOST" : "VK_ERROR_OUT_OF_DEVICE_MEMORY") != std::string::npos);
+    CHECK(r.err.find("validation error") == std::string::npos);  // nothing leaked or misused on the way out
+  }
+}

@@ -1,4 +1,4 @@
-#include "apps/trace/trace_frames.h"
+#include "apps/session/frame_helpers.h"
 
 #include <fstream>
 #include <stdexcept>
@@ -6,7 +6,7 @@
 
 #include "core/image_resample.h"
 
-namespace af::trace {
+namespace af::app {
 
 double residentMiB() {
   std::ifstream status("/proc/self/status");
@@ -34,4 +34,4 @@ Result<render::FusionFrame> renderReduced(render::FusionRenderer& reduced, const
   return frame;
 }
 
-}  // namespace af::trace
+}  // namespace af::app

@@ -1,4 +1,4 @@
-// Frame helpers shared by the trace session and the soak: reduced-resolution moving frames,
+// Frame helpers shared by the trace tool, its soak and the viewer: reduced-resolution moving frames,
 // the C-arm geometry at a resolution divisor, and the process's resident memory.
 #pragma once
 
@@ -7,7 +7,7 @@
 #include "geometry/carm_geometry.h"
 #include "render/fusion_renderer.h"
 
-namespace af::trace {
+namespace af::app {
 
 // Resident set size in MiB (Linux /proc), for the flat-memory checks; -1 when unreadable.
 double residentMiB();
@@ -19,4 +19,4 @@ geometry::CarmGeometry geometryFor(const geometry::CarmPose& pose, int factor);
 Result<render::FusionFrame> renderReduced(render::FusionRenderer& reduced, const geometry::CarmPose& pose, int factor,
                                           const Image& fluoroFull, const FluoroBlendSettings& blend, int width, int height);
 
-}  // namespace af::trace
+}  // namespace af::app
