@@ -19,3 +19,7 @@ target_link_libraries(bench_registration PRIVATE af_registration af_sim af_io af
 # tools/bench/plastimatch_drr.sh runs plastimatch on the same analytic phantom.
 add_executable(bench_drr bench_drr.cpp)
 target_link_libraries(bench_drr PRIVATE af_render af_geometry af_sim af_io af_vk af_core nlohmann_json::nlohmann_json af_warnings)
+
+# The soak's control workload: how often this machine alone stretches a frame past 3x its median.
+add_executable(bench_soak_control soak_control.cpp)
+target_link_libraries(bench_soak_control PRIVATE Threads::Threads af_warnings)
