@@ -30,21 +30,16 @@ run_mode() {
   local log="$build/sanitize_ctest.log"
   # halt_on_error: the first report fails the test that caused it. detect_leaks: LSan at exit.
   # Lavapipe's JIT and Mesa threads: see tools/tsan.supp.
-  export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=0:detect_stack_use_after_return=1:verify_asan_link_order=0"
-  # The validation layer's never-freed globals: see tools/lsan.supp (the preload keeps the frames named).
+  export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=0:detect_stack_use_after_return=1"
+  # The validation layer's never-freed globals: see tools/lsan.supp (vk::Context keeps the layer
+  # mapped in sanitizer builds so that their frames stay named).
   export LSAN_OPTIONS="suppressions=$root/tools/lsan.supp:print_suppressions=0"
-  local preload=""
-  for lib in /usr/lib/x86_64-linux-gnu/libvulkan_lvp.so /usr/lib/x86_64-linux-gnu/libVkLayer_khronos_validation.so; do
-    [[ -f $lib ]] && preload="$preload $lib"
-  done
-  [[ $mode == asan ]] && export LD_PRELOAD="${preload# }"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   export TSAN_OPTIONS="halt_on_error=0:second_deadlock_stack=1:suppressions=$root/tools/tsan.supp:report_signal_unsafe=0"
   # TSan on lavapipe: one llvmpipe thread keeps the reports (and run time) down.
   [[ $mode == tsan ]] && export LP_NUM_THREADS=1
   (cd "$build" && nice -n 10 ctest --output-on-failure ${regex:+-R "$regex"} ${CTEST_ARGS:-}) >"$log" 2>&1
   local rc=$?
-  unset LD_PRELOAD
   local reports
   reports=$(grep -cE '^(==[0-9]+==ERROR: (Address|Leak)Sanitizer|WARNING: ThreadSanitizer|SUMMARY: UndefinedBehaviorSanitizer|.*runtime error:)' "$log")
   echo "== $mode: ctest rc=$rc, sanitizer reports: $reports (log: $log)"

@@ -1,5 +1,7 @@
 #include "vk/context.h"
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
@@ -193,6 +195,14 @@ Status Context::createDevice(const ContextOptions& options) {
     return makeError(ErrorCode::DeviceUnavailable, std::string("vkCreateDevice on ") +
                                                        properties_.deviceName + " failed: " + resultName(r));
   fragmentStores_ = offered.fragmentStoresAndAtomics == VK_TRUE;
+#if defined(__SANITIZE_ADDRESS__)
+  // LeakSanitizer scans at exit, after the loader has unloaded the layer and the driver: their
+  // never-freed globals would be reported from "<unknown module>". Marking the loaded libraries
+  // RTLD_NODELETE (RTLD_NOLOAD: nothing new is loaded) keeps them attributable, and
+  // tools/lsan.supp drops exactly those blocks. Sanitizer builds only.
+  for (const char* lib : {"libVkLayer_khronos_validation.so", "libvulkan_lvp.so"})
+    (void)dlopen(lib, RTLD_NOW | RTLD_LOCAL | RTLD_NOLOAD | RTLD_NODELETE);
+#endif
   vkGetDeviceQueue(device_, queueFamily_, 0, &queue_);
   cmdPushDescriptorSet = reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(
       vkGetDeviceProcAddr(device_, "vkCmdPushDescriptorSetKHR"));
