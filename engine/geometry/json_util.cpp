@@ -1,4 +1,5 @@
 #include "geometry/json_util.h"
+#include "core/read_faults.h"
 
 #include <cmath>
 #include <fstream>
@@ -61,6 +62,7 @@ Result<Vec3> getVec3(const nlohmann::json& object, const char* key, const std::s
 }
 
 Result<std::string> readTextFile(const std::string& path) {
+  AF_TRY(checkInjectedReadFault(path));
   std::ifstream in(path, std::ios::binary);
   if (!in) return makeError(ErrorCode::IoError, "cannot open '" + path + "' for reading");
   std::ostringstream s;

@@ -1,4 +1,5 @@
 #include "io/dicom_series.h"
+#include "core/read_faults.h"
 
 #include <gdcmImageReader.h>
 #include <gdcmReader.h>
@@ -344,6 +345,7 @@ Result<Volume> readSeriesUnchecked(const std::string& folder, const std::string&
   for (const std::string& path : files) {
     std::string whyNot;
     parsing(path);
+    AF_TRY(checkInjectedReadFault(path));
     if (!elementLengthsFitFile(path, whyNot)) return makeError(ErrorCode::InvalidFile, "'" + path + "': " + whyNot);
     AF_ASSIGN(auto header, readSliceHeader(path, whyNot));
     if (!header) {
@@ -573,6 +575,7 @@ Result<Volume> readDicomSeriesOfFile(const std::string& file) {
     if (!isRegularFile(file)) return makeError(ErrorCode::IoError, "'" + file + "': file does not exist");
     std::string whyNot;
     parsing(file);
+    AF_TRY(checkInjectedReadFault(file));
     if (!elementLengthsFitFile(file, whyNot)) return makeError(ErrorCode::InvalidFile, "'" + file + "': " + whyNot);
     AF_ASSIGN(auto header, readSliceHeader(file, whyNot));
     if (!header) return makeError(ErrorCode::InvalidFile, "'" + file + "': not a DICOM image (" + whyNot + ")");

@@ -1,4 +1,5 @@
 #include "io/file_util.h"
+#include "core/read_faults.h"
 
 #include <zlib.h>
 
@@ -83,6 +84,7 @@ GzInput::~GzInput() {
 bool GzInput::compressed() const { return file_ && gzdirect(static_cast<gzFile>(file_)) == 0; }
 
 Result<size_t> GzInput::read(void* dst, size_t count) {
+  if (auto fault = checkInjectedReadFault(path_); !fault.ok()) return fault.error();
   gzFile f = static_cast<gzFile>(file_);
   size_t total = 0;
   auto* out = static_cast<uint8_t*>(dst);

@@ -1,4 +1,5 @@
 #include "core/image_resample.h"
+#include "core/read_faults.h"
 #include "io/frame_files.h"
 
 #include <algorithm>
@@ -259,6 +260,7 @@ Result<std::unique_ptr<FrameSource>> openFrameSource(const std::string& path, do
     return makeError(ErrorCode::Unsupported, "'" + path + "' is neither a frame folder, a PNG/TIFF frame nor a video file");
   // FFmpeg, then OpenCV's own MJPEG reader; never CAP_ANY, whose GStreamer and image-pattern
   // back-ends print errors of their own for files they cannot read.
+  AF_TRY(checkInjectedReadFault(path));
   cv::VideoCapture capture;
   for (const int backend : {int(cv::CAP_FFMPEG), int(cv::CAP_OPENCV_MJPEG)}) {
     try {

@@ -1,4 +1,5 @@
 #include "io/image_io.h"
+#include "core/read_faults.h"
 
 #include <algorithm>
 #include <atomic>
@@ -88,6 +89,7 @@ Result<Image> readImage(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     return makeError(ErrorCode::IoError, "cannot read image '" + path + "': no such file");
+  AF_TRY(checkInjectedReadFault(path));
   cv::Mat mat;
   try {
     mat = cv::imread(path, cv::IMREAD_UNCHANGED);

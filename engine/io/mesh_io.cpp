@@ -1,4 +1,5 @@
 #include "io/mesh_io.h"
+#include "core/read_faults.h"
 
 #include <algorithm>
 #include <bit>
@@ -134,6 +135,7 @@ Status writeMesh(const Mesh& mesh, const std::string& path, MeshFormat format) {
 }
 
 Result<Mesh> readPly(const std::string& path) {
+  AF_TRY(checkInjectedReadFault(path));
   std::ifstream f(path, std::ios::binary);
   if (!f) return makeError(ErrorCode::IoError, "cannot open '" + path + "'");
   auto bad = [&](const std::string& why) { return makeError(ErrorCode::InvalidFile, "'" + path + "': " + why); };

@@ -1,4 +1,5 @@
 #include "io/raw_volume.h"
+#include "core/read_faults.h"
 
 #include <cmath>
 #include <cstdio>
@@ -65,6 +66,7 @@ Result<json> loadJsonFile(const std::string& path) {
   AF_ASSIGN(const uint64_t size, fileSizeBytes(path));
   if (size > kMaxSidecarBytes)
     return makeError(ErrorCode::InvalidFile, "'" + path + "': " + std::to_string(size) + " bytes is too large for a JSON sidecar");
+  AF_TRY(checkInjectedReadFault(path));
   std::ifstream in(path, std::ios::binary);
   if (!in) return makeError(ErrorCode::IoError, "cannot open '" + path + "'");
   std::stringstream text;
@@ -193,6 +195,7 @@ Result<Volume> readRawVolume(const std::string& path) {
   auto created = Volume::create(s.dims, s.type, s.worldFromVoxel, s.rescaleSlope, s.rescaleIntercept);
   if (!created.ok()) return created.error().withContext("'" + sidecarPath + "'");
   Volume volume = std::move(created).value();
+  AF_TRY(checkInjectedReadFault(s.dataPath));
   std::FILE* f = std::fopen(s.dataPath.c_str(), "rb");
   if (!f) return makeError(ErrorCode::IoError, "cannot open '" + s.dataPath + "'");
   bool ok = std::fseek(f, long(s.headerBytes), SEEK_SET) == 0;

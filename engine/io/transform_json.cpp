@@ -1,4 +1,5 @@
 #include "io/transform_json.h"
+#include "core/read_faults.h"
 
 #include <filesystem>
 #include <fstream>
@@ -31,6 +32,7 @@ Result<Mat4> matrixFromJson(const nlohmann::json& value, const std::string& what
 }
 
 Result<Mat4> readTransformFile(const std::string& path, bool requireRigid) {
+  AF_TRY(checkInjectedReadFault(path));
   std::ifstream in(path);
   if (!in) return makeError(ErrorCode::IoError, "cannot open transform file '" + path + "'");
   nlohmann::json doc;

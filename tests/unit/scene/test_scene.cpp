@@ -3,6 +3,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "geometry/calibration_json.h"
+#include "geometry/carm_pose_json.h"
+#include "support/read_fault_walk.h"
 #include "scene/scene.h"
 #include "support/test_paths.h"
 
@@ -111,4 +114,15 @@ TEST_CASE("change tracking separates 3-D layer changes from blend-only changes",
   s.setSlab(slab);
   CHECK(s.revisions().layersDifferFrom(afterCarm));
   CHECK(s.revisions().slab == afterCarm.slab + 1);
+}
+
+TEST_CASE("read faults: scene, pose and calibration files report each failed read as an IoError", "[scene][faults]") {
+  const std::string dir = test::makeTempDir("scene-read-faults");
+  auto s = scene::sceneFromJson(minimalScene(), "test scene", dir).value();
+  REQUIRE(scene::saveScene(s, dir + "/scene.json").ok());
+  test::walkReadFaults("scene", dir + "/scene.json", [&] { return scene::loadScene(dir + "/scene.json"); });
+  REQUIRE(geometry::saveCarmPose(dir + "/pose.json", s.carm).ok());
+  test::walkReadFaults("C-arm pose", dir + "/pose.json", [&] { return geometry::loadCarmPose(dir + "/pose.json"); });
+  const std::string calibration = std::string(AF_SOURCE_DIR) + "/assets/calibration/sample_calibration.json";
+  test::walkReadFaults("calibration", calibration, [&] { return geometry::loadCalibration(calibration); });
 }
