@@ -18,8 +18,8 @@ target_link_libraries(angiofuse PRIVATE af_session af_registration af_fluoro af_
 # The phantom session shared by the demo, the trace tool and the viewer, and their frame helpers.
 add_library(af_session STATIC session/phantom_session.cpp session/frame_helpers.cpp)
 target_include_directories(af_session PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(af_session PUBLIC af_fluoro af_segmentation af_registration af_render af_sim af_core
-  nlohmann_json::nlohmann_json PRIVATE af_warnings)
+target_link_libraries(af_session PUBLIC af_fluoro af_segmentation af_registration af_render af_sim af_vk af_core
+  nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE af_warnings)
 
 add_executable(angiofuse-trace trace/main.cpp trace/trace_report.cpp trace/soak.cpp)
 target_include_directories(angiofuse-trace PRIVATE ${PROJECT_SOURCE_DIR})

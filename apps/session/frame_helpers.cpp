@@ -4,9 +4,46 @@
 #include <stdexcept>
 #include <string>
 
+#include "apps/session/phantom_session.h"
 #include "core/image_resample.h"
+#include "vk/vk_check.h"
 
 namespace af::app {
+
+Result<std::unique_ptr<render::FusionRenderer>> makeSessionRenderer(const vk::Context& ctx, const PhantomSession& s,
+                                                                    int width, int height, int factor,
+                                                                    double movingSamplesPerVoxel) {
+  AF_ASSIGN(auto r, render::FusionRenderer::create(ctx, width / factor, height / factor));
+  AF_TRY(r->setMesh(factor == 1 ? &s.vessels.mesh : &s.previewMesh));
+  render::SoftTissueLayer layer = s.softTissueLayer();
+  if (factor != 1) layer.samplesPerVoxel = movingSamplesPerVoxel;
+  AF_TRY(r->setSoftTissue(&layer));
+  return r;
+}
+
+Result<std::vector<Image>> simulateFluoroFrames(PhantomSession& s, int count) {
+  std::vector<Image> frames;
+  for (int i = 0; i < count; ++i) {
+    AF_ASSIGN(auto simulated, s.fluoro->simulate(i));
+    frames.push_back(std::move(simulated.frame.image));
+  }
+  return frames;
+}
+
+void FaultInjectionOptions::addTo(CLI::App& app, const std::string& fromWhen) {
+  app.add_option("--inject-fault-after", after, "testing: fail the N-th Vulkan call " + fromWhen)
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--inject-fault", kind, "testing: the injected failure")
+      ->check(CLI::IsMember({"device_lost", "out_of_device_memory", "out_of_host_memory"}));
+}
+
+void FaultInjectionOptions::arm() const {
+  if (after <= 0) return;
+  const VkResult result = kind == "device_lost"            ? VK_ERROR_DEVICE_LOST
+                          : kind == "out_of_device_memory" ? VK_ERROR_OUT_OF_DEVICE_MEMORY
+                                                           : VK_ERROR_OUT_OF_HOST_MEMORY;
+  vk::injectFaultAfter(after, result);
+}
 
 double residentMiB() {
   std::ifstream status("/proc/self/status");

@@ -1,5 +1,6 @@
-// Frame helpers shared by the trace tool, its soak and the viewer: reduced-resolution moving frames,
-// the C-arm geometry at a resolution divisor, and the process's resident memory.
+// Frame helpers shared by the trace tool, its soak and the viewer: the session's renderers and
+// fluoroscopy frames, reduced-resolution moving frames, the C-arm geometry at a resolution
+// divisor, the process's resident memory, and the testing-only fault injection options.
 #pragma once
 
 #include "core/fluoro_reference.h"
@@ -7,7 +8,35 @@
 #include "geometry/carm_geometry.h"
 #include "render/fusion_renderer.h"
 
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace af::vk {
+class Context;
+}
+
 namespace af::app {
+
+struct PhantomSession;
+
+// A renderer for the session at 1/factor of the detector: the full mesh and the slab at its own
+// sampling for factor 1, else the preview mesh and movingSamplesPerVoxel (preview quality).
+Result<std::unique_ptr<render::FusionRenderer>> makeSessionRenderer(const vk::Context& ctx, const PhantomSession& s,
+                                                                    int width, int height, int factor,
+                                                                    double movingSamplesPerVoxel);
+// The first `count` frames of the session's simulated fluoroscopy (streams loop over them).
+Result<std::vector<Image>> simulateFluoroFrames(PhantomSession& s, int count);
+
+// --inject-fault-after N / --inject-fault KIND (testing): arm() makes the N-th Vulkan call from
+// then on fail with KIND.
+struct FaultInjectionOptions {
+  int after = 0;
+  std::string kind = "device_lost";
+  void addTo(CLI::App& app, const std::string& fromWhen);
+  void arm() const;
+};
 
 // Resident set size in MiB (Linux /proc), for the flat-memory checks; -1 when unreadable.
 double residentMiB();

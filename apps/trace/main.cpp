@@ -38,15 +38,8 @@ struct TraceArgs {
   int movingFactor = 2;  // reduced resolution divisor while moving
   double movingSamplesPerVoxel = 1.0;  // slab slices per voxel while moving
   double soakMinutes = 0.0;            // > 0: run the soak script (soak.h) instead of the trace
-  int injectFaultAfter = 0;            // > 0: the N-th Vulkan call after the warm-up fails (testing)
-  std::string injectFault = "device_lost";
+  app::FaultInjectionOptions fault;    // armed after the warm-up (testing)
 };
-
-VkResult faultResult(const std::string& name) {
-  if (name == "device_lost") return VK_ERROR_DEVICE_LOST;
-  if (name == "out_of_device_memory") return VK_ERROR_OUT_OF_DEVICE_MEMORY;
-  return VK_ERROR_OUT_OF_HOST_MEMORY;
-}
 
 void fill(trace::FrameRecord& r, const render::FusionFrame& f) {
   const render::FusionTimings& t = f.timings;
@@ -73,18 +66,14 @@ int run(const TraceArgs& a) {
   app::PhantomSession& s = **session;
   const geometry::CarmPose pose = s.pose;
 
-  std::vector<Image> fluoroFrames;
-  for (int i = 0; i < so.fluoroFrames; ++i) fluoroFrames.push_back(s.fluoro->simulate(i).value().frame.image);
+  auto frames = app::simulateFluoroFrames(s, so.fluoroFrames);
+  if (!frames.ok()) throw std::runtime_error(frames.error().message);
+  const std::vector<Image> fluoroFrames = std::move(frames).value();
 
   auto makeRenderer = [&](int factor) {
-    auto r = render::FusionRenderer::create(**ctx, a.width / factor, a.height / factor);
+    // Preview quality while moving: the reduced frame also takes fewer slices per voxel.
+    auto r = app::makeSessionRenderer(**ctx, s, a.width, a.height, factor, a.movingSamplesPerVoxel);
     if (!r.ok()) throw std::runtime_error(r.error().message);
-    const Mesh& mesh = factor == 1 ? s.vessels.mesh : s.previewMesh;
-    if (auto st = (*r)->setMesh(&mesh); !st.ok()) throw std::runtime_error(st.error().message);
-    render::SoftTissueLayer layer = s.softTissueLayer();
-    // Preview quality while moving: the reduced frame also takes one slice per voxel.
-    if (factor != 1) layer.samplesPerVoxel = a.movingSamplesPerVoxel;
-    if (auto st = (*r)->setSoftTissue(&layer); !st.ok()) throw std::runtime_error(st.error().message);
     return std::move(r).value();
   };
   auto full = makeRenderer(1);
@@ -103,7 +92,7 @@ int run(const TraceArgs& a) {
   unwrapFrame(renderReduced(*reduced, pose, a.movingFactor, fluoroFrames[0], blend, a.width, a.height));
 
   // Faults are armed after the warm-up, so they hit the session's frames (the soak's or the trace's).
-  if (a.injectFaultAfter > 0) vk::injectFaultAfter(a.injectFaultAfter, faultResult(a.injectFault));
+  a.fault.arm();
   if (a.soakMinutes > 0.0) {
     trace::SoakOptions so;
     so.minutes = a.soakMinutes;
@@ -258,10 +247,7 @@ int main(int argc, char** argv) {
   app.add_option("--soak-minutes", a.soakMinutes,
                  "run the soak script for this much session time instead of the trace (exit 3: a criterion failed)")
       ->check(CLI::Range(0.5, 600.0));
-  app.add_option("--inject-fault-after", a.injectFaultAfter, "testing: fail the N-th Vulkan call after the warm-up")
-      ->check(CLI::Range(1, 1000000));
-  app.add_option("--inject-fault", a.injectFault, "testing: the injected failure")
-      ->check(CLI::IsMember({"device_lost", "out_of_device_memory", "out_of_host_memory"}));
+  a.fault.addTo(app, "after the warm-up");
   try {
     app.parse(argc, argv);
     return run(a);

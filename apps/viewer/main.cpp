@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "apps/session/frame_helpers.h"
 #include "apps/session/phantom_session.h"
 #include "apps/viewer/viewer_session.h"
 #include "core/timing.h"
@@ -29,8 +30,7 @@ struct ViewerArgs {
   int frames = 0;  // 0: until the window closes
   double fps = 15.0;
   bool validation = false;
-  int injectFaultAfter = 0;
-  std::string injectFault = "device_lost";
+  app::FaultInjectionOptions fault;  // armed after the first frame (testing)
 };
 
 template <typename T>
@@ -72,19 +72,10 @@ int run(const ViewerArgs& a) {
   so.fluoroFrames = 16;  // the stream loops over these
   so.framesPerSecond = a.fps;
   auto session = valueOrThrow(app::buildPhantomSession(*ctx, so));
-  std::vector<Image> fluoroFrames;
-  for (int i = 0; i < so.fluoroFrames; ++i) fluoroFrames.push_back(valueOrThrow(session->fluoro->simulate(i)).frame.image);
+  std::vector<Image> fluoroFrames = valueOrThrow(app::simulateFluoroFrames(*session, so.fluoroFrames));
   const int movingFactor = 2;
-  auto makeRenderer = [&](int factor) {
-    auto r = valueOrThrow(render::FusionRenderer::create(*ctx, a.width / factor, a.height / factor));
-    throwIfError(r->setMesh(factor == 1 ? &session->vessels.mesh : &session->previewMesh));
-    render::SoftTissueLayer layer = session->softTissueLayer();
-    if (factor != 1) layer.samplesPerVoxel = 1.0;
-    throwIfError(r->setSoftTissue(&layer));
-    return r;
-  };
-  auto full = makeRenderer(1);
-  auto reduced = makeRenderer(movingFactor);
+  auto full = valueOrThrow(app::makeSessionRenderer(*ctx, *session, a.width, a.height, 1, 1.0));
+  auto reduced = valueOrThrow(app::makeSessionRenderer(*ctx, *session, a.width, a.height, movingFactor, 1.0));
   app::ViewerSession view(*session, *full, *reduced, movingFactor, std::move(fluoroFrames), a.fps);
 
   std::map<std::string, std::vector<double>> frameMs;
@@ -109,10 +100,8 @@ int run(const ViewerArgs& a) {
     throwIfError(swapchain->present(view.rgba().data(), uint32_t(a.width), uint32_t(a.height)));
     presentMs.push_back(millisecondsSince(t1));
     ++rendered;
-    if (!armed && a.injectFaultAfter > 0) {  // after the first frame, as the trace tool does
-      vk::injectFaultAfter(a.injectFaultAfter, a.injectFault == "device_lost" ? VK_ERROR_DEVICE_LOST
-                                               : a.injectFault == "out_of_device_memory" ? VK_ERROR_OUT_OF_DEVICE_MEMORY
-                                                                                        : VK_ERROR_OUT_OF_HOST_MEMORY);
+    if (!armed) {  // after the first frame, as the trace tool arms it after its warm-up
+      a.fault.arm();
       armed = true;
     }
     if (rendered % 30 == 0) {
@@ -151,10 +140,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000000));
   app.add_option("--fps", a.fps, "fluoroscopy frame rate")->check(CLI::IsMember({7.5, 15.0, 30.0}));
   app.add_flag("--validation", a.validation, "Khronos validation layer on; any message fails the run");
-  app.add_option("--inject-fault-after", a.injectFaultAfter, "testing: fail the N-th Vulkan call after the first frame")
-      ->check(CLI::Range(1, 1000000));
-  app.add_option("--inject-fault", a.injectFault, "testing: the injected failure")
-      ->check(CLI::IsMember({"device_lost", "out_of_device_memory", "out_of_host_memory"}));
+  a.fault.addTo(app, "after the first frame");
   try {
     app.parse(argc, argv);
     return run(a);

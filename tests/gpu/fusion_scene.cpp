@@ -45,6 +45,20 @@ Mesh sphereMesh(const Vec3& c, double r, int rings, int segments) {
   return m;
 }
 
+Volume obliqueShellVolume(const Vec3& offsetMm) {
+  const Mat4 worldFromVoxel = glm::translate(Mat4(1.0), offsetMm) * rigidFromRotationVector({0.1, 0.4, -0.2}, {-20, -18, -15}) *
+                              Volume::axisAlignedWorldFromVoxel({0.9, 0.8, 1.3}, {0, 0, 0});
+  Volume v = Volume::create({48, 44, 26}, VoxelType::Int16, worldFromVoxel).value();
+  for (int k = 0; k < 26; ++k)
+    for (int j = 0; j < 44; ++j)
+      for (int i = 0; i < 48; ++i) {
+        const double r = std::hypot(i - 24.0, j - 22.0, (k - 13.0) * 1.5);
+        const double hu = r < 18 ? (r > 15 ? 1200.0 : 40.0 + 30.0 * std::sin(0.5 * i) * std::cos(0.3 * j)) : -1000.0;
+        v.setStored(v.index(i, j, k), hu);
+      }
+  return v;
+}
+
 Volume tissueBall(const Vec3& center, double spacingMm) {
   const int n = 40;
   const Vec3 origin = center - Vec3(spacingMm * (n - 1) / 2.0);

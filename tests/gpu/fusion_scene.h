@@ -20,6 +20,10 @@ Volume tissueBall(const Vec3& centerMm = {0, 0, 0}, double spacingMm = 2.0);
 // Per-pixel depth (distance from the source along the central ray) of the nearest triangle
 // covering the pixel centre, +inf elsewhere.
 std::vector<double> rasterizeMeshDepth(const geometry::CarmGeometry& g, const Mesh& mesh);
+// int16 HU volume on an oblique, anisotropic 48 x 44 x 26 grid (0.9 x 0.8 x 1.3 mm, turned and
+// offset from the origin, then translated by offsetMm): a bone shell around soft tissue with a
+// sinusoidal texture, in air. The DRR tests' volume, at the origin and far from it.
+Volume obliqueShellVolume(const Vec3& offsetMm = Vec3(0.0));
 // Flat-ish fluoroscopy test frame with structure (gradients and a bright disc), values in [0, 1].
 Image testFluoroFrame(int width, int height, int frameIndex);
 

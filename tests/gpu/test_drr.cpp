@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/perspective_projection.h"
+#include "gpu/fusion_scene.h"
 #include "gpu/gpu_fixture.h"
 #include "render/drr_renderer.h"
 #include "vk/volume_texture.h"
@@ -48,16 +49,7 @@ TEST_CASE("DRR of a uniform block equals mu times the chord length", "[gpu][drr]
 TEST_CASE("GPU DRR matches the CPU reference on an oblique anisotropic volume", "[gpu][drr]") {
   AF_REQUIRE_GPU();
   vk::Context& ctx = test::gpu();
-  const Mat4 worldFromVoxel = rigidFromRotationVector({0.1, 0.4, -0.2}, {-20, -18, -15}) *
-                              Volume::axisAlignedWorldFromVoxel({0.9, 0.8, 1.3}, {0, 0, 0});
-  Volume v = Volume::create({48, 44, 26}, VoxelType::Int16, worldFromVoxel).value();
-  for (int k = 0; k < 26; ++k)
-    for (int j = 0; j < 44; ++j)
-      for (int i = 0; i < 48; ++i) {
-        const double r = std::hypot(i - 24.0, j - 22.0, (k - 13.0) * 1.5);
-        const double hu = r < 18 ? (r > 15 ? 1200.0 : 40.0 + 30.0 * std::sin(0.5 * i) * std::cos(0.3 * j)) : -1000.0;
-        v.setStored(v.index(i, j, k), hu);
-      }
+  const Volume v = test::obliqueShellVolume();
   auto tex = vk::uploadVolume(ctx, v);
   REQUIRE(tex.ok());
   auto drr = render::DrrRenderer::create(ctx);

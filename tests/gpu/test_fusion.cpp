@@ -50,6 +50,32 @@ double iou(const std::vector<bool>& a, const std::vector<bool>& b) {
   return uni ? double(inter) / double(uni) : 1.0;
 }
 
+
+// The double compositor's input for the tissue volume's slab under the C-arm: the same region
+// (grid and slab faces), sample planes every 2 mm / samplesPerVoxel within +-60 mm of the
+// isocenter depth, point classification by the layer's transfer function.
+SlabReferenceInput slabReference(const Volume& tissue, const render::Slab& slab, const geometry::CarmGeometry& g,
+                                 const render::SoftTissueLayer& layer) {
+  SlabReferenceInput in;
+  in.volume = &tissue;
+  std::vector<render::HalfSpace> region = render::gridHalfSpaces(tissue.dims(), tissue.worldFromVoxel());
+  for (const auto& h : render::slabHalfSpaces(slab)) region.push_back(h);
+  for (const auto& h : region) in.halfSpaces.push_back({h.normal, h.offset});
+  in.sourceMm = g.sourceWorld;
+  in.centralRay = -g.detectorNormalWorld;
+  const double spacing = 2.0 / layer.samplesPerVoxel;
+  in.sliceSpacingMm = spacing;
+  const double centreDepth = glm::dot(-g.sourceWorld, in.centralRay);
+  for (int k = int(std::floor((centreDepth + 60) / spacing)); k >= int(std::ceil((centreDepth - 60) / spacing)); --k)
+    in.sliceDepthsMm.push_back(k * spacing);
+  const render::TransferFunction tf = layer.transferFunction;
+  in.classify = [tf](double v) { return tf.tableLookup(v); };
+  in.pixelWorld = [g](int x, int y) { return geometry::pixelToDetectorPointWorld(g, Vec2(x, y)); };
+  in.width = g.widthPx;
+  in.height = g.heightPx;
+  return in;
+}
+
 }  // namespace
 
 TEST_CASE("fusion: every region's blend equals the CPU compositor", "[gpu][fusion]") {
@@ -208,25 +234,11 @@ TEST_CASE("fusion: slab compositing matches the CPU reference and respects mesh 
   const Image gpuLayer = renderer->readLayer().value();
   const std::vector<uint8_t> stencil = renderer->readStencil().value();
 
-  SlabReferenceInput in;
-  in.volume = &tissue;
-  std::vector<render::HalfSpace> region = render::gridHalfSpaces(tissue.dims(), tissue.worldFromVoxel());
-  for (const auto& h : render::slabHalfSpaces(around)) region.push_back(h);
-  for (const auto& h : region) in.halfSpaces.push_back({h.normal, h.offset});
-  in.sourceMm = g.sourceWorld;
-  in.centralRay = ray;
-  const double spacing = 2.0 / layer.samplesPerVoxel;
-  in.sliceSpacingMm = spacing;
-  const double centreDepth = glm::dot(-g.sourceWorld, ray);
-  for (int k = int(std::floor((centreDepth + 60) / spacing)); k >= int(std::ceil((centreDepth - 60) / spacing)); --k)
-    in.sliceDepthsMm.push_back(k * spacing);
-  in.classify = [&](double v) { return layer.transferFunction.tableLookup(v); };
+  SlabReferenceInput in = slabReference(tissue, around, g, layer);
+  const double spacing = in.sliceSpacingMm;
   const render::PreintegrationTable table = render::PreintegrationTable::build(layer.transferFunction, spacing);
   if (preintegrated)
     in.classifySegment = [&](double f, double b, double ds) { return table.lookup(f, b, ds, layer.transferFunction); };
-  in.pixelWorld = [&](int x, int y) { return geometry::pixelToDetectorPointWorld(g, Vec2(x, y)); };
-  in.width = g.widthPx;
-  in.height = g.heightPx;
   Image cpuLayer(g.widthPx, g.heightPx, 4);
   const std::vector<double> noMesh(size_t(g.widthPx) * g.heightPx, std::numeric_limits<double>::infinity());
   const std::vector<int> contributions = referenceSlabComposite(in, noMesh, cpuLayer);
@@ -260,7 +272,6 @@ TEST_CASE("fusion: slab samples composite in front of the mesh like the CPU refe
     const auto g = test::smallCarm(primary, secondary);
     const Volume tissue = test::tissueBall({0, 0, 0});
     const Mesh mesh = test::sphereMesh({2, 0, 3}, 9);
-    const Vec3 ray = -g.detectorNormalWorld;
     const render::Slab slab{{0, 0, 0}, {0.2, 1.0, 0.1}, 30.0};  // oblique to the view
     FluoroBlendSettings blend;
     for (auto& r : blend.regions) r = {1.0, 0.0, false};
@@ -278,22 +289,7 @@ TEST_CASE("fusion: slab samples composite in front of the mesh like the CPU refe
     REQUIRE(fused->render(g, &frame, blend, true).ok());
     const Image gpuLayer = fused->readLayer().value();
 
-    SlabReferenceInput in;
-    in.volume = &tissue;
-    std::vector<render::HalfSpace> region = render::gridHalfSpaces(tissue.dims(), tissue.worldFromVoxel());
-    for (const auto& h : render::slabHalfSpaces(slab)) region.push_back(h);
-    for (const auto& h : region) in.halfSpaces.push_back({h.normal, h.offset});
-    in.sourceMm = g.sourceWorld;
-    in.centralRay = ray;
-    const double spacing = 2.0 / layer.samplesPerVoxel;
-    in.sliceSpacingMm = spacing;
-    const double centreDepth = glm::dot(-g.sourceWorld, ray);
-    for (int k = int(std::floor((centreDepth + 60) / spacing)); k >= int(std::ceil((centreDepth - 60) / spacing)); --k)
-      in.sliceDepthsMm.push_back(k * spacing);
-    in.classify = [&](double v) { return layer.transferFunction.tableLookup(v); };
-    in.pixelWorld = [&](int x, int y) { return geometry::pixelToDetectorPointWorld(g, Vec2(x, y)); };
-    in.width = g.widthPx;
-    in.height = g.heightPx;
+    const SlabReferenceInput in = slabReference(tissue, slab, g, layer);
     const std::vector<double> meshDepth = test::rasterizeMeshDepth(g, mesh);
     referenceSlabComposite(in, meshDepth, cpuLayer);
 

@@ -24,21 +24,6 @@ namespace {
 
 const Vec3 kFar(1e5, -1e5, 1e5);
 
-// The oblique, anisotropic test volume of test_drr.cpp, its grid translated by `offset`.
-Volume obliqueVolume(const Vec3& offset) {
-  const Mat4 worldFromVoxel = glm::translate(Mat4(1.0), offset) * rigidFromRotationVector({0.1, 0.4, -0.2}, {-20, -18, -15}) *
-                              Volume::axisAlignedWorldFromVoxel({0.9, 0.8, 1.3}, {0, 0, 0});
-  Volume v = Volume::create({48, 44, 26}, VoxelType::Int16, worldFromVoxel).value();
-  for (int k = 0; k < 26; ++k)
-    for (int j = 0; j < 44; ++j)
-      for (int i = 0; i < 48; ++i) {
-        const double r = std::hypot(i - 24.0, j - 22.0, (k - 13.0) * 1.5);
-        const double hu = r < 18 ? (r > 15 ? 1200.0 : 40.0 + 30.0 * std::sin(0.5 * i) * std::cos(0.3 * j)) : -1000.0;
-        v.setStored(v.index(i, j, k), hu);
-      }
-  return v;
-}
-
 PerspectiveProjection frontalProjection(const Vec3& offset, double stepMm) {
   PerspectiveProjection p;
   p.width = 64;
@@ -70,7 +55,7 @@ TEST_CASE("DRR 1e5 mm from the origin matches the CPU reference and the image at
   Image images[2];
   for (int far = 0; far < 2; ++far) {
     const Vec3 offset = far ? kFar : Vec3(0.0);
-    const Volume v = obliqueVolume(offset);
+    const Volume v = test::obliqueShellVolume(offset);
     auto tex = vk::uploadVolume(ctx, v);
     REQUIRE(tex.ok());
     const PerspectiveProjection p = frontalProjection(offset, 0.5);
@@ -94,7 +79,7 @@ TEST_CASE("MIP 1e5 mm from the origin matches the CPU reference", "[gpu][stress]
   vk::Context& ctx = test::gpu();
   auto renderer = render::ProjectionRenderer::create(ctx);
   REQUIRE(renderer.ok());
-  const Volume v = obliqueVolume(kFar);
+  const Volume v = test::obliqueShellVolume(kFar);
   auto tex = vk::uploadVolume(ctx, v);
   REQUIRE(tex.ok());
   const ValueRange range = v.valueRange();
@@ -175,8 +160,8 @@ TEST_CASE("The fused view of a scene moved 1e5 mm equals the original", "[gpu][s
 TEST_CASE("GPU mutual information 1e5 mm from the origin equals the CPU reference", "[gpu][stress][far][registration]") {
   AF_REQUIRE_GPU();
   using namespace af::registration;
-  Volume fixed = obliqueVolume(kFar);
-  Volume moving = obliqueVolume(kFar);
+  Volume fixed = test::obliqueShellVolume(kFar);
+  Volume moving = test::obliqueShellVolume(kFar);
   // The moving grid turned by 3 degrees about the volume centre, so the samples fall between voxels.
   const Vec3 c = fixed.centerWorld();
   moving.setWorldFromVoxel(glm::translate(Mat4(1.0), c) * rigidFromRotationVector({0.0, 0.05, 0.0}, {0.7, -0.4, 0.3}) *
