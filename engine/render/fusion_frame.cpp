@@ -86,7 +86,6 @@ Result<FusionFrame> FusionRenderer::render(const geometry::CarmGeometry& geometr
         fluoroFrame->channels != 1)
       return makeError(ErrorCode::InvalidArgument, "fluoroscopy frame must be one channel of the detector's size");
     std::memcpy(m.raw.mapped(), fluoroFrame->pixels.data(), m.pixelCount() * sizeof(float));
-    m.haveFrame = true;
   }
   const bool renderLayers = layersDirty || !m.haveLayer;
   FusionTimings timings;

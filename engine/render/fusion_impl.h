@@ -36,7 +36,6 @@ struct FusionRenderer::Impl {
   std::optional<MeshLayerGpu> mesh;
   std::optional<SoftTissueGpu> soft;
   bool haveLayer = false;     // a layer image from an earlier frame is stored
-  bool haveFrame = false;     // a fluoroscopy frame has been uploaded
   bool stateValid = false;    // the temporal filter has a history
   VkFrontFace meshFrontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;  // of this frame's C-arm geometry
 
