@@ -152,7 +152,9 @@ Result<Mesh> readPly(const std::string& path) {
     if (word == "element") {
       std::string what;
       size_t count = 0;
-      s >> what >> count;
+      // A count that is not a number or overflows size_t fails the stream (and would read as
+      // SIZE_MAX): refuse it rather than size anything by it.
+      if (!(s >> what >> count)) return bad("element count in '" + line.substr(0, 80) + "' is not a number");
       inVertex = what == "vertex";
       if (inVertex) vertices = count;
       else if (what == "face") faces = count;
@@ -178,6 +180,15 @@ Result<Mesh> readPly(const std::string& path) {
   if (!binaryLe) return bad("only binary little-endian PLY is read");
   if (vertexFloats != 3 && vertexFloats != 6) return bad("vertices need x y z [nx ny nz]");
   if (faces > 0 && !intIndices) return bad("faces need a vertex index list");
+  // The header's counts must fit the bytes that follow it before anything is sized by them.
+  const auto dataStart = f.tellg();
+  f.seekg(0, std::ios::end);
+  const uint64_t dataBytes = uint64_t(f.tellg() - dataStart);
+  f.seekg(dataStart);
+  const uint64_t vertexBytes = uint64_t(vertexFloats) * 4, faceBytes = 13;  // uchar 3 + 3 int32
+  if (vertices > dataBytes / vertexBytes || faces > (dataBytes - vertices * vertexBytes) / faceBytes)
+    return bad("header claims " + std::to_string(vertices) + " vertices and " + std::to_string(faces) +
+               " faces, more than the " + std::to_string(dataBytes) + " bytes of data hold");
   Mesh m;
   m.positionsMm.resize(vertices);
   if (normals) m.normals.resize(vertices);

@@ -1,0 +1,33 @@
+// tests/data/bad_mesh: PLY files that must be refused by readPly with a Result error naming the
+// file (no exception, no crash) and without allocating what the header claims. The first came
+// from the fuzzer (fuzz_ply): a vertex count that overflows size_t made the reader size a vector
+// by SIZE_MAX, which threw out of readPly.
+#include <catch2/catch.hpp>
+
+#include <map>
+
+#include "io/mesh_io.h"
+#include "support/test_paths.h"
+#include "unit/io/alloc_probe.h"
+
+using namespace af;
+
+TEST_CASE("every bad PLY is refused with a message naming it, without big allocations", "[io][corpus][mesh]") {
+  const std::map<std::string, std::string> expected = {
+      {"ply_fuzz_count_overflow.ply", "is not a number"},
+      {"ply_vertex_count_exceeds_file.ply", "header claims 1000000000 vertices and 1 faces, more than the 49 bytes"},
+      {"ply_face_count_exceeds_file.ply", "header claims 3 vertices and 400000000 faces"},
+  };
+  for (const auto& [name, fragment] : expected) {
+    const std::string path = test::testDataDir() + "/bad_mesh/" + name;
+    test::resetLargestAllocation();
+    Result<Mesh> r = makeError(ErrorCode::InvalidArgument, "not run");
+    REQUIRE_NOTHROW(r = io::readPly(path));
+    INFO(name << ": " << (r.ok() ? std::string("read") : r.error().message));
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().code == ErrorCode::InvalidFile);
+    CHECK(r.error().message.find(path) != std::string::npos);
+    CHECK(r.error().message.find(fragment) != std::string::npos);
+    CHECK(test::largestAllocation() < (size_t(1) << 20));
+  }
+}
