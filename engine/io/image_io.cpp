@@ -5,7 +5,9 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -90,6 +92,18 @@ Result<Image> readImage(const std::string& path) {
   if (!std::filesystem::is_regular_file(path, ec))
     return makeError(ErrorCode::IoError, "cannot read image '" + path + "': no such file");
   AF_TRY(checkInjectedReadFault(path));
+  // cv::imread picks its decoder from the content, not the name, and Debian's OpenCV carries a
+  // GDCM decoder: a file named .png that looks enough like DICOM went to GDCM, whose asserts
+  // abort the process (found by fuzz_frames). Only PNG and TIFF signatures go to OpenCV; with
+  // one of them at offset 0 its PNG or TIFF decoder is the one that matches.
+  {
+    std::ifstream in(path, std::ios::binary);
+    unsigned char magic[8] = {};
+    in.read(reinterpret_cast<char*>(magic), sizeof magic);
+    const bool png = in.gcount() == 8 && std::memcmp(magic, "\x89PNG\r\n\x1a\n", 8) == 0;
+    const bool tiff = in.gcount() >= 4 && (std::memcmp(magic, "II*\0", 4) == 0 || std::memcmp(magic, "MM\0*", 4) == 0);
+    if (!png && !tiff) return makeError(ErrorCode::InvalidFile, "'" + path + "' is not a PNG or TIFF file (no PNG/TIFF signature)");
+  }
   cv::Mat mat;
   try {
     mat = cv::imread(path, cv::IMREAD_UNCHANGED);

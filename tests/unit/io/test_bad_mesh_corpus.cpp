@@ -1,4 +1,4 @@
-// tests/data/bad_mesh: PLY files that must be refused by readPly with a Result error naming the
+// tests/data/bad_mesh and bad_frames: PLY files and frames that must be refused by readPly with a Result error naming the
 // file (no exception, no crash) and without allocating what the header claims. The first came
 // from the fuzzer (fuzz_ply): a vertex count that overflows size_t made the reader size a vector
 // by SIZE_MAX, which threw out of readPly.
@@ -6,6 +6,7 @@
 
 #include <map>
 
+#include "io/image_io.h"
 #include "io/mesh_io.h"
 #include "support/test_paths.h"
 #include "unit/io/alloc_probe.h"
@@ -29,5 +30,20 @@ TEST_CASE("every bad PLY is refused with a message naming it, without big alloca
     CHECK(r.error().message.find(path) != std::string::npos);
     CHECK(r.error().message.find(fragment) != std::string::npos);
     CHECK(test::largestAllocation() < (size_t(1) << 20));
+  }
+}
+
+TEST_CASE("frames without a PNG or TIFF signature are refused before any decoder sees them", "[io][corpus][frames]") {
+  // frame_fuzz_gdcm_abort.png came from fuzz_frames, byte for byte: OpenCV chose its GDCM
+  // decoder by content and GDCM's assert killed the process.
+  for (const char* name : {"frame_fuzz_gdcm_abort.png", "frame_text.png"}) {
+    const std::string path = test::testDataDir() + "/bad_frames/" + name;
+    Result<Image> r = makeError(ErrorCode::InvalidArgument, "not run");
+    REQUIRE_NOTHROW(r = io::readImage(path));
+    INFO(name << ": " << (r.ok() ? std::string("read") : r.error().message));
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().code == ErrorCode::InvalidFile);
+    CHECK(r.error().message.find(path) != std::string::npos);
+    CHECK(r.error().message.find("not a PNG or TIFF file") != std::string::npos);
   }
 }
