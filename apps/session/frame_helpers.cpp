@@ -1,5 +1,7 @@
 #include "apps/session/frame_helpers.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -43,6 +45,19 @@ void FaultInjectionOptions::arm() const {
                           : kind == "out_of_device_memory" ? VK_ERROR_OUT_OF_DEVICE_MEMORY
                                                            : VK_ERROR_OUT_OF_HOST_MEMORY;
   vk::injectFaultAfter(after, result);
+}
+
+Percentiles percentiles(std::vector<double> v) {
+  Percentiles p;
+  p.count = int(v.size());
+  if (v.empty()) return p;
+  std::sort(v.begin(), v.end());
+  auto at = [&](double q) { return v[std::min(v.size() - 1, size_t(std::floor(q * double(v.size() - 1) + 0.5)))]; };
+  p.p50 = at(0.50);
+  p.p95 = at(0.95);
+  p.p99 = at(0.99);
+  p.max = v.back();
+  return p;
 }
 
 double residentMiB() {

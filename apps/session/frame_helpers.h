@@ -38,6 +38,13 @@ struct FaultInjectionOptions {
   void arm() const;
 };
 
+// Frame-time statistics (nearest rank; p50 of an even count is the upper middle value).
+struct Percentiles {
+  double p50 = 0, p95 = 0, p99 = 0, max = 0;
+  int count = 0;
+};
+Percentiles percentiles(std::vector<double> values);
+
 // Resident set size in MiB (Linux /proc), for the flat-memory checks; -1 when unreadable.
 double residentMiB();
 

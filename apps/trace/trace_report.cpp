@@ -26,19 +26,6 @@ Status writeJsonAtomic(const nlohmann::json& doc, const std::string& path) {
   return io::commitTempFile(tmp, path);
 }
 
-Percentiles percentiles(std::vector<double> v) {
-  Percentiles p;
-  p.count = int(v.size());
-  if (v.empty()) return p;
-  std::sort(v.begin(), v.end());
-  auto at = [&](double q) { return v[std::min(v.size() - 1, size_t(std::floor(q * double(v.size() - 1) + 0.5)))]; };
-  p.p50 = at(0.50);
-  p.p95 = at(0.95);
-  p.p99 = at(0.99);
-  p.max = v.back();
-  return p;
-}
-
 nlohmann::json summaryJson(const std::vector<FrameRecord>& frames) {
   std::map<std::string, std::vector<double>> cpu, gpu;
   std::vector<double> errors, psnr;

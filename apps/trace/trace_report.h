@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/session/frame_helpers.h"
 #include "core/result.h"
 
 namespace af::trace {
@@ -20,11 +21,8 @@ struct FrameRecord {
   double errorPsnrDb = -1.0;
 };
 
-struct Percentiles {
-  double p50 = 0, p95 = 0, p99 = 0, max = 0;
-  int count = 0;
-};
-Percentiles percentiles(std::vector<double> values);
+using app::Percentiles;  // apps/session/frame_helpers.h, shared with the viewer
+using app::percentiles;
 
 nlohmann::json summaryJson(const std::vector<FrameRecord>& frames);
 Status writeCsv(const std::vector<FrameRecord>& frames, const std::string& path);

@@ -115,15 +115,10 @@ int run(const ViewerArgs& a) {
   if (counts.errors + counts.warnings > 0)
     throw std::runtime_error("the validation layer reported " + std::to_string(counts.errors) + " errors and " +
                              std::to_string(counts.warnings) + " warnings");
-  auto median = [](std::vector<double> v) {
-    if (v.empty()) return 0.0;
-    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
-    return v[v.size() / 2];
-  };
   nlohmann::json summary = {{"frames", rendered}, {"width", a.width}, {"height", a.height},
-                            {"device", ctx->deviceName()}, {"present_p50_ms", median(presentMs)},
+                            {"device", ctx->deviceName()}, {"present_p50_ms", app::percentiles(presentMs).p50},
                             {"validation", a.validation}};
-  for (const auto& [category, ms] : frameMs) summary[category] = {{"frames", ms.size()}, {"p50_ms", median(ms)}};
+  for (const auto& [category, ms] : frameMs) summary[category] = {{"frames", ms.size()}, {"p50_ms", app::percentiles(ms).p50}};
   std::printf("%s\n", summary.dump(2).c_str());
   return 0;
 }

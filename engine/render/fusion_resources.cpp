@@ -36,8 +36,8 @@ std::vector<vk::AttachmentDesc> attachments(VkFormat depthFormat, bool load) {
 }
 
 std::vector<vk::SubpassDesc> subpasses() {
-  vk::SubpassDesc mesh{{0}, {}, 1, false};
-  vk::SubpassDesc slab{{0}, {}, 1, false};
+  vk::SubpassDesc mesh{{0}, {}, 1};
+  vk::SubpassDesc slab{{0}, {}, 1};
   // The blend reads the layer colour and the stencil labels (attachment 1's stencil aspect).
   vk::SubpassDesc blend{.colors = {2}, .inputs = {0, 1}, .inputAspects = {0, VK_IMAGE_ASPECT_STENCIL_BIT}};
   return {mesh, slab, blend};

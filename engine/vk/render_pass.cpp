@@ -56,8 +56,7 @@ RenderPass::RenderPass(const Context& ctx, const std::vector<AttachmentDesc>& at
     d.inputAttachmentCount = uint32_t(inputRefs[s].size());
     d.pInputAttachments = inputRefs[s].data();
     if (sd.depthStencil >= 0) {
-      depthRefs[s] = {uint32_t(sd.depthStencil), sd.depthStencilReadOnly ? VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL
-                                                                         : VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
+      depthRefs[s] = {uint32_t(sd.depthStencil), VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
       d.pDepthStencilAttachment = &depthRefs[s];
     }
     subs.push_back(d);

@@ -26,7 +26,6 @@ struct SubpassDesc {
   std::vector<uint32_t> colors;  // attachment indices written as colour
   std::vector<uint32_t> inputs;  // attachment indices read as input attachments
   int depthStencil = -1;         // attachment index, -1 for none
-  bool depthStencilReadOnly = false;  // depth/stencil tests without writes
   // Aspect read through each input (parallel to `inputs`; missing or 0: every aspect). A
   // depth-stencil attachment is read as one aspect, e.g. its stencil labels.
   std::vector<VkImageAspectFlags> inputAspects;
