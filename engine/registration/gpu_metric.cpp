@@ -16,20 +16,19 @@ namespace af::registration {
 static_assert(sizeof(gpu::RegistrationHistogramPush) == 112, "push constant layout must match std430");
 
 namespace {
-// Workgroups per dispatch: each loops over batches of 4032 samples and owns one output slab
-// (2 * bins^2 + 4 uints) that the host sums. A few dozen groups balance lavapipe's threads;
-// more would only add slabs to sum.
+// Workgroups per dispatch: each takes a contiguous share of the lattice (at least
+// kMinSamplesPerGroup samples) and owns one output slab (3 * bins^2 + 4 uints) that the host
+// sums. A few dozen groups balance lavapipe's threads; more would only add slabs to sum.
 constexpr int64_t kMaxGroups = 48;
-constexpr int64_t kMinBatchesPerGroup = 2;
-constexpr int64_t kBatchSamples = int64_t(AF_REGISTRATION_SAMPLES_PER_INVOCATION) * AF_REGISTRATION_GROUP_SIZE;
+constexpr int64_t kMinSamplesPerGroup = 8192;
 
 gpu::vec4 row(const Mat4& m, int r) { return {float(m[0][r]), float(m[1][r]), float(m[2][r]), float(m[3][r])}; }
 }  // namespace
 
 int maxGpuHistogramBins(const vk::Context& ctx) {
-  // bins^2 packed cells plus one counter must fit the device's shared memory.
+  // Two uint32 arrays of bins^2 cells must fit the device's shared memory.
   int bins = 2;
-  while (uint64_t(bins + 1) * uint64_t(bins + 1) * 4 + 16 <= ctx.limits().maxComputeSharedMemorySize) ++bins;
+  while (uint64_t(bins + 1) * uint64_t(bins + 1) * 8 <= ctx.limits().maxComputeSharedMemorySize) ++bins;
   return std::min(bins, kMaxBins);
 }
 
@@ -48,12 +47,11 @@ Result<std::unique_ptr<GpuMetricEvaluator>> GpuMetricEvaluator::create(const vk:
     return makeError(ErrorCode::InvalidArgument, "too many samples for the joint-histogram kernel");
   AF_ASSIGN(e->texture_, vk::uploadVolume(ctx, L.moving));
   const size_t cells = size_t(bins) * size_t(bins);
-  const int64_t batches = (L.lattice.count() + kBatchSamples - 1) / kBatchSamples;
-  const int64_t groups = std::clamp<int64_t>(batches / kMinBatchesPerGroup, 1, kMaxGroups);
-  const int64_t batchesPerGroup = (batches + groups - 1) / groups;
-  e->samplesPerGroup_ = uint32_t(batchesPerGroup * kBatchSamples);
-  e->groups_ = uint32_t((L.lattice.count() + e->samplesPerGroup_ - 1) / e->samplesPerGroup_);
-  e->slabWords_ = uint32_t(AF_REGISTRATION_SLAB_HEADER_WORDS + 2 * cells);
+  const int64_t count = L.lattice.count();
+  const int64_t groups = std::clamp<int64_t>(count / kMinSamplesPerGroup, 1, kMaxGroups);
+  e->samplesPerGroup_ = uint32_t((count + groups - 1) / groups);
+  e->groups_ = uint32_t((count + e->samplesPerGroup_ - 1) / e->samplesPerGroup_);
+  e->slabWords_ = uint32_t(AF_REGISTRATION_SLAB_HEADER_WORDS + AF_REGISTRATION_SLAB_CELL_WORDS * cells);
   try {
     vk::KernelDesc desc;
     desc.name = "joint_histogram";
@@ -82,7 +80,7 @@ Result<std::unique_ptr<GpuMetricEvaluator>> GpuMetricEvaluator::create(const vk:
 }
 
 void GpuMetricEvaluator::unpackSlabs(const uint32_t* words, JointHistogram& h) const {
-  // Sum the workgroups' (count, upper-weight sum) cells, then split each into its two bins.
+  // Sum the workgroups' (count, 64-bit upper-weight sum) cells, then split each into its two bins.
   const size_t n = size_t(h.bins), cells = n * n;
   std::vector<uint64_t> count(cells, 0), upper(cells, 0);
   h.outside = 0;
@@ -90,9 +88,9 @@ void GpuMetricEvaluator::unpackSlabs(const uint32_t* words, JointHistogram& h) c
     const uint32_t* slab = words + size_t(g) * slabWords_;
     h.outside += slab[0];
     const uint32_t* cell = slab + AF_REGISTRATION_SLAB_HEADER_WORDS;
-    for (size_t c = 0; c < cells; ++c) {
-      count[c] += cell[2 * c];
-      upper[c] += cell[2 * c + 1];
+    for (size_t c = 0; c < cells; ++c, cell += AF_REGISTRATION_SLAB_CELL_WORDS) {
+      count[c] += cell[0];
+      upper[c] += uint64_t(cell[1]) | (uint64_t(cell[2]) << 32);
     }
   }
   h.counts.assign(cells, 0);

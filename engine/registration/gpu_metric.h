@@ -22,7 +22,7 @@ struct GpuEvaluationTiming {
   double totalMs = 0.0;  // CPU wall time of the whole evaluation
 };
 
-// Largest bin count whose packed joint histogram fits the device's shared memory (90 for 32 KiB).
+// Largest bin count whose packed joint histogram fits the device's shared memory (64 for 32 KiB).
 int maxGpuHistogramBins(const vk::Context& ctx);
 
 class GpuMetricEvaluator final : public MetricEvaluator {

@@ -34,7 +34,7 @@ Status validateHistogramSpec(const HistogramSpec& spec) {
     }
   }
   if (spec.weightOne == 0 || (spec.weightOne & (spec.weightOne - 1)) != 0 || spec.weightOne > kMaxWeightOne)
-    return makeError(ErrorCode::InvalidArgument, "histogram weightOne must be a power of two <= 256");
+    return makeError(ErrorCode::InvalidArgument, "histogram weightOne must be a power of two <= 65536");
   if (!(spec.minOverlapFraction > 0.0 && spec.minOverlapFraction <= 1.0))
     return makeError(ErrorCode::InvalidArgument, "minimum overlap fraction must be in (0, 1]");
   return {};
@@ -43,7 +43,7 @@ Status validateHistogramSpec(const HistogramSpec& spec) {
 uint32_t weightOneForSamples(int64_t samples) {
   if (samples <= 0) return kMaxWeightOne;
   uint32_t w = kMaxWeightOne;
-  while (w > 0 && double(w) * double(samples) >= 4294967296.0) w >>= 1;
+  while (w > 0 && double(w) * double(samples) >= 281474976710656.0) w >>= 1;
   return w;
 }
 

@@ -17,8 +17,11 @@
 //   sample jumping a bin boundary, which is what keeps GPU and CPU metrics within 1e-5
 //   relative. Only the inside/outside decision stays discrete; a sample flips it only when its
 //   moving position is within ~1e-5 voxel of the moving grid's outer face.
-// - Counts are uint32 on the GPU, so weightOne is the largest power of two (at most 256) with
-//   weightOne * samples < 2^32: no count can overflow even if every sample lands in one cell.
+// - Weights have 16 fractional bits (weightOne = 65536). The metric is a staircase in the
+//   transform at the scale where one sample's weight changes by one unit; with 8 bits (256, the
+//   kernel's limit before) those steps held the optimiser 0.01-0.03 mm away from a volume's
+//   registration with itself, with 16 bits 0.0003-0.0005 mm (128^3 CT phantom, symmetric metric).
+//   Totals are uint64 (the GPU sums 64-bit per workgroup), so no count can overflow.
 #pragma once
 
 #include <cstdint>
@@ -35,7 +38,7 @@ Result<MetricKind> metricKindFromName(const std::string& name);
 
 constexpr int kMinBins = 4;
 constexpr int kMaxBins = 256;  // fixed bins are stored as bytes
-constexpr uint32_t kMaxWeightOne = 256;  // the kernel packs weights into 20 bits (shared/registration.h)
+constexpr uint32_t kMaxWeightOne = 65536;  // the kernel's per-flush sums are uint32 (shared/registration.h)
 
 struct HistogramSpec {
   int bins = 64;
@@ -50,7 +53,8 @@ struct HistogramSpec {
 
 // Checks bins and ranges (a constant volume has no information: NumericalFailure).
 Status validateHistogramSpec(const HistogramSpec& spec);
-// Largest power of two <= kMaxWeightOne with weightOne * samples < 2^32; 0 when even 1 fails.
+// Largest power of two <= kMaxWeightOne with weightOne * samples < 2^48 (uint64 totals with room
+// to sum); 0 when even 1 fails.
 uint32_t weightOneForSamples(int64_t samples);
 
 inline int fixedBinOf(double value, const ValueRange& range, int bins) {

@@ -54,7 +54,7 @@ Result<std::shared_ptr<const MetricLevel>> makeMetricLevel(Volume fixed, Volume 
   level->lattice = makeSampleLattice(fixed.dims(), maxSamples, jitterSeed);
   spec.weightOne = weightOneForSamples(level->lattice.count());
   if (spec.weightOne == 0)
-    return makeError(ErrorCode::InvalidArgument, "too many samples per evaluation for 32-bit histogram counts");
+    return makeError(ErrorCode::InvalidArgument, "too many samples per evaluation for the histogram counts");
   AF_TRY(validateHistogramSpec(spec));
   const SampleLattice& l = level->lattice;
   level->fixedBins.resize(size_t(l.count()));

@@ -9,13 +9,18 @@
 // independent of scheduling: bit-identical on every run.
 //
 // Speed on lavapipe (a workgroup runs as coroutines on one CPU thread, shared atomics are
-// scalar locked instructions): each sample costs ONE shared atomic. A cell (fixed bin, lower
-// moving bin) accumulates count << 20 + w1, from which the host rebuilds both bins:
+// scalar locked instructions): each sample costs two shared atomics, its cell's count and its
+// cell's upper-bin weight sum, from which the host rebuilds both bins:
 //   h[f][m] = weightOne * count[f][m] - w1sum[f][m] + w1sum[f][m - 1].
-// The packed fields hold at most 4095 samples, so a workgroup works in batches of
-// 64 x 63 = 4032 samples and after each batch adds the unpacked cells into its own slab of the
-// output buffer with plain loads and stores (the slab belongs to this workgroup alone: no
-// global atomics, no cache-line ping-pong between threads). The host sums the slabs.
+// Weights have 16 fractional bits (weightOne = 65536): coarser weights (8 bits, one packed
+// atomic per sample before) made MI a staircase in the transform whose steps stopped the
+// optimiser 0.01-0.03 mm from a volume's registration with itself. The two 64 x 64 uint arrays
+// fill 32 KiB, so the outside count goes to the slab by one global atomic per invocation.
+// A workgroup takes runs of 63 consecutive samples per invocation (x fastest: neighbouring
+// lanes read nearby texels) and after 16 runs (64,512 samples, so no sum can overflow) adds
+// the cells into its own slab of the output buffer with plain loads and stores (the slab
+// belongs to this workgroup alone: no global atomics on cells, no cache-line ping-pong between
+// threads); the upper-weight sums are 64-bit there (two words with a carry). The host sums the slabs.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/registration.h"
 
@@ -24,22 +29,25 @@ layout(constant_id = 0) const uint kBins = 64;
 
 layout(binding = 0) uniform sampler3D movingTex;
 layout(binding = 1, std430) readonly buffer FixedBins { uint fixedBins[]; };
-// Per workgroup: [outside, 0, 0, 0, (count, w1sum) per cell].
+// Per workgroup: [outside, 0, 0, 0, (count, w1sum low, w1sum high) per cell].
 layout(binding = 2, std430) buffer Slabs { uint slabs[]; };
 layout(push_constant) uniform Push { RegistrationHistogramPush p; };
 
-shared uint localCells[kBins * kBins];
-shared uint localOutside;
+shared uint localCount[kBins * kBins];
+shared uint localUpper[kBins * kBins];
 
 const uint kCells = kBins * kBins;
 const uint kPerInvocation = AF_REGISTRATION_SAMPLES_PER_INVOCATION;
-const uint kBatch = AF_REGISTRATION_SAMPLES_PER_INVOCATION * AF_REGISTRATION_GROUP_SIZE;
+const uint kRun = AF_REGISTRATION_SAMPLES_PER_INVOCATION * AF_REGISTRATION_GROUP_SIZE;
+const uint kFlush = AF_REGISTRATION_FLUSH_SAMPLES;
 
 void main() {
   const uint lid = gl_LocalInvocationID.x;
   const uint slab = gl_WorkGroupID.x * p.slabWords;
-  for (uint c = lid; c < kCells; c += gl_WorkGroupSize.x) localCells[c] = 0u;
-  if (lid == 0u) localOutside = 0u;
+  for (uint c = lid; c < kCells; c += gl_WorkGroupSize.x) {
+    localCount[c] = 0u;
+    localUpper[c] = 0u;
+  }
   barrier();
 
   const vec3 r0 = p.textureFromFixedVoxelRow0.xyz, r1 = p.textureFromFixedVoxelRow1.xyz,
@@ -54,61 +62,67 @@ void main() {
   const uint groupEnd = min(groupFirst + p.samplesPerGroup, p.totalSamples);
   uint outsideHere = 0u;
 
-  for (uint batch = groupFirst; batch < groupEnd; batch += kBatch) {
-    // This invocation's run of consecutive lattice samples (x fastest).
-    uint linear = batch + lid * kPerInvocation;
-    const uint runEnd = min(linear + kPerInvocation, groupEnd);
-    int i = int(linear % uint(p.latticeX));
-    uint rowIndex = linear / uint(p.latticeX);
-    int j = int(rowIndex % uint(p.latticeY)), k = int(rowIndex / uint(p.latticeY));
-    vec3 rowBase = offset + float(j * s) * vec3(r0.y, r1.y, r2.y) + float(k * s) * vec3(r0.z, r1.z, r2.z);
-    for (; linear < runEnd; ++linear) {
-      vec3 tc = rowBase + float(i * s) * stepX;
-      {
-        // Jittered voxel inside the cell and its sub-voxel offset, clamped to the grid (the same
-        // rule as SampleLattice::fixedPoint).
-        const ivec3 v0 = ivec3(i, j, k) * s;
-        ivec3 voxel = v0;
-        if (s > 1) {
-          const uint h = registrationJitterHash(linear ^ p.jitterSeed);
-          voxel = min(v0 + ivec3(h % us, (h / us) % us, (h / (us * us)) % us), fixedMax);
+  for (uint flush = groupFirst; flush < groupEnd; flush += kFlush) {
+    const uint flushEnd = min(flush + kFlush, groupEnd);
+    for (uint batch = flush; batch < flushEnd; batch += kRun) {
+      // This invocation's run of consecutive lattice samples (x fastest).
+      uint linear = batch + lid * kPerInvocation;
+      const uint runEnd = min(linear + kPerInvocation, groupEnd);
+      int i = int(linear % uint(p.latticeX));
+      uint rowIndex = linear / uint(p.latticeX);
+      int j = int(rowIndex % uint(p.latticeY)), k = int(rowIndex / uint(p.latticeY));
+      vec3 rowBase = offset + float(j * s) * vec3(r0.y, r1.y, r2.y) + float(k * s) * vec3(r0.z, r1.z, r2.z);
+      for (; linear < runEnd; ++linear) {
+        vec3 tc = rowBase + float(i * s) * stepX;
+        {
+          // Jittered voxel inside the cell and its sub-voxel offset, clamped to the grid (the same
+          // rule as SampleLattice::fixedPoint).
+          const ivec3 v0 = ivec3(i, j, k) * s;
+          ivec3 voxel = v0;
+          if (s > 1) {
+            const uint h = registrationJitterHash(linear ^ p.jitterSeed);
+            voxel = min(v0 + ivec3(h % us, (h / us) % us, (h / (us * us)) % us), fixedMax);
+          }
+          const vec3 point = clamp(vec3(voxel) + registrationSubvoxelOffset(linear ^ p.jitterSeed), vec3(0.0), vec3(fixedMax));
+          const vec3 jitter = point - vec3(v0);
+          tc += jitter.x * stepX + jitter.y * vec3(r0.y, r1.y, r2.y) + jitter.z * vec3(r0.z, r1.z, r2.z);
         }
-        const vec3 point = clamp(vec3(voxel) + registrationSubvoxelOffset(linear ^ p.jitterSeed), vec3(0.0), vec3(fixedMax));
-        const vec3 jitter = point - vec3(v0);
-        tc += jitter.x * stepX + jitter.y * vec3(r0.y, r1.y, r2.y) + jitter.z * vec3(r0.z, r1.z, r2.z);
-      }
-      const bool inside = all(greaterThanEqual(tc, vec3(0.0))) && all(lessThanEqual(tc, vec3(1.0)));
-      if (inside) {
-        const float t = clamp(textureLod(movingTex, tc, 0.0).r * p.binScale + p.binOffset, 0.0, maxBin);
-        const uint b0 = min(uint(t), kBins - 2u);
-        const uint w1 = uint((t - float(b0)) * float(p.weightOne) + 0.5);
-        const uint fixedBin = (fixedBins[linear >> 2u] >> ((linear & 3u) * 8u)) & 0xffu;
-        atomicAdd(localCells[fixedBin * kBins + b0], (1u << AF_REGISTRATION_COUNT_SHIFT) + w1);
-      } else {
-        ++outsideHere;
-      }
-      if (++i == p.latticeX) {
-        i = 0;
-        if (++j == p.latticeY) {
-          j = 0;
-          ++k;
+        const bool inside = all(greaterThanEqual(tc, vec3(0.0))) && all(lessThanEqual(tc, vec3(1.0)));
+        if (inside) {
+          const float t = clamp(textureLod(movingTex, tc, 0.0).r * p.binScale + p.binOffset, 0.0, maxBin);
+          const uint b0 = min(uint(t), kBins - 2u);
+          const uint w1 = uint((t - float(b0)) * float(p.weightOne) + 0.5);
+          const uint fixedBin = (fixedBins[linear >> 2u] >> ((linear & 3u) * 8u)) & 0xffu;
+          atomicAdd(localCount[fixedBin * kBins + b0], 1u);
+          atomicAdd(localUpper[fixedBin * kBins + b0], w1);
+        } else {
+          ++outsideHere;
         }
-        rowBase = offset + float(j * s) * vec3(r0.y, r1.y, r2.y) + float(k * s) * vec3(r0.z, r1.z, r2.z);
+        if (++i == p.latticeX) {
+          i = 0;
+          if (++j == p.latticeY) {
+            j = 0;
+            ++k;
+          }
+          rowBase = offset + float(j * s) * vec3(r0.y, r1.y, r2.y) + float(k * s) * vec3(r0.z, r1.z, r2.z);
+        }
       }
     }
     barrier();
     for (uint c = lid; c < kCells; c += gl_WorkGroupSize.x) {
-      const uint packed = localCells[c];
-      if (packed != 0u) {
-        const uint at = slab + AF_REGISTRATION_SLAB_HEADER_WORDS + 2u * c;
-        slabs[at] += packed >> AF_REGISTRATION_COUNT_SHIFT;
-        slabs[at + 1u] += packed & AF_REGISTRATION_FRACTION_MASK;
-        localCells[c] = 0u;
+      const uint count = localCount[c];
+      if (count != 0u) {
+        const uint at = slab + AF_REGISTRATION_SLAB_HEADER_WORDS + AF_REGISTRATION_SLAB_CELL_WORDS * c;
+        const uint upper = localUpper[c];
+        const uint low = slabs[at + 1u] + upper;
+        slabs[at] += count;
+        slabs[at + 1u] = low;
+        if (low < upper) slabs[at + 2u] += 1u;  // carry into the high word
+        localCount[c] = 0u;
+        localUpper[c] = 0u;
       }
     }
     barrier();
   }
-  if (outsideHere != 0u) atomicAdd(localOutside, outsideHere);
-  barrier();
-  if (lid == 0u) slabs[slab] = localOutside;
+  if (outsideHere != 0u) atomicAdd(slabs[slab], outsideHere);
 }

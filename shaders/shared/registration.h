@@ -28,19 +28,23 @@ struct RegistrationHistogramPush {
   float binOffset;
   uint samplesPerGroup;  // contiguous lattice samples (x fastest) handled by one workgroup
   uint totalSamples;     // latticeX * latticeY * latticeZ
-  uint weightOne;        // fixed-point weight of one sample (a power of two, <= 256)
+  uint weightOne;        // fixed-point weight of one sample (a power of two, <= 65536)
   uint slabWords;        // uints per workgroup slab in the output buffer
   uint pad0;
   uint pad1;
 };
 AF_NAMESPACE_END
 
-// Shared-memory cells pack (sample count << 20) + (sum of upper-bin weights): with weightOne
-// <= 256 and at most 4095 samples per batch neither field can overflow into the other.
-#define AF_REGISTRATION_COUNT_SHIFT 20
-#define AF_REGISTRATION_FRACTION_MASK 0xFFFFFu
+// Shared memory holds two uint32 arrays, the sample count and the sum of upper-bin weights per
+// (fixed bin, lower moving bin) cell. With weights of at most 65536 units a workgroup adds at
+// most AF_REGISTRATION_FLUSH_SAMPLES (< 65536) samples into them before it moves the sums into
+// its slab of the output buffer (a 64-bit weight sum per cell), so neither can overflow.
 #define AF_REGISTRATION_SAMPLES_PER_INVOCATION 63
 #define AF_REGISTRATION_GROUP_SIZE 64
+#define AF_REGISTRATION_RUNS_PER_FLUSH 16
+#define AF_REGISTRATION_FLUSH_SAMPLES (AF_REGISTRATION_SAMPLES_PER_INVOCATION * AF_REGISTRATION_GROUP_SIZE * AF_REGISTRATION_RUNS_PER_FLUSH)
+// Slab of one workgroup: [outside, 0, 0, 0], then per cell (count, upper weight low word, high word).
+#define AF_REGISTRATION_SLAB_CELL_WORDS 3
 #define AF_REGISTRATION_SLAB_HEADER_WORDS 4
 
 // lowbias32 (Chris Wellons): a well-mixed 32-bit integer hash, identical in C++ and GLSL.

@@ -58,7 +58,7 @@ TEST_CASE("GPU mutual information equals the double CPU reference to 1e-5 relati
   const sim::Phantom& moving = test::cachedPhantom(sim::PhantomKind::Ct, 64, truth);
   const Mat4 transforms[] = {truth, Mat4(1.0), truth * test::knownRigid(3.0, 4.0)};
   for (int64_t maxSamples : {int64_t(0), int64_t(30000)}) {
-    for (int bins : {32, 64, 90}) {
+    for (int bins : {32, 64}) {
       auto l = level(fixed.volume, moving.volume, bins, maxSamples);
       CpuMetricEvaluator cpu(l);
       auto gpu = gpuEvaluator(l);

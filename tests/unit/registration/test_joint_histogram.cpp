@@ -81,13 +81,15 @@ TEST_CASE("Histogram specs reject constant volumes and bad bin counts", "[regist
   CHECK(validateHistogramSpec(s).error().code == ErrorCode::InvalidArgument);
 }
 
-TEST_CASE("Sample weights cannot overflow 32-bit counts", "[registration]") {
+TEST_CASE("Sample weights have 16 fractional bits and cannot overflow the 64-bit totals", "[registration]") {
+  CHECK(kMaxWeightOne == 65536);
   CHECK(weightOneForSamples(1000) == kMaxWeightOne);
-  CHECK(weightOneForSamples(int64_t(1) << 24) == 128);  // a full 256^3 grid
-  for (int64_t n : {int64_t(12345), int64_t(1) << 20, int64_t(3) << 24, int64_t(1) << 30}) {
+  CHECK(weightOneForSamples(int64_t(1) << 24) == kMaxWeightOne);  // a full 256^3 grid
+  CHECK(weightOneForSamples(int64_t(1) << 34) == 8192);
+  for (int64_t n : {int64_t(12345), int64_t(1) << 20, int64_t(3) << 24, int64_t(1) << 30, int64_t(1) << 40}) {
     const uint32_t w = weightOneForSamples(n);
     REQUIRE(w > 0);
-    CHECK(double(w) * double(n) < 4294967296.0);
+    CHECK(double(w) * double(n) < 281474976710656.0);
     CHECK((w & (w - 1)) == 0);
   }
 }
