@@ -1,6 +1,6 @@
 // angiofuse register --fixed F --moving M --out T.json [--init T.json] [--metric mi|nmi]
 //                    [--bins N] [--levels N] [--samples N] [--prealign auto|com|none]
-//                    [--backend auto|gpu|cpu] [--device NAME]
+//                    [--symmetric] [--polish] [--backend auto|gpu|cpu] [--device NAME]
 // Rigid MI registration (engine/registration): writes movingFromFixed to T.json, prints one
 // JSON object, and one progress line per pyramid level on stderr. A run whose optimizer did
 // not meet its tolerances still writes its estimate and prints "converged": false, but says so
@@ -25,6 +25,7 @@ struct RegisterArgs {
   std::string fixed, moving, out, init, metric = "mi", prealign = "auto", backend = "auto", device;
   int bins = 64, levels = 0;
   int64_t samples = 1 << 18;
+  bool symmetric = false, polish = false;
 };
 
 constexpr int kNotConvergedExit = 3;
@@ -42,6 +43,8 @@ void run(const RegisterArgs& a) {
   o.bins = a.bins;
   o.levels = a.levels;
   o.maxSamplesPerLevel = a.samples;
+  o.symmetric = a.symmetric;
+  o.polish = a.polish;
   if (!a.init.empty()) {
     auto init = io::readTransformFile(a.init);
     if (!init.ok()) throw CommandError("register: --init: " + init.error().message);
@@ -81,7 +84,8 @@ void run(const RegisterArgs& a) {
                       {"moving_dims", {l.movingDims.x, l.movingDims.y, l.movingDims.z}},
                       {"fixed_spacing_mm", l.fixedSpacingMm}, {"samples", l.samples}, {"stride", l.strideVoxels},
                       {"evaluations", l.evaluations}, {"iterations", l.iterations}, {"value", l.value},
-                      {"converged", l.converged}, {"stop_reason", l.stopReason}, {"seconds", l.seconds}});
+                      {"converged", l.converged}, {"stop_reason", l.stopReason}, {"polish", l.polish},
+                      {"seconds", l.seconds}});
   nlohmann::json out;
   out["moving_from_fixed"] = matrixJson(r.movingFromFixed);
   out["metric"] = a.metric;
@@ -97,6 +101,8 @@ void run(const RegisterArgs& a) {
   out["start_moving_from_fixed"] = matrixJson(r.startMovingFromFixed);
   out["rotation_deg"] = registration::rotationAngleDeg(r.movingFromFixed);
   out["bins"] = a.bins;
+  out["symmetric"] = a.symmetric;
+  out["polish"] = a.polish;
   out["levels"] = levels;
   out["out"] = a.out;
   printResult(out);
@@ -115,9 +121,15 @@ void registerRegisterCommand(CLI::App& app) {
   cmd->add_option("--out", a->out, "output transform file T.json (movingFromFixed)")->required();
   cmd->add_option("--init", a->init, "initial movingFromFixed (T.json), e.g. a rough manual alignment");
   cmd->add_option("--metric", a->metric, "mi (Maes) or nmi (Studholme)")->check(CLI::IsMember({"mi", "nmi"}));
-  cmd->add_option("--bins", a->bins, "joint histogram bins per axis (4..90 on the GPU, default 64)");
+  cmd->add_option("--bins", a->bins, "joint histogram bins per axis (4..256 on the CPU, 4..64 on a GPU with 32 KiB of shared memory; default 64)");
   cmd->add_option("--levels", a->levels, "pyramid levels (0: automatic, coarsest grid >= 24 voxels)");
   cmd->add_option("--samples", a->samples, "fixed samples per evaluation at each level (default 262144)");
+  cmd->add_flag("--symmetric", a->symmetric,
+                "inverse-consistent metric: mean of MI on the fixed grid under T and on the moving grid under "
+                "T^-1 (twice the cost per evaluation; removes the one-directional estimate's bias)");
+  cmd->add_flag("--polish", a->polish,
+                "finish with Newton steps on a quadratic model of the metric fitted over a 1/40-voxel stencil "
+                "(73 evaluations per step, two or three steps)");
   cmd->add_option("--prealign", a->prealign, "auto (better of start and centre-of-mass alignment), com, none")
       ->check(CLI::IsMember({"auto", "com", "none"}));
   cmd->add_option("--backend", a->backend, "auto (GPU, else CPU), gpu or cpu")->check(CLI::IsMember({"auto", "gpu", "cpu"}));

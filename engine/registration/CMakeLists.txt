@@ -8,6 +8,7 @@ add_library(af_registration STATIC
   pyramid.cpp
   rigid_parameters.cpp
   powell.cpp
+  quadratic_polish.cpp
   registration.cpp
   target_error.cpp
 )

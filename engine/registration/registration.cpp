@@ -5,11 +5,13 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <utility>
 
 #include "registration/fast_cpu_metric.h"
 #include "registration/gpu_metric.h"
 #include "registration/powell.h"
 #include "registration/pyramid.h"
+#include "registration/quadratic_polish.h"
 #include "registration/rigid_parameters.h"
 
 namespace af::registration {
@@ -23,6 +25,7 @@ constexpr double kNoOverlapCost = 1.0;
 // the smaller marginal entropy (0.2-0.5 on the phantoms and brain MR). Below this share the
 // result is not a registration (e.g. a field of view that does not show the anatomy at all).
 constexpr double kMinSharedInformation = 0.02;
+constexpr int kPolishRounds = 3;
 
 double seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -39,6 +42,52 @@ Result<std::unique_ptr<MetricEvaluator>> makeEvaluator(const vk::Context* ctx, s
   AF_ASSIGN(auto gpu, GpuMetricEvaluator::create(*ctx, std::move(level)));
   return std::unique_ptr<MetricEvaluator>(std::move(gpu));
 }
+
+// One pyramid level's metric: the forward evaluator (fixed lattice, moving resampled under T)
+// and, for the symmetric metric, the inverse one (moving lattice, fixed resampled under T^-1,
+// ranges swapped). Device errors come back as the outer error; a metric that cannot be computed
+// at this transform (too little overlap) is the inner one.
+class LevelMetric {
+ public:
+  static Result<LevelMetric> create(const vk::Context* ctx, const Volume& fixed, const Volume& moving,
+                                    const HistogramSpec& spec, const RegistrationOptions& o) {
+    LevelMetric m;
+    m.kind_ = o.metric;
+    m.minOverlap_ = o.minOverlapFraction;
+    AF_ASSIGN(m.forwardLevel_, makeMetricLevel(fixed, moving, spec, o.maxSamplesPerLevel, o.samplingSeed));
+    AF_ASSIGN(m.forward_, makeEvaluator(ctx, m.forwardLevel_, o.cpuThreads));
+    if (o.symmetric) {
+      HistogramSpec swapped = spec;
+      std::swap(swapped.fixedRange, swapped.movingRange);
+      AF_ASSIGN(auto inverseLevel, makeMetricLevel(moving, fixed, swapped, o.maxSamplesPerLevel, o.samplingSeed));
+      AF_ASSIGN(m.inverse_, makeEvaluator(ctx, std::move(inverseLevel), o.cpuThreads));
+    }
+    return m;
+  }
+
+  Result<Result<MetricValue>> evaluate(const Mat4& movingFromFixed) {
+    AF_ASSIGN(const JointHistogram h, forward_->histogram(movingFromFixed));
+    Result<MetricValue> v = metricFromHistogram(h, kind_, minOverlap_);
+    if (!inverse_ || !v.ok()) return v;
+    AF_ASSIGN(const JointHistogram hi, inverse_->histogram(glm::inverse(movingFromFixed)));
+    Result<MetricValue> vi = metricFromHistogram(hi, kind_, minOverlap_);
+    if (!vi.ok()) return vi;
+    MetricValue mean = *v;
+    mean.value = 0.5 * (v->value + vi->value);
+    mean.overlapFraction = std::min(v->overlapFraction, vi->overlapFraction);
+    return Result<MetricValue>(mean);
+  }
+
+  // Forward evaluation only (what the result's shared-information check reads).
+  Result<JointHistogram> forwardHistogram(const Mat4& movingFromFixed) { return forward_->histogram(movingFromFixed); }
+  const MetricLevel& forwardLevel() const { return *forwardLevel_; }
+
+ private:
+  MetricKind kind_ = MetricKind::MutualInformation;
+  double minOverlap_ = 0.1;
+  std::shared_ptr<const MetricLevel> forwardLevel_;
+  std::unique_ptr<MetricEvaluator> forward_, inverse_;
+};
 
 std::string percent(double fraction) {
   char buf[32];
@@ -72,6 +121,8 @@ Status validateRegistrationOptions(const RegistrationOptions& o) {
   if (!(o.toleranceMm > 0.0) || !(o.relativeTolerance > 0.0) || o.maxIterationsPerLevel < 1 ||
       o.maxEvaluationsPerLevel < 10)
     return makeError(ErrorCode::InvalidArgument, "optimizer tolerances and limits must be positive");
+  if (!(o.polishStepVoxels > 0.0 && o.polishStepVoxels <= 1.0))
+    return makeError(ErrorCode::InvalidArgument, "the polish stencil must be in (0, 1] voxel");
   if (!allFinite(o.initialMovingFromFixed) || orthonormalityError(o.initialMovingFromFixed) > 1e-6 ||
       glm::determinant(Mat3(o.initialMovingFromFixed)) < 0.0)
     return makeError(ErrorCode::InvalidArgument, "the initial transform is not rigid (rotation + translation)");
@@ -147,20 +198,18 @@ Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& movi
 
   for (int l = levelCount - 1; l >= 0; --l) {
     const auto levelStart = std::chrono::steady_clock::now();
-    AF_ASSIGN(auto level, makeMetricLevel(fixedPyramid[size_t(l)], movingPyramid[size_t(l)], spec,
-                                          o.maxSamplesPerLevel, o.samplingSeed));
-    AF_ASSIGN(std::unique_ptr<MetricEvaluator> evaluator, makeEvaluator(ctx, level, o.cpuThreads));
+    AF_ASSIGN(LevelMetric metric, LevelMetric::create(ctx, fixedPyramid[size_t(l)], movingPyramid[size_t(l)], spec, o));
 
     if (l == levelCount - 1) {
       // Starting point: the given transform, or that transform moved so the centres of mass meet.
-      Result<MetricValue> atInitial = evaluator->evaluate(current, o.metric);
+      AF_ASSIGN(Result<MetricValue> atInitial, metric.evaluate(current));
       result.evaluations++;
       result.preAlignmentUsed = "initial";
       if (o.preAlignment != PreAlignment::None) {
         const Vec3 comFixed = intensityCentreOfMass(fixedPyramid[size_t(l)]);
         const Vec3 comMoving = intensityCentreOfMass(movingPyramid[size_t(l)]);
         const Mat4 atCom = glm::translate(Mat4(1.0), comMoving - transformPoint(current, comFixed)) * current;
-        Result<MetricValue> comValue = evaluator->evaluate(atCom, o.metric);
+        AF_ASSIGN(Result<MetricValue> comValue, metric.evaluate(atCom));
         result.evaluations++;
         const bool useCom = o.preAlignment == PreAlignment::CentreOfMass
                                 ? comValue.ok()
@@ -198,10 +247,8 @@ Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& movi
       RigidParameters p;
       std::copy(x.begin(), x.end(), p.begin());
       const Mat4 m = param.movingFromFixed(p);
-      Result<JointHistogram> h = evaluator->histogram(m);
-      if (!h.ok()) return h.error();  // device errors abort
+      AF_ASSIGN(const Result<MetricValue> v, metric.evaluate(m));  // device errors abort
       ++levelEvaluations;
-      Result<MetricValue> v = metricFromHistogram(*h, o.metric, o.minOverlapFraction);
       const double c = v.ok() ? -v->value : kNoOverlapCost;
       if (v.ok() && v->value > bestValue) {
         bestValue = v->value;
@@ -216,6 +263,24 @@ Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& movi
       return c;
     };
     AF_ASSIGN(PowellResult pr, minimizePowell(cost, std::vector<double>(6, 0.0), po));
+    std::string polishReport;
+    if (l == 0 && o.polish) {
+      // Newton steps on the quadratic model until one moves less than a tenth of the stencil (the
+      // first usually removes most of the offset, the second the model's own error; three at most).
+      // The metric's roughness has the scale of the sample spacing, so the stencil follows it.
+      const double h = o.polishStepVoxels * spacing;
+      for (int round = 0; round < kPolishRounds; ++round) {
+        AF_ASSIGN(const QuadraticPolishResult q, polishQuadratic(cost, pr.x, h, kNoOverlapCost));
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "%s%s (step %.2g mm, stencil %.2g mm)", round ? "; " : "", q.reason.c_str(),
+                      q.stepLength, h);
+        polishReport += buf;
+        if (!q.applied) break;
+        pr.x = q.x;
+        AF_ASSIGN(pr.cost, cost(pr.x));
+        if (q.stepLength < 0.1 * h) break;  // converged: the next step would be inside the model's noise
+      }
+    }
     RigidParameters best;
     std::copy(pr.x.begin(), pr.x.end(), best.begin());
     current = param.movingFromFixed(best);
@@ -223,17 +288,19 @@ Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& movi
 
     LevelReport rep;
     rep.level = l;
-    rep.fixedDims = level->fixed.dims();
-    rep.movingDims = level->moving.dims();
+    const MetricLevel& level = metric.forwardLevel();
+    rep.fixedDims = level.fixed.dims();
+    rep.movingDims = level.moving.dims();
     rep.fixedSpacingMm = spacing;
-    rep.samples = level->lattice.count();
-    rep.strideVoxels = level->lattice.strideVoxels;
+    rep.samples = level.lattice.count();
+    rep.strideVoxels = level.lattice.strideVoxels;
     rep.evaluations = levelEvaluations;
     rep.iterations = pr.iterations;
     rep.value = -pr.cost;
     rep.overlapFraction = bestOverlap;
     rep.converged = pr.converged;
     rep.stopReason = pr.stopReason;
+    rep.polish = polishReport;
     rep.seconds = seconds(levelStart);
     result.levels.push_back(rep);
     if (pr.cost >= kNoOverlapCost)

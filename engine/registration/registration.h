@@ -48,6 +48,20 @@ struct RegistrationOptions {
   double toleranceMm = 0.05;
   double relativeTolerance = 1e-5;
   uint32_t samplingSeed = 1;             // jitter of the sample lattice
+  // Inverse-consistent metric: the mean of the metric sampled on the fixed grid under T and on
+  // the moving grid under T^-1 (each with the same binning: own values hard, resampled values
+  // spread). The single-direction estimate treats the two volumes differently, which puts its
+  // maximum a little off the truth (0.03-0.05 mm for a 9.6 mm-voxel volume against itself);
+  // the symmetric mean S(T) = (A(T) + A'(T^-1)) / 2 has, for a volume against itself, a
+  // stationary point at exactly the identity, and for any pair it does not depend on which
+  // volume is called fixed. Costs two histograms per evaluation.
+  bool symmetric = false;
+  // After Powell on the finest level, Newton steps on a quadratic model fitted by central
+  // differences over a stencil of polishStepVoxels fixed voxels (quadratic_polish.h): they look
+  // past the small-scale roughness of the sampled metric on which line searches stop. 73 more
+  // evaluations per step, two or three steps.
+  bool polish = false;
+  double polishStepVoxels = 0.025;
   int cpuThreads = 0;                    // CPU backend only; 0: all cores
 };
 
@@ -77,6 +91,7 @@ struct LevelReport {
   double overlapFraction = 0.0;
   bool converged = false;
   std::string stopReason;
+  std::string polish;  // the finest level's quadratic polish: outcome, step, stencil (empty: not run)
   double seconds = 0.0;
 };
 

@@ -66,6 +66,25 @@ TEST_CASE("cli: phantom, info, segment, carm and drr produce their JSON contract
   CHECK(fs::exists(dir + "/drr.png"));
 }
 
+TEST_CASE("cli: register with the symmetric metric and the polish brings a volume back onto itself", "[golden][cli]") {
+  const std::string dir = test::makeTempDir("golden-register");
+  requireOk(test::runCli("phantom --kind ct --size 32 --out " + dir + "/ct.nii.gz"));
+  // Start 2 degrees about z and (3, -2, 1) mm away from the truth (the identity).
+  std::ofstream(dir + "/init.json") << R"({"moving_from_fixed": [[0.99939083, -0.0348995, 0, 3], [0.0348995, 0.99939083, 0, -2],
+                                           [0, 0, 1, 1], [0, 0, 0, 1]]})";
+  auto r = test::runCli("register --fixed " + dir + "/ct.nii.gz --moving " + dir + "/ct.nii.gz --out " + dir +
+                        "/t.json --init " + dir + "/init.json --prealign none --bins 32 --backend cpu --symmetric --polish");
+  requireOk(r);
+  const auto j = r.json();
+  CHECK(j["symmetric"] == true);
+  CHECK(j["polish"] == true);
+  CHECK(j["converged"] == true);
+  CHECK(j["levels"].back()["polish"].get<std::string>().rfind("applied", 0) == 0);
+  CHECK(j["rotation_deg"].get<double>() < 1e-3);
+  for (int row = 0; row < 3; ++row) CHECK(std::abs(j["moving_from_fixed"][row][3].get<double>()) < 5e-3);
+  CHECK(fs::exists(dir + "/t.json"));
+}
+
 TEST_CASE("cli: bad input gets a message naming the problem and a non-zero exit", "[golden][cli]") {
   const std::string dir = test::makeTempDir("golden-bad");
   requireFailure(test::runCli("info --in " + dir + "/missing.nii.gz"), "missing.nii.gz");

@@ -4,6 +4,7 @@
 //   bench_registration --mode eval      one full-grid MI evaluation, GPU against the CPU reference
 //   bench_registration --mode register  the seed-size registration (TRE, seconds, evaluations)
 //   bench_registration --mode sweep     time against error over samples, bins and pyramid depth
+//   bench_registration --mode accuracy  time against error of the symmetric metric and the polish
 //   bench_registration --mode capture   success rate (mean TRE < 1 mm) over perturbation size
 //   bench_registration --mode write --out DIR   the pair as NIfTI + truth + TRE points (elastix_rigid.sh)
 // Common options: --size N (largest grid dimension, default 256), --kind ct|mr, --trials N,
@@ -83,7 +84,7 @@ json registrationJson(const Result<RegistrationResult>& r, const Mat4& truth, co
   for (const LevelReport& l : r->levels)
     levels.push_back({{"level", l.level}, {"samples", l.samples}, {"stride", l.strideVoxels},
                       {"evaluations", l.evaluations}, {"iterations", l.iterations}, {"seconds", l.seconds},
-                      {"converged", l.converged}});
+                      {"converged", l.converged}, {"polish", l.polish}});
   j["levels"] = levels;
   return j;
 }
@@ -224,6 +225,27 @@ int main(int argc, char** argv) {
     out["truth_shift_mm"] = a.shiftMm;
     RegistrationOptions o;
     out["result"] = registrationJson(registerRigid(fixed.volume, moving.volume, o, &ctx), truth, points);
+  } else if (a.mode == "accuracy") {
+    // The pair with a known transform (TRE against the truth) and the fixed volume against
+    // itself from the same start (error against the identity), for each combination.
+    const sim::Phantom moving = phantom(kind, a.size, truth);
+    json rows = json::array();
+    for (int combo = 0; combo < 4; ++combo) {
+      RegistrationOptions o;
+      o.symmetric = (combo & 1) != 0;
+      o.polish = (combo & 2) != 0;
+      json j = registrationJson(registerRigid(fixed.volume, moving.volume, o, &ctx), truth, points);
+      RegistrationOptions self = o;
+      self.preAlignment = PreAlignment::None;
+      self.initialMovingFromFixed = truth;  // the same start error as the pair's identity start
+      json s = registrationJson(registerRigid(fixed.volume, fixed.volume, self, &ctx), Mat4(1.0), points);
+      j["symmetric"] = o.symmetric;
+      j["polish"] = o.polish;
+      j["self"] = s;
+      rows.push_back(j);
+      std::fprintf(stderr, "%s\n", j.dump().c_str());
+    }
+    out["runs"] = rows;
   } else if (a.mode == "sweep") {
     const sim::Phantom moving = phantom(kind, a.size, truth);
     json rows = json::array();
@@ -241,7 +263,7 @@ int main(int argc, char** argv) {
       o.maxSamplesPerLevel = s;
       run("samples", o);
     }
-    for (int bins : {16, 32, 48, 90}) {
+    for (int bins : {16, 32, 48, 64}) {
       RegistrationOptions o;
       o.bins = bins;
       run("bins", o);

@@ -125,3 +125,33 @@ TEST_CASE("A moving volume that does not show the anatomy is refused, not report
   CHECK(r.error().message.find("no information") != std::string::npos);
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
+
+// The symmetric metric on the compute path (two evaluators per level, the second on the moving
+// grid under T^-1) and the quadratic polish: a volume registered with itself comes back to the
+// identity to 1e-3 mm, as on the CPU (tests/unit/stress/test_stress_registration.cpp). Measured
+// 4-6e-6 mm from three starts; symmetric without the polish 0.0006-0.0013 mm.
+TEST_CASE("The symmetric, polished metric registers a volume with itself to the identity on the GPU",
+          "[gpu][registration]") {
+  AF_REQUIRE_GPU();
+  const sim::Phantom& volume = test::cachedPhantom(sim::PhantomKind::Ct, 64, Mat4(1.0));
+  const Vec3 c = volume.volume.centerWorld();
+  RegistrationOptions o;
+  o.symmetric = true;
+  o.polish = true;
+  o.preAlignment = PreAlignment::None;
+  o.initialMovingFromFixed = glm::translate(Mat4(1.0), c) * test::knownRigid(3.0, 3.0) * glm::translate(Mat4(1.0), -c);
+  o.toleranceMm = 1e-4;
+  o.relativeTolerance = 1e-9;
+  o.maxIterationsPerLevel = 30;
+  o.bins = 32;
+  auto r = registerRigid(volume.volume, volume.volume, o, &test::gpu());
+  REQUIRE(r.ok());
+  CHECK(r->backend == "gpu");
+  CHECK(r->levels.back().polish.rfind("applied", 0) == 0);
+  const TargetError e = targetRegistrationError(r->movingFromFixed, Mat4(1.0), targetPointsInFixed(volume.volume, 5));
+  CAPTURE(r->evaluations, r->seconds, e.meanMm, r->levels.back().polish);
+  CHECK(e.maxMm < 1e-3);
+  WARN("GPU symmetric polished self-registration 64^3: max error " << e.maxMm << " mm, " << r->evaluations
+                                                                  << " evaluations, " << r->seconds << " s");
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}

@@ -1,6 +1,7 @@
 add_executable(test_registration
   test_joint_histogram.cpp
   test_powell.cpp
+  test_quadratic_polish.cpp
   test_pyramid.cpp
   test_cpu_metric.cpp
   test_registration_cpu.cpp
