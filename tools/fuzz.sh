@@ -3,12 +3,18 @@
 # corpus per target from tests/data and ../shared/data, runs each target and prints per-target
 # executions and findings. Not part of ctest (it is far too long for the test command).
 #
-#   tools/fuzz.sh [--seconds N | --runs N] [--jobs J] [target...]
+#   tools/fuzz.sh [--seconds N | --runs N] [--timeout S] [--jobs J] [target...]
 #     --seconds N   -max_total_time per target (default 60)
 #     --runs N      -runs per target instead of a time limit
+#     --timeout S   -timeout per input in wall-clock seconds (default 1: an input over 1 s is a
+#                   finding). libFuzzer measures wall time, so a run niced under other work can
+#                   see a false timeout when it is starved; long background runs use a larger
+#                   value and judge per-input time by stat::slowest_unit_time_sec instead.
 #     targets       nifti dicom raw scene calibration pose transform frames ply (default: all)
-# Each run uses -rss_limit_mb=2500 -timeout=1 (an input over 1 s is a finding). Crashes, leaks,
-# timeouts and OOMs land in build-fuzz/findings/<target>/; corpora grow in build-fuzz/corpus/.
+# Each run uses -rss_limit_mb=2500. Crashes, leaks, timeouts and OOMs land in
+# build-fuzz/findings/<target>/; corpora grow in build-fuzz/corpus/. Targets that read files
+# write their input to $AF_FUZZ_TMP, by default /dev/shm when it exists (3.3x the executions per
+# second of a disk-backed /tmp for fuzz_ply), else $TMPDIR or /tmp.
 # Exit status: 0 when no target had a finding.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -16,12 +22,14 @@ build="$root/build-fuzz"
 shared="${AF_SHARED_DATA:-$root/../shared/data}"
 seconds=60
 runs=""
+timeout=1
 jobs=2
 targets=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --seconds) seconds="$2"; shift 2 ;;
     --runs) runs="$2"; shift 2 ;;
+    --timeout) timeout="$2"; shift 2 ;;
     --jobs) jobs="$2"; shift 2 ;;
     -h|--help) sed -n 2,12p "$0"; exit 0 ;;
     *) targets+=("$1"); shift ;;
@@ -104,21 +112,24 @@ fi
 limit=(-max_total_time="$seconds")
 [[ -n "$runs" ]] && limit=(-runs="$runs")
 status=0
-printf '%-12s %12s %8s %10s %s\n' target executions exec/s findings corpus
+fuzz_tmp="${TMPDIR:-/tmp}"
+[[ -d /dev/shm && -w /dev/shm ]] && fuzz_tmp=/dev/shm
+printf '%-12s %12s %8s %8s %10s %s\n' target executions exec/s slowest findings corpus
 for t in "${targets[@]}"; do
   corpus="$build/corpus/$t"; findings="$build/findings/$t"; log="$build/fuzz_$t.log"
   mkdir -p "$corpus" "$findings"
   # close_fd_mask=2 keeps the readers' (GDCM, OpenCV, libpng) stderr chatter out of the log;
   # sanitizer reports still reach the log through the fuzzer's own descriptor.
   set +e
-  AF_FUZZ_TMP="${TMPDIR:-/tmp}" nice -n 10 "$build/tests/fuzz/fuzz_$t" "${limit[@]}" -rss_limit_mb=2500 -timeout=1 \
+  AF_FUZZ_TMP="${AF_FUZZ_TMP:-$fuzz_tmp}" nice -n 10 "$build/tests/fuzz/fuzz_$t" "${limit[@]}" -rss_limit_mb=2500 -timeout="$timeout" \
     -artifact_prefix="$findings/" -print_final_stats=1 -close_fd_mask=2 "$corpus" >"$log" 2>&1
   rc=$?
   set -e
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
   rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
+  slowest=$(grep -o 'stat::slowest_unit_time_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
   nfind=$(find "$findings" -type f | wc -l)
-  printf '%-12s %12s %8s %10s %s\n' "$t" "${execs:-?}" "${rate:-?}" "$nfind" "$(ls "$corpus" | wc -l) files"
+  printf '%-12s %12s %8s %7ss %10s %s\n' "$t" "${execs:-?}" "${rate:-?}" "${slowest:-?}" "$nfind" "$(ls "$corpus" | wc -l) files"
   if [[ $rc -ne 0 || $nfind -ne 0 ]]; then
     status=1
     grep -m3 -E 'ERROR|SUMMARY|threw|failed' "$log" | sed 's/^/    /' || true
