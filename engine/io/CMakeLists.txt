@@ -4,7 +4,9 @@ add_library(af_io STATIC
   nifti_writer.cpp
   raw_volume.cpp
   dicom_slice_header.cpp
+  dicom_element_walk.cpp
   dicom_series.cpp
+  dicom_series_layout.cpp
   subprocess.cpp
   volume_reader.cpp
   image_io.cpp

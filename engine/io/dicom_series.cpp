@@ -19,6 +19,8 @@
 #include <sstream>
 
 #include "core/log.h"
+#include "io/dicom_element_walk.h"
+#include "io/dicom_series_layout.h"
 #include "io/dicom_slice_header.h"
 #include "io/file_util.h"
 #include "io/subprocess.h"
@@ -42,12 +44,6 @@ void parsing(const std::string& path) {
   if (gChannel) gChannel->send('F', path);
 }
 
-Error seriesError(const std::string& folder, const std::string& problem) {
-  return makeError(ErrorCode::InvalidFile, "'" + folder + "': " + problem);
-}
-
-std::string fileName(const std::string& path) { return fs::path(path).filename().string(); }
-
 // Candidate files: regular, not hidden (".DS_Store", editor backups), sorted for stable messages.
 Result<std::vector<std::string>> listFiles(const std::string& folder) {
   if (!isDirectory(folder)) return makeError(ErrorCode::IoError, "'" + folder + "' is not a folder");
@@ -62,179 +58,6 @@ Result<std::vector<std::string>> listFiles(const std::string& folder) {
   if (ec) return makeError(ErrorCode::IoError, "cannot list '" + folder + "': " + ec.message());
   std::sort(files.begin(), files.end());
   return files;
-}
-
-// GDCM believes element lengths: an element claiming 700 MB in a 1 kB file makes it allocate
-// and zero 700 MB (in the child, but still seconds and memory for nothing). So before GDCM
-// sees a Part 10 file ("DICM" at offset 128), its elements are walked (little-endian transfer
-// syntaxes, explicit or implicit VR; sequences and items are entered, not skipped) up to Pixel
-// Data, and a defined length running past the end of the file is an error: the file is a
-// corrupt DICOM image, not something to skip. Pixel Data itself is checked by the slice header
-// code (with its own message) before any pixels are read. Anything this walk does not
-// understand (no preamble, big endian, deflate, garbage) is left to GDCM in the child.
-uint16_t rd16(const std::vector<uint8_t>& b, size_t at) { return uint16_t(b[at] | (b[at + 1] << 8)); }
-uint32_t rd32(const std::vector<uint8_t>& b, size_t at) {
-  return uint32_t(b[at]) | (uint32_t(b[at + 1]) << 8) | (uint32_t(b[at + 2]) << 16) | (uint32_t(b[at + 3]) << 24);
-}
-
-// What the walk saw of Pixel Data: its declared length and the bytes the file has after its
-// element header (found = false when the walk stopped before it or did not run).
-struct PixelDataClaim {
-  bool found = false;
-  uint64_t length = 0, remaining = 0;
-};
-
-bool walkElementLengths(const std::string& path, std::string& whyNot, PixelDataClaim* pixels) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return true;  // the readers report unreadable files themselves
-  std::fseek(f, 0, SEEK_END);
-  const long end = std::ftell(f);
-  std::fseek(f, 0, SEEK_SET);
-  if (end <= 0) {
-    std::fclose(f);
-    return true;
-  }
-  const uint64_t fileBytes = uint64_t(end);
-  std::vector<uint8_t> b(size_t(std::min<uint64_t>(fileBytes, uint64_t(16) << 20)));
-  b.resize(std::fread(b.data(), 1, b.size(), f));
-  std::fclose(f);
-  if (b.size() < 132 || std::memcmp(&b[128], "DICM", 4) != 0) return true;
-  size_t at = 132;
-  auto isUpper = [](uint8_t c) { return c >= 'A' && c <= 'Z'; };
-  // The VRs with a 2-byte length; every other VR, unknown ones included (as GDCM reads them),
-  // has 2 reserved bytes and a 4-byte length.
-  auto longForm = [](uint8_t a, uint8_t c) {
-    static const char* kShort[] = {"AE", "AS", "AT", "CS", "DA", "DS", "DT", "FL", "FD", "IS", "LO",
-                                   "LT", "PN", "SH", "SL", "SS", "ST", "TM", "UI", "UL", "US"};
-    for (const char* l : kShort)
-      if (a == uint8_t(l[0]) && c == uint8_t(l[1])) return false;
-    return true;
-  };
-  bool explicitVr = b.size() >= at + 6 && isUpper(b[at + 4]) && isUpper(b[at + 5]);
-  bool inMeta = true;
-  std::string transferSyntax;
-  while (at + 8 <= b.size()) {
-    const uint16_t group = rd16(b, at), element = rd16(b, at + 2);
-    if (inMeta && group != 0x0002) {
-      inMeta = false;
-      // Big endian or deflated data sets are not walked; implicit VR little endian is "1.2.840.10008.1.2".
-      if (transferSyntax.rfind("1.2.840.10008.1.2.2", 0) == 0 || transferSyntax.rfind("1.2.840.10008.1.2.1.99", 0) == 0)
-        return true;
-      if (!transferSyntax.empty()) explicitVr = transferSyntax != "1.2.840.10008.1.2";
-    }
-    if (group == 0xfffe) {  // item and delimiters: tag + 4-byte length, contents are elements
-      at += 8;
-      continue;
-    }
-    uint64_t length = 0;
-    size_t header = 8;
-    bool sequence = false;
-    if (explicitVr || inMeta) {
-      const uint8_t v0 = b[at + 4], v1 = b[at + 5];
-      if (!isUpper(v0) || !isUpper(v1)) return true;  // not what this walk understands
-      if (longForm(v0, v1)) {
-        if (at + 12 > b.size()) return true;
-        length = rd32(b, at + 8);
-        header = 12;
-      } else {
-        length = rd16(b, at + 6);
-      }
-      sequence = v0 == 'S' && v1 == 'Q';
-    } else {
-      length = rd32(b, at + 4);
-    }
-    if ((length == 0xffffffffu || sequence) && !(group == 0x7fe0 && element == 0x0010)) {  // walk inside it
-      at += header;
-      continue;
-    }
-    if (group == 0x7fe0 && element == 0x0010) {  // checked against Rows x Columns later
-      if (pixels) *pixels = {true, length, fileBytes - std::min<uint64_t>(fileBytes, at + header)};
-      return true;
-    }
-    if (uint64_t(at) + header + length > fileBytes) {
-      char tag[16];
-      std::snprintf(tag, sizeof tag, "(%04x,%04x)", group, element);
-      whyNot = "corrupt DICOM: element " + std::string(tag) + " claims " + std::to_string(length) + " bytes but the file has " +
-               std::to_string(fileBytes - at - header) + " left";
-      return false;
-    }
-    if (inMeta && group == 0x0002 && element == 0x0010) {
-      transferSyntax.assign(reinterpret_cast<const char*>(&b[at + header]), size_t(std::min<uint64_t>(length, b.size() - at - header)));
-      while (!transferSyntax.empty() && (transferSyntax.back() == '\0' || transferSyntax.back() == ' ')) transferSyntax.pop_back();
-    }
-    at += header + size_t(length);
-  }
-  return true;
-}
-
-bool elementLengthsFitFile(const std::string& path, std::string& whyNot) { return walkElementLengths(path, whyNot, nullptr); }
-
-// Checks that every slice agrees with the first on what makes them one grid.
-Status checkConsistent(const std::string& folder, const std::vector<SliceHeader>& slices) {
-  const SliceHeader& a = slices.front();
-  auto differs = [](double x, double y) { return std::abs(x - y) > 1e-4 * std::max(1.0, std::abs(x)); };
-  for (const SliceHeader& b : slices) {
-    auto mismatch = [&](const std::string& what, const std::string& va, const std::string& vb) {
-      return seriesError(folder, what + " differs between slices: " + va + " in '" + fileName(a.path) + "', " + vb +
-                                     " in '" + fileName(b.path) + "'");
-    };
-    if (a.rows != b.rows || a.columns != b.columns)
-      return mismatch("Rows x Columns", std::to_string(a.rows) + " x " + std::to_string(a.columns),
-                      std::to_string(b.rows) + " x " + std::to_string(b.columns));
-    if (differs(a.rowSpacingMm, b.rowSpacingMm) || differs(a.columnSpacingMm, b.columnSpacingMm))
-      return mismatch("PixelSpacing", formatNumber(a.rowSpacingMm) + "\\" + formatNumber(a.columnSpacingMm),
-                      formatNumber(b.rowSpacingMm) + "\\" + formatNumber(b.columnSpacingMm));
-    for (int c = 0; c < 3; ++c)
-      if (differs(a.rowDirection[c], b.rowDirection[c]) || differs(a.columnDirection[c], b.columnDirection[c]))
-        return mismatch("ImageOrientationPatient", "one orientation", "another");
-    if (a.bitsAllocated != b.bitsAllocated)
-      return mismatch("BitsAllocated", std::to_string(a.bitsAllocated), std::to_string(b.bitsAllocated));
-    if (a.pixelRepresentation != b.pixelRepresentation)
-      return mismatch("PixelRepresentation", std::to_string(a.pixelRepresentation), std::to_string(b.pixelRepresentation));
-  }
-  return {};
-}
-
-// Sorts along the normal and returns the mean step vector (LPS mm) between slice positions.
-Result<Vec3> sortAndMeasure(const std::string& folder, std::vector<SliceHeader>& slices) {
-  const Vec3 normal = glm::normalize(glm::cross(slices[0].rowDirection, slices[0].columnDirection));
-  for (SliceHeader& s : slices) s.alongNormalMm = glm::dot(s.positionLps, normal);
-  std::sort(slices.begin(), slices.end(),
-            [](const SliceHeader& x, const SliceHeader& y) { return x.alongNormalMm < y.alongNormalMm; });
-  const size_t n = slices.size();
-  if (n == 1) {
-    const SliceHeader& s = slices[0];
-    const double step = s.spacingBetweenSlicesMm > 0 ? s.spacingBetweenSlicesMm
-                                                     : (s.sliceThicknessMm > 0 ? s.sliceThicknessMm : 1.0);
-    return normal * step;
-  }
-  std::vector<double> gaps;
-  for (size_t k = 1; k < n; ++k) gaps.push_back(slices[k].alongNormalMm - slices[k - 1].alongNormalMm);
-  for (size_t k = 1; k < n; ++k)
-    if (gaps[k - 1] < 1e-3)
-      return seriesError(folder, "two slices at the same position " + formatNumber(slices[k].alongNormalMm) +
-                                     " mm along the normal: '" + fileName(slices[k - 1].path) + "' and '" +
-                                     fileName(slices[k].path) + "' (duplicate or a second acquisition)");
-  std::vector<double> sorted = gaps;
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  const double expected = sorted[sorted.size() / 2];  // median: robust to the one odd gap
-  const double tolerance = std::max(0.01, 0.01 * expected);
-  for (size_t k = 1; k < n; ++k)
-    if (std::abs(gaps[k - 1] - expected) > tolerance)
-      return seriesError(folder, "slice spacing is not uniform: " + formatNumber(gaps[k - 1]) + " mm between positions " +
-                                     formatNumber(slices[k - 1].alongNormalMm) + " ('" + fileName(slices[k - 1].path) +
-                                     "') and " + formatNumber(slices[k].alongNormalMm) + " ('" +
-                                     fileName(slices[k].path) + "') where the others are " + formatNumber(expected) +
-                                     " mm" + (gaps[k - 1] > expected ? " (missing slice?)" : ""));
-  const Vec3 step = (slices[n - 1].positionLps - slices[0].positionLps) / double(n - 1);
-  // Every position must sit on the line first + k * step, or the stack is not one affine grid.
-  for (size_t k = 0; k < n; ++k) {
-    const double off = glm::length(slices[k].positionLps - (slices[0].positionLps + double(k) * step));
-    if (off > tolerance)
-      return seriesError(folder, "slice '" + fileName(slices[k].path) + "' is " + formatNumber(off) +
-                                     " mm off the line through the other slice positions");
-  }
-  return step;
 }
 
 // Copies one decoded slice into the volume (k-th slice), converting when asked.
@@ -264,12 +87,10 @@ Result<std::vector<char>> readSlicePixels(const SliceHeader& s) {
   {
     // Pixel Data that holds enough for Rows x Columns but claims far more than the file has:
     // GDCM would allocate (and zero) the claimed length, up to 4 GB, before padding it.
-    std::string ignored;
-    PixelDataClaim claim;
-    walkElementLengths(s.path, ignored, &claim);
-    if (claim.found && claim.length != 0xffffffffu && claim.length > claim.remaining)
-      return makeError(ErrorCode::InvalidFile, "'" + s.path + "': Pixel Data claims " + std::to_string(claim.length) +
-                                                   " bytes but the file has " + std::to_string(claim.remaining) +
+    const DicomElementWalk walk = walkDicomFile(s.path);
+    if (walk.pixelDataFound && walk.pixelDataLength != 0xffffffffu && walk.pixelDataLength > walk.pixelDataRemaining)
+      return makeError(ErrorCode::InvalidFile, "'" + s.path + "': Pixel Data claims " + std::to_string(walk.pixelDataLength) +
+                                                   " bytes but the file has " + std::to_string(walk.pixelDataRemaining) +
                                                    " after its header (truncated or corrupt)");
   }
   const uint64_t expected = uint64_t(s.rows) * uint64_t(s.columns) * uint64_t(s.bitsAllocated / 8);
@@ -302,38 +123,15 @@ Result<std::vector<char>> readSlicePixels(const SliceHeader& s) {
 }
 
 Result<Volume> assemble(const std::string& folder, std::vector<SliceHeader> slices) {
-  AF_TRY(checkConsistent(folder, slices));
-  AF_ASSIGN(const Vec3 stepLps, sortAndMeasure(folder, slices));
-  const SliceHeader& first = slices.front();
-  Mat4 lps(1.0);
-  lps[0] = Vec4(first.rowDirection * first.columnSpacingMm, 0.0);
-  lps[1] = Vec4(first.columnDirection * first.rowSpacingMm, 0.0);
-  lps[2] = Vec4(stepLps, 0.0);
-  lps[3] = Vec4(first.positionLps, 1.0);
-  Mat4 rasFromLps(1.0);
-  rasFromLps[0][0] = -1.0;
-  rasFromLps[1][1] = -1.0;
-  const Mat4 worldFromVoxel = rasFromLps * lps;
-
-  bool sameRescale = true;
-  for (const SliceHeader& s : slices)
-    sameRescale = sameRescale && s.rescaleSlope == first.rescaleSlope && s.rescaleIntercept == first.rescaleIntercept;
-  const bool widen8 = first.bitsAllocated == 8 && first.pixelRepresentation == 1;
-  VoxelType type = first.bitsAllocated == 8 ? (widen8 ? VoxelType::Int16 : VoxelType::UInt8)
-                                            : (first.pixelRepresentation ? VoxelType::Int16 : VoxelType::UInt16);
-  if (!sameRescale) {
+  AF_ASSIGN(const SeriesLayout layout, planSeriesLayout(folder, slices));
+  if (layout.rescaleDiffers)
     note("'" + folder + "': rescale slope/intercept differ between slices; converting to float32 physical values");
-    type = VoxelType::Float32;
-  }
-  const Dims3 dims{first.columns, first.rows, int64_t(slices.size())};
-  AF_TRY(validateDims(dims, "'" + folder + "'"));
-  auto created = Volume::create(dims, type, worldFromVoxel, sameRescale ? first.rescaleSlope : 1.0,
-                                sameRescale ? first.rescaleIntercept : 0.0);
+  auto created = Volume::create(layout.dims, layout.type, layout.worldFromVoxel, layout.rescaleSlope, layout.rescaleIntercept);
   if (!created.ok()) return created.error().withContext("'" + folder + "'");
   Volume volume = std::move(created).value();
   for (size_t k = 0; k < slices.size(); ++k) {
     AF_ASSIGN(const std::vector<char> pixels, readSlicePixels(slices[k]));
-    storeSlice(pixels, slices[k], !sameRescale, widen8, volume, int64_t(k));
+    storeSlice(pixels, slices[k], layout.rescaleDiffers, layout.widen8, volume, int64_t(k));
   }
   return volume;
 }
@@ -346,7 +144,8 @@ Result<Volume> readSeriesUnchecked(const std::string& folder, const std::string&
     std::string whyNot;
     parsing(path);
     AF_TRY(checkInjectedReadFault(path));
-    if (!elementLengthsFitFile(path, whyNot)) return makeError(ErrorCode::InvalidFile, "'" + path + "': " + whyNot);
+    const DicomElementWalk walk = walkDicomFile(path);
+    if (!walk.lengthsFit) return makeError(ErrorCode::InvalidFile, "'" + path + "': " + walk.whyNot);
     AF_ASSIGN(auto header, readSliceHeader(path, whyNot));
     if (!header) {
       note("DICOM series '" + folder + "': skipping '" + fileName(path) + "': " + whyNot);
@@ -576,7 +375,8 @@ Result<Volume> readDicomSeriesOfFile(const std::string& file) {
     std::string whyNot;
     parsing(file);
     AF_TRY(checkInjectedReadFault(file));
-    if (!elementLengthsFitFile(file, whyNot)) return makeError(ErrorCode::InvalidFile, "'" + file + "': " + whyNot);
+    const DicomElementWalk walk = walkDicomFile(file);
+    if (!walk.lengthsFit) return makeError(ErrorCode::InvalidFile, "'" + file + "': " + walk.whyNot);
     AF_ASSIGN(auto header, readSliceHeader(file, whyNot));
     if (!header) return makeError(ErrorCode::InvalidFile, "'" + file + "': not a DICOM image (" + whyNot + ")");
     const fs::path parent = fs::path(file).parent_path();
