@@ -10,7 +10,8 @@
 #                   finding). libFuzzer measures wall time, so a run niced under other work can
 #                   see a false timeout when it is starved; long background runs use a larger
 #                   value and judge per-input time by stat::slowest_unit_time_sec instead.
-#     targets       nifti dicom raw scene calibration pose transform frames ply (default: all)
+#     targets       nifti dicom dicom_walk dicom_layout raw scene calibration pose transform frames ply
+#                   (default: all)
 # Each run uses -rss_limit_mb=2500. Crashes, leaks, timeouts and OOMs land in
 # build-fuzz/findings/<target>/; corpora grow in build-fuzz/corpus/. Targets that read files
 # write their input to $AF_FUZZ_TMP, by default /dev/shm when it exists (3.3x the executions per
@@ -35,7 +36,7 @@ while [[ $# -gt 0 ]]; do
     *) targets+=("$1"); shift ;;
   esac
 done
-[[ ${#targets[@]} -eq 0 ]] && targets=(nifti dicom raw scene calibration pose transform frames ply)
+[[ ${#targets[@]} -eq 0 ]] && targets=(nifti dicom dicom_walk dicom_layout raw scene calibration pose transform frames ply)
 
 if [[ ! -f "$build/build.ninja" ]]; then
   CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -64,6 +65,8 @@ for f in "$shared"/*.nii.gz; do
   [[ -f "$f" ]] && zcat "$f" 2>/dev/null | head -c 65536 > "$build/corpus/nifti/shared_$(basename "$f" .gz)" || true
 done
 seed dicom "$bad"/**/*.dcm "$shared"/dicom_mr_series/IM-0001-000[1-3].dcm
+seed dicom_walk "$bad"/**/*.dcm "$shared"/dicom_mr_series/IM-0001-000[1-3].dcm "$build"/corpus/dicom/*
+mkdir -p "$build/corpus/dicom_layout"  # structured input: libFuzzer starts from nothing
 seed scene "$root"/assets/**/*scene*.json "$root"/tests/**/*scene*.json
 seed calibration "$root"/assets/**/*calib*.json
 seed pose "$root"/assets/**/*pose*.json "$root"/tests/**/*pose*.json
