@@ -13,6 +13,15 @@ FastCpuMetricEvaluator::FastCpuMetricEvaluator(std::shared_ptr<const MetricLevel
   moving_.resize(size_t(m.voxelCount()));
   const double slope = m.rescaleSlope(), intercept = m.rescaleIntercept();
   for (int64_t i = 0; i < m.voxelCount(); ++i) moving_[size_t(i)] = float(slope * m.storedAt(i) + intercept);
+  const SampleLattice& lat = level_->lattice;
+  points_.resize(size_t(lat.count()));
+  size_t n = 0;
+  for (int64_t k = 0; k < lat.dims.z; ++k)
+    for (int64_t j = 0; j < lat.dims.y; ++j)
+      for (int64_t i = 0; i < lat.dims.x; ++i, ++n) {
+        const auto v = lat.fixedPoint(i, j, k);
+        points_[n] = {float(v[0]), float(v[1]), float(v[2])};
+      }
 }
 
 Result<JointHistogram> FastCpuMetricEvaluator::histogram(const Mat4& movingFromFixed) {
@@ -43,10 +52,8 @@ Result<JointHistogram> FastCpuMetricEvaluator::histogram(const Mat4& movingFromF
     // Contiguous blocks of rows per thread keep each thread's reads local.
     const int64_t first = rows * t / threads, last = rows * (t + 1) / threads;
     for (int64_t row = first; row < last; ++row) {
-      const int64_t j = row % lat.dims.y, k = row / lat.dims.y;
       for (int64_t i = 0; i < lat.dims.x; ++i) {
-        const auto v = lat.fixedPoint(i, j, k);
-        const float fv[3] = {float(v[0]), float(v[1]), float(v[2])};
+        const std::array<float, 3>& fv = points_[size_t(row * lat.dims.x + i)];
         float p[3];
         bool in = true;
         for (int r = 0; r < 3; ++r) {

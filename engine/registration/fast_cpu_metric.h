@@ -5,6 +5,7 @@
 // Its histogram matches the double reference to within rounding (same argument as the GPU's).
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "registration/metric_evaluator.h"
@@ -21,6 +22,9 @@ class FastCpuMetricEvaluator final : public MetricEvaluator {
  private:
   std::shared_ptr<const MetricLevel> level_;
   std::vector<float> moving_;  // physical values, x fastest
+  // Every lattice sample's fixed-voxel position (SampleLattice::fixedPoint, in float), computed
+  // once per level: the hashes and clamps in double cost more than the resampling itself.
+  std::vector<std::array<float, 3>> points_;
   int threads_ = 1;
 };
 

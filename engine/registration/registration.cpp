@@ -265,8 +265,9 @@ Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& movi
     AF_ASSIGN(PowellResult pr, minimizePowell(cost, std::vector<double>(6, 0.0), po));
     std::string polishReport;
     if (l == 0 && o.polish) {
-      // Newton steps on the quadratic model until one moves less than a tenth of the stencil (the
-      // first usually removes most of the offset, the second the model's own error; three at most).
+      // Newton steps on the quadratic model until one moves less than the tolerance or a tenth of
+      // the stencil, whichever is smaller (the first step usually removes most of the offset, the
+      // second the model's own error; three at most).
       // The metric's roughness has the scale of the sample spacing, so the stencil follows it.
       const double h = o.polishStepVoxels * spacing;
       for (int round = 0; round < kPolishRounds; ++round) {
@@ -278,7 +279,7 @@ Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& movi
         if (!q.applied) break;
         pr.x = q.x;
         AF_ASSIGN(pr.cost, cost(pr.x));
-        if (q.stepLength < 0.1 * h) break;  // converged: the next step would be inside the model's noise
+        if (q.stepLength < std::min(o.toleranceMm, 0.1 * h)) break;  // converged
       }
     }
     RigidParameters best;
