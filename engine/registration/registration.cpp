@@ -78,8 +78,6 @@ class LevelMetric {
     return Result<MetricValue>(mean);
   }
 
-  // Forward evaluation only (what the result's shared-information check reads).
-  Result<JointHistogram> forwardHistogram(const Mat4& movingFromFixed) { return forward_->histogram(movingFromFixed); }
   const MetricLevel& forwardLevel() const { return *forwardLevel_; }
 
  private:
@@ -268,7 +266,6 @@ Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& movi
       // Newton steps on the quadratic model until one moves less than the tolerance or a tenth of
       // the stencil, whichever is smaller (the first step usually removes most of the offset, the
       // second the model's own error; three at most).
-      // The metric's roughness has the scale of the sample spacing, so the stencil follows it.
       const double h = o.polishStepVoxels * spacing;
       for (int round = 0; round < kPolishRounds; ++round) {
         AF_ASSIGN(const QuadraticPolishResult q, polishQuadratic(cost, pr.x, h, kNoOverlapCost));
