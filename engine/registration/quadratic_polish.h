@@ -3,7 +3,7 @@
 //
 // Why: MI estimated from a finite sample is rough at small scales (each sample's moving value
 // has kinks where it crosses a bin centre or a voxel face, and weights are fixed-point), so a
-// derivative-free line search stops on whichever small bump is nearest, 0.0005-0.001 mm from
+// derivative-free line search stops on whichever small bump is nearest, 0.0003-0.0013 mm from
 // the smooth optimum on a 64^3 volume against itself. Differences over h >> the bumps' scale
 // see the smooth part: gradient g_i = (f(+h e_i) - f(-h e_i)) / 2h, Hessian from the second
 // differences and the four-point cross terms, step = -H^-1 g. 1 + 2n + 2n(n - 1) evaluations
