@@ -201,7 +201,15 @@ TEST_CASE("trace: a short soak judges every frame after the warm-up cycle and re
 namespace {
 // The viewer needs a display: Xvfb (tools/install-deps.sh installs it) provides one in tests.
 bool haveXvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0; }
-std::string underXvfb() { return "xvfb-run -a -s '-screen 0 640x480x24' " + test::viewerPath(); }
+// xvfb-run's own temporary folder for the X authority file is removed while the server still
+// runs, and that rm failed once under load ("problem while cleaning up temporary directory",
+// exit 5 after the viewer's own exit 1); with -f the file lives in the test's folder instead
+// and xvfb-run removes nothing.
+std::string underXvfb() {
+  const std::string authFile = test::makeTempDir("xvfb") + "/Xauthority";
+  std::ofstream{authFile};
+  return "xvfb-run -a -f " + authFile + " -s '-screen 0 640x480x24' " + test::viewerPath();
+}
 }  // namespace
 
 TEST_CASE("viewer: without a display it says so and exits non-zero", "[golden][viewer]") {
