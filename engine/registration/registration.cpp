@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <utility>
 
 #include "registration/fast_cpu_metric.h"
@@ -78,6 +79,8 @@ class LevelMetric {
     return Result<MetricValue>(mean);
   }
 
+  // Forward evaluation only (what the result's shared-information check reads).
+  Result<JointHistogram> forwardHistogram(const Mat4& movingFromFixed) { return forward_->histogram(movingFromFixed); }
   const MetricLevel& forwardLevel() const { return *forwardLevel_; }
 
  private:
@@ -194,6 +197,7 @@ Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& movi
   const double finestSpacing = smallestSpacing(fixedPyramid[0]);
   Mat4 current = o.initialMovingFromFixed;
 
+  std::optional<LevelMetric> finestMetric;  // kept for the check at the result
   for (int l = levelCount - 1; l >= 0; --l) {
     const auto levelStart = std::chrono::steady_clock::now();
     AF_ASSIGN(LevelMetric metric, LevelMetric::create(ctx, fixedPyramid[size_t(l)], movingPyramid[size_t(l)], spec, o));
@@ -309,12 +313,11 @@ Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& movi
       RegistrationProgress done{l, levelCount, result.evaluations, rep.value, true, current};
       if (!progress(done)) return makeError(ErrorCode::Cancelled, "registration cancelled by the caller");
     }
+    if (l == 0) finestMetric = std::move(metric);
   }
   {
-    // Finest level again at the result: refuse results that share no information.
-    AF_ASSIGN(auto level, makeMetricLevel(fixedPyramid[0], movingPyramid[0], spec, o.maxSamplesPerLevel, o.samplingSeed));
-    AF_ASSIGN(std::unique_ptr<MetricEvaluator> evaluator, makeEvaluator(ctx, level, o.cpuThreads));
-    AF_ASSIGN(const JointHistogram h, evaluator->histogram(current));
+    // The finest level's metric at the result: refuse results that share no information.
+    AF_ASSIGN(const JointHistogram h, finestMetric->forwardHistogram(current));
     const Entropies e = entropiesOf(h);
     const double share = (e.fixed + e.moving - e.joint) / std::max(1e-12, std::min(e.fixed, e.moving));
     result.sharedInformation = share;
