@@ -87,10 +87,9 @@ Result<std::vector<char>> readSlicePixels(const SliceHeader& s) {
   {
     // Pixel Data that holds enough for Rows x Columns but claims far more than the file has:
     // GDCM would allocate (and zero) the claimed length, up to 4 GB, before padding it.
-    const DicomElementWalk walk = walkDicomFile(s.path);
-    if (walk.pixelDataFound && walk.pixelDataLength != 0xffffffffu && walk.pixelDataLength > walk.pixelDataRemaining)
-      return makeError(ErrorCode::InvalidFile, "'" + s.path + "': Pixel Data claims " + std::to_string(walk.pixelDataLength) +
-                                                   " bytes but the file has " + std::to_string(walk.pixelDataRemaining) +
+    if (s.pixelDataSeen && s.pixelDataLength != 0xffffffffu && s.pixelDataLength > s.pixelDataRemaining)
+      return makeError(ErrorCode::InvalidFile, "'" + s.path + "': Pixel Data claims " + std::to_string(s.pixelDataLength) +
+                                                   " bytes but the file has " + std::to_string(s.pixelDataRemaining) +
                                                    " after its header (truncated or corrupt)");
   }
   const uint64_t expected = uint64_t(s.rows) * uint64_t(s.columns) * uint64_t(s.bitsAllocated / 8);
@@ -152,6 +151,9 @@ Result<Volume> readSeriesUnchecked(const std::string& folder, const std::string&
       skipped.push_back(fileName(path) + " (" + whyNot + ")");
       continue;
     }
+    header->pixelDataSeen = walk.pixelDataFound;
+    header->pixelDataLength = walk.pixelDataLength;
+    header->pixelDataRemaining = walk.pixelDataRemaining;
     bySeries[header->seriesUid].push_back(*header);
   }
   if (bySeries.empty()) {

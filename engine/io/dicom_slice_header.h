@@ -2,6 +2,7 @@
 // Internal to engine/io (dicom_series.cpp); GDCM types stay out of this header.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -23,6 +24,10 @@ struct SliceHeader {
   double rescaleSlope = 1.0, rescaleIntercept = 0.0;
   double sliceThicknessMm = 0.0, spacingBetweenSlicesMm = 0.0;  // 0 when absent
   double alongNormalMm = 0.0;    // filled while sorting
+  // Pixel Data as the element walk (dicom_element_walk.h) saw it before GDCM read the file:
+  // the declared length and the bytes after its element header; checked before the pixels are read.
+  bool pixelDataSeen = false;
+  uint64_t pixelDataLength = 0, pixelDataRemaining = 0;
 };
 
 // Reads one file's header, stopping before the pixel data. Returns:
