@@ -13,6 +13,21 @@
 
 using namespace af;
 
+namespace {
+// A reader's Result for one bad file: no exception, an InvalidFile error naming the file and
+// holding `fragment`.
+template <typename T, typename Read>
+void requireRefused(const std::string& name, const std::string& path, Read read, const std::string& fragment) {
+  Result<T> r = makeError(ErrorCode::InvalidArgument, "not run");
+  REQUIRE_NOTHROW(r = read(path));
+  INFO(name << ": " << (r.ok() ? std::string("read") : r.error().message));
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.error().code == ErrorCode::InvalidFile);
+  CHECK(r.error().message.find(path) != std::string::npos);
+  CHECK(r.error().message.find(fragment) != std::string::npos);
+}
+}  // namespace
+
 TEST_CASE("every bad PLY is refused with a message naming it, without big allocations", "[io][corpus][mesh]") {
   const std::map<std::string, std::string> expected = {
       {"ply_fuzz_count_overflow.ply", "is not a number"},
@@ -22,13 +37,7 @@ TEST_CASE("every bad PLY is refused with a message naming it, without big alloca
   for (const auto& [name, fragment] : expected) {
     const std::string path = test::testDataDir() + "/bad_mesh/" + name;
     test::resetLargestAllocation();
-    Result<Mesh> r = makeError(ErrorCode::InvalidArgument, "not run");
-    REQUIRE_NOTHROW(r = io::readPly(path));
-    INFO(name << ": " << (r.ok() ? std::string("read") : r.error().message));
-    REQUIRE_FALSE(r.ok());
-    CHECK(r.error().code == ErrorCode::InvalidFile);
-    CHECK(r.error().message.find(path) != std::string::npos);
-    CHECK(r.error().message.find(fragment) != std::string::npos);
+    requireRefused<Mesh>(name, path, [](const std::string& p) { return io::readPly(p); }, fragment);
     CHECK(test::largestAllocation() < (size_t(1) << 20));
   }
 }
@@ -38,12 +47,6 @@ TEST_CASE("frames without a PNG or TIFF signature are refused before any decoder
   // decoder by content and GDCM's assert killed the process.
   for (const char* name : {"frame_fuzz_gdcm_abort.png", "frame_text.png"}) {
     const std::string path = test::testDataDir() + "/bad_frames/" + name;
-    Result<Image> r = makeError(ErrorCode::InvalidArgument, "not run");
-    REQUIRE_NOTHROW(r = io::readImage(path));
-    INFO(name << ": " << (r.ok() ? std::string("read") : r.error().message));
-    REQUIRE_FALSE(r.ok());
-    CHECK(r.error().code == ErrorCode::InvalidFile);
-    CHECK(r.error().message.find(path) != std::string::npos);
-    CHECK(r.error().message.find("not a PNG or TIFF file") != std::string::npos);
+    requireRefused<Image>(name, path, [](const std::string& p) { return io::readImage(p); }, "not a PNG or TIFF file");
   }
 }
