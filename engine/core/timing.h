@@ -1,12 +1,23 @@
-// Wall-clock intervals for the timing fields every command, benchmark and renderer reports.
+// Wall-clock intervals for the timing fields every command, benchmark and renderer reports, and
+// the process's CPU time (all threads, lavapipe's rasterizer threads included).
 #pragma once
 
 #include <chrono>
+#include <ctime>
 
 namespace af {
 
 inline double millisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+// CPU time used by every thread of this process so far. On a virtual machine whose kernel
+// accounts steal time (CONFIG_PARAVIRT_TIME_ACCOUNTING), time the hypervisor took from a vCPU is
+// not counted: an interval of it measures the work done, not how long the machine let it take.
+inline double processCpuMilliseconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
 }
 
 }  // namespace af

@@ -11,7 +11,6 @@
 // --angle DEG --shift MM (the known transform, default 8 / 10), --seed S.
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -89,12 +88,6 @@ json registrationJson(const Result<RegistrationResult>& r, const Mat4& truth, co
   return j;
 }
 
-double processCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
-}
-
 // Wall and process CPU time (all threads, lavapipe's included) of one evaluation, minimum
 // over repeats. On a machine shared with other work the wall time is inflated; the CPU time
 // divided by the threads used is the quiet-machine estimate that we compare between paths.
@@ -106,11 +99,11 @@ EvalTiming timeEvaluator(MetricEvaluator& e, const Mat4& t, int repeat) {
   EvalTiming r;
   r.value = e.evaluate(t, MetricKind::MutualInformation);  // warm-up
   for (int i = 0; i < repeat; ++i) {
-    const double c0 = processCpuMs();
+    const double c0 = processCpuMilliseconds();
     const auto t0 = std::chrono::steady_clock::now();
     r.value = e.evaluate(t, MetricKind::MutualInformation);
     r.wallMs = std::min(r.wallMs, millisecondsSince(t0));
-    r.cpuMs = std::min(r.cpuMs, processCpuMs() - c0);
+    r.cpuMs = std::min(r.cpuMs, processCpuMilliseconds() - c0);
   }
   return r;
 }

@@ -1,51 +1,119 @@
 // Control for the soak's frame-time criterion (docs/RELIABILITY.md): fixed arithmetic split over
 // two threads per "frame", timed like a frame, with no Vulkan, allocation or I/O. Whatever share
 // of its frames exceeds 3x the median is what this machine's scheduling does to any workload.
+// Each frame is timed twice: wall clock, and the process's CPU time (which on this VM's kernel
+// leaves out the time the hypervisor took from a vCPU, see core/timing.h). Frames exceeding 3x
+// the median in wall time but not in CPU time were stretched by the machine, not by the work.
 //
-//   bench_soak_control [frames (20000)] [iterations per thread and frame (260000, ~4.4 ms here)]
+//   bench_soak_control [--frames N (20000)] [--iterations N per thread and frame (260000,
+//                      about 4.4 ms here)] [--fps F: start frames at this rate, as a paced
+//                      session does; 0 (default) runs them back to back]
 // Prints one JSON object.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <string>
 #include <thread>
 #include <vector>
 
+#include "core/steal_time.h"
+#include "core/timing.h"
+
 namespace {
+
 double work(int iterations, double seed) {
   double x = seed;
   for (int i = 0; i < iterations; ++i) x = std::sin(x) * 1.0000001 + 0.5;
   return x;
 }
+
+struct Stats {
+  double p50 = 0, p99 = 0, max = 0;
+  long over3x = 0;
+};
+
+Stats stats(const std::vector<double>& values) {
+  std::vector<double> sorted = values;
+  std::sort(sorted.begin(), sorted.end());
+  Stats s;
+  s.p50 = sorted[sorted.size() / 2];
+  s.p99 = sorted[size_t(double(sorted.size() - 1) * 0.99)];
+  s.max = sorted.back();
+  s.over3x = std::count_if(values.begin(), values.end(), [&](double v) { return v > 3.0 * s.p50; });
+  return s;
+}
+
+// Parses a whole decimal number or exits 2 with a message naming the flag.
+double number(const char* flag, const char* text) {
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !std::isfinite(v)) {
+    std::fprintf(stderr, "bench_soak_control: %s needs a number, got '%s'\n", flag, text);
+    std::exit(2);
+  }
+  return v;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int frames = argc > 1 ? std::atoi(argv[1]) : 20000;
-  const int iterations = argc > 2 ? std::atoi(argv[2]) : 260000;
-  if (frames < 10 || iterations < 1) {
-    std::fprintf(stderr, "bench_soak_control: frames must be >= 10 and iterations >= 1\n");
+  double frames = 20000, iterations = 260000, fps = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (i + 1 >= argc || (flag != "--frames" && flag != "--iterations" && flag != "--fps")) {
+      std::fprintf(stderr, "bench_soak_control: unknown option or missing value: %s\n"
+                           "usage: bench_soak_control [--frames N] [--iterations N] [--fps F]\n", argv[i]);
+      return 2;
+    }
+    const double v = number(argv[i], argv[i + 1]);
+    (flag == "--frames" ? frames : flag == "--iterations" ? iterations : fps) = v;
+    ++i;
+  }
+  if (frames < 10 || frames > 1e7 || iterations < 1 || iterations > 1e9 || fps < 0 || fps > 1000) {
+    std::fprintf(stderr, "bench_soak_control: --frames must be in [10, 1e7], --iterations in [1, 1e9], --fps in [0, 1000]\n");
     return 2;
   }
-  std::vector<double> ms;
-  ms.reserve(size_t(frames));
+  const int frameCount = int(frames), perThread = int(iterations);
+  std::vector<double> wallMs, cpuMs;
+  wallMs.reserve(size_t(frameCount));
+  cpuMs.reserve(size_t(frameCount));
   double sink = 0.0;
-  for (int f = 0; f < frames; ++f) {
+  long late = 0;  // paced frames that could not start on time
+  const double steal0 = af::machineStealSeconds();
+  const auto start = std::chrono::steady_clock::now();
+  for (int f = 0; f < frameCount; ++f) {
+    if (fps > 0) {
+      const auto due = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                   std::chrono::duration<double>(double(f) / fps));
+      if (std::chrono::steady_clock::now() > due) ++late;
+      std::this_thread::sleep_until(due);
+    }
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = af::processCpuMilliseconds();
     double a = 0.0;
-    std::thread helper([&] { a = work(iterations, f); });
-    const double b = work(iterations, f + 1);
+    std::thread helper([&] { a = work(perThread, f); });
+    const double b = work(perThread, f + 1);
     helper.join();
     sink += a + b;
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    cpuMs.push_back(af::processCpuMilliseconds() - c0);
+    wallMs.push_back(af::millisecondsSince(t0));
   }
-  std::vector<double> sorted = ms;
-  std::sort(sorted.begin(), sorted.end());
-  const double median = sorted[sorted.size() / 2];
-  const long slow = std::count_if(ms.begin(), ms.end(), [&](double v) { return v > 3.0 * median; });
-  std::printf("{\"frames\": %d, \"p50_ms\": %.4f, \"p99_ms\": %.4f, \"max_ms\": %.4f, \"frames_over_3x_median\": %ld, "
-              "\"fraction_over_3x_median\": %.5f, \"checksum\": %.6g}\n",
-              frames, median, sorted[size_t(double(sorted.size() - 1) * 0.99)], sorted.back(), slow,
-              double(slow) / frames, sink);
+  const double wallSeconds = af::millisecondsSince(start) / 1000.0;
+  const double stealSeconds = af::machineStealSeconds() - steal0;
+  const Stats w = stats(wallMs), c = stats(cpuMs);
+  long wallOnly = 0;  // over 3x in wall time, not in CPU time: the machine stretched the frame
+  for (size_t i = 0; i < wallMs.size(); ++i) wallOnly += wallMs[i] > 3.0 * w.p50 && cpuMs[i] <= 3.0 * c.p50;
+  std::printf("{\"frames\": %d, \"fps\": %g, \"late_starts\": %ld, \"wall_seconds\": %.2f, "
+              "\"steal_seconds_all_vcpus\": %.2f,\n"
+              " \"wall\": {\"p50_ms\": %.4f, \"p99_ms\": %.4f, \"max_ms\": %.4f, \"frames_over_3x_median\": %ld, "
+              "\"fraction_over_3x_median\": %.5f},\n"
+              " \"process_cpu\": {\"p50_ms\": %.4f, \"p99_ms\": %.4f, \"max_ms\": %.4f, \"frames_over_3x_median\": %ld, "
+              "\"fraction_over_3x_median\": %.5f},\n"
+              " \"over_3x_in_wall_time_only\": %ld, \"checksum\": %.6g}\n",
+              frameCount, fps, late, wallSeconds, stealSeconds, w.p50, w.p99, w.max, w.over3x, double(w.over3x) / frameCount, c.p50, c.p99,
+              c.max, c.over3x, double(c.over3x) / frameCount, wallOnly, sink);
   return 0;
 }
