@@ -38,6 +38,7 @@ struct TraceArgs {
   int movingFactor = 2;  // reduced resolution divisor while moving
   double movingSamplesPerVoxel = 1.0;  // slab slices per voxel while moving
   double soakMinutes = 0.0;            // > 0: run the soak script (soak.h) instead of the trace
+  bool soakPaced = false;              // the soak's frames start at their session time
   app::FaultInjectionOptions fault;    // armed after the warm-up (testing)
 };
 
@@ -100,6 +101,7 @@ int run(const TraceArgs& a) {
     so.width = a.width;
     so.height = a.height;
     so.movingFactor = a.movingFactor;
+    so.paced = a.soakPaced;
     so.out = a.out;
     return trace::runSoak(so, s, fluoroFrames, {full.get(), reduced.get()}, blend);
   }
@@ -247,6 +249,10 @@ int main(int argc, char** argv) {
   app.add_option("--soak-minutes", a.soakMinutes,
                  "run the soak script for this much session time instead of the trace (exit 3: a criterion failed)")
       ->check(CLI::Range(0.5, 600.0));
+  app.add_flag("--soak-paced", a.soakPaced,
+               "start each soak frame at its session time, as the fluoroscopy feed does (30 minutes take 30 "
+               "minutes); default: back to back")
+      ->needs("--soak-minutes");
   a.fault.addTo(app, "after the warm-up");
   try {
     app.parse(argc, argv);

@@ -7,10 +7,12 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <thread>
 
 #include "apps/session/frame_helpers.h"
 #include "apps/trace/trace_report.h"
 #include "core/log.h"
+#include "core/steal_time.h"
 #include "core/timing.h"
 
 namespace af::trace {
@@ -37,6 +39,25 @@ Step stepAt(int n, double fps, double& phase) {
 
 double triangle(double phase) { return phase < 0.5 ? 4.0 * phase - 1.0 : 3.0 - 4.0 * phase; }  // -1 .. 1 .. -1
 
+// Frame-time statistics of one category, judged on the wall clock, with the same frames' CPU
+// time beside them.
+nlohmann::json judge(const std::vector<const FrameRecord*>& frames, long& slowFrames) {
+  std::vector<double> wall, cpu;
+  for (const FrameRecord* f : frames) wall.push_back(f->cpuMs), cpu.push_back(f->processCpuMs);
+  const Percentiles pw = percentiles(wall), pc = percentiles(cpu);
+  long slow = 0, slowCpu = 0, slowWallOnly = 0;
+  for (const FrameRecord* f : frames) {
+    const bool overWall = f->cpuMs > 3.0 * pw.p50, overCpu = f->processCpuMs > 3.0 * pc.p50;
+    slow += overWall, slowCpu += overCpu, slowWallOnly += overWall && !overCpu;
+  }
+  slowFrames = slow;
+  return {{"frames", pw.count}, {"p50_ms", pw.p50}, {"p99_ms", pw.p99}, {"max_ms", pw.max},
+          {"max_over_median", pw.max / pw.p50}, {"frames_over_3x_median", slow},
+          {"process_cpu", {{"p50_ms", pc.p50}, {"p99_ms", pc.p99}, {"max_ms", pc.max},
+                           {"frames_over_3x_median", slowCpu}}},
+          {"frames_over_3x_median_in_wall_time_only", slowWallOnly}};
+}
+
 Result<render::FusionFrame> unwrapOrThrow(Result<render::FusionFrame> f) {
   if (!f.ok()) throw std::runtime_error(f.error().message);
   return f;
@@ -56,7 +77,9 @@ int runSoak(const SoakOptions& o, app::PhantomSession& s, const std::vector<Imag
   std::vector<std::pair<int, double>> rss;  // (frame, MiB) once per cycle
   logInfo("soak: " + std::to_string(total) + " frames (" + std::to_string(o.minutes) + " min at " +
           std::to_string(o.fps) + " fps)");
+  const double stealStart = machineStealSeconds();
   const auto soakStart = std::chrono::steady_clock::now();
+  long lateStarts = 0;  // paced frames whose session time had passed when the previous one ended
   bool layersChanged = true;  // the still frame after a motion re-renders the layers
   for (int n = 0; n < total; ++n) {
     double phase = 0.0;
@@ -68,7 +91,14 @@ int runSoak(const SoakOptions& o, app::PhantomSession& s, const std::vector<Imag
       for (render::FusionRenderer* renderer : {r.full, r.reduced})
         if (auto st = renderer->updateSoftTissue(slab, s.transferFunction); !st.ok()) throw std::runtime_error(st.error().message);
     }
+    if (o.paced) {
+      const auto due = soakStart + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                       std::chrono::duration<double>(double(n) / o.fps));
+      lateStarts += std::chrono::steady_clock::now() > due;
+      std::this_thread::sleep_until(due);
+    }
     const auto t0 = std::chrono::steady_clock::now();
+    const double cpu0 = processCpuMilliseconds();
     render::FusionFrame f;
     FrameRecord rec{n, "", "", 0.0};
     switch (step) {
@@ -95,6 +125,7 @@ int runSoak(const SoakOptions& o, app::PhantomSession& s, const std::vector<Imag
         rec.phase = rec.category = "fluoro_only";
         break;
     }
+    rec.processCpuMs = processCpuMilliseconds() - cpu0;
     rec.cpuMs = millisecondsSince(t0);
     rec.gpuMs = f.timings.gpuTotalMs;
     rec.meshMs = f.timings.meshMs;
@@ -110,19 +141,18 @@ int runSoak(const SoakOptions& o, app::PhantomSession& s, const std::vector<Imag
     }
   }
   const double wallSeconds = millisecondsSince(soakStart) / 1000.0;
+  const double stealEnd = machineStealSeconds();
 
   // Judge the frames after the warm-up, per category.
-  std::map<std::string, std::vector<double>> times;
+  std::map<std::string, std::vector<const FrameRecord*>> judged;
   for (const FrameRecord& rec : records)
-    if (rec.index >= warmUp) times[rec.category].push_back(rec.cpuMs);
+    if (rec.index >= warmUp) judged[rec.category].push_back(&rec);
   nlohmann::json categories = nlohmann::json::object();
   bool framesOk = true;
-  for (const auto& [category, values] : times) {
-    const Percentiles p = percentiles(values);
-    const auto slow = std::count_if(values.begin(), values.end(), [&](double v) { return v > 3.0 * p.p50; });
+  for (const auto& [category, frames] : judged) {
+    long slow = 0;
+    categories[category] = judge(frames, slow);
     framesOk = framesOk && slow == 0;
-    categories[category] = {{"frames", p.count}, {"p50_ms", p.p50}, {"p99_ms", p.p99}, {"max_ms", p.max},
-                            {"max_over_median", p.max / p.p50}, {"frames_over_3x_median", slow}};
   }
   const double rssStart = rss.front().second, rssEnd = rss.back().second;
   double rssMax = 0.0;
@@ -137,7 +167,10 @@ int runSoak(const SoakOptions& o, app::PhantomSession& s, const std::vector<Imag
                             {"session_minutes", o.minutes},
                             {"fps", o.fps},
                             {"warm_up_frames", warmUp},
+                            {"paced", o.paced},
+                            {"late_starts", lateStarts},
                             {"wall_seconds", wallSeconds},
+                            {"steal_seconds_all_vcpus", stealStart >= 0 && stealEnd >= 0 ? stealEnd - stealStart : -1.0},
                             {"categories", categories},
                             {"rss_mib", {{"after_warm_up", rssStart}, {"end", rssEnd}, {"max", rssMax},
                                          {"growth_fraction", growth}, {"peak_growth_fraction", peakGrowth},

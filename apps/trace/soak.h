@@ -6,6 +6,13 @@
 // still frame, fluoroscopy-only frames to 10 s, the slab moves for 1 s (its centre oscillates
 // +-8 mm along its normal), one still frame, fluoroscopy-only frames to 20 s. At 30 fps 30 minutes
 // are 54,000 frames; the first cycle is the warm-up and is not judged.
+//
+// Back to back (the default) the frames follow each other as fast as the renderer goes; paced,
+// each frame starts at its session time, as frames from the fluoroscopy feed do (a 30-minute
+// soak then takes 30 minutes). Every frame is timed on the wall clock, which the criterion
+// judges, and in the process's CPU time (all threads, lavapipe's included), which on a VM that
+// accounts steal time leaves out what the hypervisor took: a frame over 3x the median in wall
+// time but not in CPU time was stretched by the machine, not by more work.
 #pragma once
 
 #include <string>
@@ -21,6 +28,7 @@ struct SoakOptions {
   double fps = 30.0;
   int width = 512, height = 512;
   int movingFactor = 2;
+  bool paced = false;  // start each frame at its session time instead of back to back
   std::string out;  // folder for soak.json, soak.csv, soak_frame_times.png
 };
 

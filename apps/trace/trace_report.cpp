@@ -57,11 +57,11 @@ Status writeCsv(const std::vector<FrameRecord>& frames, const std::string& path)
   const std::string tmp = io::tempPathFor(path);
   {
     std::ofstream out(tmp);
-    out << "index,phase,category,cpu_ms,gpu_ms,mesh_ms,slab_ms,blend_ms,copy_ms,slices,error_mean_abs,error_psnr_db\n";
+    out << "index,phase,category,cpu_ms,gpu_ms,mesh_ms,slab_ms,blend_ms,copy_ms,slices,error_mean_abs,error_psnr_db,process_cpu_ms\n";
     for (const FrameRecord& f : frames)
       out << f.index << ',' << f.phase << ',' << f.category << ',' << f.cpuMs << ',' << f.gpuMs << ','
           << f.meshMs << ',' << f.slabMs << ',' << f.blendMs << ',' << f.copyMs << ',' << f.slices << ','
-          << f.errorMeanAbs << ',' << f.errorPsnrDb << '\n';
+          << f.errorMeanAbs << ',' << f.errorPsnrDb << ',' << f.processCpuMs << '\n';
     if (!out.good()) return makeError(ErrorCode::IoError, "cannot write '" + path + "'");
   }
   return io::commitTempFile(tmp, path);

@@ -15,6 +15,7 @@ struct FrameRecord {
   std::string phase;     // still, fluoro_only, carm_moving, slab_moving
   std::string category;  // still, fluoro_only, moving (the DESIGN.md summary keys)
   double cpuMs = 0.0;    // wall time of the whole frame (render + upsample)
+  double processCpuMs = -1.0;  // CPU time of all the process's threads during it, where measured
   double gpuMs = 0.0, meshMs = 0.0, slabMs = 0.0, blendMs = 0.0, copyMs = 0.0;
   int slices = 0;
   double errorMeanAbs = -1.0;  // against the full-resolution frame, where measured

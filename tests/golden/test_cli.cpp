@@ -196,6 +196,38 @@ TEST_CASE("trace: a short soak judges every frame after the warm-up cycle and re
   CHECK((r.exitCode == 0) == (j["memory_flat"].get<bool>() && j["no_frame_over_3x_median"].get<bool>()));
   CHECK(fs::exists(dir + "/soak.csv"));
   CHECK(fs::exists(dir + "/soak.json"));
+  CHECK(j["paced"] == false);
+}
+
+TEST_CASE("trace: a paced soak starts each frame at its session time and times it in CPU time too", "[golden][trace]") {
+  const std::string dir = test::makeTempDir("trace-soak-paced");
+  const test::CliResult r = test::runProgram(
+      test::tracePath(), "--out " + dir + " --size small --width 64 --height 64 --fps 30 --soak-minutes 0.5 --soak-paced");
+  INFO(r.err);
+  CHECK((r.exitCode == 0 || r.exitCode == 3));
+  const nlohmann::json j = r.json();
+  REQUIRE(j.is_object());
+  CHECK(j["paced"] == true);
+  // Frame 899 may not start before 899 / 30 s of session time.
+  CHECK(j["wall_seconds"].get<double>() >= 899.0 / 30.0);
+  CHECK(j["late_starts"].get<long>() >= 0);
+  for (const char* category : {"fluoro_only", "moving", "still"}) {
+    const nlohmann::json& c = j["categories"][category];
+    REQUIRE(c["process_cpu"].is_object());
+    CHECK(c["process_cpu"]["p50_ms"].get<double>() > 0.0);
+    CHECK(c["frames_over_3x_median_in_wall_time_only"].get<long>() <= c["frames_over_3x_median"].get<long>());
+  }
+  // Every frame of the CSV carries its CPU time in the last column.
+  std::ifstream csv(dir + "/soak.csv");
+  std::string line;
+  REQUIRE(std::getline(csv, line));
+  CHECK(line.substr(line.rfind(',') + 1) == "process_cpu_ms");
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    CHECK(std::stod(line.substr(line.rfind(',') + 1)) >= 0.0);
+  }
+  CHECK(rows == 900);
 }
 
 namespace {
