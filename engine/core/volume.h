@@ -47,6 +47,10 @@ class Volume {
   // Allocates a zero-filled volume after validating dims, geometry and rescale.
   static Result<Volume> create(const Dims3& dims, VoxelType type, const Mat4& worldFromVoxel,
                                double rescaleSlope = 1.0, double rescaleIntercept = 0.0);
+  // The same checks, then takes voxel bytes that already exist (read from a pipe, say) instead
+  // of allocating: an error unless there are exactly dims.count() x the voxel size of them.
+  static Result<Volume> adopt(const Dims3& dims, VoxelType type, const Mat4& worldFromVoxel, double rescaleSlope,
+                              double rescaleIntercept, std::vector<uint8_t>&& bytes);
   // Axis-aligned placement: voxel (0,0,0) at originMm, spacing along +x, +y, +z.
   static Mat4 axisAlignedWorldFromVoxel(const Vec3& spacingMm, const Vec3& originMm);
 
