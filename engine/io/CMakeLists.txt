@@ -7,6 +7,7 @@ add_library(af_io STATIC
   dicom_element_walk.cpp
   dicom_series.cpp
   dicom_series_layout.cpp
+  parser_protocol.cpp
   subprocess.cpp
   volume_reader.cpp
   image_io.cpp

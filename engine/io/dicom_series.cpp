@@ -23,6 +23,7 @@
 #include "io/dicom_series_layout.h"
 #include "io/dicom_slice_header.h"
 #include "io/file_util.h"
+#include "io/parser_protocol.h"
 #include "io/subprocess.h"
 
 namespace af::io {
@@ -196,90 +197,21 @@ Result<Volume> guarded(const std::string& what, F&& body) {
   }
 }
 
-
 // --- Running the parse in a child process ---------------------------------------------------
 // Debian's GDCM keeps its assert()s: a malformed file can abort() deep inside it (for example
 // gdcmFileMetaInformation.cxx `is.good()`), killing the whole application. So the parse runs in
-// a forked child (io/subprocess.h) that sends back one of
-//   'F' path   the file it starts parsing (so that an abort can name it), any number
-//   'N' text   a log line, any number
-//   'E' int32 ErrorCode, message            the Result error, or
-//   'V' dims 3 x int64, type uint8, worldFromVoxel 16 doubles (column-major), slope, intercept
-//   'B' voxel bytes                          the volume (V then B)
-// and the parent checks every length and value against the engine's limits before it
-// allocates. The price: one fork per series read (page tables of the caller are copied; a few
-// ms even for a large process) and, briefly, the volume twice in memory (child and parent).
-
-constexpr uint64_t kMaxTextMessage = 1 << 20;
-constexpr uint64_t kVolumeHeaderBytes = 3 * 8 + 1 + 16 * 8 + 2 * 8;
-
-template <typename T>
-void put(std::string& out, const T& v) {
-  out.append(reinterpret_cast<const char*>(&v), sizeof v);
-}
-template <typename T>
-T take(const char*& p) {
-  T v;
-  std::memcpy(&v, p, sizeof v);
-  p += sizeof v;
-  return v;
-}
+// a forked child (io/subprocess.h) that answers in the messages of io/parser_protocol.h, which
+// the parent decodes and checks before it allocates. The price: one fork per series read (page
+// tables of the caller are copied; a few ms even for a large process) and, briefly, the volume
+// twice in memory (child and parent).
 
 void sendResult(ChildChannel& channel, const Result<Volume>& result) {
   if (!result.ok()) {
-    std::string payload;
-    put(payload, int32_t(result.error().code));
-    payload += result.error().message;
-    channel.send('E', payload);
+    channel.send('E', errorPayload(result.error()));
     return;
   }
   const Volume& v = result.value();
-  std::string header;
-  put(header, v.dims().x);
-  put(header, v.dims().y);
-  put(header, v.dims().z);
-  put(header, uint8_t(v.type()));
-  for (int c = 0; c < 4; ++c)
-    for (int r = 0; r < 4; ++r) put(header, double(v.worldFromVoxel()[c][r]));
-  put(header, v.rescaleSlope());
-  put(header, v.rescaleIntercept());
-  if (channel.send('V', header)) channel.send('B', v.bytes().data(), v.bytes().size());
-}
-
-Error parserError(const std::string& what, const std::string& problem) {
-  return makeError(ErrorCode::InvalidFile, "'" + what + "': malformed DICOM: " + problem);
-}
-
-// Decodes the 'V' header and allocates the volume only after the dims pass validateDims and the
-// announced byte count matches them exactly.
-Result<Volume> receiveVolume(ChildProcess& child, const std::string& what, uint64_t headerBytes) {
-  if (headerBytes != kVolumeHeaderBytes) return parserError(what, "bad volume header from the parser process");
-  char buf[kVolumeHeaderBytes];
-  AF_TRY(child.readPayload(buf, headerBytes));
-  const char* p = buf;
-  Dims3 dims;
-  dims.x = take<int64_t>(p);
-  dims.y = take<int64_t>(p);
-  dims.z = take<int64_t>(p);
-  const uint8_t typeCode = take<uint8_t>(p);
-  Mat4 worldFromVoxel(1.0);
-  for (int c = 0; c < 4; ++c)
-    for (int r = 0; r < 4; ++r) worldFromVoxel[c][r] = take<double>(p);
-  const double slope = take<double>(p);
-  const double intercept = take<double>(p);
-  AF_TRY(validateDims(dims, "'" + what + "'"));
-  if (typeCode > uint8_t(VoxelType::Float32)) return parserError(what, "bad voxel type from the parser process");
-  const VoxelType type = VoxelType(typeCode);
-  char tag = 0;
-  uint64_t bytes = 0;
-  AF_ASSIGN(const bool more, child.nextHeader(tag, bytes));
-  if (!more || tag != 'B' || bytes != uint64_t(dims.count()) * voxelTypeSize(type))
-    return parserError(what, "voxel data from the parser process does not match its dims");
-  auto created = Volume::create(dims, type, worldFromVoxel, slope, intercept);
-  if (!created.ok()) return created.error().withContext("'" + what + "'");
-  Volume volume = std::move(created).value();
-  AF_TRY(child.readPayload(volume.bytes().data(), bytes));
-  return volume;
+  if (channel.send('V', volumeHeaderPayload(v))) channel.send('B', v.bytes().data(), v.bytes().size());
 }
 
 std::string signalText(int sig) {
@@ -311,55 +243,21 @@ Result<Volume> isolated(const std::string& what, const std::string& folder, F&& 
       childMemoryBudget(folder));
   if (!started.ok()) return started.error().withContext("'" + what + "'");
   ChildProcess child = std::move(started).value();
-  std::string lastFile = what;
-  std::optional<Result<Volume>> answer;
-  std::optional<Error> protocolError;
-  while (!answer && !protocolError) {
-    char tag = 0;
-    uint64_t bytes = 0;
-    auto header = child.nextHeader(tag, bytes);
-    if (!header.ok()) {
-      protocolError = header.error();
-      break;
-    }
-    if (!header.value()) break;  // end of stream without an answer: the exit status says why
-    if (tag == 'V') {
-      auto volume = receiveVolume(child, what, bytes);
-      if (!volume.ok()) protocolError = volume.error();
-      else answer = std::move(volume);
-      break;
-    }
-    if ((tag != 'F' && tag != 'N' && tag != 'E') || bytes > kMaxTextMessage || (tag == 'E' && bytes < 4)) {
-      protocolError = parserError(what, "unexpected message from the parser process");
-      break;
-    }
-    std::string text(size_t(bytes), '\0');
-    if (auto s = child.readPayload(text.data(), bytes); !s.ok()) {
-      protocolError = s.error();
-      break;
-    }
-    if (tag == 'F') {
-      lastFile = text;
-    } else if (tag == 'N') {
-      logInfo(text);
-    } else {
-      int32_t code = 0;
-      std::memcpy(&code, text.data(), 4);
-      if (code < 0 || code > int32_t(ErrorCode::Cancelled)) code = int32_t(ErrorCode::InvalidFile);
-      answer = Result<Volume>(makeError(ErrorCode(code), text.substr(4)));
-    }
-  }
+  ParserAnswer parsed = readParserAnswer(child, what, [](const std::string& line) { logInfo(line); });
+  std::optional<Result<Volume>>& answer = parsed.answer;
+  const std::optional<Error>& protocolError = parsed.protocolError;
+  const std::string& lastFile = parsed.lastFile;
   const ChildExit exit = child.finish(protocolError.has_value());
   if (exit.timedOut)
-    return parserError(what, "parser stopped responding for " + std::to_string(kChildSilenceLimitMs / 1000) +
+    return malformedDicom(what, "parser stopped responding for " + std::to_string(kChildSilenceLimitMs / 1000) +
                                  " s on '" + lastFile + "' and was stopped");
   // A SIGKILL after a protocol error is our own; any other signal is the parser dying.
   if (exit.signaled && !(protocolError && exit.signal == SIGKILL))
-    return parserError(what, "parser aborted (signal " + signalText(exit.signal) + ") on '" + lastFile + "'");
+    return malformedDicom(what, "parser aborted (signal " + signalText(exit.signal) + ") on '" + lastFile + "'");
   if (protocolError) return protocolError->message.find("'" + what + "'") == std::string::npos
                                 ? protocolError->withContext("'" + what + "'") : *protocolError;
   if (!answer || exit.exitCode != 0)
-    return parserError(what, "parser process exited with status " + std::to_string(exit.exitCode) +
+    return malformedDicom(what, "parser process exited with status " + std::to_string(exit.exitCode) +
                                  " without an answer on '" + lastFile + "'");
   return std::move(*answer);
 }

@@ -45,8 +45,19 @@ struct ChildExit {
 // A child may stay silent this long (between messages) before it is declared hung and killed.
 constexpr int kChildSilenceLimitMs = 60000;
 
+// Where framed messages are read from: the child's pipe, or bytes in memory (tests, fuzzing).
+class MessageSource {
+ public:
+  virtual ~MessageSource() = default;
+  // Reads the next message header. Returns false at a clean end of stream (nothing more between
+  // messages); an error for a cut-off message or a failed read.
+  virtual Result<bool> nextHeader(char& tag, uint64_t& bytes) = 0;
+  // Reads exactly `bytes` payload bytes into dst (which the caller sized after validating).
+  virtual Status readPayload(void* dst, uint64_t bytes) = 0;
+};
+
 // The parent's end: reads framed messages with a silence deadline.
-class ChildProcess {
+class ChildProcess : public MessageSource {
  public:
   // Forks; the child runs body(channel) with the default disposition for the fatal signals
   // (so that abort() kills it rather than running an inherited crash handler) and exits 0.
@@ -58,13 +69,11 @@ class ChildProcess {
   ChildProcess(ChildProcess&& other) noexcept;
   ChildProcess& operator=(ChildProcess&&) = delete;
   ChildProcess(const ChildProcess&) = delete;
-  ~ChildProcess();  // kills and reaps a child that was not finished
+  ~ChildProcess() override;  // kills and reaps a child that was not finished
 
-  // Reads the next message header. Returns false at a clean end of stream (child closed the
-  // pipe between messages); an error for a cut-off message, a read error or a silent child.
-  Result<bool> nextHeader(char& tag, uint64_t& bytes);
-  // Reads exactly `bytes` payload bytes into dst (which the caller sized after validating).
-  Status readPayload(void* dst, uint64_t bytes);
+  // A silent child (kChildSilenceLimitMs) is an error too.
+  Result<bool> nextHeader(char& tag, uint64_t& bytes) override;
+  Status readPayload(void* dst, uint64_t bytes) override;
   // Discards the rest of the stream, kills the child if asked, and reaps it.
   ChildExit finish(bool kill);
 

@@ -9,6 +9,7 @@ add_executable(test_io
   test_raw_volume.cpp
   test_dicom_series.cpp
   test_dicom_layout.cpp
+  test_parser_protocol.cpp
   test_volume_reader.cpp
   test_bad_input_corpus.cpp
   test_shared_data.cpp
