@@ -10,7 +10,7 @@
 #                   finding). libFuzzer measures wall time, so a run niced under other work can
 #                   see a false timeout when it is starved; long background runs use a larger
 #                   value and judge per-input time by stat::slowest_unit_time_sec instead.
-#     targets       nifti dicom dicom_walk dicom_layout raw scene calibration pose transform frames ply
+#     targets       nifti dicom dicom_walk dicom_layout dicom_answer raw scene calibration pose transform frames ply
 #                   (default: all)
 # Each run uses -rss_limit_mb=2500. Crashes, leaks, timeouts and OOMs land in
 # build-fuzz/findings/<target>/; corpora grow in build-fuzz/corpus/. Targets that read files
@@ -36,7 +36,7 @@ while [[ $# -gt 0 ]]; do
     *) targets+=("$1"); shift ;;
   esac
 done
-[[ ${#targets[@]} -eq 0 ]] && targets=(nifti dicom dicom_walk dicom_layout raw scene calibration pose transform frames ply)
+[[ ${#targets[@]} -eq 0 ]] && targets=(nifti dicom dicom_walk dicom_layout dicom_answer raw scene calibration pose transform frames ply)
 
 if [[ ! -f "$build/build.ninja" ]]; then
   CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -67,6 +67,23 @@ done
 seed dicom "$bad"/**/*.dcm "$shared"/dicom_mr_series/IM-0001-000[1-3].dcm
 seed dicom_walk "$bad"/**/*.dcm "$shared"/dicom_mr_series/IM-0001-000[1-3].dcm "$build"/corpus/dicom/*
 mkdir -p "$build/corpus/dicom_layout"  # structured input: libFuzzer starts from nothing
+# dicom_answer: parser-child streams (io/parser_protocol.h): a volume after file and log lines,
+# an error, and a volume of each voxel type.
+mkdir -p "$build/corpus/dicom_answer"
+python3 - "$build/corpus/dicom_answer" <<'PY'
+import struct, sys
+out = sys.argv[1]
+def msg(tag, payload): return tag + struct.pack('<Q', len(payload)) + payload
+def volume(dims, code, size):
+    m = [0.5, 0, 0, 0, 0, 0.5, 0, 0, 0, 0, 2.0, 0, -10, 20, 1e5, 1]
+    head = struct.pack('<3qB16d2d', *dims, code, *m, 1.0, -1024.0)
+    n = dims[0] * dims[1] * dims[2] * size
+    return msg(b'V', head) + msg(b'B', bytes((i * 7) & 255 for i in range(n)))
+open(out + '/volume', 'wb').write(msg(b'F', b'/series/IM1.dcm') + msg(b'N', b'gap') + volume((2, 2, 2), 1, 2))
+open(out + '/error', 'wb').write(msg(b'F', b'/series/IM1.dcm') + msg(b'E', struct.pack('<i', 2) + b'cannot read'))
+for code, size in ((0, 1), (2, 2), (3, 4)):
+    open(out + '/type%d' % code, 'wb').write(volume((3, 1, 2), code, size))
+PY
 seed scene "$root"/assets/**/*scene*.json "$root"/tests/**/*scene*.json
 seed calibration "$root"/assets/**/*calib*.json
 seed pose "$root"/assets/**/*pose*.json "$root"/tests/**/*pose*.json

@@ -1,7 +1,7 @@
 # libFuzzer targets, one per reader (AF_FUZZ=ON, clang only; see tools/fuzz.sh). The engine
 # libraries are compiled with -fsanitize=fuzzer-no-link,address,undefined by the top-level
 # AF_FUZZ block; each target links the fuzzer runtime.
-set(AF_FUZZ_TARGETS nifti dicom dicom_walk dicom_layout raw scene calibration pose transform frames ply)
+set(AF_FUZZ_TARGETS nifti dicom dicom_walk dicom_layout dicom_answer raw scene calibration pose transform frames ply)
 add_custom_target(af_fuzz_all)
 foreach(name ${AF_FUZZ_TARGETS})
   add_executable(fuzz_${name} fuzz_${name}.cpp)
@@ -13,6 +13,7 @@ target_link_libraries(fuzz_nifti PRIVATE af_io)
 target_link_libraries(fuzz_dicom PRIVATE af_io)
 target_link_libraries(fuzz_dicom_walk PRIVATE af_io)
 target_link_libraries(fuzz_dicom_layout PRIVATE af_io)
+target_link_libraries(fuzz_dicom_answer PRIVATE af_io)
 target_link_libraries(fuzz_raw PRIVATE af_io)
 target_link_libraries(fuzz_transform PRIVATE af_io)
 target_link_libraries(fuzz_frames PRIVATE af_io)
