@@ -4,7 +4,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
 #include <string>
+#include <vector>
 #include <unistd.h>
 
 namespace af::test {
@@ -33,13 +35,43 @@ bool sharedDataRequiredButMissing() {
   return true;
 }
 
+namespace {
+// The folders makeTempDir made, removed when the test program exits (AF_KEEP_TEST_DIRS=1 keeps
+// them for a look after a failure). A forked child leaves with _exit and removes nothing.
+class TempDirRegistry {
+ public:
+  void add(const std::filesystem::path& dir) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    dirs_.push_back(dir);
+  }
+  ~TempDirRegistry() {
+    const char* keep = std::getenv("AF_KEEP_TEST_DIRS");
+    if (keep && std::string(keep) == "1") return;
+    for (const auto& dir : dirs_) {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::filesystem::path> dirs_;
+};
+TempDirRegistry& tempDirs() {
+  static TempDirRegistry registry;
+  return registry;
+}
+}  // namespace
+
 std::string makeTempDir(const std::string& prefix) {
+  TempDirRegistry& registry = tempDirs();
   static std::atomic<int> counter{0};
   const auto base = std::filesystem::temp_directory_path() /
                     ("angiofuse-test-" + std::to_string(::getpid()) + "-" + prefix + "-" +
                      std::to_string(counter++));
   std::filesystem::remove_all(base);
   std::filesystem::create_directories(base);
+  registry.add(base);
   return base.string();
 }
 

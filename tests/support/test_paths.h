@@ -16,7 +16,8 @@ std::string sharedDataFile(const std::string& name);
 // which ctest reports as skipped.
 bool sharedDataRequiredButMissing();
 constexpr int kSkipExitCode = 77;
-// A fresh temporary directory for one test's outputs.
+// A fresh temporary directory for one test's outputs, removed when the test program exits
+// (set AF_KEEP_TEST_DIRS=1 to keep it).
 std::string makeTempDir(const std::string& prefix);
 
 }  // namespace af::test
