@@ -4,6 +4,9 @@
 // Each frame is timed twice: wall clock, and the process's CPU time (which on this VM's kernel
 // leaves out the time the hypervisor took from a vCPU, see core/timing.h). Frames exceeding 3x
 // the median in wall time but not in CPU time were stretched by the machine, not by the work.
+// It also counts the slow frames during which the process took a page fault (getrusage): a slow
+// frame without one, whose CPU time is stretched as well, lost its time where the guest cannot
+// see, in the hypervisor. (Involuntary context switches are no help: nearly every frame has one.)
 //
 //   bench_soak_control [--frames N (20000)] [--iterations N per thread and frame (260000,
 //                      about 4.4 ms here)] [--fps F: start frames at this rate, as a paced
@@ -18,6 +21,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <sys/resource.h>
 
 #include "core/steal_time.h"
 #include "core/timing.h"
@@ -57,6 +62,13 @@ double number(const char* flag, const char* text) {
   return v;
 }
 
+// Page faults (minor and major) of the whole process so far.
+long pageFaults() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_minflt + u.ru_majflt;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -78,8 +90,10 @@ int main(int argc, char** argv) {
   }
   const int frameCount = int(frames), perThread = int(iterations);
   std::vector<double> wallMs, cpuMs;
+  std::vector<long> faults;  // page faults during each frame
   wallMs.reserve(size_t(frameCount));
   cpuMs.reserve(size_t(frameCount));
+  faults.reserve(size_t(frameCount));
   double sink = 0.0;
   long late = 0;  // paced frames that could not start on time
   const double steal0 = af::machineStealSeconds();
@@ -93,6 +107,7 @@ int main(int argc, char** argv) {
     }
     const auto t0 = std::chrono::steady_clock::now();
     const double c0 = af::processCpuMilliseconds();
+    const long faults0 = pageFaults();
     double a = 0.0;
     std::thread helper([&] { a = work(perThread, f); });
     const double b = work(perThread, f + 1);
@@ -100,20 +115,28 @@ int main(int argc, char** argv) {
     sink += a + b;
     cpuMs.push_back(af::processCpuMilliseconds() - c0);
     wallMs.push_back(af::millisecondsSince(t0));
+    faults.push_back(pageFaults() - faults0);
   }
   const double wallSeconds = af::millisecondsSince(start) / 1000.0;
   const double stealSeconds = af::machineStealSeconds() - steal0;
   const Stats w = stats(wallMs), c = stats(cpuMs);
   long wallOnly = 0;  // over 3x in wall time, not in CPU time: the machine stretched the frame
-  for (size_t i = 0; i < wallMs.size(); ++i) wallOnly += wallMs[i] > 3.0 * w.p50 && cpuMs[i] <= 3.0 * c.p50;
+  long slowWithFaults = 0, otherWithFaults = 0;
+  for (size_t i = 0; i < wallMs.size(); ++i) {
+    const bool slow = wallMs[i] > 3.0 * w.p50;
+    wallOnly += slow && cpuMs[i] <= 3.0 * c.p50;
+    (slow ? slowWithFaults : otherWithFaults) += faults[i] > 0;
+  }
   std::printf("{\"frames\": %d, \"fps\": %g, \"late_starts\": %ld, \"wall_seconds\": %.2f, "
               "\"steal_seconds_all_vcpus\": %.2f,\n"
               " \"wall\": {\"p50_ms\": %.4f, \"p99_ms\": %.4f, \"max_ms\": %.4f, \"frames_over_3x_median\": %ld, "
               "\"fraction_over_3x_median\": %.5f},\n"
               " \"process_cpu\": {\"p50_ms\": %.4f, \"p99_ms\": %.4f, \"max_ms\": %.4f, \"frames_over_3x_median\": %ld, "
               "\"fraction_over_3x_median\": %.5f},\n"
-              " \"over_3x_in_wall_time_only\": %ld, \"checksum\": %.6g}\n",
+              " \"over_3x_in_wall_time_only\": %ld,\n"
+              " \"slow_frames_with_page_faults\": %ld, \"other_frames_with_page_faults\": %ld,\n"
+              " \"checksum\": %.6g}\n",
               frameCount, fps, late, wallSeconds, stealSeconds, w.p50, w.p99, w.max, w.over3x, double(w.over3x) / frameCount, c.p50, c.p99,
-              c.max, c.over3x, double(c.over3x) / frameCount, wallOnly, sink);
+              c.max, c.over3x, double(c.over3x) / frameCount, wallOnly, slowWithFaults, otherWithFaults, sink);
   return 0;
 }
