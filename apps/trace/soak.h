@@ -11,8 +11,9 @@
 // each frame starts at its session time, as frames from the fluoroscopy feed do (a 30-minute
 // soak then takes 30 minutes). Every frame is timed on the wall clock, which the criterion
 // judges, and in the process's CPU time (all threads, lavapipe's included), which on a VM that
-// accounts steal time leaves out what the hypervisor took: a frame over 3x the median in wall
-// time but not in CPU time was stretched by the machine, not by more work.
+// accounts steal time leaves out the steal the hypervisor reports: a frame over 3x the median in
+// wall time but not in CPU time was stretched by the machine, not by more work (the converse
+// does not hold here: this VM also loses time it does not report, docs/RELIABILITY.md).
 #pragma once
 
 #include <string>

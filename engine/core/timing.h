@@ -12,8 +12,8 @@ inline double millisecondsSince(std::chrono::steady_clock::time_point start) {
 }
 
 // CPU time used by every thread of this process so far. On a virtual machine whose kernel
-// accounts steal time (CONFIG_PARAVIRT_TIME_ACCOUNTING), time the hypervisor took from a vCPU is
-// not counted: an interval of it measures the work done, not how long the machine let it take.
+// accounts steal time (CONFIG_PARAVIRT_TIME_ACCOUNTING), the steal the hypervisor reports is not
+// counted; time it takes without reporting it still is (docs/RELIABILITY.md, soak).
 inline double processCpuMilliseconds() {
   timespec ts{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);

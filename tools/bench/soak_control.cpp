@@ -2,8 +2,8 @@
 // two threads per "frame", timed like a frame, with no Vulkan, allocation or I/O. Whatever share
 // of its frames exceeds 3x the median is what this machine's scheduling does to any workload.
 // Each frame is timed twice: wall clock, and the process's CPU time (which on this VM's kernel
-// leaves out the time the hypervisor took from a vCPU, see core/timing.h). Frames exceeding 3x
-// the median in wall time but not in CPU time were stretched by the machine, not by the work.
+// leaves out the steal time the hypervisor reports, see core/timing.h). Frames exceeding 3x the
+// median in wall time but not in CPU time were stretched by the machine, not by the work.
 // It also counts the slow frames during which the process took a page fault (getrusage): a slow
 // frame without one, whose CPU time is stretched as well, lost its time where the guest cannot
 // see, in the hypervisor. (Involuntary context switches are no help: nearly every frame has one.)
@@ -17,7 +17,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <string>
 #include <thread>
 #include <vector>
