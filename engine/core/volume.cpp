@@ -69,9 +69,8 @@ Status validateWorldFromVoxel(const Mat4& m, const std::string& what) {
   return {};
 }
 
-namespace {
-Status validateVolumeDescription(const Dims3& dims, const Mat4& worldFromVoxel, double rescaleSlope,
-                                 double rescaleIntercept) {
+Status Volume::validateDescription(const Dims3& dims, const Mat4& worldFromVoxel, double rescaleSlope,
+                                  double rescaleIntercept) {
   AF_TRY(validateDims(dims, "volume"));
   AF_TRY(validateWorldFromVoxel(worldFromVoxel, "volume"));
   if (!std::isfinite(rescaleSlope) || !std::isfinite(rescaleIntercept) || rescaleSlope == 0.0)
@@ -80,22 +79,26 @@ Status validateVolumeDescription(const Dims3& dims, const Mat4& worldFromVoxel, 
                                                  " is not a finite, non-zero scaling");
   return {};
 }
-}  // namespace
 
 Result<Volume> Volume::create(const Dims3& dims, VoxelType type, const Mat4& worldFromVoxel,
                               double rescaleSlope, double rescaleIntercept) {
-  AF_TRY(validateVolumeDescription(dims, worldFromVoxel, rescaleSlope, rescaleIntercept));
-  return adopt(dims, type, worldFromVoxel, rescaleSlope, rescaleIntercept,
-               std::vector<uint8_t>(size_t(dims.count()) * voxelTypeSize(type), 0));
+  AF_TRY(validateDescription(dims, worldFromVoxel, rescaleSlope, rescaleIntercept));
+  return assemble(dims, type, worldFromVoxel, rescaleSlope, rescaleIntercept,
+                  std::vector<uint8_t>(size_t(dims.count()) * voxelTypeSize(type), 0));
 }
 
 Result<Volume> Volume::adopt(const Dims3& dims, VoxelType type, const Mat4& worldFromVoxel, double rescaleSlope,
                              double rescaleIntercept, std::vector<uint8_t>&& bytes) {
-  AF_TRY(validateVolumeDescription(dims, worldFromVoxel, rescaleSlope, rescaleIntercept));
+  AF_TRY(validateDescription(dims, worldFromVoxel, rescaleSlope, rescaleIntercept));
   if (bytes.size() != size_t(dims.count()) * voxelTypeSize(type))
     return makeError(ErrorCode::InvalidArgument, "volume: " + std::to_string(bytes.size()) + " voxel bytes for " +
                                                      std::to_string(dims.count()) + " voxels of " +
                                                      std::to_string(voxelTypeSize(type)) + " bytes");
+  return assemble(dims, type, worldFromVoxel, rescaleSlope, rescaleIntercept, std::move(bytes));
+}
+
+Volume Volume::assemble(const Dims3& dims, VoxelType type, const Mat4& worldFromVoxel, double rescaleSlope,
+                        double rescaleIntercept, std::vector<uint8_t>&& bytes) {
   Volume v;
   v.dims_ = dims;
   v.type_ = type;

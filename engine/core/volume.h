@@ -51,6 +51,11 @@ class Volume {
   // of allocating: an error unless there are exactly dims.count() x the voxel size of them.
   static Result<Volume> adopt(const Dims3& dims, VoxelType type, const Mat4& worldFromVoxel, double rescaleSlope,
                               double rescaleIntercept, std::vector<uint8_t>&& bytes);
+  // The checks of create and adopt on their own, for a reader that must refuse a description
+  // before it reads the voxels: dims (validateDims), an invertible affine worldFromVoxel, and a
+  // finite rescale with a non-zero slope.
+  static Status validateDescription(const Dims3& dims, const Mat4& worldFromVoxel, double rescaleSlope,
+                                    double rescaleIntercept);
   // Axis-aligned placement: voxel (0,0,0) at originMm, spacing along +x, +y, +z.
   static Mat4 axisAlignedWorldFromVoxel(const Vec3& spacingMm, const Vec3& originMm);
 
@@ -91,6 +96,9 @@ class Volume {
   bool hasNonFinite() const;      // only float volumes can hold NaN/inf
 
  private:
+  // Builds the volume from a checked description and bytes of exactly the right size.
+  static Volume assemble(const Dims3& dims, VoxelType type, const Mat4& worldFromVoxel, double rescaleSlope,
+                         double rescaleIntercept, std::vector<uint8_t>&& bytes);
   Dims3 dims_;
   VoxelType type_ = VoxelType::UInt8;
   Mat4 worldFromVoxel_ = Mat4(1.0);
