@@ -41,7 +41,9 @@ Result<Volume> receiveVolume(MessageSource& source, const std::string& what, uin
     for (int r = 0; r < 4; ++r) worldFromVoxel[c][r] = take<double>(p);
   const double slope = take<double>(p);
   const double intercept = take<double>(p);
-  AF_TRY(validateDims(dims, "'" + what + "'"));
+  // The whole description is checked before a voxel byte is read.
+  if (auto valid = Volume::validateDescription(dims, worldFromVoxel, slope, intercept); !valid.ok())
+    return valid.error().withContext("'" + what + "'");
   if (typeCode > uint8_t(VoxelType::Float32)) return malformedDicom(what, "bad voxel type from the parser process");
   const VoxelType type = VoxelType(typeCode);
   char tag = 0;

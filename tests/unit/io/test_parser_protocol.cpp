@@ -131,6 +131,9 @@ TEST_CASE("parser protocol: malformed streams are refused with a message naming 
   std::memcpy(zeroSlope.data() + 25 + 128, &zero, 8);
   CHECK(protocolErrorOf(framedMessage('V', zeroSlope) + framedMessage('B', std::string(v.bytes().begin(), v.bytes().end())))
             .find("rescale slope") != std::string::npos);
+  // A bad description is refused before its voxels are read: no 'B' message is needed to say so.
+  CHECK(protocolErrorOf(framedMessage('V', zeroSlope)).find("rescale slope") != std::string::npos);
+  CHECK_FALSE(protocolErrorOf(framedMessage('V', nanMatrix)).empty());
 }
 
 TEST_CASE("parser protocol: a header claiming a huge volume allocates only for the bytes that arrive", "[io][dicom]") {
