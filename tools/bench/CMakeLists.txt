@@ -22,4 +22,4 @@ target_link_libraries(bench_drr PRIVATE af_render af_geometry af_sim af_io af_vk
 
 # The soak's control workload: how often this machine alone stretches a frame past 3x its median.
 add_executable(bench_soak_control soak_control.cpp)
-target_link_libraries(bench_soak_control PRIVATE af_core af_warnings)
+target_link_libraries(bench_soak_control PRIVATE af_core CLI11::CLI11 af_warnings)

@@ -16,12 +16,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <string>
 #include <thread>
 #include <vector>
 
 #include <sys/resource.h>
+
+#include <CLI/CLI.hpp>
 
 #include "core/steal_time.h"
 #include "core/timing.h"
@@ -50,17 +50,6 @@ Stats stats(const std::vector<double>& values) {
   return s;
 }
 
-// Parses a whole decimal number or exits 2 with a message naming the flag.
-double number(const char* flag, const char* text) {
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !std::isfinite(v)) {
-    std::fprintf(stderr, "bench_soak_control: %s needs a number, got '%s'\n", flag, text);
-    std::exit(2);
-  }
-  return v;
-}
-
 // Page faults (minor and major) of the whole process so far.
 long pageFaults() {
   rusage u{};
@@ -71,23 +60,15 @@ long pageFaults() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  double frames = 20000, iterations = 260000, fps = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (i + 1 >= argc || (flag != "--frames" && flag != "--iterations" && flag != "--fps")) {
-      std::fprintf(stderr, "bench_soak_control: unknown option or missing value: %s\n"
-                           "usage: bench_soak_control [--frames N] [--iterations N] [--fps F]\n", argv[i]);
-      return 2;
-    }
-    const double v = number(argv[i], argv[i + 1]);
-    (flag == "--frames" ? frames : flag == "--iterations" ? iterations : fps) = v;
-    ++i;
-  }
-  if (frames < 10 || frames > 1e7 || iterations < 1 || iterations > 1e9 || fps < 0 || fps > 1000) {
-    std::fprintf(stderr, "bench_soak_control: --frames must be in [10, 1e7], --iterations in [1, 1e9], --fps in [0, 1000]\n");
-    return 2;
-  }
-  const int frameCount = int(frames), perThread = int(iterations);
+  CLI::App app{"bench_soak_control: how often this machine alone stretches a frame past 3x its median"};
+  int frameCount = 20000, perThread = 260000;
+  double fps = 0;
+  app.add_option("--frames", frameCount, "frames to time")->check(CLI::Range(10, 10000000));
+  app.add_option("--iterations", perThread, "arithmetic iterations per thread and frame (260000: about 4.4 ms here)")
+      ->check(CLI::Range(1, 1000000000));
+  app.add_option("--fps", fps, "start frames at this rate, as a paced session does; 0: back to back")
+      ->check(CLI::Range(0.0, 1000.0));
+  CLI11_PARSE(app, argc, argv);
   std::vector<double> wallMs, cpuMs;
   std::vector<long> faults;  // page faults during each frame
   wallMs.reserve(size_t(frameCount));
