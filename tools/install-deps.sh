@@ -13,7 +13,7 @@ packages=(
 # say "SKIPPED" and everything else runs, so a machine whose apt cannot fetch it still builds.
 wanted=(xvfb xauth)
 # Peers measured beside angiofuse in benchmarks; only with --peers (tests do not need them).
-peers=(python3-vtk9 python3-skimage elastix plastimatch python3-numpy python3-nibabel)
+peers=(python3-vtk9 python3-skimage elastix plastimatch python3-numpy python3-nibabel python3-matplotlib)
 
 if [[ "${1:-}" == "--peers" ]]; then packages+=("${peers[@]}"); fi
 
