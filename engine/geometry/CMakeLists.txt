@@ -3,6 +3,7 @@ add_library(af_geometry STATIC
   carm_pose.cpp
   carm_pose_json.cpp
   carm_geometry.cpp
+  camera.cpp
   calibration.cpp
   calibration_json.cpp
   calibration_synthetic.cpp

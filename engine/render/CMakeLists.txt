@@ -9,6 +9,9 @@ add_library(af_render STATIC
   fusion_resources.cpp
   fusion_renderer.cpp
   fusion_frame.cpp
+  volume/render_settings.cpp
+  volume/render_target.cpp
+  volume/transfer_tables.cpp
 )
 af_add_shaders(af_render render
   project.comp drr.comp

@@ -7,18 +7,23 @@
 namespace af::render {
 
 PreintegrationTable PreintegrationTable::build(const TransferFunction& tf, double segmentMm, int steps) {
+  return build(tf.table(), segmentMm, steps, kSize);
+}
+
+PreintegrationTable PreintegrationTable::build(const std::vector<float>& point, double segmentMm, int steps, int n) {
   PreintegrationTable t;
   t.segmentMm_ = segmentMm;
-  const int n = kSize;
+  t.size_ = n;
   t.table_.assign(size_t(n) * n * 4, 0.0f);
-  const std::vector<float> point = tf.table();
+  const int entries = int(point.size() / 4);
   // The point table is linear between entries: evaluate it at a fractional index.
   auto at = [&](double index, int c) {
-    const double i = std::clamp(index, 0.0, double(n - 1));
-    const int i0 = std::min(int(i), n - 2);
+    const double i = std::clamp(index, 0.0, double(entries - 1));
+    const int i0 = std::min(int(i), entries - 2);
     const double f = i - i0;
     return (1.0 - f) * point[size_t(i0) * 4 + c] + f * point[size_t(i0 + 1) * 4 + c];
   };
+  const double toPoint = double(entries - 1) / double(n - 1);
   const double dt = segmentMm / steps;
   auto rows = [&](int b0, int b1) {
     for (int b = b0; b < b1; ++b)      // back sample index
@@ -26,7 +31,7 @@ PreintegrationTable PreintegrationTable::build(const TransferFunction& tf, doubl
         // Front to back along the segment, midpoint rule per sub-step.
         double r = 0, g = 0, bl = 0, a = 0;
         for (int k = 0; k < steps; ++k) {
-          const double s = f + (b - f) * (k + 0.5) / steps;
+          const double s = (f + (b - f) * (k + 0.5) / steps) * toPoint;
           const double alpha = -std::expm1(-at(s, 3) * dt);
           const double w = (1.0 - a) * alpha;
           r += w * at(s, 0);
@@ -50,7 +55,7 @@ PreintegrationTable PreintegrationTable::build(const TransferFunction& tf, doubl
 
 std::array<double, 4> PreintegrationTable::lookup(double frontValue, double backValue, double dsMm,
                                                   const TransferFunction& tf) const {
-  const int n = kSize;
+  const int n = size_;
   auto index = [&](double v) {
     return std::clamp((v - tf.valueMin()) / (tf.valueMax() - tf.valueMin()), 0.0, 1.0) * (n - 1.0);
   };

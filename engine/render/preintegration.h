@@ -18,9 +18,15 @@ class PreintegrationTable {
   static constexpr int kSize = TransferFunction::kTableSize;  // sf and sb resolution
   // segmentMm: the slice spacing along the central ray; stepsPerSegment: quadrature steps.
   static PreintegrationTable build(const TransferFunction& tf, double segmentMm, int stepsPerSegment = 16);
+  // The same from a point table (RGBA: rgb, tau; render/volume/transfer_tables.h) of any length,
+  // into size x size entries: entry (f, b) runs from tf coordinate f / (size-1) to b / (size-1),
+  // the point table interpolated linearly. The GPU twin is shaders/volume/preintegrate.comp.
+  static PreintegrationTable build(const std::vector<float>& pointTable, double segmentMm, int stepsPerSegment,
+                                   int size);
+  int size() const { return size_; }
 
   double segmentMm() const { return segmentMm_; }
-  // kSize x kSize RGBA, premultiplied colour and opacity of the segment; row = back sample,
+  // size x size RGBA, premultiplied colour and opacity of the segment; row = back sample,
   // column = front sample (texture coordinates (t(sf), t(sb))).
   const std::vector<float>& table() const { return table_; }
   // Bilinear lookup at table coordinates as the GPU sampler does (texel centres at (i+0.5)/N),
@@ -30,6 +36,7 @@ class PreintegrationTable {
 
  private:
   double segmentMm_ = 1.0;
+  int size_ = kSize;
   std::vector<float> table_;
 };
 

@@ -7,6 +7,7 @@ add_library(af_vk STATIC
   descriptors.cpp
   pipeline_object.cpp
   kernel.cpp
+  frame_context.cpp
   render_pass.cpp
   graphics_pipeline.cpp
   volume_texture.cpp

@@ -7,6 +7,7 @@
 namespace af::gpu {
 struct alignas(16) vec4 { float x = 0, y = 0, z = 0, w = 0; };
 struct alignas(8) ivec2 { int32_t x = 0, y = 0; };
+struct alignas(16) ivec4 { int32_t x = 0, y = 0, z = 0, w = 0; };
 struct alignas(8) vec2 { float x = 0, y = 0; };
 struct alignas(16) mat4 { vec4 columns[4]; };
 }  // namespace af::gpu

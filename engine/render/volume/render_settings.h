@@ -1,0 +1,135 @@
+// What a volume rendering computes, shared by the GPU ray caster (shaders/volume/*.glsl), the
+// texture slicer and the CPU reference in double (render/reference/reference_ray_caster.h).
+// The definitions below are the contract all three implement; the reference is the ground
+// truth of every error figure.
+//
+// Rays. A camera (geometry/camera.h) gives each pixel centre a ray o + t d, d unit, t in mm,
+// starting at the camera's near distance. The ray is clipped to the grid's outer faces (voxel
+// coordinates [-1/2, n - 1/2] on each axis), to every clip half-space n . x <= c (world) and to
+// t >= nearMm, giving [tEnter, tExit]; no interval means the ray misses (background, no work).
+// Samples lie at t_k = k h for every integer k with tEnter <= t_k <= tExit (h = stepMm): the
+// lattice is anchored at the ray's origin, so moving a clip plane or skipping empty space never
+// shifts the samples that remain.
+//
+// Values. v_k is the physical value (rescale applied) at voxel coordinate p(t_k) by the chosen
+// interpolation, with clamp-to-edge addressing (beyond the outer voxel centres the edge value):
+//   nearest  the voxel at floor(p + 1/2) per axis;
+//   linear   trilinear (core/sampling.h);
+//   cubic    the uniform cubic B-spline (approximating, C2) over the 4 x 4 x 4 neighbours.
+// Gradients (shading, 2-D transfer functions) are of that interpolated field in world units:
+// central differences at +-1 voxel along each voxel axis, or the 3 x 3 x 3 Sobel operator on
+// voxel-spaced samples, mapped to world by the transpose of voxelFromWorld's linear part.
+//
+// Modes.
+//   Dvr         emission-absorption front to back: alpha_k = 1 - exp(-tau_k h) (evaluated without
+//               cancellation), C += T alpha_k rgb_k, T *= 1 - alpha_k; stops when T falls below
+//               earlyTerminationTransmittance (0: never). Output rgb = C + T background,
+//               alpha = 1 - T. Classification:
+//                 post            tau, rgb of the transfer function at v_k (and |gradient| for a
+//                                 2-D function);
+//                 pre             the transfer function applied to the voxels first, as
+//                                 (tau rgb, tau), and that field interpolated: tau_k, rgb_k =
+//                                 (tau rgb)_k / tau_k;
+//                 preintegrated   segment k runs from t_k to t_k+1 with the value linear from v_k
+//                                 to v_k+1; its colour and opacity are the exact emission-absorption
+//                                 integral over the segment (render/preintegration.h). The last
+//                                 sample opens no segment.
+//   Mip, MinIp  the largest / smallest v_k.
+//   XrayAverage the mean of v_k.
+//   XraySum     the optical depth sum_k max(0, muPerValue v_k + muOffset) h.
+//   Cvp         closest-vessel projection: v_k of the first k with v_k >= cvpThreshold and
+//               v_k >= v_k+1 (the first local maximum above the threshold); the largest v_k when
+//               there is none.
+//   Iso         the first k with v_k >= isoValue; when k is not the first sample, the crossing is
+//               refined by bisection of [t_k-1, t_k] on the interpolated field; the hit is shaded
+//               (Blinn-Phong, headlight) in surfaceRgb. Rays without a hit show the background.
+// Scalar modes (all but Dvr and Iso) output the value in alpha and a grey
+// g = clamp((value - windowLow) / (windowHigh - windowLow), 0, 1) in rgb (XraySum inverted:
+// bright = little attenuation, as on a fluoroscopy monitor); rays that miss give g = 0 and
+// alpha = missValue.
+//
+// Shading (Dvr with shading on, and Iso): headlight l = -d, h = l; n = -gradient / |gradient|;
+// rgb' = rgb (ambient + diffuse |n . l|) + specular |n . h|^shininess; samples whose gradient is
+// below minGradient per mm keep rgb unshaded. Depth shading (both modes, and any strength in
+// [0, 1]): rgb' *= 1 - depthShading clamp((t - depthNearMm) / (depthFarMm - depthNearMm), 0, 1).
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/perspective_projection.h"
+#include "render/slab_slices.h"
+#include "render/transfer_function.h"
+
+namespace af::render {
+
+enum class CompositeMode { Dvr, Mip, MinIp, XrayAverage, XraySum, Cvp, Iso };
+enum class Classification { Pre, Post, Preintegrated };
+enum class Interpolation { Nearest, Linear, Cubic };
+enum class GradientOperator { CentralDifference, Sobel };
+
+const char* compositeModeName(CompositeMode mode);  // "dvr", "mip", "minip", "xray", "xraysum", "cvp", "iso"
+Result<CompositeMode> compositeModeFromName(const std::string& name);
+const char* classificationName(Classification c);   // "pre", "post", "preintegrated"
+Result<Classification> classificationFromName(const std::string& name);
+const char* interpolationName(Interpolation i);     // "nearest", "linear", "cubic"
+Result<Interpolation> interpolationFromName(const std::string& name);
+
+// Gradient-magnitude modulation of the extinction: tau(v, g) = tau(v) factor(|g|), factor
+// linear between points (gradient per mm increasing) and constant beyond the ends. Together with
+// the 1-D function it is a 2-D transfer function (value x gradient magnitude) of the sample and
+// its gradient, so it goes with post-classification only (validateRenderSettings says so).
+struct GradientOpacityPoint {
+  double gradientPerMm = 0.0;  // physical units per mm
+  double factor = 1.0;         // >= 0
+};
+
+struct ShadingParams {
+  double ambient = 0.3, diffuse = 0.7, specular = 0.2, shininess = 24.0;
+  double minGradientPerMm = 1e-6;
+};
+
+struct VolumeRenderSettings {
+  CompositeMode mode = CompositeMode::Dvr;
+  Classification classification = Classification::Post;
+  Interpolation interpolation = Interpolation::Linear;
+  GradientOperator gradient = GradientOperator::CentralDifference;
+  double stepMm = 0.5;
+
+  // Dvr
+  TransferFunction transferFunction = TransferFunction::ctSoftTissuePreset();
+  std::vector<GradientOpacityPoint> gradientOpacity;  // empty: 1-D transfer function
+  double earlyTerminationTransmittance = 1.0 / 1024.0;
+  bool shading = false;
+  ShadingParams shade;
+  double depthShading = 0.0;               // 0: off
+  double depthNearMm = 0.0, depthFarMm = 1.0;
+
+  // Scalar modes
+  double windowLow = 0.0, windowHigh = 1.0;
+  double missValue = 0.0;
+  double cvpThreshold = 0.0;
+  AttenuationMap attenuation;               // XraySum
+
+  // Iso
+  double isoValue = 0.0;
+  std::array<double, 3> surfaceRgb{0.93, 0.86, 0.75};
+  int bisectionSteps = 6;                   // the reference refines to convergence
+
+  std::vector<HalfSpace> clipPlanes;        // world n . x <= c
+  std::array<double, 3> background{0.0, 0.0, 0.0};
+  // Empty-space skipping and, for Mip/MinIp, the skipping of bricks that cannot change the
+  // ray's result. Exact for the samples it keeps (they sit on the same lattice).
+  bool emptySpaceSkipping = true;
+};
+
+// Ranges: step in [1e-3, 100] mm, window low < high (finite), termination in [0, 1), bisection
+// steps in [0, 40], depth shading in [0, 1], gradient opacity points valid and increasing.
+Status validateRenderSettings(const VolumeRenderSettings& settings);
+
+// factor(|g|) of the gradient opacity points (1 when there are none).
+double gradientOpacityFactor(const std::vector<GradientOpacityPoint>& points, double gradientPerMm);
+
+}  // namespace af::render

@@ -1,0 +1,37 @@
+// The tables the GPU classifies with, derived from a transfer function (DESIGN.md, "Volume
+// rendering model") in double and rounded to float once: the 1-D table (rgb, tau) of
+// AF_TF_TABLE_SIZE entries, its visibility prefix for the empty-space grid, and the gradient
+// factors of a 2-D function. The exact function itself (evaluateTransferFunction) is what the
+// CPU reference classifies with.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "render/transfer_function.h"
+#include "render/volume/render_settings.h"
+
+namespace af::render {
+
+// (r, g, b, tau) of the piecewise-linear function at a physical value (constant beyond the ends).
+std::array<double, 4> evaluateTransferFunction(const TransferFunction& tf, double value);
+
+// Entry i holds the function at valueMin + i (valueMax - valueMin) / (entries - 1); RGBA order.
+std::vector<float> transferTable(const TransferFunction& tf, int entries);
+// The table's linear interpolation at tf coordinate u = (value - min) / (max - min), clamped:
+// what shaders/volume/classify.glsl tableLookup computes.
+std::array<double, 4> interpolateTable(const std::vector<float>& table, double u);
+
+// prefix[i] = number of entries j <= i whose tau is positive. The table is linear between
+// entries, so the function is positive somewhere on the coordinate range [a, b] exactly when an
+// entry in [floor(a (n-1)), ceil(b (n-1))] is: one subtraction per brick on the GPU.
+std::vector<uint32_t> visibilityPrefix(const std::vector<float>& table);
+bool anyVisible(const std::vector<uint32_t>& prefix, double uLow, double uHigh);
+
+// Factor table of the gradient opacity points over |gradient| in [0, gradientMax], entries
+// spaced evenly; gradientMax = the last point's gradient (beyond it the factor is constant).
+std::vector<float> gradientFactorTable(const std::vector<GradientOpacityPoint>& points, int entries,
+                                       double& gradientMax);
+
+}  // namespace af::render

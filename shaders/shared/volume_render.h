@@ -1,0 +1,45 @@
+// Per-frame uniforms of the volume ray caster (shaders/volume/raycast.comp) and the brick size
+// of the empty-space grid, shared with C++ (render/volume/volume_raycaster.cpp). std140 with
+// only vec4/ivec4/mat4 members, each scalar named in its comment (EXAMPLES.md 6). The meaning of
+// every quantity is defined in render/volume/render_settings.h.
+#ifndef AF_SHARED_VOLUME_RENDER_H
+#define AF_SHARED_VOLUME_RENDER_H
+#include "shared/glsl_compat.h"
+
+// Voxels per brick edge of the empty-space grid, and the margin of voxels beyond each brick
+// whose values its min/max includes: a cubic B-spline sample anywhere in the brick reads up to
+// two voxels past it (trilinear one), so the brick's range bounds every sample taken inside it.
+#define AF_BRICK_SIZE 8
+#define AF_BRICK_MARGIN 2
+// Entries of the 1-D transfer-function table (value -> rgb, tau), fine enough that its linear
+// interpolation is within 1e-4 of the exact piecewise-linear function for the presets.
+#define AF_TF_TABLE_SIZE 4096
+// Workgroup of the image kernels (8 x 8 = the 64 invocations a subgroup of 8 fills 8 times).
+#define AF_IMAGE_GROUP_SIZE 8
+
+AF_NAMESPACE_BEGIN
+struct VolumeRenderUniforms {
+  // The camera's ray grid resampled to the target (geometry/camera.h), world mm.
+  vec4 origin00;         // w: near distance (mm)
+  vec4 originDi;
+  vec4 originDj;
+  vec4 direction00;
+  vec4 directionDi;
+  vec4 directionDj;
+  mat4 voxelFromWorld;   // volume voxel coordinates (centres at integers)
+  mat4 worldGradientFromVoxelGradient;  // transpose of voxelFromWorld's 3x3 (w row/col 0)
+  vec4 dims;             // xyz: voxels per axis; w: step (mm)
+  vec4 valueMap;         // x, y: physical = texel * x + y; z, w: tf coordinate = (physical - z) * w
+  vec4 window;           // x: low, y: 1 / (high - low), z: miss value, w: CVP threshold
+  vec4 shading;          // x: ambient, y: diffuse, z: specular, w: shininess
+  vec4 shading2;         // x: min gradient per mm, y: depth shading strength, z: depth near, w: depth far
+  vec4 background;       // rgb; w: early-termination transmittance
+  vec4 xray;             // x: mu per value, y: mu offset, z: pre-integration segment length (mm), w: iso value
+  vec4 surface;          // rgb: iso-surface colour; w: bisection steps
+  vec4 gradientTf;       // x: |gradient| per mm at the last column of the 2-D table (first is 0)
+  vec4 clipPlanes[6];    // world n . x <= w
+  ivec4 counts;          // x: clip planes, y: target width, z: target height, w: unused
+  ivec4 bricks;          // xyz: bricks per axis; w: unused
+};
+AF_NAMESPACE_END
+#endif
