@@ -111,8 +111,11 @@ DENSE_TF_SAMPLES = 256
 
 def load_volume(path):
     """Physical values (float32, [i, j, k]), world-from-voxel affine (sform, else qform)."""
-    img = nib.load(path)
-    physical = np.asarray(img.dataobj, dtype=np.float32)  # applies scl_slope / scl_inter
+    try:
+        img = nib.load(path)
+        physical = np.asarray(img.dataobj, dtype=np.float32)  # applies scl_slope / scl_inter
+    except (OSError, ValueError, nib.filebasedimages.ImageFileError) as e:
+        raise SystemExit(f"vtk_volume_render: {path}: cannot read the volume: {e}")
     if physical.ndim == 4 and physical.shape[3] == 1:
         physical = physical[:, :, :, 0]
     if physical.ndim != 3:
