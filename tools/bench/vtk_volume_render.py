@@ -307,7 +307,7 @@ def build_property(args, vol):
                 "dense_max_alpha_error": alpha_error(nodes, opacity, tf, nodes[0], nodes[-1], ds),
                 "alpha_error_at_sample_mm": ds}
     elif args.mode in ("mip", "minip"):
-        wlo, whi = args.window if args.window else (lo, hi)
+        wlo, whi = args.window if args.window else (lo, hi if hi > lo else lo + 1.0)  # constant volume
         if not whi > wlo:
             raise SystemExit("vtk_volume_render: --window needs LO < HI")
         ctf.AddRGBPoint(float(wlo), 0.0, 0.0, 0.0)
