@@ -57,6 +57,7 @@ if(AF_FUZZ)
 endif()
 
 include(cmake/Shaders.cmake)
+include(cmake/EmbedPresets.cmake)
 
 # Modules, in dependency order: core <- io, vk <- geometry, sim, registration, segmentation
 # <- render <- fluoro, scene <- apps; platform (GLFW window) <- the viewer only.

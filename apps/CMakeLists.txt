@@ -10,6 +10,8 @@ add_executable(angiofuse
   angiofuse/cmd_drr.cpp
   angiofuse/cmd_fluoro.cpp
   angiofuse/cmd_register.cpp
+  angiofuse/cmd_vr.cpp
+  angiofuse/view_options.cpp
 )
 target_include_directories(angiofuse PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(angiofuse PRIVATE af_session af_registration af_fluoro af_segmentation af_scene af_render af_geometry af_sim af_io af_vk af_core

@@ -48,5 +48,6 @@ struct CarmSetup {
 CarmSetup loadCarmSetup(const std::string& command, const std::string& poseFile, const std::string& calibrationOverride);
 void registerRenderCommand(CLI::App& app);
 void registerRegisterCommand(CLI::App& app);
+void registerVrCommand(CLI::App& app);
 
 }  // namespace af::app

@@ -6,6 +6,7 @@
 
 #include "geometry/carm_geometry.h"
 #include "render/slab_slices.h"
+#include "render/table_texture.h"
 #include "render/transfer_function.h"
 #include "vk/buffer.h"
 #include "vk/commands.h"
@@ -74,6 +75,5 @@ vk::GraphicsPipeline createBlendPipeline(const vk::Context& ctx, const vk::Rende
 
 // The TF table (256 x 1) or the pre-integrated table (256 x 256) as an RGBA32F image in
 // SHADER_READ_ONLY_OPTIMAL.
-vk::Image uploadTransferTable(const vk::Context& ctx, const std::vector<float>& rgba, uint32_t width, uint32_t height);
 
 }  // namespace af::render

@@ -1,0 +1,155 @@
+// angiofuse vr: volume rendering of a volume by GPU ray casting (every mode of
+// render/volume/render_settings.h), from an orbit camera or a C-arm pose, to PNG.
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "apps/angiofuse/commands.h"
+#include "apps/angiofuse/json_output.h"
+#include "apps/angiofuse/view_options.h"
+#include "core/timing.h"
+#include "io/image_io.h"
+#include "io/volume_reader.h"
+#include "render/volume/volume_raycaster.h"
+#include "vk/context.h"
+
+namespace af::app {
+
+namespace {
+
+constexpr const char* kVrHelp = R"(Renders VOLUME by GPU ray casting into an 8-bit RGB PNG. Modes: dvr (emission-absorption
+with a transfer function, front to back, early termination), mip / minip (largest / smallest
+value), xray (mean value), xraysum (attenuation line integral, bright = little attenuation), cvp
+(closest-vessel projection: the first local maximum above --cvp-threshold), iso (first hit of the
+--iso surface, refined by bisection, shaded). Scalar modes show their value through --window.
+The camera orbits the volume (--azimuth-deg, --elevation-deg, --fov-deg, --ortho) or is the
+C-arm (--carm POSE.json). --frames N renders N frames while the camera turns 1 degree per frame
+(as an interacting user would, so no cache hides the work) and reports p50_ms and p95_ms; the
+image written is the first. Definitions: engine/render/volume/render_settings.h. Prints
+{"out", "mode", "width", "height", "gpu_ms", "total_ms", "samples_taken", "samples_skipped",
+"step_mm", "classification", "interpolation", "tf", "device", ...}.)";
+
+struct VrArgs {
+  std::string in, out, device;
+  CameraArgs camera;
+  RenderArgs render;
+  int frames = 1;
+};
+
+double percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double pos = q * double(v.size() - 1);
+  const size_t i = size_t(pos);
+  const double f = pos - double(i);
+  return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v[i];
+}
+
+// The rendered RGB; for xraysum without --window the grey is re-windowed over the image's own
+// optical depths (its range is not known before rendering).
+Image displayImage(const Image& rgba, const render::VolumeRenderSettings& s, bool windowGiven) {
+  Image rgb(rgba.width, rgba.height, 3);
+  double maxDepth = 0.0;
+  if (s.mode == render::CompositeMode::XraySum && !windowGiven)
+    for (int y = 0; y < rgba.height; ++y)
+      for (int x = 0; x < rgba.width; ++x) maxDepth = std::max(maxDepth, double(rgba.at(x, y, 3)));
+  for (int y = 0; y < rgba.height; ++y)
+    for (int x = 0; x < rgba.width; ++x)
+      for (int c = 0; c < 3; ++c)
+        rgb.at(x, y, c) = maxDepth > 0.0 ? float(1.0 - std::clamp(rgba.at(x, y, 3) / maxDepth, 0.0, 1.0)) : rgba.at(x, y, c);
+  return rgb;
+}
+
+void runVr(const VrArgs& a) {
+  auto volume = io::readVolume(a.in);
+  if (!volume.ok()) throw CommandError("vr: --in: " + volume.error().message);
+  const ResolvedRender resolved = makeRenderSettings("vr", a.render, *volume);
+  render::VolumeRenderSettings settings = resolved.settings;
+  auto firstCamera = makeCamera("vr", a.camera, *volume);
+  if (settings.depthShading > 0.0) render::setDepthRangeFromVolume(*volume, *firstCamera, settings);
+  const int width = a.camera.carm.empty() ? a.camera.width : firstCamera->width();
+  const int height = a.camera.carm.empty() ? a.camera.height : firstCamera->height();
+
+  vk::ContextOptions options;
+  options.device = a.device;
+  auto ctx = vk::Context::create(options);
+  if (!ctx.ok()) throw CommandError("vr: " + ctx.error().message);
+  auto raycaster = unwrap(render::VolumeRaycaster::create(**ctx));
+  const Status uploaded = raycaster->setVolume(*volume);
+  if (!uploaded.ok()) throw CommandError("vr: uploading '" + a.in + "': " + uploaded.error().message);
+  render::RenderTarget target = unwrap(render::RenderTarget::create(**ctx, width, height));
+
+  Image first;
+  render::VolumeRenderStats firstStats;
+  std::vector<double> frameMs;
+  uint64_t taken = 0, skipped = 0;
+  for (int f = 0; f < a.frames; ++f) {
+    const auto camera = f == 0 ? std::move(firstCamera) : makeCamera("vr", a.camera, *volume, double(f));
+    const auto started = std::chrono::steady_clock::now();
+    auto frame = raycaster->render(*camera, settings, target, f == 0);
+    if (!frame.ok()) throw CommandError("vr: rendering '" + a.in + "': " + frame.error().message);
+    frameMs.push_back(millisecondsSince(started));
+    taken += frame->stats.samplesTaken;
+    skipped += frame->stats.samplesSkipped;
+    if (f == 0) {
+      first = std::move(frame->rgba);
+      firstStats = frame->stats;
+    }
+  }
+  check(io::writePng(displayImage(first, settings, resolved.windowGiven), a.out, {0.0, 1.0}, 8));
+
+  nlohmann::ordered_json result;
+  result["out"] = a.out;
+  result["mode"] = render::compositeModeName(settings.mode);
+  result["method"] = "raycast";
+  result["width"] = width;
+  result["height"] = height;
+  result["gpu_ms"] = firstStats.gpuMs;
+  result["prepare_gpu_ms"] = firstStats.prepareGpuMs;
+  result["total_ms"] = firstStats.totalMs;
+  result["samples_taken"] = firstStats.samplesTaken;
+  result["samples_skipped"] = firstStats.samplesSkipped;
+  result["step_mm"] = settings.stepMm;
+  result["interpolation"] = render::interpolationName(settings.interpolation);
+  result["skipping"] = settings.emptySpaceSkipping;
+  if (settings.mode == render::CompositeMode::Dvr) {
+    result["classification"] = render::classificationName(settings.classification);
+    result["tf"] = resolved.tfName;
+    result["shading"] = settings.shading;
+    result["early_termination"] = settings.earlyTerminationTransmittance;
+  } else if (settings.mode == render::CompositeMode::Iso) {
+    result["iso"] = settings.isoValue;
+  } else {
+    if (settings.mode == render::CompositeMode::Cvp) result["cvp_threshold"] = settings.cvpThreshold;
+    result["window"] = {settings.windowLow, settings.windowHigh};
+  }
+  if (a.frames > 1) {
+    result["frames"] = a.frames;
+    result["p50_ms"] = percentile(frameMs, 0.5);
+    result["p95_ms"] = percentile(frameMs, 0.95);
+    result["samples_taken_per_frame"] = double(taken) / a.frames;
+    result["samples_skipped_per_frame"] = double(skipped) / a.frames;
+  }
+  result["device"] = (*ctx)->deviceName();
+  printResult(nlohmann::json(result));
+}
+
+}  // namespace
+
+void registerVrCommand(CLI::App& app) {
+  auto a = std::make_shared<VrArgs>();
+  CLI::App* cmd = app.add_subcommand("vr", "volume rendering (DVR, MIP, MinIP, X-ray, CVP, iso-surface) of a volume to PNG");
+  cmd->footer(kVrHelp);
+  cmd->add_option("--in", a->in, "volume (NIfTI, DICOM folder, raw + JSON)")->required();
+  cmd->add_option("--out", a->out, "output PNG (8-bit RGB)")->required();
+  addCameraOptions(cmd, a->camera);
+  addRenderOptions(cmd, a->render);
+  cmd->add_option("--frames", a->frames, "render N frames, the camera turning 1 degree per frame (default 1)")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--device", a->device, "Vulkan device name substring or index (default: $ANGIOFUSE_DEVICE, GPU, lavapipe)");
+  cmd->callback([a]() { runVr(*a); });
+}
+
+}  // namespace af::app

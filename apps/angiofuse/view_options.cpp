@@ -1,0 +1,148 @@
+#include "apps/angiofuse/view_options.h"
+
+#include <cmath>
+
+#include "apps/angiofuse/commands.h"
+#include "geometry/carm_geometry.h"
+#include "segmentation/thresholds.h"
+
+namespace af::app {
+
+namespace {
+// CLI::Range lets NaN through (every comparison with it is false): this one does not.
+CLI::Validator finiteRange(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(text, v)) return "'" + text + "' is not a number";
+        if (!std::isfinite(v) || v < lo || v > hi)
+          return "value " + text + " is outside [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]";
+        return {};
+      },
+      "FINITE in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]");
+}
+}  // namespace
+
+void addCameraOptions(CLI::App* cmd, CameraArgs& a) {
+  cmd->add_option("--carm", a.carm, "C-arm pose file POSE.json: the view is the C-arm's projection (detector size from the pose)");
+  cmd->add_option("--calibration", a.calibration, "calibration table for --carm (default: the pose file's, else ideal)");
+  cmd->add_option("--azimuth-deg", a.azimuthDeg, "orbit camera: turn about +z from the anterior view, degrees (default 0)")
+      ->check(finiteRange(-360.0, 360.0));
+  cmd->add_option("--elevation-deg", a.elevationDeg, "orbit camera: tilt towards +z, degrees in (-90, 90) (default 0)")
+      ->check(finiteRange(-89.9, 89.9));
+  cmd->add_option("--roll-deg", a.rollDeg, "orbit camera: roll about the view direction, degrees (default 0)")
+      ->check(finiteRange(-360.0, 360.0));
+  cmd->add_option("--fov-deg", a.fovDeg, "orbit camera: vertical field of view, degrees (default 30)")
+      ->check(finiteRange(geometry::kMinFovDeg, geometry::kMaxFovDeg));
+  cmd->add_option("--distance-mm", a.distanceMm, "orbit camera: eye distance from the centre (default: the volume fills the view)")
+      ->check(finiteRange(0.0, 1e6));
+  cmd->add_option("--center", a.center, "orbit camera: centre X Y Z in world mm (default: the volume's centre)")->expected(3);
+  cmd->add_flag("--ortho", a.ortho, "orbit camera: orthographic (parallel rays) instead of perspective");
+  cmd->add_option("--width", a.width, "image width in pixels (default 512; --carm: the detector's)")
+      ->check(CLI::Range(1, geometry::kMaxCameraPx));
+  cmd->add_option("--height", a.height, "image height in pixels (default 512; --carm: the detector's)")
+      ->check(CLI::Range(1, geometry::kMaxCameraPx));
+}
+
+std::unique_ptr<geometry::Camera> makeCamera(const std::string& command, const CameraArgs& a, const Volume& volume,
+                                             double frameTurnDeg) {
+  if (!a.carm.empty()) {
+    CarmSetup setup = loadCarmSetup(command, a.carm, a.calibration);
+    setup.pose.primaryDeg += frameTurnDeg;
+    if (setup.pose.primaryDeg > geometry::kMaxPrimaryDeg) setup.pose.primaryDeg -= 360.0;
+    auto g = geometry::computeCarmGeometry(setup.pose, setup.calibration ? &*setup.calibration : nullptr);
+    if (!g.ok()) throw CommandError(command + ": pose '" + a.carm + "': " + g.error().message);
+    return std::make_unique<geometry::CarmCamera>(*g);
+  }
+  Vec3 lo, hi;
+  volume.worldBounds(lo, hi);
+  geometry::OrbitParams p;
+  p.centerMm = a.center.size() == 3 ? Vec3(a.center[0], a.center[1], a.center[2]) : 0.5 * (lo + hi);
+  if (!allFinite(p.centerMm)) throw CommandError(command + ": --center must be finite");
+  p.azimuthDeg = a.azimuthDeg + frameTurnDeg;
+  p.elevationDeg = a.elevationDeg;
+  p.rollDeg = a.rollDeg;
+  p.distanceMm = a.distanceMm;
+  p.fitRadiusMm = 0.5 * glm::length(hi - lo);
+  p.fovDeg = a.fovDeg;
+  p.orthographic = a.ortho;
+  p.width = a.width;
+  p.height = a.height;
+  auto cam = geometry::makeOrbitCamera(p);
+  if (!cam.ok()) throw CommandError(command + ": camera: " + cam.error().message);
+  return std::move(cam).value();
+}
+
+void addRenderOptions(CLI::App* cmd, RenderArgs& a) {
+  cmd->add_option("--mode", a.mode, "dvr | mip | minip | xray (average) | xraysum (attenuation) | cvp | iso (default dvr)")
+      ->check(CLI::IsMember({"dvr", "mip", "minip", "xray", "xraysum", "cvp", "iso"}));
+  cmd->add_option("--tf", a.tf, "transfer function: a preset (3dra, cta, bone, soft_tissue, mra, auto) or TF.json (default auto)");
+  cmd->add_option("--classification", a.classification, "pre | post | preintegrated (default post)")
+      ->check(CLI::IsMember({"pre", "post", "preintegrated"}));
+  cmd->add_option("--interpolation", a.interpolation, "nearest | linear | cubic (B-spline) (default linear)")
+      ->check(CLI::IsMember({"nearest", "linear", "cubic"}));
+  cmd->add_option("--gradient", a.gradient, "gradient operator for shading: central | sobel (default central)")
+      ->check(CLI::IsMember({"central", "sobel"}));
+  cmd->add_option("--step-mm", a.stepMm, "sample spacing along each ray, mm (default 0.5)")->check(finiteRange(0.001, 100.0));
+  cmd->add_option("--early-termination", a.earlyTermination,
+                  "dvr: stop a ray when its transmittance falls below this (default 1/1024; 0: never)")
+      ->check(finiteRange(0.0, 0.5));
+  cmd->add_flag("--shading", a.shading, "dvr: Blinn-Phong shading on gradient normals (iso is always shaded)");
+  cmd->add_option("--depth-shading", a.depthShading, "darken with depth by up to this fraction, 0..1 (default 0)")
+      ->check(finiteRange(0.0, 1.0));
+  cmd->add_flag("--no-skipping", a.noSkipping, "turn empty-space and result-bound skipping off (for comparison)");
+  cmd->add_option("--window", a.window, "scalar modes: values shown black and white (default: the volume's range)")->expected(2);
+  cmd->add_option("--iso", a.iso, "iso: surface value (default: the automatic vessel wall threshold)")->expected(1);
+  cmd->add_option("--cvp-threshold", a.cvpThreshold, "cvp: vessel threshold (default: the automatic vessel wall threshold)")
+      ->expected(1);
+}
+
+ResolvedRender makeRenderSettings(const std::string& command, const RenderArgs& a, const Volume& volume) {
+  ResolvedRender r;
+  render::VolumeRenderSettings& s = r.settings;
+  s.mode = unwrap(render::compositeModeFromName(a.mode));
+  s.classification = unwrap(render::classificationFromName(a.classification));
+  s.interpolation = unwrap(render::interpolationFromName(a.interpolation));
+  s.gradient = a.gradient == "sobel" ? render::GradientOperator::Sobel : render::GradientOperator::CentralDifference;
+  s.stepMm = a.stepMm;
+  s.earlyTerminationTransmittance = a.earlyTermination;
+  s.shading = a.shading;
+  s.depthShading = a.depthShading;
+  s.emptySpaceSkipping = !a.noSkipping;
+  if (s.mode == render::CompositeMode::Dvr) {
+    auto preset = render::loadTransferPreset(a.tf, volume);
+    if (!preset.ok()) throw CommandError(command + ": --tf: " + preset.error().message);
+    s.transferFunction = preset->transferFunction;
+    s.gradientOpacity = preset->gradientOpacity;
+    r.tfName = preset->name;
+  }
+  const ValueRange range = volume.valueRange();
+  if (a.window.size() == 2) {
+    if (!std::isfinite(a.window[0]) || !std::isfinite(a.window[1]) || !(a.window[0] < a.window[1]))
+      throw CommandError(command + ": --window needs finite LOW < HIGH");
+    s.windowLow = a.window[0];
+    s.windowHigh = a.window[1];
+    r.windowGiven = true;
+  } else {
+    s.windowLow = range.min;
+    s.windowHigh = range.max > range.min ? range.max : range.min + 1.0;
+  }
+  s.missValue = s.mode == render::CompositeMode::MinIp ? range.max : range.min;
+  const bool needsThreshold = (s.mode == render::CompositeMode::Iso && a.iso.empty()) ||
+                              (s.mode == render::CompositeMode::Cvp && a.cvpThreshold.empty());
+  if (needsThreshold) {
+    auto t = seg::automaticThresholds(volume);
+    if (!t.ok())
+      throw CommandError(command + ": no automatic vessel threshold for this volume (" + t.error().message + "); give --" +
+                         (s.mode == render::CompositeMode::Iso ? "iso" : "cvp-threshold"));
+    s.isoValue = s.cvpThreshold = t->lower;
+  }
+  if (!a.iso.empty()) s.isoValue = a.iso[0];
+  if (!a.cvpThreshold.empty()) s.cvpThreshold = a.cvpThreshold[0];
+  if (!std::isfinite(s.isoValue) || !std::isfinite(s.cvpThreshold)) throw CommandError(command + ": --iso and --cvp-threshold must be finite");
+  const Status valid = render::validateRenderSettings(s);
+  if (!valid.ok()) throw CommandError(command + ": " + valid.error().message);
+  return r;
+}
+
+}  // namespace af::app

@@ -1,0 +1,124 @@
+#include "render/volume/empty_space_grid.h"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+
+#include "vk/commands.h"
+#include "vk/context.h"
+#include "vk/vk_check.h"
+#include "volume/brick_range.comp.h"
+#include "volume/brick_visibility.comp.h"
+
+namespace af::render {
+
+static_assert(sizeof(BrickRecord) == 16, "BrickRecord must match the std430 GLSL struct Brick");
+
+namespace {
+struct RangePush {
+  int32_t brickCount[4];
+  float valueMap[4];
+};
+struct VisibilityPush {
+  float tfMap[4];
+};
+constexpr VkBufferUsageFlags kBrickUsage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+}  // namespace
+
+Dims3 brickCountFor(const Dims3& d) {
+  const int64_t b = AF_BRICK_SIZE;
+  return {(d.x + b - 1) / b, (d.y + b - 1) / b, (d.z + b - 1) / b};
+}
+
+std::vector<BrickRecord> referenceBrickRanges(const Volume& volume) {
+  const Dims3 d = volume.dims(), n = brickCountFor(d);
+  std::vector<BrickRecord> out(size_t(n.count()));
+  for (int64_t bz = 0; bz < n.z; ++bz)
+    for (int64_t by = 0; by < n.y; ++by)
+      for (int64_t bx = 0; bx < n.x; ++bx) {
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        const int64_t b[3] = {bx, by, bz};
+        int64_t first[3], last[3];
+        for (int a = 0; a < 3; ++a) {
+          first[a] = std::max<int64_t>(b[a] * AF_BRICK_SIZE - AF_BRICK_MARGIN, 0);
+          last[a] = std::min<int64_t>((b[a] + 1) * AF_BRICK_SIZE - 1 + AF_BRICK_MARGIN, d[a] - 1);
+        }
+        for (int64_t z = first[2]; z <= last[2]; ++z)
+          for (int64_t y = first[1]; y <= last[1]; ++y)
+            for (int64_t x = first[0]; x <= last[0]; ++x) {
+              const double v = volume.valueAt(x, y, z);
+              lo = std::min(lo, v);
+              hi = std::max(hi, v);
+            }
+        out[size_t(bx + n.x * (by + n.y * bz))] = {float(lo), float(hi), 1.0f, 0.0f};
+      }
+  return out;
+}
+
+Result<EmptySpaceGrid> EmptySpaceGrid::create(const vk::Context& ctx) {
+  EmptySpaceGrid g;
+  g.ctx_ = &ctx;
+  try {
+    vk::KernelDesc range;
+    range.name = "brick_range";
+    range.spirv = k_brick_range_comp_spv;
+    range.spirvBytes = sizeof(k_brick_range_comp_spv);
+    range.bindings = {vk::BindingType::CombinedImageSampler, vk::BindingType::StorageBuffer};
+    range.pushConstantBytes = sizeof(RangePush);
+    g.rangeKernel_ = vk::Kernel(ctx, range);
+    vk::KernelDesc vis;
+    vis.name = "brick_visibility";
+    vis.spirv = k_brick_visibility_comp_spv;
+    vis.spirvBytes = sizeof(k_brick_visibility_comp_spv);
+    vis.bindings = {vk::BindingType::StorageBuffer, vk::BindingType::StorageBuffer};
+    vis.pushConstantBytes = sizeof(VisibilityPush);
+    g.visibilityKernel_ = vk::Kernel(ctx, vis);
+    g.nearest_ = vk::Sampler::clampToEdge(ctx, VK_FILTER_NEAREST);
+  } catch (const vk::VulkanError& e) {
+    return makeError(ErrorCode::DeviceLost, std::string("creating the empty-space grid kernels failed: ") + e.what());
+  }
+  return g;
+}
+
+void EmptySpaceGrid::recordBuild(VkCommandBuffer cmd, const vk::VolumeTexture& tex) {
+  count_ = brickCountFor(tex.dims);
+  const VkDeviceSize bytes = VkDeviceSize(count_.count()) * sizeof(BrickRecord);
+  // Host-visible so tests and the benchmark can read the grid; the GPU reads it as any SSBO.
+  if (bricks_.size() != bytes) bricks_ = vk::Buffer(*ctx_, bytes, kBrickUsage, vk::MemoryUse::Readback);
+  RangePush push{{int32_t(count_.x), int32_t(count_.y), int32_t(count_.z), 0},
+                 {float(tex.valueScale), float(tex.valueOffset), 0.0f, 0.0f}};
+  rangeKernel_.dispatch(cmd,
+                        {vk::DescriptorRef::sampledImage(tex.image.view(), nearest_.handle()),
+                         vk::DescriptorRef::storageBuffer(bricks_)},
+                        &push, uint32_t((count_.x + 3) / 4), uint32_t((count_.y + 3) / 4), uint32_t((count_.z + 3) / 4));
+  vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
+                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_HOST_READ_BIT);
+}
+
+void EmptySpaceGrid::setVisibilityPrefix(const std::vector<uint32_t>& prefix) {
+  const VkDeviceSize bytes = prefix.size() * sizeof(uint32_t);
+  if (prefix_.size() != bytes) prefix_ = vk::Buffer(*ctx_, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Upload);
+  std::memcpy(prefix_.mapped(), prefix.data(), bytes);
+  prefix_.flush();
+  prefixEntries_ = uint32_t(prefix.size());
+}
+
+void EmptySpaceGrid::recordClassify(VkCommandBuffer cmd, double tfValueMin, double tfValueMax) {
+  const int64_t total = count_.count();
+  VisibilityPush push{{float(tfValueMin), float(1.0 / (tfValueMax - tfValueMin)), float(prefixEntries_), float(total)}};
+  visibilityKernel_.dispatch(cmd, {vk::DescriptorRef::storageBuffer(bricks_), vk::DescriptorRef::storageBuffer(prefix_)},
+                             &push, uint32_t((total + 63) / 64));
+  vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
+                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_HOST_READ_BIT);
+}
+
+std::vector<BrickRecord> EmptySpaceGrid::read() const {
+  bricks_.invalidate();
+  std::vector<BrickRecord> out(size_t(count_.count()));
+  std::memcpy(out.data(), bricks_.mapped(), out.size() * sizeof(BrickRecord));
+  return out;
+}
+
+}  // namespace af::render

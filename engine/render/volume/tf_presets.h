@@ -1,0 +1,40 @@
+// Transfer-function presets (assets/tf/*.json, embedded at build time so the binary needs no
+// asset folder): 3dra, cta, bone, soft_tissue, mra, and "auto", the 3DRA preset placed by the
+// volume's automatic vessel thresholds (segmentation/thresholds.h). A preset in "hu" units is
+// used as written; one in "vessel" units is relative to the volume: value 0 = its background
+// mode, 1/2 = its vessel wall threshold (the hysteresis lower threshold, which already clears
+// tissue classes such as bone), 1 = its vessel (contrast) mode, linear in between and beyond,
+// so one preset serves scanners of any intensity scale.
+//
+// A transfer-function file (--tf TF.json) is either a bare array of points (DESIGN.md, "Volume
+// rendering model") or an object like the presets: {"points": [...], "units": "hu"|"physical"|
+// "vessel", "gradient_opacity": [{"gradient_per_mm", "factor"}...]}; unknown keys are errors.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/volume.h"
+#include "render/volume/render_settings.h"
+
+namespace af::render {
+
+struct TransferPreset {
+  TransferFunction transferFunction;
+  std::vector<GradientOpacityPoint> gradientOpacity;
+  std::string name;    // preset name, or the file path
+  std::string units;   // "hu", "physical" or "vessel"
+  double backgroundValue = 0.0, wallValue = 0.5, vesselValue = 1.0;  // the volume's, when units are "vessel"
+};
+
+// The physical value of relative value r under the preset's three anchors.
+double placeRelativeValue(double r, const TransferPreset& preset);
+
+std::vector<std::string> transferPresetNames();  // including "auto"
+
+// A preset name or a TF.json path, resolved for this volume.
+Result<TransferPreset> loadTransferPreset(const std::string& nameOrPath, const Volume& volume);
+// The same from parsed JSON (a preset body or a file's content); `what` names it in messages.
+Result<TransferPreset> transferPresetFromJson(const nlohmann::json& json, const Volume& volume, const std::string& what);
+
+}  // namespace af::render

@@ -1,0 +1,340 @@
+#include "render/volume/volume_raycaster.h"
+
+#include <chrono>
+#include <cstring>
+
+#include "render/preintegration.h"
+#include "render/table_texture.h"
+#include "render/volume/transfer_tables.h"
+#include "shared/volume_render.h"
+#include "vk/buffer.h"
+#include "vk/commands.h"
+#include "vk/context.h"
+#include "vk/vk_check.h"
+#include "volume/preclassify.comp.h"
+#include "volume/preintegrate.comp.h"
+#include "volume/raycast.comp.h"
+
+namespace af::render {
+
+namespace {
+
+constexpr int kPreintegrationSize = 256;
+constexpr int kPreintegrationSteps = 64;
+constexpr int kGradientTableSize = 1024;
+constexpr VkFormat kClassifiedFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+
+gpu::vec4 v4(const Vec3& v, double w = 0.0) { return {float(v.x), float(v.y), float(v.z), float(w)}; }
+gpu::vec4 v4(double x, double y, double z, double w) { return {float(x), float(y), float(z), float(w)}; }
+gpu::mat4 m4(const Mat4& m) {
+  gpu::mat4 r;
+  for (int c = 0; c < 4; ++c) r.columns[c] = {float(m[c][0]), float(m[c][1]), float(m[c][2]), float(m[c][3])};
+  return r;
+}
+
+// The specialization constants of raycast.comp, in constant_id order.
+using VariantKey = std::tuple<int, int, int, int, int, int, int>;
+
+VariantKey variantOf(const VolumeRenderSettings& s) {
+  const bool dvr = s.mode == CompositeMode::Dvr;
+  return {int(s.mode), dvr ? int(s.classification) : int(Classification::Post), int(s.interpolation),
+          (dvr && s.shading) ? 1 : 0, s.gradient == GradientOperator::Sobel ? 1 : 0, s.emptySpaceSkipping ? 1 : 0,
+          (dvr && !s.gradientOpacity.empty()) ? 1 : 0};
+}
+
+// What the classification resources were built from; a change rebuilds them.
+struct ClassificationKey {
+  nlohmann::json tf;
+  std::vector<std::pair<double, double>> gradientOpacity;
+  Classification classification = Classification::Post;
+  double stepMm = 0.0;
+  bool operator==(const ClassificationKey&) const = default;
+};
+
+ClassificationKey keyOf(const VolumeRenderSettings& s) {
+  ClassificationKey k;
+  k.tf = s.transferFunction.toJson();
+  for (const auto& p : s.gradientOpacity) k.gradientOpacity.emplace_back(p.gradientPerMm, p.factor);
+  k.classification = s.classification;
+  k.stepMm = s.classification == Classification::Preintegrated ? s.stepMm : 0.0;
+  return k;
+}
+
+}  // namespace
+
+struct VolumeRaycaster::Impl {
+  ~Impl() { frame.reset(); }  // the last frame may still read the members below
+  const vk::Context* ctx = nullptr;
+  vk::FrameContext frame;
+  std::map<VariantKey, vk::Kernel> kernels;
+  vk::Kernel preintegrateKernel, preclassifyKernel;
+  vk::Sampler linear, nearest;
+  std::optional<vk::VolumeTexture> texture;
+  Dims3 dims{0, 0, 0};
+  std::optional<EmptySpaceGrid> grid;
+  bool gridNeedsBuild = false;
+  // Classification resources.
+  std::optional<ClassificationKey> built;
+  vk::Image tfTable, gradientTable, preintegrated, classified;
+  vk::Buffer uniforms, groupStats;
+  vk::TimestampQueries queries;
+
+  Status ensureKernel(const VariantKey& key);
+  void prepareClassification(VkCommandBuffer cmd, const VolumeRenderSettings& s, bool& rebuilt);
+  void fillUniforms(const geometry::RayGrid& grid, const VolumeRenderSettings& s, int width, int height,
+                    gpu::VolumeRenderUniforms& u) const;
+};
+
+VolumeRaycaster::VolumeRaycaster(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+VolumeRaycaster::~VolumeRaycaster() = default;
+vk::FrameContext& VolumeRaycaster::frame() { return impl_->frame; }
+const vk::VolumeTexture* VolumeRaycaster::texture() const { return impl_->texture ? &*impl_->texture : nullptr; }
+const EmptySpaceGrid& VolumeRaycaster::grid() const { return *impl_->grid; }
+
+Result<std::unique_ptr<VolumeRaycaster>> VolumeRaycaster::create(const vk::Context& ctx) {
+  auto impl = std::make_unique<Impl>();
+  impl->ctx = &ctx;
+  try {
+    impl->frame = vk::FrameContext(ctx);
+    impl->linear = vk::Sampler::clampToEdge(ctx, VK_FILTER_LINEAR);
+    impl->nearest = vk::Sampler::clampToEdge(ctx, VK_FILTER_NEAREST);
+    vk::KernelDesc pre;
+    pre.name = "preintegrate";
+    pre.spirv = k_preintegrate_comp_spv;
+    pre.spirvBytes = sizeof(k_preintegrate_comp_spv);
+    pre.bindings = {vk::BindingType::CombinedImageSampler, vk::BindingType::StorageImage};
+    pre.pushConstantBytes = 16;
+    impl->preintegrateKernel = vk::Kernel(ctx, pre);
+    vk::KernelDesc cls;
+    cls.name = "preclassify";
+    cls.spirv = k_preclassify_comp_spv;
+    cls.spirvBytes = sizeof(k_preclassify_comp_spv);
+    cls.bindings = {vk::BindingType::CombinedImageSampler, vk::BindingType::CombinedImageSampler,
+                    vk::BindingType::StorageImage};
+    cls.pushConstantBytes = 16;
+    impl->preclassifyKernel = vk::Kernel(ctx, cls);
+    impl->uniforms = vk::Buffer(ctx, sizeof(gpu::VolumeRenderUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                                vk::MemoryUse::Upload);
+    impl->queries = vk::TimestampQueries(ctx, 4);
+  } catch (const vk::VulkanError& e) {
+    return makeError(ErrorCode::DeviceLost, std::string("creating the volume ray caster failed: ") + e.what());
+  }
+  AF_ASSIGN(EmptySpaceGrid grid, EmptySpaceGrid::create(ctx));
+  impl->grid = std::move(grid);
+  return std::unique_ptr<VolumeRaycaster>(new VolumeRaycaster(std::move(impl)));
+}
+
+Status VolumeRaycaster::setVolume(const Volume& volume) {
+  Impl& m = *impl_;
+  m.frame.wait();
+  AF_ASSIGN(vk::VolumeTexture tex, vk::uploadVolume(*m.ctx, volume));
+  m.texture = std::move(tex);
+  m.dims = volume.dims();
+  m.gridNeedsBuild = true;
+  m.built.reset();  // the brick visibility and the pre-classified volume depend on the voxels
+  return {};
+}
+
+Status VolumeRaycaster::Impl::ensureKernel(const VariantKey& key) {
+  if (kernels.count(key)) return {};
+  try {
+    vk::KernelDesc d;
+    d.name = "raycast";
+    d.spirv = k_raycast_comp_spv;
+    d.spirvBytes = sizeof(k_raycast_comp_spv);
+    d.bindings = {vk::BindingType::CombinedImageSampler, vk::BindingType::CombinedImageSampler,
+                  vk::BindingType::CombinedImageSampler, vk::BindingType::CombinedImageSampler,
+                  vk::BindingType::StorageBuffer,        vk::BindingType::StorageImage,
+                  vk::BindingType::StorageBuffer,        vk::BindingType::UniformBuffer};
+    const auto& [mode, cls, interp, shade, sobel, skip, gradOpacity] = key;
+    d.specialization = {uint32_t(mode), uint32_t(cls), uint32_t(interp), uint32_t(shade),
+                        uint32_t(sobel), uint32_t(skip), uint32_t(gradOpacity)};
+    kernels.emplace(key, vk::Kernel(*ctx, d));
+  } catch (const vk::VulkanError& e) {
+    return makeError(ErrorCode::DeviceLost, std::string("creating a ray-cast pipeline failed: ") + e.what());
+  }
+  return {};
+}
+
+void VolumeRaycaster::Impl::prepareClassification(VkCommandBuffer cmd, const VolumeRenderSettings& s, bool& rebuilt) {
+  ClassificationKey key = keyOf(s);
+  rebuilt = false;
+  if (built && *built == key) return;
+  rebuilt = true;
+  const TransferFunction& tf = s.transferFunction;
+  const std::vector<float> table = transferTable(tf, AF_TF_TABLE_SIZE);
+  frame.retire(std::move(tfTable));
+  tfTable = uploadTransferTable(*ctx, table, AF_TF_TABLE_SIZE, 1);
+  grid->setVisibilityPrefix(visibilityPrefix(table));
+  grid->recordClassify(cmd, tf.valueMin(), tf.valueMax());
+
+  double gradientMax = 1.0;
+  frame.retire(std::move(gradientTable));
+  gradientTable = uploadTransferTable(*ctx, gradientFactorTable(s.gradientOpacity, kGradientTableSize, gradientMax),
+                                      kGradientTableSize, 1);
+
+  const gpu::vec4 valueMap = v4(texture->valueScale, texture->valueOffset, tf.valueMin(), 1.0 / (tf.valueMax() - tf.valueMin()));
+  frame.retire(std::move(preintegrated));
+  frame.retire(std::move(classified));
+  if (s.classification == Classification::Preintegrated) {
+    preintegrated = vk::Image(*ctx, {VK_IMAGE_TYPE_2D, VK_FORMAT_R32G32B32A32_SFLOAT,
+                                     {kPreintegrationSize, kPreintegrationSize, 1},
+                                     VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, VK_IMAGE_ASPECT_COLOR_BIT});
+    vk::imageBarrier(cmd, preintegrated.handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                     VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    struct { int32_t size, steps; float segmentMm, pad; } push{kPreintegrationSize, kPreintegrationSteps, float(s.stepMm), 0.0f};
+    preintegrateKernel.dispatch(cmd,
+                                {vk::DescriptorRef::sampledImage(tfTable.view(), nearest.handle()),
+                                 vk::DescriptorRef::storageImage(preintegrated.view())},
+                                &push, kPreintegrationSize / 8, kPreintegrationSize / 8);
+  }
+  if (s.classification == Classification::Pre) {
+    classified = vk::Image(*ctx, {VK_IMAGE_TYPE_3D, kClassifiedFormat,
+                                  {uint32_t(dims.x), uint32_t(dims.y), uint32_t(dims.z)},
+                                  VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, VK_IMAGE_ASPECT_COLOR_BIT});
+    vk::imageBarrier(cmd, classified.handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                     VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    preclassifyKernel.dispatch(cmd,
+                               {vk::DescriptorRef::sampledImage(texture->image.view(), nearest.handle()),
+                                vk::DescriptorRef::sampledImage(tfTable.view(), nearest.handle()),
+                                vk::DescriptorRef::storageImage(classified.view())},
+                               &valueMap, uint32_t((dims.x + 3) / 4), uint32_t((dims.y + 3) / 4), uint32_t((dims.z + 3) / 4));
+  }
+  vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+  built = std::move(key);
+}
+
+void VolumeRaycaster::Impl::fillUniforms(const geometry::RayGrid& g, const VolumeRenderSettings& s, int width,
+                                         int height, gpu::VolumeRenderUniforms& u) const {
+  const vk::VolumeTexture& tex = *texture;
+  const TransferFunction& tf = s.transferFunction;
+  const Mat4 voxelFromWorld = glm::inverse(vk::textureFromVoxel(tex.dims)) * tex.textureFromWorld;
+  u.origin00 = v4(g.origin00, g.nearMm);
+  u.originDi = v4(g.originDi);
+  u.originDj = v4(g.originDj);
+  u.direction00 = v4(g.direction00);
+  u.directionDi = v4(g.directionDi);
+  u.directionDj = v4(g.directionDj);
+  u.voxelFromWorld = m4(voxelFromWorld);
+  u.worldGradientFromVoxelGradient = m4(Mat4(glm::transpose(Mat3(voxelFromWorld))));
+  u.dims = v4(double(tex.dims.x), double(tex.dims.y), double(tex.dims.z), s.stepMm);
+  u.valueMap = v4(tex.valueScale, tex.valueOffset, tf.valueMin(), 1.0 / (tf.valueMax() - tf.valueMin()));
+  u.window = v4(s.windowLow, 1.0 / (s.windowHigh - s.windowLow), s.missValue, s.cvpThreshold);
+  u.shading = v4(s.shade.ambient, s.shade.diffuse, s.shade.specular, s.shade.shininess);
+  u.shading2 = v4(s.shade.minGradientPerMm, s.depthShading, s.depthNearMm, s.depthFarMm);
+  u.background = v4(s.background[0], s.background[1], s.background[2], s.earlyTerminationTransmittance);
+  u.xray = v4(s.attenuation.muPerValue, s.attenuation.muOffset, s.stepMm, s.isoValue);
+  u.surface = v4(s.surfaceRgb[0], s.surfaceRgb[1], s.surfaceRgb[2], double(s.bisectionSteps));
+  double gradientMax = 1.0;
+  if (!s.gradientOpacity.empty()) gradientMax = std::max(s.gradientOpacity.back().gradientPerMm, 1e-12);
+  u.gradientTf = v4(1.0 / gradientMax, 0.0, 0.0, 0.0);
+  for (size_t i = 0; i < s.clipPlanes.size(); ++i) u.clipPlanes[i] = v4(s.clipPlanes[i].normal, s.clipPlanes[i].offset);
+  u.counts = {int32_t(s.clipPlanes.size()), width, height, 0};
+  const Dims3 b = grid->brickCount();
+  u.bricks = {int32_t(b.x), int32_t(b.y), int32_t(b.z), 0};
+}
+
+Result<VolumeFrame> VolumeRaycaster::render(const geometry::Camera& camera, const VolumeRenderSettings& s,
+                                            RenderTarget& target, bool readBack, const geometry::PixelRegion* region) {
+  Impl& m = *impl_;
+  const auto start = std::chrono::steady_clock::now();
+  if (!m.texture) return makeError(ErrorCode::InvalidArgument, "volume rendering needs a volume (setVolume)");
+  AF_TRY(validateRenderSettings(s));
+  if (s.clipPlanes.size() > 6) return makeError(ErrorCode::InvalidArgument, "at most 6 clip planes");
+  if (s.classification == Classification::Pre && s.interpolation == Interpolation::Cubic && s.mode == CompositeMode::Dvr)
+    return makeError(ErrorCode::InvalidArgument, "pre-classification interpolates the classified voxels: use nearest or linear");
+  const VariantKey key = variantOf(s);
+  AF_TRY(m.ensureKernel(key));
+  const geometry::RayGrid grid =
+      region ? geometry::resampleRayGrid(camera.rayGrid(), *region, target.width(), target.height())
+             : camera.rayGridForTarget(target.width(), target.height());
+  const uint32_t groupsX = uint32_t((target.width() + AF_IMAGE_GROUP_SIZE - 1) / AF_IMAGE_GROUP_SIZE);
+  const uint32_t groupsY = uint32_t((target.height() + AF_IMAGE_GROUP_SIZE - 1) / AF_IMAGE_GROUP_SIZE);
+  VolumeFrame out;
+  try {
+    VkCommandBuffer cmd = m.frame.begin();
+    const VkDeviceSize statsBytes = VkDeviceSize(groupsX) * groupsY * 8;
+    if (m.groupStats.size() < statsBytes) {
+      m.frame.retire(std::move(m.groupStats));
+      m.groupStats = vk::Buffer(*m.ctx, statsBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Readback);
+    }
+    m.queries.resetQueries(cmd);
+    m.queries.write(cmd, 0, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
+    if (m.gridNeedsBuild) {
+      m.grid->recordBuild(cmd, *m.texture);
+      m.gridNeedsBuild = false;
+    }
+    bool rebuilt = false;
+    if (s.mode == CompositeMode::Dvr || !m.built) m.prepareClassification(cmd, s, rebuilt);
+    m.queries.write(cmd, 1, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
+
+    auto* u = m.uniforms.as<gpu::VolumeRenderUniforms>();
+    *u = {};
+    m.fillUniforms(grid, s, target.width(), target.height(), *u);
+    m.uniforms.flush();
+
+    const bool preint = s.mode == CompositeMode::Dvr && s.classification == Classification::Preintegrated;
+    const bool pre = s.mode == CompositeMode::Dvr && s.classification == Classification::Pre;
+    const VkImageView auxView = preint ? m.preintegrated.view() : m.gradientTable.view();
+    const VkImageLayout auxLayout = preint ? VK_IMAGE_LAYOUT_GENERAL : VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+    const VkImageView classifiedView = pre ? m.classified.view() : m.texture->image.view();
+    const VkImageLayout classifiedLayout = pre ? VK_IMAGE_LAYOUT_GENERAL : VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+
+    target.recordBeginWrite(cmd);
+    m.kernels.at(key).dispatch(
+        cmd,
+        {vk::DescriptorRef::sampledImage(m.texture->image.view(), m.linear.handle()),
+         vk::DescriptorRef::sampledImage(m.tfTable.view(), m.nearest.handle()),
+         vk::DescriptorRef::sampledImage(auxView, m.linear.handle(), auxLayout),
+         vk::DescriptorRef::sampledImage(classifiedView, m.linear.handle(), classifiedLayout),
+         vk::DescriptorRef::storageBuffer(m.grid->buffer()), vk::DescriptorRef::storageImage(target.image().view()),
+         vk::DescriptorRef::storageBuffer(m.groupStats), vk::DescriptorRef::uniformBuffer(m.uniforms)},
+        nullptr, groupsX, groupsY);
+    m.queries.write(cmd, 2, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
+    target.recordEndWrite(cmd);
+    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+    if (readBack) target.recordReadback(cmd);
+    m.frame.submit();
+    m.frame.wait();
+
+    m.queries.fetchAll();
+    out.stats.prepareGpuMs = m.queries.elapsedMs(0, 1);
+    out.stats.gpuMs = m.queries.elapsedMs(1, 2);
+    out.stats.classificationRebuilt = rebuilt;
+    m.groupStats.invalidate();
+    const uint32_t* counts = m.groupStats.as<uint32_t>();
+    for (size_t g = 0; g < size_t(groupsX) * groupsY; ++g) {
+      out.stats.samplesTaken += counts[2 * g];
+      out.stats.samplesSkipped += counts[2 * g + 1];
+    }
+    if (readBack) out.rgba = target.readback();
+  } catch (const vk::VulkanError& e) {
+    return makeError(ErrorCode::DeviceLost, std::string("volume ray casting failed: ") + e.what());
+  }
+  out.stats.totalMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+Result<VolumeFrame> VolumeRaycaster::renderImage(const geometry::Camera& camera, const VolumeRenderSettings& s,
+                                                 int width, int height) {
+  AF_ASSIGN(RenderTarget target, RenderTarget::create(*impl_->ctx, width, height));
+  auto frame = render(camera, s, target, true);
+  impl_->frame.retire(std::move(target));
+  return frame;
+}
+
+void setDepthRangeFromVolume(const Volume& volume, const geometry::Camera& camera, VolumeRenderSettings& s) {
+  Vec3 lo, hi;
+  volume.worldBounds(lo, hi);
+  const Vec3 centre = 0.5 * (lo + hi);
+  const double radius = 0.5 * glm::length(hi - lo);
+  const double depth = glm::dot(centre - camera.viewPoint(), camera.forward());
+  s.depthNearMm = depth - radius;
+  s.depthFarMm = depth + radius;
+}
+
+}  // namespace af::render
