@@ -227,10 +227,10 @@ void FusionRenderer::Impl::fillUniforms(const geometry::CarmGeometry& g, const F
   if (soft) {
     u.textureFromWorld = m4(soft->texture.textureFromWorld * soft->movingFromFixed);
     const TransferFunction& tf = *soft->tf;
-    const double n = TransferFunction::kTableSize, range = tf.valueMax() - tf.valueMin();
-    // t = ((value - min) / range * (n - 1) + 0.5) / n with value = sample * valueScale + valueOffset.
-    const double scale = soft->texture.valueScale * (n - 1.0) / (range * n);
-    const double offset = ((soft->texture.valueOffset - tf.valueMin()) * (n - 1.0) / range + 0.5) / n;
+    const double range = tf.valueMax() - tf.valueMin();
+    // u = (value - min) / range with value = sample * valueScale + valueOffset (classify.glsl).
+    const double scale = soft->texture.valueScale / range;
+    const double offset = (soft->texture.valueOffset - tf.valueMin()) / range;
     u.valueToTf = {float(scale), float(offset), float(soft->sliceSpacingMm), 0};
     u.sliceParams = v4(-g.detectorNormalWorld, soft->sliceSpacingMm);
   }

@@ -5,6 +5,7 @@
 // with value the physical sample (valueScale/valueOffset folded into muScale/muOffset).
 #extension GL_GOOGLE_include_directive : require
 #include "shared/drr.h"
+#include "volume/ray.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(binding = 0) uniform sampler3D volumeTex;
@@ -19,16 +20,9 @@ void main() {
   const vec3 ray = p.pixelVoxel.xyz + float(pix.x) * p.duVoxel.xyz + float(pix.y) * p.dvVoxel.xyz - s;
   const float rayLengthMm = length(p.rayMm.xyz + float(pix.x) * p.duMm.xyz + float(pix.y) * p.dvMm.xyz);
 
+  // The segment from the source (t = 0) to the pixel (t = 1) inside the grid's outer faces.
   float t0 = 0.0, t1 = 1.0;
-  for (int a = 0; a < 3; ++a) {
-    if (ray[a] == 0.0) {
-      if (s[a] < -0.5 || s[a] > dims[a] - 0.5) t1 = -1.0;
-    } else {
-      const float ta = (-0.5 - s[a]) / ray[a], tb = (dims[a] - 0.5 - s[a]) / ray[a];
-      t0 = max(t0, min(ta, tb));
-      t1 = min(t1, max(ta, tb));
-    }
-  }
+  clipToGrid(s, ray, dims, t0, t1);
   float sum = 0.0;
   const float lengthMm = (t1 - t0) * rayLengthMm;
   if (lengthMm > 0.0) {

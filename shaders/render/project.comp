@@ -4,6 +4,7 @@
 // [0,1]^3, exactly as core/parallel_projection.cpp's reference computes them in double.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/projection.h"
+#include "volume/ray.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(constant_id = 0) const int kMode = 0;  // 0 maximum, 1 minimum, 2 mean
@@ -18,21 +19,13 @@ void main() {
   const vec3 o = p.origin.xyz + float(pix.x) * p.du.xyz + float(pix.y) * p.dv.xyz;
   const vec3 s = p.step.xyz;
 
-  // Slab intersection with the unit box in units of samples.
+  // The unit texture box in units of samples: the lattice k = ceil(tEnter) .. floor(tExit).
   float tEnter = 0.0, tExit = 1e30;
-  bool hit = true;
-  for (int a = 0; a < 3; ++a) {
-    if (s[a] == 0.0) {
-      if (o[a] < 0.0 || o[a] > 1.0) hit = false;
-    } else {
-      float t0 = (0.0 - o[a]) / s[a], t1 = (1.0 - o[a]) / s[a];
-      tEnter = max(tEnter, min(t0, t1));
-      tExit = min(tExit, max(t0, t1));
-    }
-  }
-  const int kFirst = int(ceil(tEnter)), kLast = int(floor(tExit));
+  clipToBox(o, s, vec3(0.0), vec3(1.0), tEnter, tExit);
+  int kFirst = 0, kLast = -1;
+  if (tEnter <= tExit) latticeRange(tEnter, tExit, 1.0, kFirst, kLast);
   float result = p.missValue;
-  if (hit && kFirst <= kLast) {
+  if (kFirst <= kLast) {
     float acc = kMode == 0 ? -3.4e38 : (kMode == 1 ? 3.4e38 : 0.0);
     for (int k = kFirst; k <= kLast; ++k) {
       const float v = textureLod(volumeTex, o + float(k) * s, 0.0).r;

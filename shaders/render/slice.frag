@@ -11,32 +11,16 @@
 //     the front and back samples, its alpha corrected from the table's length D to ds.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/fusion.h"
+#include "volume/classify.glsl"
 layout(constant_id = 0) const int kPreintegrated = 0;
 layout(location = 0) in vec3 textureCoord;
 layout(location = 1) in vec3 worldPosition;
 layout(binding = 0, std140) uniform Frame { FusionUniforms u; };
 layout(binding = 1) uniform sampler3D softTissue;
 layout(binding = 2) uniform sampler2D transferFunction;  // point: 256 x 1 (rgb, tau); pre-integrated: 256 x 256
+// Samples map to tf coordinates u = (value - tf min) / (tf max - tf min) (valueToTf.xy), the
+// convention of shaders/volume/classify.glsl.
 layout(location = 0) out vec4 color;
-
-float oneMinusExpNeg(float x) {
-  // 1 - exp(-x) without cancellation for the tiny optical depths of thin, faint samples.
-  return x < 1e-3 ? x * (1.0 - x * (0.5 - x / 6.0)) : 1.0 - exp(-x);
-}
-
-float minusLogOneMinus(float a) {
-  // -log(1 - a), accurate for the tiny opacities where 1 - a rounds in float.
-  return a < 1e-3 ? a * (1.0 + a * (0.5 + a / 3.0)) : -log(1.0 - a);
-}
-
-vec4 pointClassification(float t) {
-  // The 256 x 1 table filtered linearly with clamp-to-edge, by hand: two texel fetches instead
-  // of the four a 2-D bilinear lookup gathers (llvmpipe does not special-case one-row images).
-  const float x = clamp(t * 256.0 - 0.5, 0.0, 255.0);
-  const int i0 = int(x);
-  const int i1 = min(i0 + 1, 255);
-  return mix(texelFetch(transferFunction, ivec2(i0, 0), 0), texelFetch(transferFunction, ivec2(i1, 0), 0), x - float(i0));
-}
 
 void main() {
   const vec3 ray = worldPosition - u.sourceMm.xyz;
@@ -44,7 +28,7 @@ void main() {
   const float ds = u.sliceParams.w * rayLength / dot(ray, u.sliceParams.xyz);
   const float front = textureLod(softTissue, textureCoord, 0.0).r * u.valueToTf.x + u.valueToTf.y;
   if (kPreintegrated == 0) {
-    const vec4 tf = pointClassification(front);
+    const vec4 tf = tableLookup(transferFunction, front);
     const float alpha = oneMinusExpNeg(tf.a * ds);
     if (alpha <= 0.0) discard;
     color = vec4(tf.rgb * alpha, alpha);
@@ -52,11 +36,9 @@ void main() {
     const vec3 backWorld = worldPosition + ray * (ds / rayLength);
     const vec3 backCoord = (u.textureFromWorld * vec4(backWorld, 1.0)).xyz;
     const float back = textureLod(softTissue, backCoord, 0.0).r * u.valueToTf.x + u.valueToTf.y;
-    const vec4 segment = textureLod(transferFunction, vec2(front, back), 0.0);
-    if (segment.a <= 0.0) discard;
     // alpha' = 1 - (1 - alpha)^(ds / D); the colour follows the opacity.
-    const float ratio = ds / u.valueToTf.z;
-    const float alpha = segment.a >= 1.0 ? 1.0 : oneMinusExpNeg(minusLogOneMinus(segment.a) * ratio);
-    color = vec4(segment.rgb * (alpha / segment.a), alpha);
+    const vec4 segment = preintegratedSegment(transferFunction, front, back, ds, u.valueToTf.z);
+    if (segment.a <= 0.0) discard;
+    color = segment;
   }
 }

@@ -1,14 +1,11 @@
-// Slab opacity correction alpha = 1 - exp(-tau * ds) as the shader computes it (float,
-// slice.frag's oneMinusExpNeg) against double, for step ratios 1e-4..10 and reference opacities
+// Opacity correction alpha = 1 - exp(-tau * ds) as the shaders compute it (float,
+// shaders/volume/classify.glsl oneMinusExpNeg, included by the probe kernel) against double, for step ratios 1e-4..10 and reference opacities
 // 1e-6..1: relative error < 1e-3. A reference opacity a at unit step has tau = -ln(1 - a); at
 // step ratio r the corrected opacity is 1 - (1 - a)^r.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <cstring>
-#include <fstream>
-#include <regex>
-#include <sstream>
 
 #include "gpu_fixture.h"
 #include "opacity_probe.comp.h"
@@ -17,30 +14,6 @@
 #include "vk/kernel.h"
 
 using namespace af;
-
-namespace {
-
-std::string readText(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-std::string functionText(const std::string& source) {
-  std::smatch m;
-  const std::regex re(R"(float oneMinusExpNeg\(float x\) \{[^}]*\})");
-  return std::regex_search(source, m, re) ? m.str() : std::string();
-}
-
-}  // namespace
-
-TEST_CASE("The probe shader carries slice.frag's exact opacity function", "[gpu][stress][opacity]") {
-  const std::string frag = functionText(readText(AF_SOURCE_DIR "/shaders/render/slice.frag"));
-  const std::string probe = functionText(readText(AF_SOURCE_DIR "/tests/gpu/stress/opacity_probe.comp"));
-  REQUIRE_FALSE(frag.empty());
-  CHECK(frag == probe);
-}
 
 TEST_CASE("Opacity correction in float matches double to 1e-3 relative", "[gpu][stress][opacity]") {
   AF_REQUIRE_GPU();
