@@ -18,3 +18,4 @@ af_add_shaders(af_render render
   mesh.vert mesh.frag slice.vert slice.frag fullscreen.vert fluoro_blend.frag)
 target_include_directories(af_render PUBLIC ${PROJECT_SOURCE_DIR}/engine ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(af_render PUBLIC af_core af_vk af_geometry nlohmann_json::nlohmann_json)
+add_subdirectory(reference)
