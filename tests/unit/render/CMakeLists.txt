@@ -1,0 +1,9 @@
+add_executable(test_render_reference
+  test_reference_sampling.cpp
+  test_reference_dvr.cpp
+  test_reference_scalar.cpp
+  test_reference_iso.cpp
+  test_reference_render.cpp
+)
+target_link_libraries(test_render_reference PRIVATE af_test_main af_render_reference af_warnings)
+af_add_catch_test(render test_render_reference)
