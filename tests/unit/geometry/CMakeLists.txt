@@ -4,6 +4,7 @@ add_executable(test_geometry
   test_carm_pose.cpp
   test_calibration.cpp
   test_calibration_json.cpp
+  test_camera.cpp
 )
 target_link_libraries(test_geometry PRIVATE af_test_main af_geometry)
 target_compile_definitions(test_geometry PRIVATE
