@@ -69,14 +69,15 @@ std::array<double, 3> MarchContext::shadeSample(const std::array<double, 3>& rgb
 std::array<double, 4> marchDvr(const MarchContext& ctx, const RaySpan& ray, int64_t& samples) {
   const VolumeRenderSettings& s = ctx.settings;
   const double h = ray.stepMm;
-  // The optical depth so far; T = exp(-depth) and the output alpha = 1 - T without cancellation.
+  // The optical depth so far gives the output alpha = 1 - exp(-depth) without cancellation;
+  // T = prod (1 - alpha_k) weighs the samples (1 - alpha_k is exp(-tau_k h) to an ulp).
   double depth = 0.0, transmittance = 1.0;
   std::array<double, 3> color{0.0, 0.0, 0.0};
   auto add = [&](const std::array<double, 3>& rgb, double sampleDepth) {
     const double alpha = opacityOf(sampleDepth);
     for (size_t c = 0; c < 3; ++c) color[c] += transmittance * alpha * rgb[c];
     depth += sampleDepth;
-    transmittance = std::exp(-depth);
+    transmittance *= 1.0 - alpha;
   };
   double front = 0.0;
   bool haveFront = false;

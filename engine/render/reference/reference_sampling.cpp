@@ -9,20 +9,6 @@ namespace af::render::reference {
 
 namespace {
 
-// Per axis: the lower tap (clamped) and the weight of the upper one. Clamping the coordinate to
-// [0, n-1] first is clamp-to-edge on indices: beyond the outer centres both taps are the edge.
-struct AxisTaps {
-  int64_t i0, i1;
-  double f;
-};
-
-AxisTaps linearAxis(double p, int64_t n) {
-  const double c = std::clamp(p, 0.0, double(n - 1));
-  const double fl = std::floor(c);
-  const int64_t i0 = int64_t(fl);
-  return {i0, std::min<int64_t>(i0 + 1, n - 1), c - fl};
-}
-
 // Uniform cubic B-spline on one axis: taps floor(p) - 1 .. floor(p) + 2, each clamped to
 // [0, n-1]; weights of the basis at the fraction f (they sum to 1, so constants reproduce).
 struct CubicAxis {
@@ -49,20 +35,6 @@ int64_t nearestIndex(double p, int64_t n) {
   return int64_t(c);
 }
 
-TrilinearTaps trilinearTaps(const Dims3& d, const Vec3& voxel) {
-  const AxisTaps x = linearAxis(voxel.x, d.x), y = linearAxis(voxel.y, d.y), z = linearAxis(voxel.z, d.z);
-  const int64_t sy = d.x, sz = d.x * d.y;
-  TrilinearTaps t;
-  const int64_t xs[2] = {x.i0, x.i1}, ys[2] = {y.i0 * sy, y.i1 * sy}, zs[2] = {z.i0 * sz, z.i1 * sz};
-  const double wx[2] = {1.0 - x.f, x.f}, wy[2] = {1.0 - y.f, y.f}, wz[2] = {1.0 - z.f, z.f};
-  for (int c = 0; c < 8; ++c) {
-    const int a = c & 1, b = (c >> 1) & 1, e = c >> 2;
-    t.index[size_t(c)] = xs[a] + ys[b] + zs[e];
-    t.weight[size_t(c)] = wx[a] * wy[b] * wz[e];
-  }
-  return t;
-}
-
 ScalarGrid ScalarGrid::fromVolume(const Volume& volume) {
   ScalarGrid g;
   g.dims_ = volume.dims();
@@ -75,13 +47,6 @@ ScalarGrid ScalarGrid::fromVolume(const Volume& volume) {
 double ScalarGrid::nearest(const Vec3& p) const {
   const int64_t i = nearestIndex(p.x, dims_.x), j = nearestIndex(p.y, dims_.y), k = nearestIndex(p.z, dims_.z);
   return values_[size_t(i + dims_.x * (j + dims_.y * k))];
-}
-
-double ScalarGrid::linear(const Vec3& p) const {
-  const TrilinearTaps t = trilinearTaps(dims_, p);
-  double v = 0.0;
-  for (size_t c = 0; c < 8; ++c) v += t.weight[c] * values_[size_t(t.index[c])];
-  return v;
 }
 
 double ScalarGrid::cubic(const Vec3& p) const {

@@ -10,7 +10,9 @@
 // core/sampling.h sampleTrilinear to rounding (test_reference_sampling checks it).
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -26,7 +28,31 @@ struct TrilinearTaps {
   std::array<int64_t, 8> index;
   std::array<double, 8> weight;
 };
-TrilinearTaps trilinearTaps(const Dims3& dims, const Vec3& voxel);
+// Inline: it is the inner loop of every linear march.
+inline TrilinearTaps trilinearTaps(const Dims3& d, const Vec3& voxel) {
+  // Per axis the lower tap and the upper tap's weight; clamping the coordinate to [0, n-1] first
+  // is clamp-to-edge on indices (beyond the outer centres both taps are the edge voxel).
+  int64_t lo[3], hi[3];
+  double f[3];
+  for (int a = 0; a < 3; ++a) {
+    const int64_t n = d[a];
+    const double c = std::clamp(voxel[a], 0.0, double(n - 1));
+    const double fl = std::floor(c);
+    lo[a] = int64_t(fl);
+    hi[a] = std::min<int64_t>(lo[a] + 1, n - 1);
+    f[a] = c - fl;
+  }
+  const int64_t sy = d.x, sz = d.x * d.y;
+  const int64_t xs[2] = {lo[0], hi[0]}, ys[2] = {lo[1] * sy, hi[1] * sy}, zs[2] = {lo[2] * sz, hi[2] * sz};
+  const double wx[2] = {1.0 - f[0], f[0]}, wy[2] = {1.0 - f[1], f[1]}, wz[2] = {1.0 - f[2], f[2]};
+  TrilinearTaps t;
+  for (int c = 0; c < 8; ++c) {
+    const int a = c & 1, b = (c >> 1) & 1, e = c >> 2;
+    t.index[size_t(c)] = xs[a] + ys[b] + zs[e];
+    t.weight[size_t(c)] = wx[a] * wy[b] * wz[e];
+  }
+  return t;
+}
 
 class ScalarGrid {
  public:
@@ -35,7 +61,12 @@ class ScalarGrid {
   double at(int64_t linearIndex) const { return values_[size_t(linearIndex)]; }
 
   double nearest(const Vec3& voxel) const;
-  double linear(const Vec3& voxel) const;
+  double linear(const Vec3& voxel) const {
+    const TrilinearTaps t = trilinearTaps(dims_, voxel);
+    double v = 0.0;
+    for (size_t c = 0; c < 8; ++c) v += t.weight[c] * values_[size_t(t.index[c])];
+    return v;
+  }
   double cubic(const Vec3& voxel) const;
   double sample(const Vec3& voxel, Interpolation interpolation) const {
     switch (interpolation) {
