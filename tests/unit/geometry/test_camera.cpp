@@ -184,6 +184,14 @@ TEST_CASE("orbit camera: azimuth 0 looks along +y, 90 along -x, and the default 
   CHECK(vecDiff(side->forward(), {-1.0, 0.0, 0.0}) < 1e-15);
   CHECK(vecDiff(side->viewPoint(), p.centerMm + distance * Vec3(1, 0, 0)) < 1e-9);
 
+  // Elevation tilts the view towards +z (camera.h): forward = Rz(az) Rx(el) y, the eye opposite.
+  p.azimuthDeg = 0.0;
+  p.elevationDeg = 30.0;
+  const auto tilted = created(makeOrbitCamera(p));
+  CHECK(vecDiff(tilted->forward(), {0.0, std::cos(kPi / 6.0), std::sin(kPi / 6.0)}) < 1e-15);
+  CHECK(vecDiff(tilted->viewPoint(), p.centerMm - distance * tilted->forward()) < 1e-9);
+  p.elevationDeg = 0.0;
+
   p.orthographic = true;
   const auto ortho = created(makeOrbitCamera(p));
   CHECK(ortho->orthographic());
