@@ -98,6 +98,27 @@ TEST_CASE("reference image pixels are the camera's rays: an orthographic MIP of 
   CHECK(stats.samples == 63 * 49);
 }
 
+TEST_CASE("camera rays keep the lattice at the eye and use the near distance as a clip", "[render][reference]") {
+  // 20 unit voxels along x (faces -0.5 and 19.5); the eye inside at x = 4.3 looking along +x.
+  const Volume v = makeVolume({20, 10, 10}, unitGrid(), [](auto, auto, auto) { return 0.0; });
+  geometry::PinholeParams p;
+  p.eyeMm = {4.3, 4.0, 5.0};
+  p.direction = {1.0, 0.0, 0.0};
+  p.width = 5;
+  p.height = 5;
+  p.nearMm = 5.2;
+  auto cam = geometry::PinholeCamera::create(p);
+  REQUIRE(cam.ok());
+  VolumeRenderSettings s = settingsFor(CompositeMode::XraySum, 0.5);
+  s.attenuation = {0.0, 0.01};  // mu = 0.01 per mm everywhere
+  s.windowHigh = 10.0;
+  auto img = referenceVolumeRender(v, cam.value(), s, 5, 5);
+  REQUIRE(img.ok());
+  // The central ray is inside for t in [5.2, 15.2]: k h with k = 11..30, 20 samples. A lattice
+  // anchored at the advanced origin (t = 5.2 + 0.5 m) would hold 21.
+  CHECK(img->at(2, 2, 3) == Approx(0.01 * 20 * 0.5).epsilon(1e-6));  // float image
+}
+
 TEST_CASE("the reference refuses settings it cannot define, with the reason", "[render][reference]") {
   const Volume v = blobs();
   VolumeRenderSettings s = settingsFor(CompositeMode::Dvr, 0.5);
