@@ -25,3 +25,4 @@ af_add_shaders(af_render volume
 target_include_directories(af_render PUBLIC ${PROJECT_SOURCE_DIR}/engine ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(af_render PUBLIC af_core af_vk af_geometry af_segmentation nlohmann_json::nlohmann_json)
 af_embed_tf_presets(af_render)
+add_subdirectory(reference)
