@@ -36,7 +36,7 @@ struct VolumeRenderUniforms {
   vec4 background;       // rgb; w: early-termination transmittance
   vec4 xray;             // x: mu per value, y: mu offset, z: pre-integration segment length (mm), w: iso value
   vec4 surface;          // rgb: iso-surface colour; w: bisection steps
-  vec4 gradientTf;       // x: |gradient| per mm at the last column of the 2-D table (first is 0)
+  vec4 gradientTf;       // x: 1 / |gradient| per mm of the factor table's last entry (first: 0)
   vec4 clipPlanes[6];    // world n . x <= w
   ivec4 counts;          // x: clip planes, y: target width, z: target height, w: unused
   ivec4 bricks;          // xyz: bricks per axis; w: unused

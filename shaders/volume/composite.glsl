@@ -12,24 +12,36 @@ const int kModeXraySum = 4;
 const int kModeCvp = 5;
 const int kModeIso = 6;
 
+// T is kept twice: as the running product of (1 - alpha), which weighs each sample's colour,
+// and as the summed optical depth, from which the ray's final opacity 1 - exp(-depth) is taken.
+// A product of factors just below 1 loses the small opacity 1 - T to float rounding (256 samples
+// of alpha 3e-6 leave it with 2 % error); the sum does not, so a faint ray composes to the same
+// opacity at any step.
 struct OverAccumulator {
   vec3 color;           // premultiplied, front to back
   float transmittance;  // T, product of (1 - alpha) so far
+  float depth;          // sum of the samples' optical depths, -log T
 };
 
-OverAccumulator overBegin() { return OverAccumulator(vec3(0.0), 1.0); }
+OverAccumulator overBegin() { return OverAccumulator(vec3(0.0), 1.0, 0.0); }
 
-// Adds a sample of (non-premultiplied) colour rgb and opacity alpha behind what is there.
-void overAdd(inout OverAccumulator acc, vec3 rgb, float alpha) {
+// Adds a sample of (non-premultiplied) colour rgb, opacity alpha and optical depth
+// -log(1 - alpha) behind what is there.
+void overAdd(inout OverAccumulator acc, vec3 rgb, float alpha, float opticalDepth) {
   acc.color += acc.transmittance * alpha * rgb;
   acc.transmittance *= 1.0 - alpha;
+  acc.depth += opticalDepth;
 }
 
 // Adds a premultiplied segment (pre-integrated classification).
 void overAddPremultiplied(inout OverAccumulator acc, vec4 segment) {
   acc.color += acc.transmittance * segment.rgb;
   acc.transmittance *= 1.0 - segment.a;
+  acc.depth += segment.a >= 1.0 ? 3.4e38 : minusLogOneMinus(segment.a);
 }
+
+// The ray's opacity, accurate for faint rays too.
+float overOpacity(OverAccumulator acc) { return oneMinusExpNeg(acc.depth); }
 
 // Closest-vessel projection: the first sample at or above the threshold that is not below its
 // successor. State: best (largest so far, the fallback), candidate (the pending sample above the

@@ -86,7 +86,7 @@ void main() {
     CvpState cvp = cvpBegin();
     float scalar = kMode == kModeMip ? -3.4e38 : (kMode == kModeMinIp ? 3.4e38 : 0.0);
     float previous = -3.4e38, front = 0.0;
-    bool haveFront = false, hit = false;
+    bool haveFront = false, frontInvisible = false, hit = false;
     vec3 hitRgb = vec3(0.0);
     // Positions relative to the first sample, so float error does not grow with the distance
     // of the ray's origin (an orthographic camera starts far behind the volume).
@@ -94,28 +94,37 @@ void main() {
     const vec3 voxelFirst = voxelOrigin + tFirst * voxelDir;
     int k = kFirst;
     while (k <= kLast) {
-      const float t = float(k) * h;
-      const vec3 voxel = voxelFirst + (t - tFirst) * voxelDir;
+      // From the index relative to the first sample: float(k) * h - tFirst would round at the
+      // distance of the ray's origin (1e4 mm back for an orthographic camera).
+      const float dt = float(k - kFirst) * h;
+      const float t = tFirst + dt;
+      const vec3 voxel = voxelFirst + dt * voxelDir;
+      bool sampleInvisible = false;  // this sample lies in a brick the classification hides
       if (kSkipping == 1) {
         const ivec3 b = brickOf(voxel, u.bricks.xyz);
         const Brick br = bricks[brickIndex(b, u.bricks.xyz)];
         if (brickIsSkippable(br, kMode == kModeCvp ? cvp.best : scalar, cvp.candidate > -3.0e38)) {
           // First lattice sample at or beyond the brick's exit; at least one step of progress.
-          const float tExit = tFirst + brickExit(voxelFirst, voxelDir, b);
-          const int kNext = min(max(int(ceil(tExit / h)), k + 1), kLast + 1);
-          if (kMode == kModeXrayAverage || kMode == kModeXraySum) {
-            const float n = float(kNext - k);
-            scalar += kMode == kModeXrayAverage ? n * br.minValue : n * max(0.0, u.xray.x * br.minValue + u.xray.y) * h;
-          }
+          const float exitFromFirst = brickExit(voxelFirst, voxelDir, b);
+          const int kNext = min(max(kFirst + int(ceil(exitFromFirst / h)), k + 1), kLast + 1);
           if (kClassification == kClassPreintegrated && kMode == kModeDvr) {
-            // Keep the brick's last sample: it is the front of the segment into the next brick.
-            if (kNext - 1 > k) {
+            // A segment may be dropped only when both its ends lie in hidden bricks: the ray
+            // runs through adjacent bricks whose ranges (margins included) overlap, so the
+            // values between the ends stay in their union, where the function is zero. The
+            // segment into this brick from a visible one is composited; the brick's last
+            // sample is kept as the front of the segment into the next brick.
+            sampleInvisible = true;
+            if ((!haveFront || frontInvisible) && kNext - 1 > k) {
               skipped += uint(kNext - 1 - k);
               k = kNext - 1;
               haveFront = false;
               continue;
             }
           } else {
+            if (kMode == kModeXrayAverage || kMode == kModeXraySum) {
+              const float n = float(kNext - k);
+              scalar += kMode == kModeXrayAverage ? n * br.minValue : n * max(0.0, u.xray.x * br.minValue + u.xray.y) * h;
+            }
             skipped += uint(kNext - k);
             k = kNext;
             previous = -3.4e38;  // the sample before the next one was not taken
@@ -129,7 +138,7 @@ void main() {
                            ? texelFetch(classifiedTex, clamp(ivec3(floor(voxel + 0.5)), ivec3(0), ivec3(dims) - 1), 0)
                            : textureLod(classifiedTex, (voxel + 0.5) * invDims, 0.0);
         const float alpha = oneMinusExpNeg(c.a * h);
-        if (alpha > 0.0) overAdd(acc, shadeSample(c.rgb / c.a, voxel, invDims, dir, t, kShading == 1), alpha);
+        if (alpha > 0.0) overAdd(acc, shadeSample(c.rgb / c.a, voxel, invDims, dir, t, kShading == 1), alpha, c.a * h);
       } else {
         const float value = fieldAt(voxel, invDims);
         if (kMode == kModeDvr && kClassification == kClassPost) {
@@ -137,7 +146,7 @@ void main() {
           if (kGradientOpacity == 1 && e.a > 0.0)
             e.a *= tableLookup(auxTable, length(worldGradient(voxel, invDims)) * u.gradientTf.x).r;
           const float alpha = oneMinusExpNeg(e.a * h);
-          if (alpha > 0.0) overAdd(acc, shadeSample(e.rgb, voxel, invDims, dir, t, kShading == 1), alpha);
+          if (alpha > 0.0) overAdd(acc, shadeSample(e.rgb, voxel, invDims, dir, t, kShading == 1), alpha, e.a * h);
         } else if (kMode == kModeDvr) {  // pre-integrated: segment from the previous sample to this one
           const float back = tfCoord(value);
           if (haveFront) {
@@ -149,6 +158,7 @@ void main() {
           }
           front = back;
           haveFront = true;
+          frontInvisible = sampleInvisible;
         } else if (kMode == kModeMip) {
           scalar = max(scalar, value);
         } else if (kMode == kModeMinIp) {
@@ -161,21 +171,21 @@ void main() {
           cvpAdd(cvp, value, u.window.w);
           if (cvp.found) break;
         } else if (kMode == kModeIso && value >= u.xray.w) {
-          float tHit = t;
+          float hitFromFirst = dt;
           if (k > kFirst) {
             // Bisection of [t_k-1, t_k], then the secant through the bracket's ends. After a
             // skipped brick the previous sample was not taken: evaluate it.
-            float lo = t - h, hi = t, vHi = value;
-            float vLo = previous > -3.0e38 ? previous : fieldAt(voxelFirst + (lo - tFirst) * voxelDir, invDims);
+            float lo = dt - h, hi = dt, vHi = value;  // relative to the first sample
+            float vLo = previous > -3.0e38 ? previous : fieldAt(voxelFirst + lo * voxelDir, invDims);
             for (int i = 0; i < int(u.surface.w); ++i) {
               const float mid = 0.5 * (lo + hi);
-              const float vm = fieldAt(voxelFirst + (mid - tFirst) * voxelDir, invDims);
+              const float vm = fieldAt(voxelFirst + mid * voxelDir, invDims);
               if (vm >= u.xray.w) { hi = mid; vHi = vm; } else { lo = mid; vLo = vm; }
             }
-            tHit = vHi > vLo ? lo + (hi - lo) * clamp((u.xray.w - vLo) / (vHi - vLo), 0.0, 1.0) : hi;
+            hitFromFirst = vHi > vLo ? lo + (hi - lo) * clamp((u.xray.w - vLo) / (vHi - vLo), 0.0, 1.0) : hi;
           }
-          const vec3 hitVoxel = voxelFirst + (tHit - tFirst) * voxelDir;
-          hitRgb = shadeSample(u.surface.rgb, hitVoxel, invDims, dir, tHit, true);
+          const vec3 hitVoxel = voxelFirst + hitFromFirst * voxelDir;
+          hitRgb = shadeSample(u.surface.rgb, hitVoxel, invDims, dir, tFirst + hitFromFirst, true);
           hit = true;
           break;
         }
@@ -187,7 +197,8 @@ void main() {
 
     vec4 outColor;
     if (kMode == kModeDvr) {
-      outColor = vec4(acc.color + acc.transmittance * u.background.rgb, 1.0 - acc.transmittance);
+      const float opacity = overOpacity(acc);
+      outColor = vec4(acc.color + (1.0 - opacity) * u.background.rgb, opacity);
     } else if (kMode == kModeIso) {
       outColor = hit ? vec4(hitRgb, 1.0) : vec4(u.background.rgb, 0.0);
     } else if (kFirst > kLast) {

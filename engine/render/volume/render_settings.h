@@ -28,21 +28,27 @@
 //                 post            tau, rgb of the transfer function at v_k (and |gradient| for a
 //                                 2-D function);
 //                 pre             the transfer function applied to the voxels first, as
-//                                 (tau rgb, tau), and that field interpolated: tau_k, rgb_k =
-//                                 (tau rgb)_k / tau_k;
-//                 preintegrated   segment k runs from t_k to t_k+1 with the value linear from v_k
-//                                 to v_k+1; its colour and opacity are the exact emission-absorption
-//                                 integral over the segment (render/preintegration.h). The last
-//                                 sample opens no segment.
+//                                 (tau rgb, tau), and that field interpolated (nearest or
+//                                 linear): tau_k, rgb_k = (tau rgb)_k / tau_k; shading uses the
+//                                 gradient of the scalar field. The GPU stores the classified
+//                                 voxels as 16-bit floats (3 significant digits);
+//                 preintegrated   the segment from t_k-1 (front) to t_k (back), the value linear
+//                                 from v_k-1 to v_k, contributes the emission-absorption integral
+//                                 over it, shaded with the gradient and depth at t_k. The reference
+//                                 integrates exactly; the GPU looks it up in a 256 x 256 table
+//                                 (render/preintegration.h) built on the GPU from the 4096-entry
+//                                 table whenever the function or the step changes.
 //   Mip, MinIp  the largest / smallest v_k.
 //   XrayAverage the mean of v_k.
 //   XraySum     the optical depth sum_k max(0, muPerValue v_k + muOffset) h.
 //   Cvp         closest-vessel projection: v_k of the first k with v_k >= cvpThreshold and
-//               v_k >= v_k+1 (the first local maximum above the threshold); the largest v_k when
-//               there is none.
+//               v_k >= v_k+1 (the first local maximum above the threshold; the last sample
+//               counts as one); the largest v_k when there is none.
 //   Iso         the first k with v_k >= isoValue; when k is not the first sample, the crossing is
-//               refined by bisection of [t_k-1, t_k] on the interpolated field; the hit is shaded
-//               (Blinn-Phong, headlight) in surfaceRgb. Rays without a hit show the background.
+//               refined by bisectionSteps bisections of [t_k-1, t_k] on the interpolated field,
+//               then the secant through the bracket's ends (the reference also converges fully);
+//               the hit is shaded (Blinn-Phong, headlight) in surfaceRgb with alpha 1. Rays without
+//               a hit show the background with alpha 0.
 // Scalar modes (all but Dvr and Iso) output the value in alpha and a grey
 // g = clamp((value - windowLow) / (windowHigh - windowLow), 0, 1) in rgb (XraySum inverted:
 // bright = little attenuation, as on a fluoroscopy monitor); rays that miss give g = 0 and

@@ -1,0 +1,81 @@
+#include "gpu/volume/volume_test_data.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace af::test {
+
+Volume makeVesselVolume(int n) {
+  const Mat4 worldFromVoxel = rigidFromRotationVector({0.15, -0.2, 0.35}, {-10.0, 4.0, 12.0}) *
+                              Volume::axisAlignedWorldFromVoxel({0.8, 0.9, 1.1}, {-0.4 * n, -0.45 * n, -0.55 * n});
+  Volume v = Volume::create({n, n, n}, VoxelType::Int16, worldFromVoxel, 0.5, -100.0).value();
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double x = double(i) / n, y = double(j) / n, z = double(k) / n;
+        // A tube along z, a curved tube, and a blob ("aneurysm").
+        const double d1 = std::hypot(x - 0.5, y - 0.45) / 0.06;
+        const double d2 = std::hypot(x - 0.3 - 0.2 * z * z, z - 0.6) / 0.04;
+        const double d3 = std::hypot(x - 0.7, y - 0.7, z - 0.35) / 0.09;
+        double f = 0.0;
+        for (double d : {d1, d2, d3}) f = std::max(f, 1.0 / (1.0 + std::exp(6.0 * (d - 1.0))));
+        const double noise = 0.01 * std::sin(12.9898 * i + 78.233 * j + 37.719 * k);
+        // Physical 0 .. 400 (stored = (physical + 100) / 0.5).
+        v.setStored(v.index(i, j, k), (400.0 * std::clamp(f + noise, 0.0, 1.0) + 100.0) / 0.5);
+      }
+  return v;
+}
+
+Volume makeLinearVolume(const Vec3& g, double offset, int n) {
+  const Mat4 worldFromVoxel = rigidFromRotationVector({0.3, 0.1, -0.25}, {2.0, -3.0, 1.0}) *
+                              Volume::axisAlignedWorldFromVoxel({1.0, 0.7, 1.3}, {-0.5 * n, -0.35 * n, -0.65 * n});
+  Volume v = Volume::create({n, n, n}, VoxelType::Float32, worldFromVoxel).value();
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const Vec3 w = transformPoint(worldFromVoxel, Vec3(i, j, k));
+        v.data<float>()[v.index(i, j, k)] = float(glm::dot(g, w) + offset);
+      }
+  return v;
+}
+
+std::unique_ptr<geometry::Camera> orbitCamera(const Volume& volume, double azimuthDeg, double elevationDeg, int width,
+                                              int height, bool orthographic) {
+  Vec3 lo, hi;
+  volume.worldBounds(lo, hi);
+  geometry::OrbitParams p;
+  p.centerMm = 0.5 * (lo + hi);
+  p.fitRadiusMm = 0.5 * glm::length(hi - lo);
+  p.azimuthDeg = azimuthDeg;
+  p.elevationDeg = elevationDeg;
+  p.width = width;
+  p.height = height;
+  p.orthographic = orthographic;
+  return geometry::makeOrbitCamera(p).value();
+}
+
+render::VolumeRenderSettings vesselDvrSettings() {
+  render::VolumeRenderSettings s;
+  s.transferFunction = render::TransferFunction::create({{0.0, {0.0, 0.0, 0.0}, 0.0},
+                                                         {120.0, {0.6, 0.1, 0.1}, 0.0},
+                                                         {200.0, {0.9, 0.3, 0.2}, 0.4},
+                                                         {400.0, {1.0, 0.9, 0.8}, 1.5}})
+                           .value();
+  s.stepMm = 0.4;
+  s.windowLow = 0.0;
+  s.windowHigh = 400.0;
+  s.isoValue = 200.0;
+  s.cvpThreshold = 150.0;
+  s.attenuation = {0.001, 0.0};
+  return s;
+}
+
+double maxAbsDifference(const Image& a, const Image& b, int channels) {
+  double e = 0.0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x)
+      for (int c = 0; c < channels; ++c) e = std::max(e, std::abs(double(a.at(x, y, c)) - double(b.at(x, y, c))));
+  return e;
+}
+
+}  // namespace af::test
