@@ -9,7 +9,7 @@
 // Voxels per brick edge of the empty-space grid, and the margin of voxels beyond each brick
 // whose values its min/max includes: a cubic B-spline sample anywhere in the brick reads up to
 // two voxels past it (trilinear one), so the brick's range bounds every sample taken inside it.
-#define AF_BRICK_SIZE 8
+#define AF_BRICK_SIZE 4
 #define AF_BRICK_MARGIN 2
 // Entries of the 1-D transfer-function table (value -> rgb, tau), fine enough that its linear
 // interpolation is within 1e-4 of the exact piecewise-linear function for the presets.

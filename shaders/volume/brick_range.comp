@@ -33,5 +33,5 @@ void main() {
   bricks[i].minValue = min(a, c);
   bricks[i].maxValue = max(a, c);
   bricks[i].visible = 1.0;
-  bricks[i].pad = 0.0;
+  bricks[i].distance = 0.0;
 }

@@ -9,8 +9,8 @@
 struct Brick {
   float minValue;
   float maxValue;
-  float visible;  // 1: some value in [min, max] has extinction under the transfer function
-  float pad;
+  float visible;   // 1: the brick can contribute under the mode (brick_visibility.comp)
+  float distance;  // Chebyshev distance in bricks to the nearest visible brick (0: visible)
 };
 
 // Brick of a voxel coordinate; bricks tile [-1/2, n - 1/2) from voxel 0 on.
@@ -20,13 +20,14 @@ ivec3 brickOf(vec3 voxel, ivec3 brickCount) {
 
 int brickIndex(ivec3 b, ivec3 brickCount) { return b.x + brickCount.x * (b.y + brickCount.y * b.z); }
 
-// The ray parameter where o + t d (voxel coordinates) leaves brick b.
-float brickExit(vec3 o, vec3 d, ivec3 b) {
-  const vec3 lo = vec3(b * AF_BRICK_SIZE) - 0.5, hi = lo + float(AF_BRICK_SIZE);
-  float tExit = 3.4e38;
-  for (int a = 0; a < 3; ++a)
-    if (d[a] != 0.0) tExit = min(tExit, ((d[a] > 0.0 ? hi[a] : lo[a]) - o[a]) / d[a]);
-  return tExit;
+// The ray parameter where o + t d (voxel coordinates) leaves the cube of bricks within
+// Chebyshev radius r of brick b (r = 0: the brick itself).
+float brickExit(vec3 o, vec3 d, ivec3 b, int r) {
+  const vec3 lo = vec3((b - r) * AF_BRICK_SIZE) - 0.5, hi = vec3((b + r + 1) * AF_BRICK_SIZE) - 0.5;
+  const vec3 bound = mix(lo, hi, greaterThan(d, vec3(0.0)));
+  const vec3 safe = mix(d, vec3(1.0), equal(d, vec3(0.0)));
+  const vec3 ts = mix((bound - o) / safe, vec3(3.4e38), equal(d, vec3(0.0)));
+  return min(ts.x, min(ts.y, ts.z));
 }
 
 #endif

@@ -27,11 +27,8 @@ layout(binding = 2) uniform sampler2D auxTable;       // pre-integrated segments
 layout(binding = 3) uniform sampler3D classifiedTex;  // pre-classification: (tau rgb, tau)
 layout(binding = 4, std430) readonly buffer Bricks { Brick bricks[]; };
 layout(binding = 5, rgba32f) uniform writeonly image2D target;
-layout(binding = 6, std430) writeonly buffer Stats { uvec2 groupSamples[]; };  // (taken, skipped) per workgroup
+layout(binding = 6, std430) writeonly buffer Stats { uvec2 pixelSamples[]; };  // (taken, skipped) per pixel
 layout(binding = 7, std140) uniform Frame { VolumeRenderUniforms u; };
-
-shared uint groupTaken;
-shared uint groupSkipped;
 
 float physical(float texel) { return texel * u.valueMap.x + u.valueMap.y; }
 float tfCoord(float value) { return (value - u.valueMap.z) * u.valueMap.w; }
@@ -51,21 +48,15 @@ vec3 shadeSample(vec3 rgb, vec3 voxel, vec3 invDims, vec3 dir, float t, bool lit
 
 // Whether brick br can change the result given the state so far (exact: see empty_space.glsl).
 bool brickIsSkippable(Brick br, float current, bool cvpPending) {
-  if (kMode == kModeDvr) return br.visible < 0.5;
+  if (kMode == kModeDvr || kMode == kModeIso) return br.visible < 0.5;
   if (kMode == kModeMip) return br.maxValue <= current;
   if (kMode == kModeMinIp) return br.minValue >= current;
-  if (kMode == kModeIso) return br.maxValue < u.xray.w;
   if (kMode == kModeCvp) return br.maxValue < u.window.w && br.maxValue <= current && !cvpPending;
-  if (kMode == kModeXraySum) return br.minValue == br.maxValue || max(u.xray.x * br.minValue, u.xray.x * br.maxValue) + u.xray.y <= 0.0;
+  if (kMode == kModeXraySum) return br.visible < 0.5 || br.minValue == br.maxValue;
   return br.minValue == br.maxValue;  // XrayAverage: a constant brick adds its value per sample
 }
 
 void main() {
-  if (gl_LocalInvocationIndex == 0) {
-    groupTaken = 0u;
-    groupSkipped = 0u;
-  }
-  barrier();
   const ivec2 pix = ivec2(gl_GlobalInvocationID.xy);
   uint taken = 0u, skipped = 0u;
   if (pix.x < u.counts.y && pix.y < u.counts.z) {
@@ -93,36 +84,45 @@ void main() {
     const float tFirst = float(kFirst) * h;
     const vec3 voxelFirst = voxelOrigin + tFirst * voxelDir;
     int k = kFirst;
+    int hitK = -1;  // iso: the first sample at or above the iso value
+    int brickLast = kFirst - 1;  // last sample of the visible brick the ray is in (none yet)
+    bool sampleInvisible = false;  // the current sample lies in a brick the mode hides
+    // One loop, one jump or one sample per pass: in a vector of lanes (llvmpipe's 8, a GPU's
+    // subgroup) every lane makes progress every pass, where a loop nested per brick would make
+    // lanes that jump wait for lanes that sample. The grid is read once per brick entered.
     while (k <= kLast) {
-      // From the index relative to the first sample: float(k) * h - tFirst would round at the
-      // distance of the ray's origin (1e4 mm back for an orthographic camera).
-      const float dt = float(k - kFirst) * h;
-      const float t = tFirst + dt;
-      const vec3 voxel = voxelFirst + dt * voxelDir;
-      bool sampleInvisible = false;  // this sample lies in a brick the classification hides
-      if (kSkipping == 1) {
-        const ivec3 b = brickOf(voxel, u.bricks.xyz);
+      if (kSkipping == 1 && k > brickLast) {
+        const vec3 voxelK = voxelFirst + (float(k - kFirst) * h) * voxelDir;
+        const ivec3 b = brickOf(voxelK, u.bricks.xyz);
         const Brick br = bricks[brickIndex(b, u.bricks.xyz)];
+        const float exitFromFirst = brickExit(voxelFirst, voxelDir, b, 0);
+        // The last lattice sample before the brick's exit (at least k: float rounding may put
+        // sample k itself on the far side of the boundary).
+        brickLast = clamp(kFirst + int(ceil(exitFromFirst / h)) - 1, k, kLast);
+        sampleInvisible = false;
         if (brickIsSkippable(br, kMode == kModeCvp ? cvp.best : scalar, cvp.candidate > -3.0e38)) {
-          // First lattice sample at or beyond the brick's exit; at least one step of progress.
-          const float exitFromFirst = brickExit(voxelFirst, voxelDir, b);
-          const int kNext = min(max(kFirst + int(ceil(exitFromFirst / h)), k + 1), kLast + 1);
+          // A hidden brick with a distance d > 1 sits in a cube of hidden bricks of radius
+          // d - 1: jump to where the ray leaves the cube (state-independent criteria only).
+          const bool hidden = br.visible < 0.5 && (kMode == kModeDvr || kMode == kModeIso || kMode == kModeXraySum);
+          const int radius = hidden ? max(int(br.distance) - 1, 0) : 0;
+          const float jumpFromFirst = radius > 0 ? brickExit(voxelFirst, voxelDir, b, radius) : exitFromFirst;
+          const int kNext = clamp(kFirst + int(ceil(jumpFromFirst / h)), k + 1, kLast + 1);
           if (kClassification == kClassPreintegrated && kMode == kModeDvr) {
             // A segment may be dropped only when both its ends lie in hidden bricks: the ray
             // runs through adjacent bricks whose ranges (margins included) overlap, so the
             // values between the ends stay in their union, where the function is zero. The
-            // segment into this brick from a visible one is composited; the brick's last
-            // sample is kept as the front of the segment into the next brick.
+            // segment into a hidden brick from a visible one is composited; the last sample
+            // before the jump's end is kept as the front of the segment that follows.
             sampleInvisible = true;
             if ((!haveFront || frontInvisible) && kNext - 1 > k) {
               skipped += uint(kNext - 1 - k);
               k = kNext - 1;
               haveFront = false;
-              continue;
             }
+            brickLast = k;  // this one sample, then look at the grid again
           } else {
-            if (kMode == kModeXrayAverage || kMode == kModeXraySum) {
-              const float n = float(kNext - k);
+            if (kMode == kModeXrayAverage || (kMode == kModeXraySum && br.visible > 0.5)) {
+              const float n = float(kNext - k);  // a constant brick: n samples of its value
               scalar += kMode == kModeXrayAverage ? n * br.minValue : n * max(0.0, u.xray.x * br.minValue + u.xray.y) * h;
             }
             skipped += uint(kNext - k);
@@ -132,7 +132,11 @@ void main() {
           }
         }
       }
+      const float dt = float(k - kFirst) * h;  // from the first sample: see above
+      const float t = tFirst + dt;
+      const vec3 voxel = voxelFirst + dt * voxelDir;
       taken += 1u;
+      bool done = false;
       if (kMode == kModeDvr && kClassification == kClassPre) {
         const vec4 c = kInterpolation == kInterpNearest
                            ? texelFetch(classifiedTex, clamp(ivec3(floor(voxel + 0.5)), ivec3(0), ivec3(dims) - 1), 0)
@@ -147,7 +151,7 @@ void main() {
             e.a *= tableLookup(auxTable, length(worldGradient(voxel, invDims)) * u.gradientTf.x).r;
           const float alpha = oneMinusExpNeg(e.a * h);
           if (alpha > 0.0) overAdd(acc, shadeSample(e.rgb, voxel, invDims, dir, t, kShading == 1), alpha, e.a * h);
-        } else if (kMode == kModeDvr) {  // pre-integrated: segment from the previous sample to this one
+        } else if (kMode == kModeDvr) {  // pre-integrated: the segment from the previous sample to this one
           const float back = tfCoord(value);
           if (haveFront) {
             vec4 s = preintegratedSegment(auxTable, front, back, h, u.xray.z);
@@ -169,30 +173,36 @@ void main() {
           scalar += max(0.0, u.xray.x * value + u.xray.y) * h;
         } else if (kMode == kModeCvp) {
           cvpAdd(cvp, value, u.window.w);
-          if (cvp.found) break;
+          done = cvp.found;
         } else if (kMode == kModeIso && value >= u.xray.w) {
-          float hitFromFirst = dt;
-          if (k > kFirst) {
-            // Bisection of [t_k-1, t_k], then the secant through the bracket's ends. After a
-            // skipped brick the previous sample was not taken: evaluate it.
-            float lo = dt - h, hi = dt, vHi = value;  // relative to the first sample
-            float vLo = previous > -3.0e38 ? previous : fieldAt(voxelFirst + lo * voxelDir, invDims);
-            for (int i = 0; i < int(u.surface.w); ++i) {
-              const float mid = 0.5 * (lo + hi);
-              const float vm = fieldAt(voxelFirst + mid * voxelDir, invDims);
-              if (vm >= u.xray.w) { hi = mid; vHi = vm; } else { lo = mid; vLo = vm; }
-            }
-            hitFromFirst = vHi > vLo ? lo + (hi - lo) * clamp((u.xray.w - vLo) / (vHi - vLo), 0.0, 1.0) : hi;
-          }
-          const vec3 hitVoxel = voxelFirst + hitFromFirst * voxelDir;
-          hitRgb = shadeSample(u.surface.rgb, hitVoxel, invDims, dir, tFirst + hitFromFirst, true);
-          hit = true;
-          break;
+          hitK = k;
+          done = true;
         }
-        previous = value;
+        if (!done) previous = value;
       }
-      if (kMode == kModeDvr && acc.transmittance < u.background.w) break;
+      if (kMode == kModeDvr && acc.transmittance < u.background.w) done = true;
+      if (done) break;
       ++k;
+    }
+
+    if (kMode == kModeIso && hitK >= 0) {
+      // The crossing: bisection of [t_k-1, t_k], then the secant through the bracket's ends.
+      // After a skipped brick the previous sample was not taken: evaluate it.
+      const float dt = float(hitK - kFirst) * h;
+      float hitFromFirst = dt;
+      if (hitK > kFirst) {
+        float lo = dt - h, hi = dt, vHi = fieldAt(voxelFirst + dt * voxelDir, invDims);
+        float vLo = previous > -3.0e38 ? previous : fieldAt(voxelFirst + lo * voxelDir, invDims);
+        for (int i = 0; i < int(u.surface.w); ++i) {
+          const float mid = 0.5 * (lo + hi);
+          const float vm = fieldAt(voxelFirst + mid * voxelDir, invDims);
+          if (vm >= u.xray.w) { hi = mid; vHi = vm; } else { lo = mid; vLo = vm; }
+        }
+        hitFromFirst = vHi > vLo ? lo + (hi - lo) * clamp((u.xray.w - vLo) / (vHi - vLo), 0.0, 1.0) : hi;
+      }
+      const vec3 hitVoxel = voxelFirst + hitFromFirst * voxelDir;
+      hitRgb = shadeSample(u.surface.rgb, hitVoxel, invDims, dir, tFirst + hitFromFirst, true);
+      hit = true;
     }
 
     vec4 outColor;
@@ -211,10 +221,8 @@ void main() {
       outColor = vec4(vec3(grey), value);
     }
     imageStore(target, pix, outColor);
+    // Per pixel, summed on the CPU: a per-workgroup sum would need barrier(), which makes
+    // llvmpipe run the whole kernel as coroutines.
+    pixelSamples[pix.y * u.counts.y + pix.x] = uvec2(taken, skipped);
   }
-  atomicAdd(groupTaken, taken);
-  atomicAdd(groupSkipped, skipped);
-  barrier();
-  if (gl_LocalInvocationIndex == 0)
-    groupSamples[gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x] = uvec2(groupTaken, groupSkipped);
 }

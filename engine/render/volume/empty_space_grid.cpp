@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
 
 #include "vk/commands.h"
 #include "vk/context.h"
 #include "vk/vk_check.h"
 #include "volume/brick_range.comp.h"
+#include "volume/brick_distance.comp.h"
 #include "volume/brick_visibility.comp.h"
 
 namespace af::render {
@@ -21,7 +23,17 @@ struct RangePush {
 };
 struct VisibilityPush {
   float tfMap[4];
+  float criterion[4];
 };
+struct DistancePush {
+  int32_t brickCount[4];
+};
+
+void computeBarrier(VkCommandBuffer cmd) {
+  vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
+                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_HOST_READ_BIT);
+}
 constexpr VkBufferUsageFlags kBrickUsage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
 }  // namespace
 
@@ -55,6 +67,24 @@ std::vector<BrickRecord> referenceBrickRanges(const Volume& volume) {
   return out;
 }
 
+std::vector<float> referenceBrickDistances(const std::vector<BrickRecord>& bricks, const Dims3& n) {
+  const float cap = float(kDistancePasses + 1);
+  std::vector<float> d(bricks.size());
+  for (int64_t z = 0; z < n.z; ++z)
+    for (int64_t y = 0; y < n.y; ++y)
+      for (int64_t x = 0; x < n.x; ++x) {
+        float best = cap;
+        const int r = kDistancePasses;
+        for (int64_t qz = std::max<int64_t>(z - r, 0); qz <= std::min<int64_t>(z + r, n.z - 1); ++qz)
+          for (int64_t qy = std::max<int64_t>(y - r, 0); qy <= std::min<int64_t>(y + r, n.y - 1); ++qy)
+            for (int64_t qx = std::max<int64_t>(x - r, 0); qx <= std::min<int64_t>(x + r, n.x - 1); ++qx)
+              if (bricks[size_t(qx + n.x * (qy + n.y * qz))].visible > 0.5f)
+                best = std::min(best, float(std::max({std::abs(qx - x), std::abs(qy - y), std::abs(qz - z)})));
+        d[size_t(x + n.x * (y + n.y * z))] = best;
+      }
+  return d;
+}
+
 Result<EmptySpaceGrid> EmptySpaceGrid::create(const vk::Context& ctx) {
   EmptySpaceGrid g;
   g.ctx_ = &ctx;
@@ -73,6 +103,13 @@ Result<EmptySpaceGrid> EmptySpaceGrid::create(const vk::Context& ctx) {
     vis.bindings = {vk::BindingType::StorageBuffer, vk::BindingType::StorageBuffer};
     vis.pushConstantBytes = sizeof(VisibilityPush);
     g.visibilityKernel_ = vk::Kernel(ctx, vis);
+    vk::KernelDesc dist;
+    dist.name = "brick_distance";
+    dist.spirv = k_brick_distance_comp_spv;
+    dist.spirvBytes = sizeof(k_brick_distance_comp_spv);
+    dist.bindings = {vk::BindingType::StorageBuffer, vk::BindingType::StorageBuffer};
+    dist.pushConstantBytes = sizeof(DistancePush);
+    g.distanceKernel_ = vk::Kernel(ctx, dist);
     g.nearest_ = vk::Sampler::clampToEdge(ctx, VK_FILTER_NEAREST);
   } catch (const vk::VulkanError& e) {
     return makeError(ErrorCode::DeviceLost, std::string("creating the empty-space grid kernels failed: ") + e.what());
@@ -84,16 +121,17 @@ void EmptySpaceGrid::recordBuild(VkCommandBuffer cmd, const vk::VolumeTexture& t
   count_ = brickCountFor(tex.dims);
   const VkDeviceSize bytes = VkDeviceSize(count_.count()) * sizeof(BrickRecord);
   // Host-visible so tests and the benchmark can read the grid; the GPU reads it as any SSBO.
-  if (bricks_.size() != bytes) bricks_ = vk::Buffer(*ctx_, bytes, kBrickUsage, vk::MemoryUse::Readback);
+  if (bricks_.size() != bytes) {
+    bricks_ = vk::Buffer(*ctx_, bytes, kBrickUsage, vk::MemoryUse::Readback);
+    scratch_ = vk::Buffer(*ctx_, bytes, kBrickUsage, vk::MemoryUse::DeviceLocal);
+  }
   RangePush push{{int32_t(count_.x), int32_t(count_.y), int32_t(count_.z), 0},
                  {float(tex.valueScale), float(tex.valueOffset), 0.0f, 0.0f}};
   rangeKernel_.dispatch(cmd,
                         {vk::DescriptorRef::sampledImage(tex.image.view(), nearest_.handle()),
                          vk::DescriptorRef::storageBuffer(bricks_)},
                         &push, uint32_t((count_.x + 3) / 4), uint32_t((count_.y + 3) / 4), uint32_t((count_.z + 3) / 4));
-  vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
-                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_HOST_READ_BIT);
+  computeBarrier(cmd);
 }
 
 void EmptySpaceGrid::setVisibilityPrefix(const std::vector<uint32_t>& prefix) {
@@ -104,14 +142,29 @@ void EmptySpaceGrid::setVisibilityPrefix(const std::vector<uint32_t>& prefix) {
   prefixEntries_ = uint32_t(prefix.size());
 }
 
-void EmptySpaceGrid::recordClassify(VkCommandBuffer cmd, double tfValueMin, double tfValueMax) {
+void EmptySpaceGrid::recordClassify(VkCommandBuffer cmd, const BrickCriterion& c) {
   const int64_t total = count_.count();
-  VisibilityPush push{{float(tfValueMin), float(1.0 / (tfValueMax - tfValueMin)), float(prefixEntries_), float(total)}};
-  visibilityKernel_.dispatch(cmd, {vk::DescriptorRef::storageBuffer(bricks_), vk::DescriptorRef::storageBuffer(prefix_)},
+  if (c.kind == BrickCriterion::TransferFunction && prefix_.size() == 0)
+    throw std::logic_error("EmptySpaceGrid: a transfer-function criterion needs setVisibilityPrefix first");
+  // Without a prefix table (other criteria) the binding still needs a buffer: the ranges serve.
+  const vk::Buffer& prefix = prefix_.size() ? prefix_ : bricks_;
+  const float cap = float(kDistancePasses + 1);
+  VisibilityPush push{{float(c.tfValueMin), float(1.0 / (c.tfValueMax - c.tfValueMin)), float(prefixEntries_), float(total)},
+                      {float(c.kind), float(c.a), float(c.b), cap}};
+  visibilityKernel_.dispatch(cmd, {vk::DescriptorRef::storageBuffer(bricks_), vk::DescriptorRef::storageBuffer(prefix)},
                              &push, uint32_t((total + 63) / 64));
-  vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
-                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_HOST_READ_BIT);
+  computeBarrier(cmd);
+  if (c.kind == BrickCriterion::All) return;  // every brick visible: distances stay 0
+  // Ping-pong an even number of passes so the result ends in bricks_.
+  static_assert(kDistancePasses % 2 == 0, "the distance passes must end in the grid's own buffer");
+  const DistancePush dp{{int32_t(count_.x), int32_t(count_.y), int32_t(count_.z), 0}};
+  for (int pass = 0; pass < kDistancePasses; ++pass) {
+    const vk::Buffer& from = pass % 2 == 0 ? bricks_ : scratch_;
+    const vk::Buffer& to = pass % 2 == 0 ? scratch_ : bricks_;
+    distanceKernel_.dispatch(cmd, {vk::DescriptorRef::storageBuffer(from), vk::DescriptorRef::storageBuffer(to)}, &dp,
+                             uint32_t((count_.x + 3) / 4), uint32_t((count_.y + 3) / 4), uint32_t((count_.z + 3) / 4));
+    computeBarrier(cmd);
+  }
 }
 
 std::vector<BrickRecord> EmptySpaceGrid::read() const {

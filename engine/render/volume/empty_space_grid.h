@@ -18,13 +18,28 @@
 namespace af::render {
 
 struct BrickRecord {  // the GLSL struct Brick
-  float minValue = 0.0f, maxValue = 0.0f, visible = 1.0f, pad = 0.0f;
+  float minValue = 0.0f, maxValue = 0.0f, visible = 1.0f, distance = 0.0f;
 };
+
+// What makes a brick visible, independently of any ray's state (brick_visibility.comp).
+struct BrickCriterion {
+  enum Kind : int { All = 0, TransferFunction = 1, IsoValue = 2, Attenuation = 3 } kind = All;
+  double a = 0.0, b = 0.0;  // IsoValue: a = iso; Attenuation: mu = a v + b
+  double tfValueMin = 0.0, tfValueMax = 1.0;
+  bool operator==(const BrickCriterion&) const = default;
+};
+
+// Passes of brick_distance.comp: distances are exact up to kDistancePasses + 1 bricks (capped
+// there), enough to cross the empty margin of a 3DRA in a few jumps.
+inline constexpr int kDistancePasses = 8;
 
 Dims3 brickCountFor(const Dims3& volumeDims);
 
 // The ranges in double on the CPU, for tests: same bricks, same margin, physical values.
 std::vector<BrickRecord> referenceBrickRanges(const Volume& volume);
+// The distances brick_distance.comp computes, from the bricks' visible flags: the Chebyshev
+// distance in bricks to the nearest visible brick, capped at kDistancePasses + 1.
+std::vector<float> referenceBrickDistances(const std::vector<BrickRecord>& bricks, const Dims3& count);
 
 class EmptySpaceGrid {
  public:
@@ -33,10 +48,11 @@ class EmptySpaceGrid {
   // (Re)allocates for the texture's grid (call between frames) and records the range kernel;
   // a barrier makes the ranges visible to later compute and host reads.
   void recordBuild(VkCommandBuffer cmd, const vk::VolumeTexture& texture);
-  // The visibility kernel for a transfer function's prefix table (visibilityPrefix), copied
-  // into the grid's own buffer by setVisibilityPrefix (between frames).
+  // The visibility of every brick under a criterion, then its distance to the nearest visible
+  // brick (kDistancePasses passes). A transfer-function criterion reads the prefix table
+  // (visibilityPrefix) copied into the grid's own buffer by setVisibilityPrefix (between frames).
   void setVisibilityPrefix(const std::vector<uint32_t>& prefix);
-  void recordClassify(VkCommandBuffer cmd, double tfValueMin, double tfValueMax);
+  void recordClassify(VkCommandBuffer cmd, const BrickCriterion& criterion);
 
   const vk::Buffer& buffer() const { return bricks_; }
   const Dims3& brickCount() const { return count_; }
@@ -45,8 +61,8 @@ class EmptySpaceGrid {
 
  private:
   const vk::Context* ctx_ = nullptr;
-  vk::Kernel rangeKernel_, visibilityKernel_;
-  vk::Buffer bricks_;
+  vk::Kernel rangeKernel_, visibilityKernel_, distanceKernel_;
+  vk::Buffer bricks_, scratch_;
   vk::Buffer prefix_;
   uint32_t prefixEntries_ = 0;
   Dims3 count_{0, 0, 0};

@@ -60,6 +60,24 @@ ClassificationKey keyOf(const VolumeRenderSettings& s) {
   return k;
 }
 
+// The state-independent skipping criterion of the mode (brick_visibility.comp).
+BrickCriterion criterionOf(const VolumeRenderSettings& s) {
+  BrickCriterion c;
+  if (s.mode == CompositeMode::Dvr) {
+    c.kind = BrickCriterion::TransferFunction;
+    c.tfValueMin = s.transferFunction.valueMin();
+    c.tfValueMax = s.transferFunction.valueMax();
+  } else if (s.mode == CompositeMode::Iso) {
+    c.kind = BrickCriterion::IsoValue;
+    c.a = s.isoValue;
+  } else if (s.mode == CompositeMode::XraySum) {
+    c.kind = BrickCriterion::Attenuation;
+    c.a = s.attenuation.muPerValue;
+    c.b = s.attenuation.muOffset;
+  }
+  return c;
+}
+
 }  // namespace
 
 struct VolumeRaycaster::Impl {
@@ -73,6 +91,7 @@ struct VolumeRaycaster::Impl {
   Dims3 dims{0, 0, 0};
   std::optional<EmptySpaceGrid> grid;
   bool gridNeedsBuild = false;
+  std::optional<BrickCriterion> gridCriterion;  // what the grid's visibility was computed for
   // Classification resources.
   std::optional<ClassificationKey> built;
   vk::Image tfTable, gradientTable, preintegrated, classified;
@@ -131,7 +150,8 @@ Status VolumeRaycaster::setVolume(const Volume& volume) {
   m.texture = std::move(tex);
   m.dims = volume.dims();
   m.gridNeedsBuild = true;
-  m.built.reset();  // the brick visibility and the pre-classified volume depend on the voxels
+  m.gridCriterion.reset();
+  m.built.reset();  // the pre-classified volume depends on the voxels
   return {};
 }
 
@@ -166,7 +186,7 @@ void VolumeRaycaster::Impl::prepareClassification(VkCommandBuffer cmd, const Vol
   frame.retire(std::move(tfTable));
   tfTable = uploadTransferTable(*ctx, table, AF_TF_TABLE_SIZE, 1);
   grid->setVisibilityPrefix(visibilityPrefix(table));
-  grid->recordClassify(cmd, tf.valueMin(), tf.valueMax());
+  gridCriterion.reset();  // the transfer function's visibility changed
 
   double gradientMax = 1.0;
   frame.retire(std::move(gradientTable));
@@ -256,7 +276,7 @@ Result<VolumeFrame> VolumeRaycaster::render(const geometry::Camera& camera, cons
   VolumeFrame out;
   try {
     VkCommandBuffer cmd = m.frame.begin();
-    const VkDeviceSize statsBytes = VkDeviceSize(groupsX) * groupsY * 8;
+    const VkDeviceSize statsBytes = VkDeviceSize(target.width()) * target.height() * 8;
     if (m.groupStats.size() < statsBytes) {
       m.frame.retire(std::move(m.groupStats));
       m.groupStats = vk::Buffer(*m.ctx, statsBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Readback);
@@ -269,6 +289,11 @@ Result<VolumeFrame> VolumeRaycaster::render(const geometry::Camera& camera, cons
     }
     bool rebuilt = false;
     if (s.mode == CompositeMode::Dvr || !m.built) m.prepareClassification(cmd, s, rebuilt);
+    const BrickCriterion criterion = criterionOf(s);
+    if (!m.gridCriterion || !(*m.gridCriterion == criterion)) {
+      m.grid->recordClassify(cmd, criterion);
+      m.gridCriterion = criterion;
+    }
     m.queries.write(cmd, 1, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
 
     auto* u = m.uniforms.as<gpu::VolumeRenderUniforms>();
@@ -307,7 +332,7 @@ Result<VolumeFrame> VolumeRaycaster::render(const geometry::Camera& camera, cons
     out.stats.classificationRebuilt = rebuilt;
     m.groupStats.invalidate();
     const uint32_t* counts = m.groupStats.as<uint32_t>();
-    for (size_t g = 0; g < size_t(groupsX) * groupsY; ++g) {
+    for (size_t g = 0; g < size_t(target.width()) * target.height(); ++g) {
       out.stats.samplesTaken += counts[2 * g];
       out.stats.samplesSkipped += counts[2 * g + 1];
     }

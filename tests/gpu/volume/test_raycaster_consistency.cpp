@@ -7,6 +7,7 @@
 
 #include "gpu/gpu_fixture.h"
 #include "gpu/volume/volume_test_data.h"
+#include "render/volume/transfer_tables.h"
 #include "render/volume/volume_raycaster.h"
 
 using namespace af;
@@ -48,6 +49,22 @@ TEST_CASE("the empty-space grid built on the GPU equals the CPU's brick ranges",
   // The transfer function is transparent below 120: most bricks are invisible, some not.
   CHECK(visible > 0);
   CHECK(visible < int(gpu.size()) / 2);
+  // Visibility: the CPU's prefix test on the CPU's ranges; distances: a brute-force Chebyshev
+  // distance from the GPU's flags (both exact: integers and the same float ranges).
+  const render::VolumeRenderSettings s = test::vesselDvrSettings();
+  const auto table = render::transferTable(s.transferFunction, AF_TF_TABLE_SIZE);
+  const auto prefix = render::visibilityPrefix(table);
+  const double lo = s.transferFunction.valueMin(), range = s.transferFunction.valueMax() - lo;
+  const auto distances = render::referenceBrickDistances(gpu, rcOwner->grid().brickCount());
+  int mismatched = 0, far = 0;
+  for (size_t i = 0; i < gpu.size(); ++i) {
+    const bool expected = render::anyVisible(prefix, (cpu[i].minValue - lo) / range, (cpu[i].maxValue - lo) / range);
+    mismatched += expected != (gpu[i].visible > 0.5f);
+    CHECK(gpu[i].distance == distances[i]);
+    far += distances[i] > 2.0f;
+  }
+  CHECK(mismatched == 0);
+  CHECK(far > 0);  // some jumps cross more than one brick
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
 
