@@ -13,7 +13,8 @@
 #include "core/timing.h"
 #include "io/image_io.h"
 #include "io/volume_reader.h"
-#include "render/volume/volume_raycaster.h"
+#include "render/reference/reference_ray_caster.h"
+#include "render/volume/volume_renderer.h"
 #include "vk/context.h"
 
 namespace af::app {
@@ -37,6 +38,7 @@ struct VrArgs {
   CameraArgs camera;
   RenderArgs render;
   int frames = 1;
+  bool reference = false;
 };
 
 double percentile(std::vector<double> v, double q) {
@@ -62,6 +64,35 @@ Image displayImage(const Image& rgba, const render::VolumeRenderSettings& s, boo
   return rgb;
 }
 
+// The CPU reference in double (render/reference): the ground truth of the error figures.
+void runReference(const VrArgs& a, const Volume& volume, const ResolvedRender& resolved,
+                  const render::VolumeRenderSettings& settings, const geometry::Camera& camera, int width, int height) {
+  if (a.frames != 1) throw CommandError("vr: --reference renders one frame (no --frames)");
+  render::reference::ReferenceStats stats;
+  const auto started = std::chrono::steady_clock::now();
+  auto image = render::reference::referenceVolumeRender(volume, camera, settings, width, height, {}, &stats);
+  if (!image.ok()) throw CommandError("vr: --reference: " + image.error().message);
+  const double ms = millisecondsSince(started);
+  check(io::writePng(displayImage(*image, settings, resolved.windowGiven), a.out, {0.0, 1.0}, 8));
+  nlohmann::ordered_json result;
+  result["out"] = a.out;
+  result["mode"] = render::compositeModeName(settings.mode);
+  result["method"] = "reference";
+  result["width"] = width;
+  result["height"] = height;
+  result["cpu_ms"] = ms;
+  result["samples_taken"] = stats.samples;
+  result["rays_hit"] = stats.raysHit;
+  result["step_mm"] = settings.stepMm;
+  result["interpolation"] = render::interpolationName(settings.interpolation);
+  if (settings.mode == render::CompositeMode::Dvr) {
+    result["classification"] = render::classificationName(settings.classification);
+    result["tf"] = resolved.tfName;
+  }
+  result["device"] = "cpu (double precision)";
+  printResult(nlohmann::json(result));
+}
+
 void runVr(const VrArgs& a) {
   auto volume = io::readVolume(a.in);
   if (!volume.ok()) throw CommandError("vr: --in: " + volume.error().message);
@@ -71,12 +102,13 @@ void runVr(const VrArgs& a) {
   if (settings.depthShading > 0.0) render::setDepthRangeFromVolume(*volume, *firstCamera, settings);
   const int width = a.camera.carm.empty() ? a.camera.width : firstCamera->width();
   const int height = a.camera.carm.empty() ? a.camera.height : firstCamera->height();
+  if (a.reference) return runReference(a, *volume, resolved, settings, *firstCamera, width, height);
 
   vk::ContextOptions options;
   options.device = a.device;
   auto ctx = vk::Context::create(options);
   if (!ctx.ok()) throw CommandError("vr: " + ctx.error().message);
-  auto raycaster = unwrap(render::VolumeRaycaster::create(**ctx));
+  auto raycaster = unwrap(render::VolumeRenderer::create(**ctx));
   const Status uploaded = raycaster->setVolume(*volume);
   if (!uploaded.ok()) throw CommandError("vr: uploading '" + a.in + "': " + uploaded.error().message);
   render::RenderTarget target = unwrap(render::RenderTarget::create(**ctx, width, height));
@@ -103,14 +135,19 @@ void runVr(const VrArgs& a) {
   nlohmann::ordered_json result;
   result["out"] = a.out;
   result["mode"] = render::compositeModeName(settings.mode);
-  result["method"] = "raycast";
+  const bool slicing = settings.method == render::RenderMethod::Slicing;
+  result["method"] = slicing ? "slicing" : "raycast";
   result["width"] = width;
   result["height"] = height;
   result["gpu_ms"] = firstStats.gpuMs;
   result["prepare_gpu_ms"] = firstStats.prepareGpuMs;
   result["total_ms"] = firstStats.totalMs;
-  result["samples_taken"] = firstStats.samplesTaken;
-  result["samples_skipped"] = firstStats.samplesSkipped;
+  if (slicing) {
+    result["slices_drawn"] = firstStats.slicesDrawn;
+  } else {
+    result["samples_taken"] = firstStats.samplesTaken;
+    result["samples_skipped"] = firstStats.samplesSkipped;
+  }
   result["step_mm"] = settings.stepMm;
   result["interpolation"] = render::interpolationName(settings.interpolation);
   result["skipping"] = settings.emptySpaceSkipping;
@@ -129,8 +166,10 @@ void runVr(const VrArgs& a) {
     result["frames"] = a.frames;
     result["p50_ms"] = percentile(frameMs, 0.5);
     result["p95_ms"] = percentile(frameMs, 0.95);
-    result["samples_taken_per_frame"] = double(taken) / a.frames;
-    result["samples_skipped_per_frame"] = double(skipped) / a.frames;
+    if (!slicing) {
+      result["samples_taken_per_frame"] = double(taken) / a.frames;
+      result["samples_skipped_per_frame"] = double(skipped) / a.frames;
+    }
   }
   result["device"] = (*ctx)->deviceName();
   printResult(nlohmann::json(result));
@@ -148,6 +187,8 @@ void registerVrCommand(CLI::App& app) {
   addRenderOptions(cmd, a->render);
   cmd->add_option("--frames", a->frames, "render N frames, the camera turning 1 degree per frame (default 1)")
       ->check(CLI::Range(1, 100000));
+  cmd->add_flag("--reference", a->reference,
+                "render with the CPU reference ray caster in double instead (give a fine --step-mm: the ground truth)");
   cmd->add_option("--device", a->device, "Vulkan device name substring or index (default: $ANGIOFUSE_DEVICE, GPU, lavapipe)");
   cmd->callback([a]() { runVr(*a); });
 }

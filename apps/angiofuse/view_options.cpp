@@ -76,6 +76,8 @@ std::unique_ptr<geometry::Camera> makeCamera(const std::string& command, const C
 void addRenderOptions(CLI::App* cmd, RenderArgs& a) {
   cmd->add_option("--mode", a.mode, "dvr | mip | minip | xray (average) | xraysum (attenuation) | cvp | iso (default dvr)")
       ->check(CLI::IsMember({"dvr", "mip", "minip", "xray", "xraysum", "cvp", "iso"}));
+  cmd->add_option("--method", a.method, "raycast (every mode) | slicing (view-aligned texture slicing, dvr) (default raycast)")
+      ->check(CLI::IsMember({"raycast", "slicing"}));
   cmd->add_option("--tf", a.tf, "transfer function: a preset (3dra, cta, bone, soft_tissue, mra, auto) or TF.json (default auto)");
   cmd->add_option("--classification", a.classification, "pre | post | preintegrated (default post)")
       ->check(CLI::IsMember({"pre", "post", "preintegrated"}));
@@ -101,6 +103,7 @@ ResolvedRender makeRenderSettings(const std::string& command, const RenderArgs& 
   ResolvedRender r;
   render::VolumeRenderSettings& s = r.settings;
   s.mode = unwrap(render::compositeModeFromName(a.mode));
+  s.method = a.method == "slicing" ? render::RenderMethod::Slicing : render::RenderMethod::RayCast;
   s.classification = unwrap(render::classificationFromName(a.classification));
   s.interpolation = unwrap(render::interpolationFromName(a.interpolation));
   s.gradient = a.gradient == "sobel" ? render::GradientOperator::Sobel : render::GradientOperator::CentralDifference;

@@ -30,7 +30,7 @@ std::unique_ptr<geometry::Camera> makeCamera(const std::string& command, const C
                                              double frameTurnDeg = 0.0);
 
 struct RenderArgs {
-  std::string mode = "dvr", tf = "auto", classification = "post", interpolation = "linear", gradient = "central";
+  std::string mode = "dvr", method = "raycast", tf = "auto", classification = "post", interpolation = "linear", gradient = "central";
   double stepMm = 0.5, earlyTermination = 1.0 / 1024.0, depthShading = 0.0;
   std::vector<double> window;
   std::vector<double> iso, cvpThreshold;  // optional single values

@@ -11,6 +11,22 @@ GraphicsPipeline::GraphicsPipeline(const Context& ctx, const GraphicsPipelineDes
     : PipelineObject(ctx.device(), desc.name,
                      PipelineLayout(ctx, desc.bindings, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
                                     desc.pushConstantBytes)) {
+  build(ctx, desc, pass.handle(), subpass, nullptr);
+}
+
+GraphicsPipeline::GraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc,
+                                   const std::vector<VkFormat>& colorFormats)
+    : PipelineObject(ctx.device(), desc.name,
+                     PipelineLayout(ctx, desc.bindings, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
+                                    desc.pushConstantBytes)) {
+  VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+  rendering.colorAttachmentCount = uint32_t(colorFormats.size());
+  rendering.pColorAttachmentFormats = colorFormats.data();
+  build(ctx, desc, VK_NULL_HANDLE, 0, &rendering);
+}
+
+void GraphicsPipeline::build(const Context& ctx, const GraphicsPipelineDesc& desc, VkRenderPass pass, uint32_t subpass,
+                             const void* renderingInfo) {
   const VkShaderModule vert = createShaderModule(ctx, desc.vertexSpirv, desc.vertexBytes);
   VkShaderModule frag = VK_NULL_HANDLE;
   try {
@@ -82,6 +98,7 @@ GraphicsPipeline::GraphicsPipeline(const Context& ctx, const GraphicsPipelineDes
   dynamic.pDynamicStates = dynamics;
 
   VkGraphicsPipelineCreateInfo info{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
+  info.pNext = renderingInfo;
   info.stageCount = 2;
   info.pStages = stages;
   info.pVertexInputState = &vertexInput;
@@ -93,7 +110,7 @@ GraphicsPipeline::GraphicsPipeline(const Context& ctx, const GraphicsPipelineDes
   info.pColorBlendState = &blend;
   info.pDynamicState = &dynamic;
   info.layout = layout_.handle();
-  info.renderPass = pass.handle();
+  info.renderPass = pass;
   info.subpass = subpass;
   const VkResult r = vkCreateGraphicsPipelines(device_, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_);
   vkDestroyShaderModule(device_, vert, nullptr);

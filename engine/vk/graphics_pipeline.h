@@ -54,9 +54,15 @@ class GraphicsPipeline : public PipelineObject {
  public:
   GraphicsPipeline() = default;
   GraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc, const RenderPass& pass, uint32_t subpass);
+  // For dynamic rendering (vkCmdBeginRendering) into colour attachments of these formats.
+  GraphicsPipeline(const Context& ctx, const GraphicsPipelineDesc& desc, const std::vector<VkFormat>& colorFormats);
 
   // Binds the pipeline, pushes descriptors and constants (vertex + fragment stages).
   void bind(VkCommandBuffer cmd, std::initializer_list<DescriptorRef> refs, const void* pushConstants) const;
+
+ private:
+  void build(const Context& ctx, const GraphicsPipelineDesc& desc, VkRenderPass pass, uint32_t subpass,
+             const void* renderingInfo);
 };
 
 // Sets a full-framebuffer viewport (depth 0..1) and scissor.

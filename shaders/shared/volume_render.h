@@ -10,7 +10,7 @@
 // whose values its min/max includes: a cubic B-spline sample anywhere in the brick reads up to
 // two voxels past it (trilinear one), so the brick's range bounds every sample taken inside it.
 #define AF_BRICK_SIZE 4
-#define AF_BRICK_MARGIN 2
+#define AF_BRICK_MARGIN 2  // must divide AF_BRICK_SIZE (block_range.comp tiles bricks by it)
 // Entries of the 1-D transfer-function table (value -> rgb, tau), fine enough that its linear
 // interpolation is within 1e-4 of the exact piecewise-linear function for the presets.
 #define AF_TF_TABLE_SIZE 4096

@@ -1,9 +1,11 @@
 #version 460
-// One pass of the empty-space distance: distance(b) = min(distance(b), 1 + the smallest
-// distance among its 26 neighbours). After n passes every brick holds its Chebyshev distance
-// (in bricks) to the nearest visible brick, capped at n + 1: the cube of bricks within
-// distance - 1 of it is empty, so a ray may jump to where it leaves that cube. Ping-pongs
-// between two buffers (a pass reads the previous one only).
+// One axis of the separable Chebyshev (L-infinity) distance transform of the empty-space grid
+// (Meijster et al.'s decomposition; for the maximum norm each pass is a 1-D min-max filter):
+//   pass x: d1(b) = min over |k| <= R with b + k x visible of |k|
+//   pass y: d2(b) = min over |k| <= R of max(|k|, d1(b + k y)), then z likewise,
+// capped at R + 1. Three passes give every brick its distance in bricks to the nearest visible
+// brick: the cube of bricks within distance - 1 of it is empty, so a ray may jump to where it
+// leaves that cube.
 #extension GL_GOOGLE_include_directive : require
 #include "volume/empty_space.glsl"
 
@@ -11,23 +13,26 @@ layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
 layout(binding = 0, std430) readonly buffer Source { Brick source[]; };
 layout(binding = 1, std430) writeonly buffer Target { Brick target[]; };
 layout(push_constant) uniform Push {
-  ivec4 brickCount;  // xyz
+  ivec4 brickCount;  // xyz; w: axis of this pass (0, 1, 2)
+  ivec4 radius;      // x: R
 } p;
 
 void main() {
   const ivec3 b = ivec3(gl_GlobalInvocationID);
   const ivec3 n = p.brickCount.xyz;
   if (any(greaterThanEqual(b, n))) return;
-  const int i = brickIndex(b, n);
-  Brick self = source[i];
-  float d = self.distance;
-  for (int z = -1; z <= 1; ++z)
-    for (int y = -1; y <= 1; ++y)
-      for (int x = -1; x <= 1; ++x) {
-        const ivec3 q = b + ivec3(x, y, z);
-        if (any(lessThan(q, ivec3(0))) || any(greaterThanEqual(q, n))) continue;
-        d = min(d, source[brickIndex(q, n)].distance + 1.0);
-      }
+  const int axis = p.brickCount.w, r = p.radius.x;
+  ivec3 step = ivec3(0);
+  step[axis] = 1;
+  Brick self = source[brickIndex(b, n)];
+  float d = float(r + 1);
+  for (int k = -r; k <= r; ++k) {
+    const ivec3 q = b + k * step;
+    if (q[axis] < 0 || q[axis] >= n[axis]) continue;
+    const Brick other = source[brickIndex(q, n)];
+    const float dq = axis == 0 ? (other.visible > 0.5 ? 0.0 : float(r + 1)) : other.distance;
+    d = min(d, max(float(abs(k)), dq));
+  }
   self.distance = d;
-  target[i] = self;
+  target[brickIndex(b, n)] = self;
 }

@@ -9,6 +9,7 @@
 #include "vk/context.h"
 #include "vk/vk_check.h"
 #include "volume/brick_range.comp.h"
+#include "volume/block_range.comp.h"
 #include "volume/brick_distance.comp.h"
 #include "volume/brick_visibility.comp.h"
 
@@ -17,8 +18,13 @@ namespace af::render {
 static_assert(sizeof(BrickRecord) == 16, "BrickRecord must match the std430 GLSL struct Brick");
 
 namespace {
+static_assert(AF_BRICK_SIZE % AF_BRICK_MARGIN == 0, "blocks of the margin's size must tile a brick");
+struct BlockPush {
+  int32_t blockCount[4];
+};
 struct RangePush {
   int32_t brickCount[4];
+  int32_t blockCount[4];
   float valueMap[4];
 };
 struct VisibilityPush {
@@ -26,7 +32,8 @@ struct VisibilityPush {
   float criterion[4];
 };
 struct DistancePush {
-  int32_t brickCount[4];
+  int32_t brickCount[4];  // w: axis
+  int32_t radius[4];
 };
 
 void computeBarrier(VkCommandBuffer cmd) {
@@ -34,7 +41,7 @@ void computeBarrier(VkCommandBuffer cmd) {
                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
                     VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_HOST_READ_BIT);
 }
-constexpr VkBufferUsageFlags kBrickUsage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+constexpr VkBufferUsageFlags kBrickUsage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
 }  // namespace
 
 Dims3 brickCountFor(const Dims3& d) {
@@ -68,13 +75,13 @@ std::vector<BrickRecord> referenceBrickRanges(const Volume& volume) {
 }
 
 std::vector<float> referenceBrickDistances(const std::vector<BrickRecord>& bricks, const Dims3& n) {
-  const float cap = float(kDistancePasses + 1);
+  const float cap = float(kDistanceRadius + 1);
   std::vector<float> d(bricks.size());
   for (int64_t z = 0; z < n.z; ++z)
     for (int64_t y = 0; y < n.y; ++y)
       for (int64_t x = 0; x < n.x; ++x) {
         float best = cap;
-        const int r = kDistancePasses;
+        const int r = kDistanceRadius;
         for (int64_t qz = std::max<int64_t>(z - r, 0); qz <= std::min<int64_t>(z + r, n.z - 1); ++qz)
           for (int64_t qy = std::max<int64_t>(y - r, 0); qy <= std::min<int64_t>(y + r, n.y - 1); ++qy)
             for (int64_t qx = std::max<int64_t>(x - r, 0); qx <= std::min<int64_t>(x + r, n.x - 1); ++qx)
@@ -89,11 +96,18 @@ Result<EmptySpaceGrid> EmptySpaceGrid::create(const vk::Context& ctx) {
   EmptySpaceGrid g;
   g.ctx_ = &ctx;
   try {
+    vk::KernelDesc block;
+    block.name = "block_range";
+    block.spirv = k_block_range_comp_spv;
+    block.spirvBytes = sizeof(k_block_range_comp_spv);
+    block.bindings = {vk::BindingType::CombinedImageSampler, vk::BindingType::StorageBuffer};
+    block.pushConstantBytes = sizeof(BlockPush);
+    g.blockKernel_ = vk::Kernel(ctx, block);
     vk::KernelDesc range;
     range.name = "brick_range";
     range.spirv = k_brick_range_comp_spv;
     range.spirvBytes = sizeof(k_brick_range_comp_spv);
-    range.bindings = {vk::BindingType::CombinedImageSampler, vk::BindingType::StorageBuffer};
+    range.bindings = {vk::BindingType::StorageBuffer, vk::BindingType::StorageBuffer};
     range.pushConstantBytes = sizeof(RangePush);
     g.rangeKernel_ = vk::Kernel(ctx, range);
     vk::KernelDesc vis;
@@ -123,14 +137,23 @@ void EmptySpaceGrid::recordBuild(VkCommandBuffer cmd, const vk::VolumeTexture& t
   // Host-visible so tests and the benchmark can read the grid; the GPU reads it as any SSBO.
   if (bricks_.size() != bytes) {
     bricks_ = vk::Buffer(*ctx_, bytes, kBrickUsage, vk::MemoryUse::Readback);
-    scratch_ = vk::Buffer(*ctx_, bytes, kBrickUsage, vk::MemoryUse::DeviceLocal);
+    scratch_ = vk::Buffer(*ctx_, bytes, kBrickUsage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUse::DeviceLocal);
   }
-  RangePush push{{int32_t(count_.x), int32_t(count_.y), int32_t(count_.z), 0},
-                 {float(tex.valueScale), float(tex.valueOffset), 0.0f, 0.0f}};
-  rangeKernel_.dispatch(cmd,
+  const Dims3 blocks{(tex.dims.x + AF_BRICK_MARGIN - 1) / AF_BRICK_MARGIN, (tex.dims.y + AF_BRICK_MARGIN - 1) / AF_BRICK_MARGIN,
+                     (tex.dims.z + AF_BRICK_MARGIN - 1) / AF_BRICK_MARGIN};
+  const VkDeviceSize blockBytes = VkDeviceSize(blocks.count()) * 2 * sizeof(float);
+  if (blocks_.size() != blockBytes) blocks_ = vk::Buffer(*ctx_, blockBytes, kBrickUsage, vk::MemoryUse::DeviceLocal);
+  const BlockPush bp{{int32_t(blocks.x), int32_t(blocks.y), int32_t(blocks.z), 0}};
+  blockKernel_.dispatch(cmd,
                         {vk::DescriptorRef::sampledImage(tex.image.view(), nearest_.handle()),
-                         vk::DescriptorRef::storageBuffer(bricks_)},
-                        &push, uint32_t((count_.x + 3) / 4), uint32_t((count_.y + 3) / 4), uint32_t((count_.z + 3) / 4));
+                         vk::DescriptorRef::storageBuffer(blocks_)},
+                        &bp, uint32_t((blocks.x + 3) / 4), uint32_t((blocks.y + 3) / 4), uint32_t((blocks.z + 3) / 4));
+  computeBarrier(cmd);
+  RangePush push{{int32_t(count_.x), int32_t(count_.y), int32_t(count_.z), 0},
+                 {int32_t(blocks.x), int32_t(blocks.y), int32_t(blocks.z), 0},
+                 {float(tex.valueScale), float(tex.valueOffset), 0.0f, 0.0f}};
+  rangeKernel_.dispatch(cmd, {vk::DescriptorRef::storageBuffer(blocks_), vk::DescriptorRef::storageBuffer(bricks_)}, &push,
+                        uint32_t((count_.x + 3) / 4), uint32_t((count_.y + 3) / 4), uint32_t((count_.z + 3) / 4));
   computeBarrier(cmd);
 }
 
@@ -148,23 +171,30 @@ void EmptySpaceGrid::recordClassify(VkCommandBuffer cmd, const BrickCriterion& c
     throw std::logic_error("EmptySpaceGrid: a transfer-function criterion needs setVisibilityPrefix first");
   // Without a prefix table (other criteria) the binding still needs a buffer: the ranges serve.
   const vk::Buffer& prefix = prefix_.size() ? prefix_ : bricks_;
-  const float cap = float(kDistancePasses + 1);
+  const float cap = float(kDistanceRadius + 1);
   VisibilityPush push{{float(c.tfValueMin), float(1.0 / (c.tfValueMax - c.tfValueMin)), float(prefixEntries_), float(total)},
                       {float(c.kind), float(c.a), float(c.b), cap}};
   visibilityKernel_.dispatch(cmd, {vk::DescriptorRef::storageBuffer(bricks_), vk::DescriptorRef::storageBuffer(prefix)},
                              &push, uint32_t((total + 63) / 64));
   computeBarrier(cmd);
   if (c.kind == BrickCriterion::All) return;  // every brick visible: distances stay 0
-  // Ping-pong an even number of passes so the result ends in bricks_.
-  static_assert(kDistancePasses % 2 == 0, "the distance passes must end in the grid's own buffer");
-  const DistancePush dp{{int32_t(count_.x), int32_t(count_.y), int32_t(count_.z), 0}};
-  for (int pass = 0; pass < kDistancePasses; ++pass) {
-    const vk::Buffer& from = pass % 2 == 0 ? bricks_ : scratch_;
-    const vk::Buffer& to = pass % 2 == 0 ? scratch_ : bricks_;
+  // x: bricks_ -> scratch_, y: scratch_ -> bricks_, z: bricks_ -> scratch_, then copied back.
+  for (int axis = 0; axis < 3; ++axis) {
+    const vk::Buffer& from = axis == 1 ? scratch_ : bricks_;
+    const vk::Buffer& to = axis == 1 ? bricks_ : scratch_;
+    const DistancePush dp{{int32_t(count_.x), int32_t(count_.y), int32_t(count_.z), axis}, {kDistanceRadius, 0, 0, 0}};
     distanceKernel_.dispatch(cmd, {vk::DescriptorRef::storageBuffer(from), vk::DescriptorRef::storageBuffer(to)}, &dp,
                              uint32_t((count_.x + 3) / 4), uint32_t((count_.y + 3) / 4), uint32_t((count_.z + 3) / 4));
     computeBarrier(cmd);
   }
+  vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                    VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+                    VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  const VkBufferCopy copy{0, 0, bricks_.size()};
+  vkCmdCopyBuffer(cmd, scratch_.handle(), bricks_.handle(), 1, &copy);
+  vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
+                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_HOST_READ_BIT);
 }
 
 std::vector<BrickRecord> EmptySpaceGrid::read() const {

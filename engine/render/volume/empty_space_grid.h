@@ -29,16 +29,17 @@ struct BrickCriterion {
   bool operator==(const BrickCriterion&) const = default;
 };
 
-// Passes of brick_distance.comp: distances are exact up to kDistancePasses + 1 bricks (capped
-// there), enough to cross the empty margin of a 3DRA in a few jumps.
-inline constexpr int kDistancePasses = 8;
+// Window of the separable distance transform (brick_distance.comp, 3 passes): distances are
+// exact up to kDistanceRadius + 1 bricks and capped there, enough to cross the empty margin of
+// a 3DRA in a few jumps.
+inline constexpr int kDistanceRadius = 15;
 
 Dims3 brickCountFor(const Dims3& volumeDims);
 
 // The ranges in double on the CPU, for tests: same bricks, same margin, physical values.
 std::vector<BrickRecord> referenceBrickRanges(const Volume& volume);
 // The distances brick_distance.comp computes, from the bricks' visible flags: the Chebyshev
-// distance in bricks to the nearest visible brick, capped at kDistancePasses + 1.
+// distance in bricks to the nearest visible brick, capped at kDistanceRadius + 1.
 std::vector<float> referenceBrickDistances(const std::vector<BrickRecord>& bricks, const Dims3& count);
 
 class EmptySpaceGrid {
@@ -49,7 +50,7 @@ class EmptySpaceGrid {
   // a barrier makes the ranges visible to later compute and host reads.
   void recordBuild(VkCommandBuffer cmd, const vk::VolumeTexture& texture);
   // The visibility of every brick under a criterion, then its distance to the nearest visible
-  // brick (kDistancePasses passes). A transfer-function criterion reads the prefix table
+  // brick (three separable passes). A transfer-function criterion reads the prefix table
   // (visibilityPrefix) copied into the grid's own buffer by setVisibilityPrefix (between frames).
   void setVisibilityPrefix(const std::vector<uint32_t>& prefix);
   void recordClassify(VkCommandBuffer cmd, const BrickCriterion& criterion);
@@ -61,8 +62,8 @@ class EmptySpaceGrid {
 
  private:
   const vk::Context* ctx_ = nullptr;
-  vk::Kernel rangeKernel_, visibilityKernel_, distanceKernel_;
-  vk::Buffer bricks_, scratch_;
+  vk::Kernel blockKernel_, rangeKernel_, visibilityKernel_, distanceKernel_;
+  vk::Buffer bricks_, scratch_, blocks_;
   vk::Buffer prefix_;
   uint32_t prefixEntries_ = 0;
   Dims3 count_{0, 0, 0};

@@ -91,6 +91,11 @@ Status validateRenderSettings(const VolumeRenderSettings& s) {
     if (i > 0 && !(p.gradientPerMm > s.gradientOpacity[i - 1].gradientPerMm))
       return bad("gradient opacity points must increase strictly in gradient");
   }
+  if (s.method == RenderMethod::Slicing) {
+    if (s.mode != CompositeMode::Dvr) return bad("texture slicing renders dvr only (ray casting does every mode)");
+    if (s.classification == Classification::Pre) return bad("texture slicing classifies post or preintegrated, not pre");
+    if (!s.gradientOpacity.empty()) return bad("texture slicing has no gradient (2-D) transfer function");
+  }
   if (!s.gradientOpacity.empty() && s.classification != Classification::Post)
     return bad("a gradient (2-D) transfer function needs post-classification");
   for (const HalfSpace& h : s.clipPlanes)

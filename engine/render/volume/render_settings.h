@@ -75,6 +75,10 @@ enum class CompositeMode { Dvr, Mip, MinIp, XrayAverage, XraySum, Cvp, Iso };
 enum class Classification { Pre, Post, Preintegrated };
 enum class Interpolation { Nearest, Linear, Cubic };
 enum class GradientOperator { CentralDifference, Sobel };
+// How the Dvr integral is evaluated: ray casting front to back (every mode), or view-aligned
+// texture slicing back to front (Dvr, post- or pre-integrated classification; the slices are
+// planes at depths k h from the camera's view point, drawn over the whole view).
+enum class RenderMethod { RayCast, Slicing };
 
 const char* compositeModeName(CompositeMode mode);  // "dvr", "mip", "minip", "xray", "xraysum", "cvp", "iso"
 Result<CompositeMode> compositeModeFromName(const std::string& name);
@@ -99,6 +103,7 @@ struct ShadingParams {
 
 struct VolumeRenderSettings {
   CompositeMode mode = CompositeMode::Dvr;
+  RenderMethod method = RenderMethod::RayCast;
   Classification classification = Classification::Post;
   Interpolation interpolation = Interpolation::Linear;
   GradientOperator gradient = GradientOperator::CentralDifference;

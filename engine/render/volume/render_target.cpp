@@ -10,7 +10,6 @@
 namespace af::render {
 
 namespace {
-constexpr VkFormat kFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
 constexpr size_t kBytesPerPixel = 16;
 }  // namespace
 
@@ -23,8 +22,10 @@ Result<RenderTarget> RenderTarget::create(const vk::Context& ctx, int width, int
   t.width_ = width;
   t.height_ = height;
   try {
-    t.image_ = vk::Image(ctx, {VK_IMAGE_TYPE_2D, kFormat, {uint32_t(width), uint32_t(height), 1},
-                               VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
+    VkImageUsageFlags usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+    if (ctx.supportsFormatFeature(kRenderTargetFormat, VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BLEND_BIT))
+      usage |= VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+    t.image_ = vk::Image(ctx, {VK_IMAGE_TYPE_2D, kRenderTargetFormat, {uint32_t(width), uint32_t(height), 1}, usage,
                                VK_IMAGE_ASPECT_COLOR_BIT});
     t.readback_ = vk::Buffer(ctx, size_t(width) * height * kBytesPerPixel, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                              vk::MemoryUse::Readback);
@@ -55,6 +56,21 @@ void RenderTarget::recordBeginWrite(VkCommandBuffer cmd) {
 void RenderTarget::recordEndWrite(VkCommandBuffer cmd) {
   vk::imageBarrier(cmd, image_.handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_GENERAL,
                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                   VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
+}
+
+void RenderTarget::recordBeginColorWrite(VkCommandBuffer cmd) {
+  vk::imageBarrier(cmd, image_.handle(), VK_IMAGE_ASPECT_COLOR_BIT,
+                   initialized_ ? VK_IMAGE_LAYOUT_GENERAL : VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
+                   VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT,
+                   VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                   VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+  initialized_ = true;
+}
+
+void RenderTarget::recordEndColorWrite(VkCommandBuffer cmd) {
+  vk::imageBarrier(cmd, image_.handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_GENERAL,
+                   VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
                    VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
 }
 

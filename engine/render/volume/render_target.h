@@ -4,6 +4,8 @@
 // out (readback, or a blit to a swapchain).
 #pragma once
 
+#include <vulkan/vulkan.h>
+
 #include "core/image.h"
 #include "core/result.h"
 #include "vk/buffer.h"
@@ -17,6 +19,7 @@ class Context;
 namespace af::render {
 
 inline constexpr int kMaxTargetPx = 16384;
+inline constexpr VkFormat kRenderTargetFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
 
 class RenderTarget {
  public:
@@ -33,6 +36,9 @@ class RenderTarget {
   // UNDEFINED) and what makes them visible to a transfer or a later shader read.
   void recordBeginWrite(VkCommandBuffer cmd);
   void recordEndWrite(VkCommandBuffer cmd);
+  // The same around rendering into the image as a colour attachment (texture slicing).
+  void recordBeginColorWrite(VkCommandBuffer cmd);
+  void recordEndColorWrite(VkCommandBuffer cmd);
   // Records the copy into the host-visible readback buffer (after recordEndWrite).
   void recordReadback(VkCommandBuffer cmd);
   // The copied pixels (4 channels, row 0 at the top), valid after the frame's fence.

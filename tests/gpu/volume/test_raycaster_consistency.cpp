@@ -8,7 +8,7 @@
 #include "gpu/gpu_fixture.h"
 #include "gpu/volume/volume_test_data.h"
 #include "render/volume/transfer_tables.h"
-#include "render/volume/volume_raycaster.h"
+#include "render/volume/volume_renderer.h"
 
 using namespace af;
 using render::Classification;
@@ -17,8 +17,8 @@ using render::CompositeMode;
 namespace {
 
 // One ray caster per test case (it must not outlive the test binary's context).
-std::unique_ptr<render::VolumeRaycaster> raycasterFor(const Volume& volume) {
-  auto r = render::VolumeRaycaster::create(test::gpu());
+std::unique_ptr<render::VolumeRenderer> raycasterFor(const Volume& volume) {
+  auto r = render::VolumeRenderer::create(test::gpu());
   REQUIRE(r.ok());
   REQUIRE((*r)->setVolume(volume).ok());
   return std::move(r).value();
@@ -227,7 +227,7 @@ TEST_CASE("bad render input is refused with a message", "[gpu][volume]") {
   geometry::PinholeParams p;
   p.eyeMm = {std::nan(""), 0.0, 0.0};
   CHECK_FALSE(geometry::PinholeCamera::create(p).ok());
-  auto empty = render::VolumeRaycaster::create(test::gpu()).value();
+  auto empty = render::VolumeRenderer::create(test::gpu()).value();
   auto noVolume = empty->renderImage(*camera, test::vesselDvrSettings(), 8, 8);
   REQUIRE_FALSE(noVolume.ok());
   CHECK(noVolume.error().message.find("needs a volume") != std::string::npos);

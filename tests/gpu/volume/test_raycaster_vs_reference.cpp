@@ -26,7 +26,7 @@
 #include "gpu/gpu_fixture.h"
 #include "gpu/volume/volume_test_data.h"
 #include "render/reference/reference_ray_caster.h"
-#include "render/volume/volume_raycaster.h"
+#include "render/volume/volume_renderer.h"
 
 using namespace af;
 using render::Classification;
@@ -61,9 +61,9 @@ const Volume& vessels() {
 }
 
 struct Fixture {
-  std::unique_ptr<render::VolumeRaycaster> raycaster;
+  std::unique_ptr<render::VolumeRenderer> raycaster;
   explicit Fixture(const Volume& volume) {
-    raycaster = render::VolumeRaycaster::create(test::gpu()).value();
+    raycaster = render::VolumeRenderer::create(test::gpu()).value();
     REQUIRE(raycaster->setVolume(volume).ok());
   }
   std::pair<Image, Image> both(const Volume& volume, const geometry::Camera& camera, const render::VolumeRenderSettings& s,

@@ -1,7 +1,8 @@
-// VolumeRaycaster: GPU ray casting of a volume for any camera into any render target, every
+// VolumeRenderer: GPU volume rendering of a volume for any camera into any render target, every
 // mode of render/volume/render_settings.h (DVR with pre-, post- and pre-integrated
-// classification, MIP, MinIP, X-ray, CVP, iso-surface), with the empty-space grid and early
-// termination. The work per frame is one dispatch of shaders/volume/raycast.comp; what depends
+// classification, MIP, MinIP, X-ray, CVP, iso-surface) by ray casting with the empty-space grid
+// and early termination, and DVR by view-aligned texture slicing (settings.method). The work per
+// frame is one dispatch of shaders/volume/raycast.comp or one draw of the slices; what depends
 // only on the volume (texture, brick ranges) or on the classification (tables, brick visibility,
 // the pre-classified volume, the pre-integration table) is rebuilt only when that changes.
 #pragma once
@@ -27,7 +28,8 @@ struct VolumeRenderStats {
   double gpuMs = 0.0;        // ray-cast dispatch (timestamps)
   double prepareGpuMs = 0.0; // classification rebuilds recorded in this frame (0 when none)
   double totalMs = 0.0;      // CPU wall time: record, submit, wait, read back
-  uint64_t samplesTaken = 0, samplesSkipped = 0;
+  uint64_t samplesTaken = 0, samplesSkipped = 0;  // ray casting
+  int slicesDrawn = 0;                              // texture slicing
   bool classificationRebuilt = false;
 };
 
@@ -36,10 +38,10 @@ struct VolumeFrame {
   VolumeRenderStats stats;
 };
 
-class VolumeRaycaster {
+class VolumeRenderer {
  public:
-  static Result<std::unique_ptr<VolumeRaycaster>> create(const vk::Context& ctx);
-  ~VolumeRaycaster();
+  static Result<std::unique_ptr<VolumeRenderer>> create(const vk::Context& ctx);
+  ~VolumeRenderer();
 
   // Uploads the volume and builds its brick ranges on the GPU.
   Status setVolume(const Volume& volume);
@@ -59,7 +61,7 @@ class VolumeRaycaster {
 
  private:
   struct Impl;
-  explicit VolumeRaycaster(std::unique_ptr<Impl> impl);
+  explicit VolumeRenderer(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 

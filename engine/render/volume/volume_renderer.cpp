@@ -1,4 +1,6 @@
-#include "render/volume/volume_raycaster.h"
+#include "render/volume/volume_renderer.h"
+
+#include "render/volume/volume_renderer_impl.h"
 
 #include <chrono>
 #include <cstring>
@@ -17,23 +19,9 @@
 
 namespace af::render {
 
+using namespace volume_detail;
+
 namespace {
-
-constexpr int kPreintegrationSize = 256;
-constexpr int kPreintegrationSteps = 64;
-constexpr int kGradientTableSize = 1024;
-constexpr VkFormat kClassifiedFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
-
-gpu::vec4 v4(const Vec3& v, double w = 0.0) { return {float(v.x), float(v.y), float(v.z), float(w)}; }
-gpu::vec4 v4(double x, double y, double z, double w) { return {float(x), float(y), float(z), float(w)}; }
-gpu::mat4 m4(const Mat4& m) {
-  gpu::mat4 r;
-  for (int c = 0; c < 4; ++c) r.columns[c] = {float(m[c][0]), float(m[c][1]), float(m[c][2]), float(m[c][3])};
-  return r;
-}
-
-// The specialization constants of raycast.comp, in constant_id order.
-using VariantKey = std::tuple<int, int, int, int, int, int, int>;
 
 VariantKey variantOf(const VolumeRenderSettings& s) {
   const bool dvr = s.mode == CompositeMode::Dvr;
@@ -41,15 +29,6 @@ VariantKey variantOf(const VolumeRenderSettings& s) {
           (dvr && s.shading) ? 1 : 0, s.gradient == GradientOperator::Sobel ? 1 : 0, s.emptySpaceSkipping ? 1 : 0,
           (dvr && !s.gradientOpacity.empty()) ? 1 : 0};
 }
-
-// What the classification resources were built from; a change rebuilds them.
-struct ClassificationKey {
-  nlohmann::json tf;
-  std::vector<std::pair<double, double>> gradientOpacity;
-  Classification classification = Classification::Post;
-  double stepMm = 0.0;
-  bool operator==(const ClassificationKey&) const = default;
-};
 
 ClassificationKey keyOf(const VolumeRenderSettings& s) {
   ClassificationKey k;
@@ -80,37 +59,13 @@ BrickCriterion criterionOf(const VolumeRenderSettings& s) {
 
 }  // namespace
 
-struct VolumeRaycaster::Impl {
-  ~Impl() { frame.reset(); }  // the last frame may still read the members below
-  const vk::Context* ctx = nullptr;
-  vk::FrameContext frame;
-  std::map<VariantKey, vk::Kernel> kernels;
-  vk::Kernel preintegrateKernel, preclassifyKernel;
-  vk::Sampler linear, nearest;
-  std::optional<vk::VolumeTexture> texture;
-  Dims3 dims{0, 0, 0};
-  std::optional<EmptySpaceGrid> grid;
-  bool gridNeedsBuild = false;
-  std::optional<BrickCriterion> gridCriterion;  // what the grid's visibility was computed for
-  // Classification resources.
-  std::optional<ClassificationKey> built;
-  vk::Image tfTable, gradientTable, preintegrated, classified;
-  vk::Buffer uniforms, groupStats;
-  vk::TimestampQueries queries;
+VolumeRenderer::VolumeRenderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+VolumeRenderer::~VolumeRenderer() = default;
+vk::FrameContext& VolumeRenderer::frame() { return impl_->frame; }
+const vk::VolumeTexture* VolumeRenderer::texture() const { return impl_->texture ? &*impl_->texture : nullptr; }
+const EmptySpaceGrid& VolumeRenderer::grid() const { return *impl_->grid; }
 
-  Status ensureKernel(const VariantKey& key);
-  void prepareClassification(VkCommandBuffer cmd, const VolumeRenderSettings& s, bool& rebuilt);
-  void fillUniforms(const geometry::RayGrid& grid, const VolumeRenderSettings& s, int width, int height,
-                    gpu::VolumeRenderUniforms& u) const;
-};
-
-VolumeRaycaster::VolumeRaycaster(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-VolumeRaycaster::~VolumeRaycaster() = default;
-vk::FrameContext& VolumeRaycaster::frame() { return impl_->frame; }
-const vk::VolumeTexture* VolumeRaycaster::texture() const { return impl_->texture ? &*impl_->texture : nullptr; }
-const EmptySpaceGrid& VolumeRaycaster::grid() const { return *impl_->grid; }
-
-Result<std::unique_ptr<VolumeRaycaster>> VolumeRaycaster::create(const vk::Context& ctx) {
+Result<std::unique_ptr<VolumeRenderer>> VolumeRenderer::create(const vk::Context& ctx) {
   auto impl = std::make_unique<Impl>();
   impl->ctx = &ctx;
   try {
@@ -140,22 +95,23 @@ Result<std::unique_ptr<VolumeRaycaster>> VolumeRaycaster::create(const vk::Conte
   }
   AF_ASSIGN(EmptySpaceGrid grid, EmptySpaceGrid::create(ctx));
   impl->grid = std::move(grid);
-  return std::unique_ptr<VolumeRaycaster>(new VolumeRaycaster(std::move(impl)));
+  return std::unique_ptr<VolumeRenderer>(new VolumeRenderer(std::move(impl)));
 }
 
-Status VolumeRaycaster::setVolume(const Volume& volume) {
+Status VolumeRenderer::setVolume(const Volume& volume) {
   Impl& m = *impl_;
   m.frame.wait();
   AF_ASSIGN(vk::VolumeTexture tex, vk::uploadVolume(*m.ctx, volume));
   m.texture = std::move(tex);
   m.dims = volume.dims();
+  m.worldFromVoxel = volume.worldFromVoxel();
   m.gridNeedsBuild = true;
   m.gridCriterion.reset();
   m.built.reset();  // the pre-classified volume depends on the voxels
   return {};
 }
 
-Status VolumeRaycaster::Impl::ensureKernel(const VariantKey& key) {
+Status VolumeRenderer::Impl::ensureKernel(const VariantKey& key) {
   if (kernels.count(key)) return {};
   try {
     vk::KernelDesc d;
@@ -176,7 +132,7 @@ Status VolumeRaycaster::Impl::ensureKernel(const VariantKey& key) {
   return {};
 }
 
-void VolumeRaycaster::Impl::prepareClassification(VkCommandBuffer cmd, const VolumeRenderSettings& s, bool& rebuilt) {
+void VolumeRenderer::Impl::prepareClassification(VkCommandBuffer cmd, const VolumeRenderSettings& s, bool& rebuilt) {
   ClassificationKey key = keyOf(s);
   rebuilt = false;
   if (built && *built == key) return;
@@ -227,7 +183,7 @@ void VolumeRaycaster::Impl::prepareClassification(VkCommandBuffer cmd, const Vol
   built = std::move(key);
 }
 
-void VolumeRaycaster::Impl::fillUniforms(const geometry::RayGrid& g, const VolumeRenderSettings& s, int width,
+void VolumeRenderer::Impl::fillUniforms(const geometry::RayGrid& g, const VolumeRenderSettings& s, int width,
                                          int height, gpu::VolumeRenderUniforms& u) const {
   const vk::VolumeTexture& tex = *texture;
   const TransferFunction& tf = s.transferFunction;
@@ -257,7 +213,57 @@ void VolumeRaycaster::Impl::fillUniforms(const geometry::RayGrid& g, const Volum
   u.bricks = {int32_t(b.x), int32_t(b.y), int32_t(b.z), 0};
 }
 
-Result<VolumeFrame> VolumeRaycaster::render(const geometry::Camera& camera, const VolumeRenderSettings& s,
+// Records what the volume and the settings need before any frame can use them: the grid's
+// ranges (new volume), the classification resources, the grid's visibility for the mode.
+bool VolumeRenderer::Impl::recordPreparation(VkCommandBuffer cmd, const VolumeRenderSettings& s, bool& rebuilt) {
+  bool gridChanged = false;
+  if (gridNeedsBuild) {
+    grid->recordBuild(cmd, *texture);
+    gridNeedsBuild = false;
+    gridChanged = true;
+  }
+  rebuilt = false;
+  if (s.mode == CompositeMode::Dvr || !built) prepareClassification(cmd, s, rebuilt);
+  const BrickCriterion criterion = criterionOf(s);
+  if (!gridCriterion || !(*gridCriterion == criterion)) {
+    grid->recordClassify(cmd, criterion);
+    gridCriterion = criterion;
+    gridChanged = true;
+  }
+  return gridChanged;
+}
+
+void VolumeRenderer::Impl::recordRaycast(VkCommandBuffer cmd, const geometry::RayGrid& rays, const VolumeRenderSettings& s,
+                                         RenderTarget& target) {
+  const VariantKey key = variantOf(s);
+  auto* u = uniforms.as<gpu::VolumeRenderUniforms>();
+  *u = {};
+  fillUniforms(rays, s, target.width(), target.height(), *u);
+  uniforms.flush();
+  const bool preint = s.mode == CompositeMode::Dvr && s.classification == Classification::Preintegrated;
+  const bool pre = s.mode == CompositeMode::Dvr && s.classification == Classification::Pre;
+  const VkImageView auxView = preint ? preintegrated.view() : gradientTable.view();
+  const VkImageLayout auxLayout = preint ? VK_IMAGE_LAYOUT_GENERAL : VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+  const VkImageView classifiedView = pre ? classified.view() : texture->image.view();
+  const VkImageLayout classifiedLayout = pre ? VK_IMAGE_LAYOUT_GENERAL : VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+  const uint32_t groupsX = uint32_t((target.width() + AF_IMAGE_GROUP_SIZE - 1) / AF_IMAGE_GROUP_SIZE);
+  const uint32_t groupsY = uint32_t((target.height() + AF_IMAGE_GROUP_SIZE - 1) / AF_IMAGE_GROUP_SIZE);
+  target.recordBeginWrite(cmd);
+  kernels.at(key).dispatch(cmd,
+                           {vk::DescriptorRef::sampledImage(texture->image.view(), linear.handle()),
+                            vk::DescriptorRef::sampledImage(tfTable.view(), nearest.handle()),
+                            vk::DescriptorRef::sampledImage(auxView, linear.handle(), auxLayout),
+                            vk::DescriptorRef::sampledImage(classifiedView, linear.handle(), classifiedLayout),
+                            vk::DescriptorRef::storageBuffer(grid->buffer()),
+                            vk::DescriptorRef::storageImage(target.image().view()),
+                            vk::DescriptorRef::storageBuffer(groupStats), vk::DescriptorRef::uniformBuffer(uniforms)},
+                           nullptr, groupsX, groupsY);
+  target.recordEndWrite(cmd);
+  vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                    VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+}
+
+Result<VolumeFrame> VolumeRenderer::render(const geometry::Camera& camera, const VolumeRenderSettings& s,
                                             RenderTarget& target, bool readBack, const geometry::PixelRegion* region) {
   Impl& m = *impl_;
   const auto start = std::chrono::steady_clock::now();
@@ -266,62 +272,49 @@ Result<VolumeFrame> VolumeRaycaster::render(const geometry::Camera& camera, cons
   if (s.clipPlanes.size() > 6) return makeError(ErrorCode::InvalidArgument, "at most 6 clip planes");
   if (s.classification == Classification::Pre && s.interpolation == Interpolation::Cubic && s.mode == CompositeMode::Dvr)
     return makeError(ErrorCode::InvalidArgument, "pre-classification interpolates the classified voxels: use nearest or linear");
-  const VariantKey key = variantOf(s);
-  AF_TRY(m.ensureKernel(key));
-  const geometry::RayGrid grid =
-      region ? geometry::resampleRayGrid(camera.rayGrid(), *region, target.width(), target.height())
-             : camera.rayGridForTarget(target.width(), target.height());
-  const uint32_t groupsX = uint32_t((target.width() + AF_IMAGE_GROUP_SIZE - 1) / AF_IMAGE_GROUP_SIZE);
-  const uint32_t groupsY = uint32_t((target.height() + AF_IMAGE_GROUP_SIZE - 1) / AF_IMAGE_GROUP_SIZE);
+  const bool slicing = s.method == RenderMethod::Slicing;
+  if (slicing && region) return makeError(ErrorCode::InvalidArgument, "texture slicing draws the whole view (no region)");
+  if (!slicing) AF_TRY(m.ensureKernel(variantOf(s)));
   VolumeFrame out;
   try {
     VkCommandBuffer cmd = m.frame.begin();
     const VkDeviceSize statsBytes = VkDeviceSize(target.width()) * target.height() * 8;
-    if (m.groupStats.size() < statsBytes) {
+    if (!slicing && m.groupStats.size() < statsBytes) {
       m.frame.retire(std::move(m.groupStats));
       m.groupStats = vk::Buffer(*m.ctx, statsBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Readback);
     }
     m.queries.resetQueries(cmd);
     m.queries.write(cmd, 0, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
-    if (m.gridNeedsBuild) {
-      m.grid->recordBuild(cmd, *m.texture);
-      m.gridNeedsBuild = false;
-    }
     bool rebuilt = false;
-    if (s.mode == CompositeMode::Dvr || !m.built) m.prepareClassification(cmd, s, rebuilt);
-    const BrickCriterion criterion = criterionOf(s);
-    if (!m.gridCriterion || !(*m.gridCriterion == criterion)) {
-      m.grid->recordClassify(cmd, criterion);
-      m.gridCriterion = criterion;
+    if (m.recordPreparation(cmd, s, rebuilt) && slicing) {
+      // The slicer culls slices on the CPU by the grid's visible bricks: finish this frame first.
+      m.frame.submit();
+      m.frame.wait();
+      cmd = m.frame.begin();
+      m.queries.resetQueries(cmd);
+      m.queries.write(cmd, 0, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
     }
-    m.queries.write(cmd, 1, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
-
-    auto* u = m.uniforms.as<gpu::VolumeRenderUniforms>();
-    *u = {};
-    m.fillUniforms(grid, s, target.width(), target.height(), *u);
-    m.uniforms.flush();
-
-    const bool preint = s.mode == CompositeMode::Dvr && s.classification == Classification::Preintegrated;
-    const bool pre = s.mode == CompositeMode::Dvr && s.classification == Classification::Pre;
-    const VkImageView auxView = preint ? m.preintegrated.view() : m.gradientTable.view();
-    const VkImageLayout auxLayout = preint ? VK_IMAGE_LAYOUT_GENERAL : VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
-    const VkImageView classifiedView = pre ? m.classified.view() : m.texture->image.view();
-    const VkImageLayout classifiedLayout = pre ? VK_IMAGE_LAYOUT_GENERAL : VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
-
-    target.recordBeginWrite(cmd);
-    m.kernels.at(key).dispatch(
-        cmd,
-        {vk::DescriptorRef::sampledImage(m.texture->image.view(), m.linear.handle()),
-         vk::DescriptorRef::sampledImage(m.tfTable.view(), m.nearest.handle()),
-         vk::DescriptorRef::sampledImage(auxView, m.linear.handle(), auxLayout),
-         vk::DescriptorRef::sampledImage(classifiedView, m.linear.handle(), classifiedLayout),
-         vk::DescriptorRef::storageBuffer(m.grid->buffer()), vk::DescriptorRef::storageImage(target.image().view()),
-         vk::DescriptorRef::storageBuffer(m.groupStats), vk::DescriptorRef::uniformBuffer(m.uniforms)},
-        nullptr, groupsX, groupsY);
-    m.queries.write(cmd, 2, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
-    target.recordEndWrite(cmd);
-    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+    m.queries.write(cmd, 1, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
+    if (slicing) {
+      AF_ASSIGN(out.stats.slicesDrawn, m.recordSlices(cmd, camera, s, target));
+      if (out.stats.slicesDrawn == 0) {  // nothing visible: the background, alpha 0
+        target.recordBeginWrite(cmd);
+        const VkClearColorValue clear{{float(s.background[0]), float(s.background[1]), float(s.background[2]), 0.0f}};
+        const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+        vk::imageBarrier(cmd, target.image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_GENERAL,
+                         VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE,
+                         VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+        vkCmdClearColorImage(cmd, target.image().handle(), VK_IMAGE_LAYOUT_GENERAL, &clear, 1, &all);
+        vk::imageBarrier(cmd, target.image().handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_GENERAL,
+                         VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                         VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
+      }
+    } else {
+      const geometry::RayGrid rays = region ? geometry::resampleRayGrid(camera.rayGrid(), *region, target.width(), target.height())
+                                            : camera.rayGridForTarget(target.width(), target.height());
+      m.recordRaycast(cmd, rays, s, target);
+    }
+    m.queries.write(cmd, 2, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
     if (readBack) target.recordReadback(cmd);
     m.frame.submit();
     m.frame.wait();
@@ -330,21 +323,23 @@ Result<VolumeFrame> VolumeRaycaster::render(const geometry::Camera& camera, cons
     out.stats.prepareGpuMs = m.queries.elapsedMs(0, 1);
     out.stats.gpuMs = m.queries.elapsedMs(1, 2);
     out.stats.classificationRebuilt = rebuilt;
-    m.groupStats.invalidate();
-    const uint32_t* counts = m.groupStats.as<uint32_t>();
-    for (size_t g = 0; g < size_t(target.width()) * target.height(); ++g) {
-      out.stats.samplesTaken += counts[2 * g];
-      out.stats.samplesSkipped += counts[2 * g + 1];
+    if (!slicing) {
+      m.groupStats.invalidate();
+      const uint32_t* counts = m.groupStats.as<uint32_t>();
+      for (size_t g = 0; g < size_t(target.width()) * target.height(); ++g) {
+        out.stats.samplesTaken += counts[2 * g];
+        out.stats.samplesSkipped += counts[2 * g + 1];
+      }
     }
     if (readBack) out.rgba = target.readback();
   } catch (const vk::VulkanError& e) {
-    return makeError(ErrorCode::DeviceLost, std::string("volume ray casting failed: ") + e.what());
+    return makeError(ErrorCode::DeviceLost, std::string("volume rendering failed: ") + e.what());
   }
   out.stats.totalMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
 
-Result<VolumeFrame> VolumeRaycaster::renderImage(const geometry::Camera& camera, const VolumeRenderSettings& s,
+Result<VolumeFrame> VolumeRenderer::renderImage(const geometry::Camera& camera, const VolumeRenderSettings& s,
                                                  int width, int height) {
   AF_ASSIGN(RenderTarget target, RenderTarget::create(*impl_->ctx, width, height));
   auto frame = render(camera, s, target, true);
