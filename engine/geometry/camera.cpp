@@ -139,10 +139,12 @@ Result<std::unique_ptr<Camera>> makeOrbitCamera(const OrbitParams& p) {
     return makeError(ErrorCode::InvalidArgument, "orbit camera parameters must be finite");
   if (!(std::abs(p.elevationDeg) < 90.0)) return makeError(ErrorCode::InvalidArgument, "orbit elevation must be in (-90, 90) degrees");
   if (!(p.fitRadiusMm > 0.0 && p.fitRadiusMm < 1e6)) return makeError(ErrorCode::InvalidArgument, "orbit fit radius must be in (0, 1e6) mm");
-  // Anterior view turned by azimuth about +z and tilted by elevation towards +z.
-  const Mat4 turn = rotationZ(degToRad(p.azimuthDeg)) * rotationX(degToRad(p.elevationDeg));
-  const Vec3 forward = transformVector(turn, {0.0, 1.0, 0.0});
-  const Vec3 up = transformVector(turn, {0.0, 0.0, 1.0});
+  // The eye's direction from the centre: anterior (+y) turned by azimuth about +z and raised by
+  // elevation towards +z; the camera looks back at the centre with up +z (rolled).
+  const double az = degToRad(p.azimuthDeg), el = degToRad(p.elevationDeg);
+  const Vec3 eyeDirection = transformVector(rotationZ(az), {0.0, std::cos(el), std::sin(el)});
+  const Vec3 forward = -eyeDirection;
+  const Vec3 up = transformVector(rotationZ(az), {0.0, -std::sin(el), std::cos(el)});
   const Vec3 rolledUp = transformVector(glm::dmat4(glm::rotate(Mat4(1.0), degToRad(p.rollDeg), forward)), up);
   if (p.orthographic) {
     OrthographicParams o;

@@ -147,10 +147,13 @@ class OrthographicCamera final : public Camera {
   Vec3 f_, r_, u_;
 };
 
-// The orbit camera: on a sphere about a centre, looking at it. Azimuth turns about +z from the
-// anterior view (eye at centre - distance * y, looking along +y, up +z); elevation tilts it
-// towards +z. distanceMm <= 0 picks the distance at which a sphere of fitRadiusMm fills the
-// field of view (radius / sin(fov/2)); the orthographic version sizes its pixels so the sphere's
+// The orbit camera: on a sphere about a centre, looking at it. Azimuth 0, elevation 0 is the
+// anterior view in the radiological convention: the eye at centre + distance * y looking along
+// -y, up +z, so the patient's right is on the image's left (as on the C-arm's AP image and the
+// coronal MPR). Azimuth turns the eye about +z (90: from the patient's left side, looking along
+// +x); elevation raises it towards +z (looking down); roll turns the image about the view
+// direction. distanceMm <= 0 picks the distance at which a sphere of fitRadiusMm fills the field
+// of view (radius / sin(fov/2)); the orthographic version sizes its pixels so the sphere's
 // diameter spans the shorter image side.
 struct OrbitParams {
   Vec3 centerMm{0.0};

@@ -119,7 +119,7 @@ def orbit_eye(lo, hi, az_deg, fov_deg):
     center = 0.5 * (lo + hi)
     radius = 0.5 * np.linalg.norm(hi - lo)
     dist = radius / math.sin(math.radians(fov_deg) / 2.0)
-    offset = rotation("z", az_deg) @ np.array([0.0, -dist, 0.0])  # eye at c - dist * y, turned about +z
+    offset = rotation("z", az_deg) @ np.array([0.0, dist, 0.0])  # eye at c + dist * y (anterior), turned about +z
     return center + offset, center
 
 

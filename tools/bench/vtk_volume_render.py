@@ -45,9 +45,9 @@ around the volume's bounds, every frame (the last one is in the JSON); our near 
 from the eye, which differs only when the eye is inside the volume (then VTK's near plane is a
 small fraction of the far distance). --orbit-deg A: centre C = centre of the world bounding
 box of the voxels' extent (outer voxel faces), distance = radius / sin(F / 2) with the radius
-of that box's bounding sphere, eye at C - distance * (0, 1, 0) turned by A degrees about +z
-(right-handed) through C, up +z; this is `makeOrbitCamera` in engine/geometry/camera.cpp with
-elevation and roll 0.
+of that box's bounding sphere, eye at C + distance * (0, 1, 0) (anterior, radiological: the
+patient's right on the image's left) turned by A degrees about +z (right-handed) through C, up
++z; this is `makeOrbitCamera` in engine/geometry/camera.cpp with elevation and roll 0.
 
 Optical model (DESIGN.md "Volume rendering model") and where VTK's differs:
 - dvr: our TF file is a JSON array of {"value", "rgb", "extinction_per_mm"}, linear in value
@@ -352,8 +352,8 @@ def camera_for(args, vol, frame):
     radius = 0.5 * float(np.linalg.norm(vol.world_hi - vol.world_lo))
     dist = radius / math.sin(math.radians(args.fov_deg) / 2.0)
     a = math.radians(args.orbit_deg + frame)
-    forward = np.array([-math.sin(a), math.cos(a), 0.0])  # Rz(a) * (0, 1, 0)
-    return center - dist * forward, center, np.array([0.0, 0.0, 1.0]), args.fov_deg
+    eye_direction = np.array([-math.sin(a), math.cos(a), 0.0])  # Rz(a) * (0, 1, 0)
+    return center + dist * eye_direction, center, np.array([0.0, 0.0, 1.0]), args.fov_deg
 
 
 def apply_camera(ren, cam_params):

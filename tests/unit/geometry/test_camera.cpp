@@ -158,7 +158,7 @@ TEST_CASE("a resampled ray grid samples the native grid at the target's pixel ce
   CHECK(vecDiff(oh.direction(3, 2), on.direction(0, 0)) == 0.0);
 }
 
-TEST_CASE("orbit camera: azimuth 0 looks along +y, 90 along -x, and the default distance fits the sphere",
+TEST_CASE("orbit camera: azimuth 0 is the anterior view (along -y, patient right on image left), 90 looks along +x, and the default distance fits the sphere",
           "[geometry][camera]") {
   OrbitParams p;
   p.centerMm = {5.0, -3.0, 12.0};
@@ -167,28 +167,31 @@ TEST_CASE("orbit camera: azimuth 0 looks along +y, 90 along -x, and the default 
   p.width = 60;
   p.height = 40;
   const auto front = created(makeOrbitCamera(p));
-  CHECK(vecDiff(front->forward(), {0.0, 1.0, 0.0}) < 1e-15);
+  CHECK(vecDiff(front->forward(), {0.0, -1.0, 0.0}) < 1e-15);
   const Ray central = front->pixelRay({29.5, 19.5});
-  CHECK(vecDiff(central.direction, {0.0, 1.0, 0.0}) < 1e-15);
+  CHECK(vecDiff(central.direction, {0.0, -1.0, 0.0}) < 1e-15);
+  // Radiological: the patient's right (+x) on the image's left (smaller i).
+  CHECK(front->pixelRay({0.0, 19.5}).direction.x > 0.0);
   // Up +z: a pixel above the centre (smaller j) looks higher.
   CHECK(front->pixelRay({29.5, 0.0}).direction.z > 0.0);
   // The sphere of the fit radius is tangent to the view cone of half-angle F/2: at distance
   // R / sin(F/2) the ray through the top edge of the image passes the centre at exactly R.
   const double distance = p.fitRadiusMm / std::sin(0.5 * p.fovDeg * kPi / 180.0);
-  CHECK(vecDiff(front->viewPoint(), p.centerMm - distance * Vec3(0, 1, 0)) < 1e-9);
+  CHECK(vecDiff(front->viewPoint(), p.centerMm + distance * Vec3(0, 1, 0)) < 1e-9);
   const Ray edge = front->pixelRay({29.5, -0.5});
   CHECK(glm::length(glm::cross(p.centerMm - front->viewPoint(), edge.direction)) == Approx(p.fitRadiusMm).epsilon(1e-12));
 
-  p.azimuthDeg = 90.0;  // Rz(+90 deg) takes +y to -x
+  p.azimuthDeg = 90.0;  // Rz(+90 deg) takes the eye direction +y to -x: the patient's left side
   const auto side = created(makeOrbitCamera(p));
-  CHECK(vecDiff(side->forward(), {-1.0, 0.0, 0.0}) < 1e-15);
-  CHECK(vecDiff(side->viewPoint(), p.centerMm + distance * Vec3(1, 0, 0)) < 1e-9);
+  CHECK(vecDiff(side->forward(), {1.0, 0.0, 0.0}) < 1e-15);
+  CHECK(vecDiff(side->viewPoint(), p.centerMm - distance * Vec3(1, 0, 0)) < 1e-9);
 
-  // Elevation tilts the view towards +z (camera.h): forward = Rz(az) Rx(el) y, the eye opposite.
+  // Elevation raises the eye towards +z (camera.h): eye direction (0, cos el, sin el), the
+  // camera looking back down at the centre.
   p.azimuthDeg = 0.0;
   p.elevationDeg = 30.0;
   const auto tilted = created(makeOrbitCamera(p));
-  CHECK(vecDiff(tilted->forward(), {0.0, std::cos(kPi / 6.0), std::sin(kPi / 6.0)}) < 1e-15);
+  CHECK(vecDiff(tilted->forward(), {0.0, -std::cos(kPi / 6.0), -std::sin(kPi / 6.0)}) < 1e-15);
   CHECK(vecDiff(tilted->viewPoint(), p.centerMm - distance * tilted->forward()) < 1e-9);
   p.elevationDeg = 0.0;
 
