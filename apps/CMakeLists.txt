@@ -11,6 +11,7 @@ add_executable(angiofuse
   angiofuse/cmd_fluoro.cpp
   angiofuse/cmd_register.cpp
   angiofuse/cmd_vr.cpp
+  angiofuse/cmd_mpr.cpp
   angiofuse/view_options.cpp
 )
 target_include_directories(angiofuse PRIVATE ${PROJECT_SOURCE_DIR})

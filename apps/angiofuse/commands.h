@@ -49,5 +49,6 @@ CarmSetup loadCarmSetup(const std::string& command, const std::string& poseFile,
 void registerRenderCommand(CLI::App& app);
 void registerRegisterCommand(CLI::App& app);
 void registerVrCommand(CLI::App& app);
+void registerMprCommand(CLI::App& app);
 
 }  // namespace af::app

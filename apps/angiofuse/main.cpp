@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   af::app::registerFluoroCommand(app);
   af::app::registerRegisterCommand(app);
   af::app::registerVrCommand(app);
+  af::app::registerMprCommand(app);
   if (argc > 1 && argv[1][0] != '-') {
     // CLI11 would only say "a subcommand is required": name the word it did not know.
     bool known = false;

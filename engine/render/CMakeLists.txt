@@ -17,6 +17,7 @@ add_library(af_render STATIC
   volume/volume_renderer.cpp
   volume/volume_slicer.cpp
   volume/tf_presets.cpp
+  volume/mpr.cpp
 )
 af_add_shaders(af_render render
   project.comp drr.comp
