@@ -23,3 +23,9 @@ target_link_libraries(bench_drr PRIVATE af_render af_geometry af_sim af_io af_vk
 # The soak's control workload: how often this machine alone stretches a frame past 3x its median.
 add_executable(bench_soak_control soak_control.cpp)
 target_link_libraries(bench_soak_control PRIVATE af_core CLI11::CLI11 af_warnings)
+
+# The volume renderer's run time against error for every method and setting, scored against the
+# CPU reference in double; tools/bench/vtk_volume_render.py measures VTK on the same view.
+add_executable(bench_volume_render bench_volume_render.cpp)
+target_link_libraries(bench_volume_render PRIVATE af_render_reference af_render af_segmentation af_io af_vk af_core
+  CLI11::CLI11 nlohmann_json::nlohmann_json af_warnings)

@@ -1,0 +1,277 @@
+// Benchmark: the volume renderer's run time against its error (seed 001's evaluation). For one
+// volume at W x H from the orbit camera's full view, every method and setting (step,
+// classification, interpolation, skipping, ray casting vs slicing) renders --frames frames while
+// the camera turns 1 degree per frame; the first frame is scored against the CPU reference in
+// double at a very fine step (PSNR in dB on 8-bit RGB, RMSE in 8-bit units). Writes
+//   OUT/time_error.csv   label,group,ms_per_frame,psnr_db,rmse  (tools/bench/plot_time_error.py)
+//   OUT/results.json     every row with its samples, skipping and settings
+//   OUT/reference_<mode>.png, OUT/<mode>_<setting>.png, OUT/tf.json (the transfer function used,
+//   for the VTK peer: tools/bench/vtk_volume_render.py --tf OUT/tf.json)
+//   build/tools/bench/bench_volume_render --in VOLUME --out DIR [--label NAME] [--width 512]
+//       [--height 512] [--frames 10] [--reference-step-mm 0.05] [--modes dvr,mip,iso] [--quick]
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/timing.h"
+#include "geometry/camera.h"
+#include "io/image_io.h"
+#include "io/volume_reader.h"
+#include "render/reference/reference_ray_caster.h"
+#include "render/volume/tf_presets.h"
+#include "render/volume/volume_renderer.h"
+#include "segmentation/thresholds.h"
+#include "vk/context.h"
+
+using namespace af;
+using render::Classification;
+using render::CompositeMode;
+using render::Interpolation;
+
+namespace {
+
+struct Score {
+  double psnrDb = 0.0, rmse = 0.0;
+};
+
+// 8-bit RGB as written to PNG: round(255 clamp(v)).
+Score score(const Image& rgba, const Image& reference) {
+  double sum = 0.0;
+  size_t n = 0;
+  for (int y = 0; y < rgba.height; ++y)
+    for (int x = 0; x < rgba.width; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const double a = std::round(255.0 * std::clamp(double(rgba.at(x, y, c)), 0.0, 1.0));
+        const double b = std::round(255.0 * std::clamp(double(reference.at(x, y, c)), 0.0, 1.0));
+        sum += (a - b) * (a - b);
+        ++n;
+      }
+  Score s;
+  s.rmse = std::sqrt(sum / double(n));
+  s.psnrDb = s.rmse > 0.0 ? 20.0 * std::log10(255.0 / s.rmse) : 99.0;  // 99: identical
+  return s;
+}
+
+Image rgbOf(const Image& rgba) {
+  Image rgb(rgba.width, rgba.height, 3);
+  for (int y = 0; y < rgba.height; ++y)
+    for (int x = 0; x < rgba.width; ++x)
+      for (int c = 0; c < 3; ++c) rgb.at(x, y, c) = rgba.at(x, y, c);
+  return rgb;
+}
+
+double percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double pos = q * double(v.size() - 1);
+  const size_t i = size_t(pos);
+  return i + 1 < v.size() ? v[i] + (pos - double(i)) * (v[i + 1] - v[i]) : v[i];
+}
+
+struct Config {
+  std::string group, label;
+  render::VolumeRenderSettings settings;
+};
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"volume renderer: run time against error"};
+  std::string in, out, label = "volume", modesText = "dvr,mip,iso";
+  int width = 512, height = 512, frames = 10;
+  double referenceStep = 0.05;
+  bool quick = false;
+  app.add_option("--in", in, "volume")->required();
+  app.add_option("--out", out, "output folder")->required();
+  app.add_option("--label", label, "name of the volume in the results");
+  app.add_option("--width", width)->check(CLI::Range(8, 4096));
+  app.add_option("--height", height)->check(CLI::Range(8, 4096));
+  app.add_option("--frames", frames, "frames per setting (1 degree per frame)")->check(CLI::Range(1, 1000));
+  app.add_option("--reference-step-mm", referenceStep, "step of the CPU reference")->check(CLI::Range(0.005, 1.0));
+  app.add_option("--modes", modesText, "comma-separated: dvr, mip, iso");
+  app.add_flag("--quick", quick, "fewer settings (a smoke run)");
+  CLI11_PARSE(app, argc, argv);
+  std::filesystem::create_directories(out);
+
+  auto volume = io::readVolume(in);
+  if (!volume.ok()) {
+    std::cerr << "bench_volume_render: " << volume.error().message << "\n";
+    return 1;
+  }
+  auto ctx = vk::Context::create({});
+  if (!ctx.ok()) {
+    std::cerr << "bench_volume_render: " << ctx.error().message << "\n";
+    return 1;
+  }
+  auto renderer = render::VolumeRenderer::create(**ctx).value();
+  if (!renderer->setVolume(*volume).ok()) return 1;
+
+  Vec3 lo, hi;
+  volume->worldBounds(lo, hi);
+  auto cameraAt = [&](double azimuthDeg) {
+    geometry::OrbitParams p;
+    p.centerMm = 0.5 * (lo + hi);
+    p.fitRadiusMm = 0.5 * glm::length(hi - lo);
+    p.azimuthDeg = azimuthDeg;
+    p.fovDeg = 30.0;
+    p.width = width;
+    p.height = height;
+    return geometry::makeOrbitCamera(p).value();
+  };
+
+  // The clinical defaults for a 3DRA: the automatic 3dra preset, shaded; MIP through the
+  // volume's range; the iso-surface at the automatic wall threshold.
+  const render::TransferPreset preset = render::loadTransferPreset("auto", *volume).value();
+  {
+    std::ofstream tf(out + "/tf.json");
+    tf << preset.transferFunction.toJson().dump(1);
+  }
+  const auto thresholds = seg::automaticThresholds(*volume);
+  const ValueRange range = volume->valueRange();
+  render::VolumeRenderSettings base;
+  base.transferFunction = preset.transferFunction;
+  base.windowLow = range.min;
+  base.windowHigh = range.max;
+  base.isoValue = thresholds.ok() ? thresholds->lower : 0.5 * (range.min + range.max);
+  base.shading = true;
+
+  std::vector<std::string> modes;
+  for (std::stringstream ss(modesText); ss.good();) {
+    std::string m;
+    std::getline(ss, m, ',');
+    if (!m.empty()) modes.push_back(m);
+  }
+
+  std::ofstream csv(out + "/time_error.csv");
+  csv << "label,group,ms_per_frame,psnr_db,rmse\n";
+  nlohmann::json rows = nlohmann::json::array();
+  const std::vector<double> steps = quick ? std::vector<double>{0.5} : std::vector<double>{0.25, 0.5, 1.0, 2.0};
+
+  for (const std::string& modeName : modes) {
+    render::VolumeRenderSettings ref = base;
+    ref.mode = render::compositeModeFromName(modeName).value();
+    ref.stepMm = referenceStep;
+    ref.earlyTerminationTransmittance = 1e-6;
+    const auto refStart = std::chrono::steady_clock::now();
+    render::reference::ReferenceStats refStats;
+    const Image reference =
+        render::reference::referenceVolumeRender(*volume, *cameraAt(0.0), ref, width, height, {}, &refStats).value();
+    const double refMs = millisecondsSince(refStart);
+    (void)io::writePng(rgbOf(reference), out + "/reference_" + modeName + ".png", {0.0, 1.0}, 8);
+    std::cerr << "reference " << modeName << ": " << refMs << " ms, " << refStats.samples << " samples\n";
+
+    std::vector<Config> configs;
+    auto add = [&](const std::string& group, const std::string& setting, render::VolumeRenderSettings s) {
+      configs.push_back({group, setting, s});
+    };
+    for (double h : steps) {
+      render::VolumeRenderSettings s = ref;
+      s.stepMm = h;
+      s.earlyTerminationTransmittance = 1.0 / 1024.0;
+      if (ref.mode == CompositeMode::Dvr) {
+        for (Classification c : {Classification::Post, Classification::Preintegrated, Classification::Pre}) {
+          s.classification = c;
+          add(std::string("raycast ") + render::classificationName(c), "step " + fmt(h), s);
+        }
+        s.classification = Classification::Post;
+        s.method = render::RenderMethod::Slicing;
+        if (h >= 0.5) add("slicing post", "step " + fmt(h), s);
+        s.classification = Classification::Preintegrated;
+        if (h >= 0.5) add("slicing preintegrated", "step " + fmt(h), s);
+      } else {
+        add(std::string("raycast ") + modeName, "step " + fmt(h), s);
+      }
+    }
+    if (!quick) {
+      render::VolumeRenderSettings s = ref;
+      s.stepMm = 0.5;
+      s.earlyTerminationTransmittance = 1.0 / 1024.0;
+      if (ref.mode == CompositeMode::Dvr) s.classification = Classification::Preintegrated;
+      for (Interpolation i : {Interpolation::Nearest, Interpolation::Cubic}) {
+        s.interpolation = i;
+        add("interpolation", std::string(render::interpolationName(i)) + " step 0.5", s);
+      }
+      s.interpolation = Interpolation::Linear;
+      s.emptySpaceSkipping = false;
+      add("no skipping", "step 0.5", s);
+      if (ref.mode == CompositeMode::Dvr) {
+        s.emptySpaceSkipping = true;
+        s.earlyTerminationTransmittance = 0.0;
+        add("no early termination", "step 0.5", s);
+      }
+    }
+
+    for (const Config& c : configs) {
+      std::vector<double> ms;
+      Image first;
+      render::VolumeRenderStats stats;
+      auto target = render::RenderTarget::create(**ctx, width, height).value();
+      // One untimed frame first: pipeline creation and the classification rebuild.
+      (void)renderer->render(*cameraAt(-1.0), c.settings, target, false);
+      for (int f = 0; f < frames; ++f) {
+        const auto camera = cameraAt(double(f));
+        const auto started = std::chrono::steady_clock::now();
+        auto frame = renderer->render(*camera, c.settings, target, f == 0);
+        if (!frame.ok()) {
+          std::cerr << "bench_volume_render: " << c.group << " " << c.label << ": " << frame.error().message << "\n";
+          return 1;
+        }
+        ms.push_back(millisecondsSince(started));
+        if (f == 0) {
+          first = std::move(frame->rgba);
+          stats = frame->stats;
+        }
+      }
+      const Score e = score(first, reference);
+      const double p50 = percentile(ms, 0.5);
+      std::string file = modeName + "_" + c.group + "_" + c.label + ".png";
+      std::replace(file.begin(), file.end(), ' ', '_');
+      (void)io::writePng(rgbOf(first), out + "/" + file, {0.0, 1.0}, 8);
+      csv << c.label << "," << modeName << " " << c.group << "," << p50 << "," << e.psnrDb << "," << e.rmse << "\n";
+      csv.flush();
+      rows.push_back({{"volume", label},
+                      {"mode", modeName},
+                      {"group", c.group},
+                      {"setting", c.label},
+                      {"p50_ms", p50},
+                      {"p95_ms", percentile(ms, 0.95)},
+                      {"fps", 1000.0 / p50},
+                      {"psnr_db", e.psnrDb},
+                      {"rmse", e.rmse},
+                      {"samples_taken", stats.samplesTaken},
+                      {"samples_skipped", stats.samplesSkipped},
+                      {"slices_drawn", stats.slicesDrawn},
+                      {"image", file}});
+      std::cerr << modeName << " " << c.group << " " << c.label << ": " << p50 << " ms, " << e.psnrDb << " dB\n";
+    }
+    rows.push_back({{"volume", label}, {"mode", modeName}, {"group", "reference"}, {"step_mm", referenceStep},
+                    {"cpu_ms", refMs}, {"samples", refStats.samples}});
+  }
+  nlohmann::json result = {{"volume", label},
+                           {"input", in},
+                           {"width", width},
+                           {"height", height},
+                           {"frames", frames},
+                           {"device", (*ctx)->deviceName()},
+                           {"reference_step_mm", referenceStep},
+                           {"iso_value", base.isoValue},
+                           {"window", {base.windowLow, base.windowHigh}},
+                           {"rows", rows}};
+  std::ofstream(out + "/results.json") << result.dump(1);
+  std::cout << result.dump() << "\n";
+  return 0;
+}
