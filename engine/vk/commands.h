@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "vk/buffer.h"
+#include "vk/frame_context.h"
 #include "vk/image.h"
 
 namespace af::vk {
@@ -16,27 +17,21 @@ class Context;
 
 // One primary command buffer and fence kept for a renderer's frames: begin() waits for nothing
 // (the previous submission was waited on), resets both and starts recording; submitAndWait()
-// submits and waits on the fence. Saves the allocation of a buffer and a fence per frame.
+// submits and waits on the fence. Saves the allocation of a buffer and a fence per frame. The
+// synchronous use of a FrameContext (vk/frame_context.h), which owns the buffer and fence.
 class ReusableCommands {
  public:
   ReusableCommands() = default;
-  explicit ReusableCommands(const Context& ctx);
-  ~ReusableCommands() { reset(); }
-  ReusableCommands(ReusableCommands&& o) noexcept { *this = std::move(o); }
-  ReusableCommands& operator=(ReusableCommands&& o) noexcept;
-  ReusableCommands(const ReusableCommands&) = delete;
-  ReusableCommands& operator=(const ReusableCommands&) = delete;
-  VkCommandBuffer begin();
-  void submitAndWait();
-  void reset();
+  explicit ReusableCommands(const Context& ctx) : frame_(ctx) {}
+  VkCommandBuffer begin() { return frame_.begin(); }
+  void submitAndWait() {
+    frame_.submit();
+    frame_.wait();
+  }
+  void reset() { frame_.reset(); }
 
  private:
-  const Context* ctx_ = nullptr;
-  VkCommandBuffer cmd_ = VK_NULL_HANDLE;
-  VkFence fence_ = VK_NULL_HANDLE;
-  // A submission was made and not yet waited on. Only then may reset() wait on the fence: an
-  // unsubmitted fence (never used, or a failed vkQueueSubmit2) would block forever.
-  bool pending_ = false;
+  FrameContext frame_;
 };
 
 // Records into a fresh primary command buffer; submitAndWait() submits it with a fence and

@@ -26,6 +26,13 @@ struct KernelDesc {
   std::vector<uint32_t> specialization;  // constant_id i gets value i
 };
 
+// The description of a kernel from its embedded SPIR-V array (the generated k_<name>_spv).
+template <size_t N>
+KernelDesc describeKernel(std::string name, const uint32_t (&spirv)[N], std::vector<BindingType> bindings,
+                          uint32_t pushConstantBytes = 0, std::vector<uint32_t> specialization = {}) {
+  return {std::move(name), spirv, sizeof(spirv), std::move(bindings), pushConstantBytes, std::move(specialization)};
+}
+
 class Kernel : public PipelineObject {
  public:
   Kernel() = default;

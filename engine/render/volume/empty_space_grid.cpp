@@ -96,34 +96,15 @@ Result<EmptySpaceGrid> EmptySpaceGrid::create(const vk::Context& ctx) {
   EmptySpaceGrid g;
   g.ctx_ = &ctx;
   try {
-    vk::KernelDesc block;
-    block.name = "block_range";
-    block.spirv = k_block_range_comp_spv;
-    block.spirvBytes = sizeof(k_block_range_comp_spv);
-    block.bindings = {vk::BindingType::CombinedImageSampler, vk::BindingType::StorageBuffer};
-    block.pushConstantBytes = sizeof(BlockPush);
-    g.blockKernel_ = vk::Kernel(ctx, block);
-    vk::KernelDesc range;
-    range.name = "brick_range";
-    range.spirv = k_brick_range_comp_spv;
-    range.spirvBytes = sizeof(k_brick_range_comp_spv);
-    range.bindings = {vk::BindingType::StorageBuffer, vk::BindingType::StorageBuffer};
-    range.pushConstantBytes = sizeof(RangePush);
-    g.rangeKernel_ = vk::Kernel(ctx, range);
-    vk::KernelDesc vis;
-    vis.name = "brick_visibility";
-    vis.spirv = k_brick_visibility_comp_spv;
-    vis.spirvBytes = sizeof(k_brick_visibility_comp_spv);
-    vis.bindings = {vk::BindingType::StorageBuffer, vk::BindingType::StorageBuffer};
-    vis.pushConstantBytes = sizeof(VisibilityPush);
-    g.visibilityKernel_ = vk::Kernel(ctx, vis);
-    vk::KernelDesc dist;
-    dist.name = "brick_distance";
-    dist.spirv = k_brick_distance_comp_spv;
-    dist.spirvBytes = sizeof(k_brick_distance_comp_spv);
-    dist.bindings = {vk::BindingType::StorageBuffer, vk::BindingType::StorageBuffer};
-    dist.pushConstantBytes = sizeof(DistancePush);
-    g.distanceKernel_ = vk::Kernel(ctx, dist);
+    using B = vk::BindingType;
+    g.blockKernel_ = vk::Kernel(ctx, vk::describeKernel("block_range", k_block_range_comp_spv,
+                                                        {B::CombinedImageSampler, B::StorageBuffer}, sizeof(BlockPush)));
+    g.rangeKernel_ = vk::Kernel(ctx, vk::describeKernel("brick_range", k_brick_range_comp_spv,
+                                                        {B::StorageBuffer, B::StorageBuffer}, sizeof(RangePush)));
+    g.visibilityKernel_ = vk::Kernel(ctx, vk::describeKernel("brick_visibility", k_brick_visibility_comp_spv,
+                                                             {B::StorageBuffer, B::StorageBuffer}, sizeof(VisibilityPush)));
+    g.distanceKernel_ = vk::Kernel(ctx, vk::describeKernel("brick_distance", k_brick_distance_comp_spv,
+                                                           {B::StorageBuffer, B::StorageBuffer}, sizeof(DistancePush)));
     g.nearest_ = vk::Sampler::clampToEdge(ctx, VK_FILTER_NEAREST);
   } catch (const vk::VulkanError& e) {
     return makeError(ErrorCode::DeviceLost, std::string("creating the empty-space grid kernels failed: ") + e.what());

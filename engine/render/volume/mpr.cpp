@@ -23,6 +23,19 @@ Axes standardAxes(MprOrientation o) {
 }
 // Rays start this many steps behind the plane, so one lattice point lies on it exactly.
 constexpr int kStepsBehind = 4096;
+
+// The orthographic camera of a view: centred on the cursor, looking along the normal.
+geometry::OrthographicParams cameraParamsOf(const MprView& v, double backMm) {
+  geometry::OrthographicParams o;
+  o.centerMm = v.cursorMm;
+  o.direction = v.normal;
+  o.up = v.up;
+  o.pixelMm = v.pixelMm;
+  o.width = v.width;
+  o.height = v.height;
+  o.backMm = backMm;
+  return o;
+}
 }  // namespace
 
 Result<MprOrientation> mprOrientationFromName(const std::string& n) {
@@ -69,14 +82,7 @@ Status validateMprView(const MprView& v) {
   if (!allFinite(v.cursorMm)) return bad("the cursor must be finite");
   if (!(v.thicknessMm >= 0.0 && v.thicknessMm <= 1000.0)) return bad("slab thickness must be in [0, 1000] mm");
   if (!(v.stepMm >= 1e-3 && v.stepMm <= 100.0)) return bad("slab step must be in [0.001, 100] mm");
-  geometry::OrthographicParams o;
-  o.centerMm = v.cursorMm;
-  o.direction = v.normal;
-  o.up = v.up;
-  o.pixelMm = v.pixelMm;
-  o.width = v.width;
-  o.height = v.height;
-  auto camera = geometry::OrthographicCamera::create(o);
+  auto camera = geometry::OrthographicCamera::create(cameraParamsOf(v, 1.0));
   if (!camera.ok()) return camera.error().withContext("MPR");
   return {};
 }
@@ -91,14 +97,7 @@ Result<MprImage> renderMpr(VolumeRenderer& renderer, const Volume& volume, const
   AF_TRY(validateMprView(v));
   const bool thick = v.thicknessMm > 0.0;
   const double h = thick ? v.stepMm : 1.0;
-  geometry::OrthographicParams o;
-  o.centerMm = v.cursorMm;
-  o.direction = v.normal;
-  o.up = v.up;
-  o.pixelMm = v.pixelMm;
-  o.width = v.width;
-  o.height = v.height;
-  o.backMm = kStepsBehind * h;
+  const geometry::OrthographicParams o = cameraParamsOf(v, kStepsBehind * h);
   AF_ASSIGN(const geometry::OrthographicCamera camera, geometry::OrthographicCamera::create(o));
 
   VolumeRenderSettings s;

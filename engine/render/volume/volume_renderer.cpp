@@ -72,21 +72,12 @@ Result<std::unique_ptr<VolumeRenderer>> VolumeRenderer::create(const vk::Context
     impl->frame = vk::FrameContext(ctx);
     impl->linear = vk::Sampler::clampToEdge(ctx, VK_FILTER_LINEAR);
     impl->nearest = vk::Sampler::clampToEdge(ctx, VK_FILTER_NEAREST);
-    vk::KernelDesc pre;
-    pre.name = "preintegrate";
-    pre.spirv = k_preintegrate_comp_spv;
-    pre.spirvBytes = sizeof(k_preintegrate_comp_spv);
-    pre.bindings = {vk::BindingType::CombinedImageSampler, vk::BindingType::StorageImage};
-    pre.pushConstantBytes = 16;
-    impl->preintegrateKernel = vk::Kernel(ctx, pre);
-    vk::KernelDesc cls;
-    cls.name = "preclassify";
-    cls.spirv = k_preclassify_comp_spv;
-    cls.spirvBytes = sizeof(k_preclassify_comp_spv);
-    cls.bindings = {vk::BindingType::CombinedImageSampler, vk::BindingType::CombinedImageSampler,
-                    vk::BindingType::StorageImage};
-    cls.pushConstantBytes = 16;
-    impl->preclassifyKernel = vk::Kernel(ctx, cls);
+    using B = vk::BindingType;
+    impl->preintegrateKernel = vk::Kernel(
+        ctx, vk::describeKernel("preintegrate", k_preintegrate_comp_spv, {B::CombinedImageSampler, B::StorageImage}, 16));
+    impl->preclassifyKernel = vk::Kernel(
+        ctx, vk::describeKernel("preclassify", k_preclassify_comp_spv,
+                                {B::CombinedImageSampler, B::CombinedImageSampler, B::StorageImage}, 16));
     impl->uniforms = vk::Buffer(ctx, sizeof(gpu::VolumeRenderUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                                 vk::MemoryUse::Upload);
     impl->queries = vk::TimestampQueries(ctx, 4);
@@ -114,17 +105,15 @@ Status VolumeRenderer::setVolume(const Volume& volume) {
 Status VolumeRenderer::Impl::ensureKernel(const VariantKey& key) {
   if (kernels.count(key)) return {};
   try {
-    vk::KernelDesc d;
-    d.name = "raycast";
-    d.spirv = k_raycast_comp_spv;
-    d.spirvBytes = sizeof(k_raycast_comp_spv);
-    d.bindings = {vk::BindingType::CombinedImageSampler, vk::BindingType::CombinedImageSampler,
-                  vk::BindingType::CombinedImageSampler, vk::BindingType::CombinedImageSampler,
-                  vk::BindingType::StorageBuffer,        vk::BindingType::StorageImage,
-                  vk::BindingType::StorageBuffer,        vk::BindingType::UniformBuffer};
+    using B = vk::BindingType;
     const auto& [mode, cls, interp, shade, sobel, skip, gradOpacity] = key;
-    d.specialization = {uint32_t(mode), uint32_t(cls), uint32_t(interp), uint32_t(shade),
-                        uint32_t(sobel), uint32_t(skip), uint32_t(gradOpacity)};
+    const vk::KernelDesc d = vk::describeKernel(
+        "raycast", k_raycast_comp_spv,
+        {B::CombinedImageSampler, B::CombinedImageSampler, B::CombinedImageSampler, B::CombinedImageSampler,
+         B::StorageBuffer, B::StorageImage, B::StorageBuffer, B::UniformBuffer},
+        0,
+        {uint32_t(mode), uint32_t(cls), uint32_t(interp), uint32_t(shade), uint32_t(sobel), uint32_t(skip),
+         uint32_t(gradOpacity)});
     kernels.emplace(key, vk::Kernel(*ctx, d));
   } catch (const vk::VulkanError& e) {
     return makeError(ErrorCode::DeviceLost, std::string("creating a ray-cast pipeline failed: ") + e.what());
