@@ -58,6 +58,8 @@ struct DrrArgs {
 };
 
 void runDrr(const DrrArgs& a) {
+  checkOutputOption("drr", "--out", a.out);
+  checkOutputOption("drr", "--line-integrals", a.lineIntegrals);
   const CarmSetup setup = loadCarmSetup("drr", a.carm, a.calibration);
   auto geometryResult = geometry::computeCarmGeometry(setup.pose, setup.calibration ? &*setup.calibration : nullptr);
   if (!geometryResult.ok()) throw CommandError("drr: pose '" + a.carm + "': " + geometryResult.error().message);

@@ -33,6 +33,8 @@ void registerPhantomCommand(CLI::App& app) {
   cmd->add_option("--mask", a->maskOut, "angio only: also write the ground-truth vessel mask here");
   cmd->add_flag("--no-noise", a->noNoise, "noise-free volume");
   cmd->callback([a] {
+    checkOutputOption("phantom", "--out", a->out);
+    checkOutputOption("phantom", "--mask", a->maskOut);
     sim::PhantomOptions options;
     options.kind = unwrap(sim::phantomKindFromName(a->kind));
     options.size = a->size;

@@ -37,6 +37,7 @@ Volume readOrThrow(const std::string& path, const char* option) {
 }
 
 void run(const RegisterArgs& a) {
+  checkOutputOption("register", "--out", a.out);  // before minutes of optimisation, not after
   registration::RegistrationOptions o;
   o.metric = unwrap(registration::metricKindFromName(a.metric));
   o.preAlignment = unwrap(registration::preAlignmentFromName(a.prealign));

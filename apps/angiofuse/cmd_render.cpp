@@ -24,6 +24,7 @@ void registerRenderCommand(CLI::App& app) {
   cmd->add_option("--out", a->out, "output PNG")->required();
   cmd->add_option("--masks", a->masks, "also write the three stencil-region masks to this folder");
   cmd->callback([a] {
+    checkOutputOption("render", "--out", a->out);
     const scene::Scene s = unwrap(scene::loadScene(a->scene));
     scene::SceneResources resources = unwrap(scene::loadSceneResources(s));
     auto ctx = unwrap(vk::Context::create({}));

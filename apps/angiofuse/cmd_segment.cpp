@@ -34,6 +34,8 @@ using Clock = std::chrono::steady_clock;
 void runSegment(const SegmentArgs& a) {
   const auto start = Clock::now();
   const io::MeshFormat format = unwrap(io::meshFormatFromPath(a.out));
+  checkOutputOption("segment", "--out", a.out);
+  checkOutputOption("segment", "--labels", a.labels);
   seg::VesselSegmentationOptions o;
   o.lower = a.lower;
   o.upper = a.upper;

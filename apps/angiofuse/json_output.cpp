@@ -6,6 +6,7 @@
 
 #include "apps/angiofuse/commands.h"
 #include "io/image_io.h"
+#include "io/output_file.h"
 
 namespace af::app {
 
@@ -24,17 +25,13 @@ void printResult(const nlohmann::json& result) {
 }
 
 void writeJsonFile(const nlohmann::json& doc, const std::string& path) {
-  const std::string tmp = io::tempPathFor(path);
-  {
-    std::ofstream out(tmp);
-    out << doc.dump(2) << "\n";
-    if (!out.good()) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw CommandError("cannot write '" + path + "'");
-    }
-  }
-  check(io::commitTempFile(tmp, path));
+  check(io::writeFileAtomically(path, doc.dump(2) + "\n"));
+}
+
+void checkOutputOption(const std::string& command, const std::string& option, const std::string& path) {
+  if (path.empty()) return;
+  const Status s = io::checkOutputPath(path);
+  if (!s.ok()) throw CommandError(command + ": " + option + ": " + s.error().message);
 }
 
 void ensureDirectory(const std::string& path) {

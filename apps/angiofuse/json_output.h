@@ -16,6 +16,9 @@ nlohmann::json vecJson(const Vec3& v);
 void printResult(const nlohmann::json& result);
 // Writes a JSON document atomically (temporary file, then rename).
 void writeJsonFile(const nlohmann::json& doc, const std::string& path);
+// Refuses an output path the writers would refuse (io/output_file.h: a device, FIFO, folder or
+// socket) before a command's long work, naming the option; empty `path` (not given) passes.
+void checkOutputOption(const std::string& command, const std::string& option, const std::string& path);
 // Creates a folder (and parents) for outputs or throws CommandError naming it.
 void ensureDirectory(const std::string& path);
 // The fused frame's three stencil regions as 8-bit masks (255 inside) in dir:

@@ -5,25 +5,17 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "io/image_io.h"
+#include "io/output_file.h"
 
 namespace af::trace {
 
 Status writeJsonAtomic(const nlohmann::json& doc, const std::string& path) {
-  const std::string tmp = io::tempPathFor(path);
-  FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) return makeError(ErrorCode::IoError, "cannot write " + path);
-  const std::string text = doc.dump(2);
-  const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !written) {
-    std::remove(tmp.c_str());
-    return makeError(ErrorCode::IoError, "writing " + path + " failed");
-  }
-  return io::commitTempFile(tmp, path);
+  return io::writeFileAtomically(path, doc.dump(2));
 }
 
 nlohmann::json summaryJson(const std::vector<FrameRecord>& frames) {
@@ -54,32 +46,28 @@ nlohmann::json summaryJson(const std::vector<FrameRecord>& frames) {
 }
 
 Status writeCsv(const std::vector<FrameRecord>& frames, const std::string& path) {
-  const std::string tmp = io::tempPathFor(path);
-  {
-    std::ofstream out(tmp);
-    out << "index,phase,category,cpu_ms,gpu_ms,mesh_ms,slab_ms,blend_ms,copy_ms,slices,error_mean_abs,error_psnr_db,process_cpu_ms\n";
-    for (const FrameRecord& f : frames)
-      out << f.index << ',' << f.phase << ',' << f.category << ',' << f.cpuMs << ',' << f.gpuMs << ','
-          << f.meshMs << ',' << f.slabMs << ',' << f.blendMs << ',' << f.copyMs << ',' << f.slices << ','
-          << f.errorMeanAbs << ',' << f.errorPsnrDb << ',' << f.processCpuMs << '\n';
-    if (!out.good()) return makeError(ErrorCode::IoError, "cannot write '" + path + "'");
-  }
-  return io::commitTempFile(tmp, path);
+  std::ostringstream out;
+  out << "index,phase,category,cpu_ms,gpu_ms,mesh_ms,slab_ms,blend_ms,copy_ms,slices,error_mean_abs,error_psnr_db,process_cpu_ms\n";
+  for (const FrameRecord& f : frames)
+    out << f.index << ',' << f.phase << ',' << f.category << ',' << f.cpuMs << ',' << f.gpuMs << ','
+        << f.meshMs << ',' << f.slabMs << ',' << f.blendMs << ',' << f.copyMs << ',' << f.slices << ','
+        << f.errorMeanAbs << ',' << f.errorPsnrDb << ',' << f.processCpuMs << '\n';
+  return io::writeFileAtomically(path, out.str());
 }
 
 namespace {
 const cv::Scalar kColours[] = {{200, 80, 30}, {40, 160, 40}, {30, 60, 220}, {160, 40, 160}, {0, 140, 200}};
 
 Status savePlot(const cv::Mat& canvas, const std::string& path) {
-  const std::string tmp = io::tempPathFor(path);
+  AF_ASSIGN(io::OutputFile out, io::OutputFile::begin(path, io::OutputFile::TempName::KeepExtension));
   bool ok = false;
   try {
-    ok = cv::imwrite(tmp, canvas);
+    ok = cv::imwrite(out.tempPath(), canvas);
   } catch (const cv::Exception&) {
     ok = false;
   }
   if (!ok) return makeError(ErrorCode::IoError, "cannot write plot '" + path + "'");
-  return io::commitTempFile(tmp, path);
+  return out.commit();
 }
 
 void axes(cv::Mat& c, int left, int top, int w, int h, const std::string& xLabel, const std::string& yLabel, double xMax,

@@ -8,4 +8,4 @@ add_library(af_geometry STATIC
   calibration_synthetic.cpp
   json_util.cpp
 )
-target_link_libraries(af_geometry PUBLIC af_core nlohmann_json::nlohmann_json)
+target_link_libraries(af_geometry PUBLIC af_core nlohmann_json::nlohmann_json PRIVATE af_io)

@@ -1,5 +1,7 @@
 #include "geometry/json_util.h"
 #include "core/read_faults.h"
+#include "io/file_util.h"
+#include "io/output_file.h"
 
 #include <cmath>
 #include <fstream>
@@ -62,6 +64,7 @@ Result<Vec3> getVec3(const nlohmann::json& object, const char* key, const std::s
 }
 
 Result<std::string> readTextFile(const std::string& path) {
+  AF_TRY(io::checkInputFile(path));  // a FIFO would block the open; a folder is not "missing"
   AF_TRY(checkInjectedReadFault(path));
   std::ifstream in(path, std::ios::binary);
   if (!in) return makeError(ErrorCode::IoError, "cannot open '" + path + "' for reading");
@@ -72,12 +75,7 @@ Result<std::string> readTextFile(const std::string& path) {
 }
 
 Status writeTextFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return makeError(ErrorCode::IoError, "cannot open '" + path + "' for writing");
-  out << text;
-  out.close();
-  if (!out) return makeError(ErrorCode::IoError, "error writing '" + path + "'");
-  return {};
+  return io::writeFileAtomically(path, text);
 }
 
 Result<nlohmann::json> parseJson(const std::string& text) {

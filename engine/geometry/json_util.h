@@ -27,6 +27,7 @@ Status getNumbers(const nlohmann::json& object, const char* key, double* out, in
 Result<Vec3> getVec3(const nlohmann::json& object, const char* key, const std::string& what);
 
 Result<std::string> readTextFile(const std::string& path);
+// Atomically, under the output rule of io/output_file.h (pose and calibration files).
 Status writeTextFile(const std::string& path, const std::string& text);
 Result<nlohmann::json> parseJson(const std::string& text);
 

@@ -1,5 +1,6 @@
 add_library(af_io STATIC
   file_util.cpp
+  output_file.cpp
   nifti_reader.cpp
   nifti_writer.cpp
   raw_volume.cpp

@@ -4,7 +4,6 @@
 #include <zlib.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -12,7 +11,6 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
-#include <unistd.h>
 #include <utility>
 
 namespace af::io {
@@ -51,10 +49,45 @@ bool isRegularFile(const std::string& path) {
   return fs::is_regular_file(path, ec);
 }
 
+namespace {
+std::string kindText(fs::file_type type, const std::error_code& ec) {
+  switch (type) {
+    case fs::file_type::not_found: return "nothing";
+    case fs::file_type::regular: return "a regular file";
+    case fs::file_type::directory: return "a directory";
+    case fs::file_type::symlink: return "a symbolic link";
+    case fs::file_type::block: return "a block device";
+    case fs::file_type::character: return "a character device";
+    case fs::file_type::fifo: return "a FIFO";
+    case fs::file_type::socket: return "a socket";
+    default: return ec ? "not accessible (" + ec.message() + ")" : "of an unknown file type";
+  }
+}
+}  // namespace
+
+std::string fileKindText(const std::string& path) {
+  std::error_code ec;
+  const fs::file_type type = fs::symlink_status(path, ec).type();
+  return kindText(type, ec);
+}
+
+Status checkInputFile(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  const fs::file_type type = fs::status(path, ec).type();  // follows links: a link to a file is a file
+  if (type == fs::file_type::regular) return {};
+  std::error_code linkEc;
+  const bool link = fs::symlink_status(path, linkEc).type() == fs::file_type::symlink;
+  const std::string head = what + " '" + path + "' ";
+  if (type == fs::file_type::not_found)
+    return makeError(ErrorCode::IoError, head + (link ? "is a symbolic link to nothing" : "does not exist"));
+  return makeError(ErrorCode::IoError,
+                   head + "is " + (link ? "a symbolic link to " : "") + kindText(type, ec) + ", not a regular file");
+}
+
 // ---- GzInput ----
 
 Result<GzInput> GzInput::open(const std::string& path) {
-  if (isDirectory(path)) return makeError(ErrorCode::IoError, "'" + path + "' is a directory, not a file");
+  AF_TRY(checkInputFile(path));
   errno = 0;
   gzFile f = gzopen(path.c_str(), "rb");
   if (!f) return makeError(ErrorCode::IoError, "cannot open '" + path + "': " + errnoText());
@@ -141,56 +174,37 @@ Result<std::vector<uint8_t>> GzInput::readExactly(uint64_t count, const std::str
 // ---- AtomicFile ----
 
 Result<AtomicFile> AtomicFile::create(const std::string& path, int gzipLevel) {
-  static std::atomic<unsigned> counter{0};
-  const fs::path target(path);
-  const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  if (!isDirectory(folder.string()))
-    return makeError(ErrorCode::IoError, "cannot write '" + path + "': folder '" + folder.string() + "' does not exist");
-  // ".name.tmp-PID-N": hidden, unique per process and call, and with an extension that no
-  // reader dispatches on, so a leftover from a crash is never taken for a volume.
-  std::string tmpName = ".";
-  tmpName += target.filename().string();
-  tmpName += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-  AtomicFile out;
-  out.path_ = path;
-  out.tempPath_ = (folder / tmpName).string();
+  AF_ASSIGN(OutputFile target, OutputFile::begin(path));
+  AtomicFile out(std::move(target));
   // "T" asks zlib for transparent (uncompressed) writing, so plain and gzip share one path.
   std::string mode = "wbT";
   if (gzipLevel > 0) mode = std::string("wb") + char('0' + std::clamp(gzipLevel, 1, 9));
   errno = 0;
-  gzFile f = gzopen(out.tempPath_.c_str(), mode.c_str());
-  if (!f) return makeError(ErrorCode::IoError, "cannot create '" + out.tempPath_ + "': " + errnoText());
+  gzFile f = gzopen(out.tempPath().c_str(), mode.c_str());
+  if (!f) return makeError(ErrorCode::IoError, "cannot create '" + out.tempPath() + "': " + errnoText());
   out.file_ = f;
   return out;
 }
 
 AtomicFile::AtomicFile(AtomicFile&& other) noexcept
-    : file_(std::exchange(other.file_, nullptr)),
-      path_(std::move(other.path_)),
-      tempPath_(std::move(other.tempPath_)),
-      committed_(std::exchange(other.committed_, true)) {}
+    : out_(std::move(other.out_)), file_(std::exchange(other.file_, nullptr)) {}
 
-AtomicFile::~AtomicFile() { discard(); }
+AtomicFile::~AtomicFile() { close(); }
 
-void AtomicFile::discard() {
+void AtomicFile::close() {
   if (file_) gzclose(static_cast<gzFile>(file_));
   file_ = nullptr;
-  if (!committed_ && !tempPath_.empty()) {
-    std::error_code ec;
-    fs::remove(tempPath_, ec);
-  }
-  committed_ = true;
 }
 
 Status AtomicFile::write(const void* data, size_t count) {
-  if (!file_) return makeError(ErrorCode::IoError, "'" + path_ + "': write after close");
+  if (!file_) return makeError(ErrorCode::IoError, "'" + out_.path() + "': write after close");
   const auto* p = static_cast<const uint8_t*>(data);
   while (count > 0) {
     const unsigned n = unsigned(std::min<size_t>(count, kChunkBytes));
     if (gzwrite(static_cast<gzFile>(file_), p, n) != int(n)) {
       int code = 0;
       const char* msg = gzerror(static_cast<gzFile>(file_), &code);
-      return makeError(ErrorCode::IoError, "writing '" + tempPath_ + "' failed: " +
+      return makeError(ErrorCode::IoError, "writing '" + out_.tempPath() + "' failed: " +
                                                (code == Z_ERRNO ? errnoText() : std::string(msg ? msg : "?")));
     }
     p += n;
@@ -200,21 +214,14 @@ Status AtomicFile::write(const void* data, size_t count) {
 }
 
 Status AtomicFile::commit() {
-  if (!file_) return makeError(ErrorCode::IoError, "'" + path_ + "': commit after close");
+  if (!file_) return makeError(ErrorCode::IoError, "'" + out_.path() + "': commit after close");
   const int rc = gzclose(static_cast<gzFile>(file_));
   file_ = nullptr;
   if (rc != Z_OK) {
-    discard();
-    return makeError(ErrorCode::IoError, "closing '" + tempPath_ + "' failed (disk full?)");
+    out_.discard();
+    return makeError(ErrorCode::IoError, "closing '" + out_.tempPath() + "' failed (disk full?)");
   }
-  std::error_code ec;
-  fs::rename(tempPath_, path_, ec);
-  if (ec) {
-    discard();
-    return makeError(ErrorCode::IoError, "cannot rename '" + tempPath_ + "' to '" + path_ + "': " + ec.message());
-  }
-  committed_ = true;
-  return {};
+  return out_.commit();
 }
 
 // ---- bytes and numbers ----

@@ -1,5 +1,6 @@
-// Small file helpers shared by the volume readers and writers: bounded reading through zlib
-// (plain and gzip files alike), atomic writes, extension tests and byte swapping.
+// Small file helpers shared by the volume readers and writers: what lies at a path, bounded
+// reading through zlib (plain and gzip files alike), atomic gzip writes, extension tests and
+// byte swapping.
 #pragma once
 
 #include <cstddef>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "core/result.h"
+#include "io/output_file.h"
 
 namespace af::io {
 
@@ -17,6 +19,14 @@ bool hasSuffix(const std::string& path, const std::string& suffix);
 Result<uint64_t> fileSizeBytes(const std::string& path);
 bool isDirectory(const std::string& path);
 bool isRegularFile(const std::string& path);
+// What lies at `path`, a final symbolic link not followed, for messages: "a regular file",
+// "a directory", "a FIFO", "a socket", "a character device", "a block device", "a symbolic
+// link", "nothing" (absent).
+std::string fileKindText(const std::string& path);
+// Readers: OK for a regular file (through symbolic links), else an IoError "<what> '<path>' does
+// not exist" or "... is a FIFO, not a regular file". A FIFO must be refused before it is opened,
+// since the open would block until a writer comes; and a folder is not "missing".
+Status checkInputFile(const std::string& path, const std::string& what = "file");
 
 // A file opened for reading through zlib: gzopen reads gzip and plain files transparently, so
 // every reader has one code path. Closes on destruction.
@@ -51,9 +61,10 @@ class GzInput {
   uint64_t position_ = 0;
 };
 
-// Writes `path` atomically: data goes to a temporary file in the same folder that is renamed
-// over `path` only by commit(). Destroying an uncommitted AtomicFile removes the temporary, so a
-// failed write never leaves a partial file that looks valid.
+// Writes `path` atomically through zlib: data goes to a temporary file beside the target that
+// is renamed onto it only by commit() (output_file.h: the rule for links, devices, FIFOs and
+// folders). Destroying an uncommitted AtomicFile removes the temporary, so a failed write never
+// leaves a partial file that looks valid.
 class AtomicFile {
  public:
   // `gzipLevel` 0 writes plain bytes, 1..9 gzip-compresses.
@@ -66,14 +77,13 @@ class AtomicFile {
 
   Status write(const void* data, size_t count);
   Status commit();
-  const std::string& tempPath() const { return tempPath_; }
+  const std::string& tempPath() const { return out_.tempPath(); }
 
  private:
-  AtomicFile() = default;
-  void discard();
+  explicit AtomicFile(OutputFile out) : out_(std::move(out)) {}
+  void close();
+  OutputFile out_;
   void* file_ = nullptr;  // gzFile
-  std::string path_, tempPath_;
-  bool committed_ = false;
 };
 
 // Reverses the byte order of `count` elements of `elementBytes` bytes each, in place.

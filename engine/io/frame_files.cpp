@@ -11,6 +11,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "io/image_io.h"
+#include "io/output_file.h"
 
 namespace af::io {
 
@@ -177,15 +178,10 @@ class ImageSequenceWriter final : public FrameWriter {
 
 class VideoWriter final : public FrameWriter {
  public:
-  VideoWriter(cv::VideoWriter writer, std::string tmp, std::string path, int w, int h)
-      : writer_(std::move(writer)), tmp_(std::move(tmp)), path_(std::move(path)), width_(w), height_(h) {}
-  ~VideoWriter() override {
-    if (!closed_) {  // abandoned: remove the partial file rather than leave it looking valid
-      writer_.release();
-      std::error_code ec;
-      fs::remove(tmp_, ec);
-    }
-  }
+  VideoWriter(cv::VideoWriter writer, OutputFile out, int w, int h)
+      : writer_(std::move(writer)), out_(std::move(out)), path_(out_.path()), width_(w), height_(h) {}
+  // Abandoned: out_ removes the partial file rather than leave it looking valid.
+  ~VideoWriter() override { writer_.release(); }
   Status write(const Image& frame) override {
     AF_TRY(checkFrame(frame, width_, height_, closed_, "video '" + path_ + "'"));
     cv::Mat mat(height_, width_, CV_8UC1);
@@ -207,16 +203,16 @@ class VideoWriter final : public FrameWriter {
     writer_.release();
     closed_ = true;
     if (count_ == 0) {  // a video without frames does not decode; do not leave one behind
-      std::error_code ec;
-      fs::remove(tmp_, ec);
+      out_.discard();
       return makeError(ErrorCode::InvalidArgument, "video '" + path_ + "' got no frames; nothing written");
     }
-    return commitTempFile(tmp_, path_);
+    return out_.commit();
   }
 
  private:
   cv::VideoWriter writer_;
-  std::string tmp_, path_;
+  OutputFile out_;
+  std::string path_;
   int width_, height_;
   int count_ = 0;
   bool closed_ = false;
@@ -292,15 +288,16 @@ Result<std::unique_ptr<FrameWriter>> createFrameWriter(const std::string& path, 
     return std::unique_ptr<FrameWriter>(new ImageSequenceWriter(path, width, height, pngBits));
   }
   if (ext != ".avi") return makeError(ErrorCode::Unsupported, "video output is written as .avi (MJPG), not '" + ext + "'");
-  const std::string tmp = tempPathFor(path);
+  // OpenCV picks the container from the extension, so the temporary keeps it.
+  AF_ASSIGN(OutputFile out, OutputFile::begin(path, OutputFile::TempName::KeepExtension));
   cv::VideoWriter writer;
   try {
-    writer.open(tmp, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, cv::Size(width, height), false);
+    writer.open(out.tempPath(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, cv::Size(width, height), false);
   } catch (const cv::Exception& e) {
     return makeError(ErrorCode::IoError, "cannot create video '" + path + "': " + e.what());
   }
   if (!writer.isOpened()) return makeError(ErrorCode::IoError, "cannot create video '" + path + "' (folder missing?)");
-  return std::unique_ptr<FrameWriter>(new VideoWriter(std::move(writer), tmp, path, width, height));
+  return std::unique_ptr<FrameWriter>(new VideoWriter(std::move(writer), std::move(out), width, height));
 }
 
 }  // namespace af::io

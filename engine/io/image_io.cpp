@@ -1,38 +1,17 @@
 #include "io/image_io.h"
 #include "core/read_faults.h"
+#include "io/file_util.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <unistd.h>
 
 namespace af::io {
-
-std::string tempPathFor(const std::string& finalPath) {
-  static std::atomic<int> counter{0};
-  const std::filesystem::path p(finalPath);
-  // Keep the extension last: OpenCV picks the encoder from it.
-  return (p.parent_path() / (".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" +
-                             p.filename().string()))
-      .string();
-}
-
-Status commitTempFile(const std::string& tmpPath, const std::string& finalPath) {
-  std::error_code ec;
-  std::filesystem::rename(tmpPath, finalPath, ec);
-  if (ec) {
-    std::filesystem::remove(tmpPath, ec);
-    return makeError(ErrorCode::IoError, "cannot move the written file to '" + finalPath + "': " + ec.message());
-  }
-  return {};
-}
 
 PngWindow autoWindow(const Image& image) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -72,25 +51,20 @@ Status writePng(const Image& image, const std::string& path, PngWindow window, i
         if (bits == 8) mat.ptr<uint8_t>(y)[x * channels + c] = uint8_t(q);
         else mat.ptr<uint16_t>(y)[x * channels + c] = uint16_t(q);
       }
-  const std::string tmp = tempPathFor(path);
+  // OpenCV picks the encoder from the extension, so the temporary keeps it.
+  AF_ASSIGN(OutputFile out, OutputFile::begin(path, OutputFile::TempName::KeepExtension));
   bool written = false;
   try {
-    written = cv::imwrite(tmp, mat);
+    written = cv::imwrite(out.tempPath(), mat);
   } catch (const cv::Exception& e) {
     written = false;
   }
-  if (!written) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    return makeError(ErrorCode::IoError, "cannot write '" + path + "' (folder missing or not writable?)");
-  }
-  return commitTempFile(tmp, path);
+  if (!written) return makeError(ErrorCode::IoError, "cannot write '" + path + "' (folder not writable, or disk full?)");
+  return out.commit();
 }
 
 Result<Image> readImage(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    return makeError(ErrorCode::IoError, "cannot read image '" + path + "': no such file");
+  AF_TRY(checkInputFile(path, "image"));
   AF_TRY(checkInjectedReadFault(path));
   // cv::imread picks its decoder from the content, not the name, and Debian's OpenCV carries a
   // GDCM decoder: a file named .png that looks enough like DICOM went to GDCM, whose asserts

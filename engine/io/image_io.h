@@ -1,6 +1,7 @@
 // 2-D image files through OpenCV (PNG/TIFF codecs are well tested there; no hand-written
-// encoders). Writes go to a temporary file that is renamed into place, so a failed write never
-// leaves a partial file that looks valid.
+// encoders). Writes go to a temporary file that is renamed into place under the rule of
+// output_file.h, so a failed write never leaves a partial file that looks valid and a device,
+// FIFO or folder at the path is never replaced.
 #pragma once
 
 #include <string>
@@ -23,9 +24,5 @@ Status writePng(const Image& image, const std::string& path, PngWindow window, i
 
 // Reads an 8- or 16-bit grey or colour PNG/TIFF as values in [0, 1] (grey: 1 channel).
 Result<Image> readImage(const std::string& path);
-
-// Renames tmpPath over finalPath; on failure removes tmpPath and says why.
-Status commitTempFile(const std::string& tmpPath, const std::string& finalPath);
-std::string tempPathFor(const std::string& finalPath);
 
 }  // namespace af::io

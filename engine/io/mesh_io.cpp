@@ -11,7 +11,8 @@
 #include <sstream>
 #include <vector>
 
-#include "io/image_io.h"
+#include "io/file_util.h"
+#include "io/output_file.h"
 
 namespace af::io {
 
@@ -91,21 +92,6 @@ std::string objBytes(const Mesh& mesh) {
   return out;
 }
 
-Status writeAtomically(const std::string& bytes, const std::string& path) {
-  const std::string tmp = tempPathFor(path);
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (f) f.write(bytes.data(), std::streamsize(bytes.size()));
-    if (f) f.flush();
-    if (!f) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      return makeError(ErrorCode::IoError, "cannot write '" + path + "' (folder missing or not writable?)");
-    }
-  }
-  return commitTempFile(tmp, path);
-}
-
 }  // namespace
 
 Result<MeshFormat> meshFormatFromPath(const std::string& path) {
@@ -124,17 +110,18 @@ Status writeMesh(const Mesh& mesh, const std::string& path) {
 Status writeMesh(const Mesh& mesh, const std::string& path, MeshFormat format) {
   if (Status s = validateMesh(mesh, "'" + path + "'"); !s.ok()) return s;
   switch (format) {
-    case MeshFormat::Ply: return writeAtomically(plyBytes(mesh), path);
+    case MeshFormat::Ply: return writeFileAtomically(path, plyBytes(mesh));
     case MeshFormat::Stl:
       if (mesh.triangleCount() > 0xFFFFFFFFull)
         return makeError(ErrorCode::Unsupported, "'" + path + "': too many triangles for STL");
-      return writeAtomically(stlBytes(mesh), path);
-    case MeshFormat::Obj: return writeAtomically(objBytes(mesh), path);
+      return writeFileAtomically(path, stlBytes(mesh));
+    case MeshFormat::Obj: return writeFileAtomically(path, objBytes(mesh));
   }
   return makeError(ErrorCode::InvalidArgument, "'" + path + "': unknown mesh format");
 }
 
 Result<Mesh> readPly(const std::string& path) {
+  AF_TRY(checkInputFile(path, "mesh"));
   AF_TRY(checkInjectedReadFault(path));
   std::ifstream f(path, std::ios::binary);
   if (!f) return makeError(ErrorCode::IoError, "cannot open '" + path + "'");

@@ -62,7 +62,7 @@ Result<Mat4> matrixField(const json& v, const std::string& sidecarPath) {
 }
 
 Result<json> loadJsonFile(const std::string& path) {
-  if (!isRegularFile(path)) return makeError(ErrorCode::IoError, "'" + path + "': sidecar file does not exist");
+  AF_TRY(checkInputFile(path, "sidecar"));
   AF_ASSIGN(const uint64_t size, fileSizeBytes(path));
   if (size > kMaxSidecarBytes)
     return makeError(ErrorCode::InvalidFile, "'" + path + "': " + std::to_string(size) + " bytes is too large for a JSON sidecar");
@@ -171,17 +171,16 @@ std::string rawSidecarPathFor(const std::string& path) {
 
 Result<Volume> readRawVolume(const std::string& path) {
   const std::string sidecarPath = rawSidecarPathFor(path);
-  if (!isRegularFile(sidecarPath)) {
-    if (sidecarPath != path)
+  if (Status in = checkInputFile(sidecarPath, "sidecar"); !in.ok()) {
+    if (sidecarPath != path && !std::filesystem::exists(sidecarPath))
       return makeError(ErrorCode::IoError, "'" + path + "': raw voxels need a JSON sidecar '" + sidecarPath + "', which does not exist");
-    return makeError(ErrorCode::IoError, "'" + path + "': file does not exist");
+    return in.error();
   }
   AF_ASSIGN(const json j, loadJsonFile(sidecarPath));
   AF_ASSIGN(const RawSidecar s, parseRawSidecar(j, sidecarPath));
 
   const uint64_t dataBytes = uint64_t(s.dims.count()) * voxelTypeSize(s.type);
-  if (!isRegularFile(s.dataPath))
-    return makeError(ErrorCode::IoError, "'" + sidecarPath + "': raw file '" + s.dataPath + "' does not exist");
+  if (Status in = checkInputFile(s.dataPath, "raw file"); !in.ok()) return in.error().withContext("'" + sidecarPath + "'");
   AF_ASSIGN(const uint64_t fileBytes, fileSizeBytes(s.dataPath));
   // Checked before allocating anything: the sidecar's dims are only a claim.
   if (fileBytes != s.headerBytes + dataBytes)

@@ -5,7 +5,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/image_io.h"
+#include "io/file_util.h"
+#include "io/output_file.h"
 
 namespace af::io {
 
@@ -32,6 +33,7 @@ Result<Mat4> matrixFromJson(const nlohmann::json& value, const std::string& what
 }
 
 Result<Mat4> readTransformFile(const std::string& path, bool requireRigid) {
+  AF_TRY(checkInputFile(path, "transform file"));
   AF_TRY(checkInjectedReadFault(path));
   std::ifstream in(path);
   if (!in) return makeError(ErrorCode::IoError, "cannot open transform file '" + path + "'");
@@ -60,17 +62,7 @@ Status writeTransformFile(const Mat4& movingFromFixed, const std::string& path, 
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& row : toRowMajor(movingFromFixed)) rows.push_back({row[0], row[1], row[2], row[3]});
   doc["moving_from_fixed"] = rows;
-  const std::string tmp = tempPathFor(path);
-  {
-    std::ofstream out(tmp);
-    out << doc.dump(2) << "\n";
-    if (!out.good()) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      return makeError(ErrorCode::IoError, "cannot write transform file '" + path + "'");
-    }
-  }
-  return commitTempFile(tmp, path);
+  return writeFileAtomically(path, doc.dump(2) + "\n");
 }
 
 }  // namespace af::io

@@ -2,7 +2,7 @@
 
 #include "geometry/carm_pose_json.h"
 #include "geometry/json_util.h"
-#include "io/image_io.h"
+#include "io/output_file.h"
 #include "io/transform_json.h"
 #include "scene/scene.h"
 
@@ -201,9 +201,7 @@ nlohmann::json sceneToJson(const Scene& s) {
 }
 
 Status saveScene(const Scene& scene, const std::string& path) {
-  const std::string tmp = io::tempPathFor(path);
-  AF_TRY(ju::writeTextFile(tmp, sceneToJson(scene).dump(2) + "\n"));
-  return io::commitTempFile(tmp, path);
+  return io::writeFileAtomically(path, sceneToJson(scene).dump(2) + "\n");
 }
 
 }  // namespace af::scene

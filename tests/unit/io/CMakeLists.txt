@@ -15,6 +15,7 @@ add_executable(test_io
   test_shared_data.cpp
   test_read_faults.cpp
   test_bad_mesh_corpus.cpp
+  test_output_file.cpp
 )
 target_link_libraries(test_io PRIVATE af_io_test_fixtures af_test_main af_io af_warnings)
 # Unit tests and the bad-input corpus always run; the real-data tests run as their own entry,
