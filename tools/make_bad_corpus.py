@@ -79,6 +79,20 @@ def write(name, content):
         f.write(content)
 
 
+def gzip_damaged(payload, how):
+    """A stored (uncompressed) gzip member whose deflate data stay valid, damaged so that only the
+    trailer check can tell: a flipped voxel byte, a wrong length, or no trailer at all."""
+    comp = bytearray(gzip.compress(payload, compresslevel=0, mtime=0))
+    if how == "crc":
+        at = bytes(comp).find(payload[352:352 + 32]) + 10
+        comp[at] ^= 0x01  # voxel 5 changes; CRC-32 no longer matches
+    elif how == "length":
+        struct.pack_into("<I", comp, len(comp) - 4, len(payload) + 2)
+    elif how == "cut":
+        del comp[-8:]
+    return bytes(comp)
+
+
 def write_json(name, obj_or_text):
     text = obj_or_text if isinstance(obj_or_text, str) else json.dumps(obj_or_text, indent=2) + "\n"
     write(name, text.encode())
@@ -100,6 +114,9 @@ def main():
         corrupt[i] ^= 0x5A  # damage the deflate stream right after the gzip header
     write("nifti_gz_corrupt.nii.gz", bytes(corrupt))
     write("nifti_gz_not_gzip.nii.gz", b"\x1f\x8b\x08\x00" + random_bytes(7, 300))
+    write("nifti_gz_crc_mismatch.nii.gz", gzip_damaged(good, "crc"))
+    write("nifti_gz_length_mismatch.nii.gz", gzip_damaged(good, "length"))
+    write("nifti_gz_trailer_cut.nii.gz", gzip_damaged(good, "cut"))
     # --- dims ---
     write("nifti_dims_exceed_file.nii", nifti1(dims=(100, 100, 100)) + data(64))
     write("nifti_dims_1000_cubed.nii", nifti1(dims=(1000, 1000, 1000)) + data(64))

@@ -23,6 +23,22 @@ namespace {
 constexpr size_t kChunkBytes = size_t(4) << 20;
 
 std::string errnoText() { return std::strerror(errno); }
+
+// zlib's own words for the stream's state, without the path it puts in front (ours names it).
+std::string zlibMessage(gzFile f, int* code) {
+  const char* msg = gzerror(f, code);
+  std::string text = msg ? msg : "?";
+  const size_t colon = text.rfind(": ");
+  return colon == std::string::npos ? text : text.substr(colon + 2);
+}
+
+// What a zlib failure means for the file: a check failure says the data do not match the
+// CRC-32 or length stored at the end, the rest that the compressed data are damaged.
+std::string damageText(const std::string& zlib) {
+  if (zlib.find("incorrect data check") != std::string::npos || zlib.find("incorrect length check") != std::string::npos)
+    return "the data do not match the CRC-32 and length in its gzip trailer (zlib: " + zlib + "); the file is damaged";
+  return "corrupt compressed data (zlib: " + zlib + ")";
+}
 }  // namespace
 
 bool hasSuffix(const std::string& path, const std::string& suffix) {
@@ -127,10 +143,8 @@ Result<size_t> GzInput::read(void* dst, size_t count) {
     const int got = gzread(f, out + total, ask);
     if (got < 0) {
       int code = 0;
-      const char* msg = gzerror(f, &code);
-      return makeError(ErrorCode::InvalidFile, "'" + path_ + "': corrupt compressed data after " +
-                                                   std::to_string(position_ + total) +
-                                                   " bytes (zlib: " + (msg ? msg : "?") + ")");
+      return makeError(ErrorCode::InvalidFile, "'" + path_ + "': after " + std::to_string(position_ + total) +
+                                                   " bytes, " + damageText(zlibMessage(f, &code)));
     }
     if (got == 0) break;
     total += size_t(got);
@@ -169,6 +183,33 @@ Result<std::vector<uint8_t>> GzInput::readExactly(uint64_t count, const std::str
                            std::to_string(start) + ")");
   }
   return buffer;
+}
+
+Status GzInput::verifyGzipEnd(uint64_t maxTrailingBytes, const std::string& what) {
+  if (!compressed()) return {};
+  gzFile f = static_cast<gzFile>(file_);
+  std::vector<uint8_t> scratch(64 << 10);
+  const uint64_t end = position_;
+  uint64_t trailing = 0;
+  for (;;) {
+    const int got = gzread(f, scratch.data(), unsigned(scratch.size()));
+    int code = Z_OK;
+    if (got < 0)
+      return makeError(ErrorCode::InvalidFile, "'" + path_ + "': after the " + what + ", " + damageText(zlibMessage(f, &code)));
+    if (got == 0) {
+      // A stream cut before its trailer reads like a complete one; only gzerror tells.
+      const std::string zlib = zlibMessage(f, &code);
+      if (code == Z_BUF_ERROR)
+        return makeError(ErrorCode::InvalidFile, "'" + path_ + "': the file ends before its gzip trailer (zlib: " + zlib +
+                                                     "): it is truncated, its data cannot be checked");
+      return {};
+    }
+    trailing += uint64_t(got);
+    if (trailing > maxTrailingBytes)
+      return makeError(ErrorCode::InvalidFile, "'" + path_ + "': more than " + std::to_string(maxTrailingBytes) +
+                                                   " bytes follow the " + what + " (which end at byte " +
+                                                   std::to_string(end) + "); the gzip trailer is not checked that far");
+  }
 }
 
 // ---- AtomicFile ----

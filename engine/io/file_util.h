@@ -51,6 +51,12 @@ class GzInput {
   // actually arrives, so a header claiming terabytes fails at the real end of the file
   // ("file ends after N of M bytes") before anything near the claimed size is allocated.
   Result<std::vector<uint8_t>> readExactly(uint64_t count, const std::string& what);
+  // gzip files: reads on to the end of the stream, because zlib checks a member's trailer
+  // (CRC-32 and length of the uncompressed data) only when it reaches it; a reader that stops
+  // once it has its bytes would take a damaged file for a good one. A trailer that does not
+  // match, a missing one, or more than maxTrailingBytes after position() (too much to read just
+  // to reach the trailer) is an InvalidFile error naming the path. Plain files: nothing to do.
+  Status verifyGzipEnd(uint64_t maxTrailingBytes, const std::string& what);
   uint64_t position() const { return position_; }
   const std::string& path() const { return path_; }
 

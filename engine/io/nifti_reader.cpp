@@ -35,6 +35,9 @@ struct RawHeader {
 };
 
 constexpr int32_t kN1Size = 348, kN2Size = 540;
+// Decompressed bytes a .nii.gz may hold after its voxels before the reader gives up on reaching
+// the gzip trailer (16 MiB: a few milliseconds of inflate; writers put nothing there).
+constexpr uint64_t kMaxBytesAfterVoxels = uint64_t(16) << 20;
 
 int32_t byteSwapped32(int32_t v) {
   io::swapBytes(&v, 4, 1);
@@ -280,6 +283,10 @@ Result<Volume> readNifti(const std::string& path) {
   if (!native || info.gzipCompressed) {
     // A gzip stream's length is unknown until read: let the buffer grow with the real data.
     AF_ASSIGN(stored, in.readExactly(dataBytes, "voxel data"));
+    // zlib checks the CRC-32 and length only when it reaches the trailer: stopping at the last
+    // voxel let a damaged file whose voxels differ load without a word. Extra bytes after the
+    // voxels are allowed (as in plain files), up to a bound that keeps the check cheap.
+    AF_TRY(in.verifyGzipEnd(kMaxBytesAfterVoxels, "voxel data"));
   }
   // Geometry and scaling were validated above; create() allocates the final buffer only now,
   // when the data is known to exist (plain file size checked, or the stream fully read).

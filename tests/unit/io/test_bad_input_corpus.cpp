@@ -45,6 +45,10 @@ const std::map<std::string, std::string>& expectedMessages() {
       {"nifti_gz_truncated.nii.gz", "of 8192 bytes of voxel data"},
       {"nifti_gz_corrupt.nii.gz", "corrupt compressed data"},
       {"nifti_gz_not_gzip.nii.gz", "corrupt compressed data"},
+      // Issue 18: the reader stopped at the last voxel and never reached the gzip trailer.
+      {"nifti_gz_crc_mismatch.nii.gz", "do not match the CRC-32 and length in its gzip trailer (zlib: incorrect data check)"},
+      {"nifti_gz_length_mismatch.nii.gz", "gzip trailer (zlib: incorrect length check)"},
+      {"nifti_gz_trailer_cut.nii.gz", "the file ends before its gzip trailer"},
       {"nifti_dims_exceed_file.nii", "needs 352 + 2000000 bytes"},
       {"nifti_dims_1000_cubed.nii", "needs 352 + 2000000000 bytes"},
       {"nifti_dims_1000_cubed.nii.gz", "file ends after 128 of 2000000000 bytes of voxel data"},
