@@ -18,6 +18,8 @@ find_package(Threads REQUIRED)
 find_package(glm REQUIRED)
 find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
 find_package(ZLIB REQUIRED)
+# PNG frames are read through libpng itself (engine/io/png_reader.h says why).
+find_package(PNG REQUIRED)
 # Debian 12's NIFTIConfig.cmake points at /usr/lib/libznz.so.3.0.0, which the package installs
 # under the multiarch folder instead, so the config is unusable: import the libraries directly.
 find_path(NIFTI_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti REQUIRED)

@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config ninja-build
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-tools spirv-tools
-  libglm-dev libglfw3-dev libopencv-dev catch2 zlib1g-dev
+  libglm-dev libglfw3-dev libopencv-dev catch2 zlib1g-dev libpng-dev
   libnifti2-dev libgdcm-dev libgdcm-tools nlohmann-json3-dev libcli11-dev
 )
 # A virtual display for the viewer's window tests. Wanted, not required: without it those tests

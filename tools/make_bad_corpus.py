@@ -74,8 +74,10 @@ def random_bytes(seed, count):
     return bytes(rng.randrange(256) for _ in range(count))
 
 
-def write(name, content):
-    with open(os.path.join(OUT, name), "wb") as f:
+def write(name, content, folder=None):
+    out = OUT if folder is None else os.path.join(OUT, "..", folder)
+    os.makedirs(out, exist_ok=True)
+    with open(os.path.join(out, name), "wb") as f:
         f.write(content)
 
 
@@ -93,9 +95,41 @@ def gzip_damaged(payload, how):
     return bytes(comp)
 
 
+def png_chunk(kind, data, crc=None):
+    c = zlib.crc32(kind + data) & 0xFFFFFFFF if crc is None else crc
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", c)
+
+
+def png(width, height, bit_depth, colour_type, idat_parts, idat_crc=None, iend_crc=None):
+    ihdr = struct.pack(">IIBBBBB", width, height, bit_depth, colour_type, 0, 0, 0)
+    chunks = [png_chunk(b"IHDR", ihdr)]
+    for k, part in enumerate(idat_parts):
+        chunks.append(png_chunk(b"IDAT", part, idat_crc if k == len(idat_parts) - 1 else None))
+    chunks.append(png_chunk(b"IEND", b"", iend_crc))
+    return b"\x89PNG\r\n\x1a\n" + b"".join(chunks)
+
+
 def write_json(name, obj_or_text):
     text = obj_or_text if isinstance(obj_or_text, str) else json.dumps(obj_or_text, indent=2) + "\n"
     write(name, text.encode())
+
+
+def write_frame_corpus():
+    """bad_frames/: PNGs that OpenCV's imread loaded or decoded in full."""
+    rows = b"".join(b"\0" + bytes((x * 4 + y) & 255 for x in range(64)) for y in range(64))  # 64 x 64 grey
+    good = zlib.compress(rows)
+    adler = bytearray(good)
+    adler[-1] ^= 0xFF
+    # The Adler-32 alone in the last IDAT chunk: libpng checks it after the last row, as a
+    # "benign" error, which OpenCV's imread left a warning.
+    write("frame_png_adler32.png", png(64, 64, 8, 0, [bytes(adler[:-4]), bytes(adler[-4:])]), "bad_frames")
+    write("frame_png_idat_crc.png", png(64, 64, 8, 0, [good], idat_crc=0x12345678), "bad_frames")
+    write("frame_png_iend_crc.png", png(64, 64, 8, 0, [good], iend_crc=0), "bad_frames")
+    # A header claiming 20000 x 20000 RGBA 16-bit (3.2 GB decoded) over a few hundred bytes.
+    row = b"\0" + bytes(20000 * 8)
+    z = zlib.compressobj(9)
+    bomb = z.compress(row * 4) + z.flush(zlib.Z_SYNC_FLUSH)
+    write("frame_png_20000x20000.png", png(20000, 20000, 16, 6, [bomb]), "bad_frames")
 
 
 def main():
@@ -213,3 +247,4 @@ def main():
 
 if __name__ == "__main__":
     main()
+    write_frame_corpus()

@@ -1,6 +1,7 @@
 #include "io/image_io.h"
 #include "core/read_faults.h"
 #include "io/file_util.h"
+#include "io/png_reader.h"
 
 #include <algorithm>
 #include <cmath>
@@ -63,20 +64,35 @@ Status writePng(const Image& image, const std::string& path, PngWindow window, i
   return out.commit();
 }
 
-Result<Image> readImage(const std::string& path) {
+Status checkImageSize(const std::string& path, int widthPx, int heightPx, const ImageLimits& limits) {
+  const std::string why = limits.reason.empty() ? "" : " (" + limits.reason + ")";
+  if (widthPx < 1 || heightPx < 1)
+    return makeError(ErrorCode::InvalidFile, "image '" + path + "' has no pixels (" + std::to_string(widthPx) + " x " +
+                                                 std::to_string(heightPx) + ")");
+  if (widthPx > limits.maxWidthPx || heightPx > limits.maxHeightPx || int64_t(widthPx) * heightPx > limits.maxPixels)
+    return makeError(ErrorCode::InvalidFile,
+                     "image '" + path + "' is " + std::to_string(widthPx) + " x " + std::to_string(heightPx) +
+                         " px, more than the " + std::to_string(limits.maxWidthPx) + " x " +
+                         std::to_string(limits.maxHeightPx) + " px (" + std::to_string(limits.maxPixels) +
+                         " pixels) allowed" + why + "; refused before decoding");
+  return {};
+}
+
+Result<Image> readImage(const std::string& path, const ImageLimits& limits) {
   AF_TRY(checkInputFile(path, "image"));
   AF_TRY(checkInjectedReadFault(path));
   // cv::imread picks its decoder from the content, not the name, and Debian's OpenCV carries a
   // GDCM decoder: a file named .png that looks enough like DICOM went to GDCM, whose asserts
-  // abort the process (found by fuzz_frames). Only PNG and TIFF signatures go to OpenCV; with
-  // one of them at offset 0 its PNG or TIFF decoder is the one that matches.
+  // abort the process (found by fuzz_frames). Only PNG and TIFF signatures are decoded: PNG by
+  // libpng, TIFF by OpenCV, whose TIFF decoder is the one that matches a TIFF signature.
   {
     std::ifstream in(path, std::ios::binary);
     unsigned char magic[8] = {};
     in.read(reinterpret_cast<char*>(magic), sizeof magic);
     const bool png = in.gcount() == 8 && std::memcmp(magic, "\x89PNG\r\n\x1a\n", 8) == 0;
     const bool tiff = in.gcount() >= 4 && (std::memcmp(magic, "II*\0", 4) == 0 || std::memcmp(magic, "MM\0*", 4) == 0);
-    if (!png && !tiff) return makeError(ErrorCode::InvalidFile, "'" + path + "' is not a PNG or TIFF file (no PNG/TIFF signature)");
+    if (png) return readPng(path, limits);
+    if (!tiff) return makeError(ErrorCode::InvalidFile, "'" + path + "' is not a PNG or TIFF file (no PNG/TIFF signature)");
   }
   cv::Mat mat;
   try {
@@ -84,7 +100,8 @@ Result<Image> readImage(const std::string& path) {
   } catch (const cv::Exception& e) {
     return makeError(ErrorCode::InvalidFile, "cannot decode image '" + path + "': " + e.what());
   }
-  if (mat.empty()) return makeError(ErrorCode::InvalidFile, "cannot decode image '" + path + "' (not a PNG/TIFF?)");
+  if (mat.empty()) return makeError(ErrorCode::InvalidFile, "cannot decode image '" + path + "' (a damaged TIFF?)");
+  AF_TRY(checkImageSize(path, mat.cols, mat.rows, limits));
   const int depth = mat.depth();
   if (depth != CV_8U && depth != CV_16U)
     return makeError(ErrorCode::Unsupported, "image '" + path + "' is not 8- or 16-bit");
