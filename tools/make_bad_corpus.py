@@ -95,6 +95,22 @@ def gzip_damaged(payload, how):
     return bytes(comp)
 
 
+def ply(header_lines, body):
+    return ("ply\n" + "".join(line + "\n" for line in header_lines) + "end_header\n").encode() + body
+
+
+def ply_triangle(normal=(0.0, 0.0, 1.0)):
+    """Three vertices with normals and one triangle, as the writer lays them out."""
+    verts = [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0)]
+    body = b"".join(struct.pack("<6f", *v, *normal) for v in verts)
+    return body + struct.pack("<B3I", 3, 0, 1, 2)
+
+
+PLY_HEAD = ["format binary_little_endian 1.0", "element vertex 3", "property float x", "property float y",
+            "property float z", "property float nx", "property float ny", "property float nz", "element face 1",
+            "property list uchar uint vertex_indices"]
+
+
 def png_chunk(kind, data, crc=None):
     c = zlib.crc32(kind + data) & 0xFFFFFFFF if crc is None else crc
     return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", c)
@@ -112,6 +128,25 @@ def png(width, height, bit_depth, colour_type, idat_parts, idat_crc=None, iend_c
 def write_json(name, obj_or_text):
     text = obj_or_text if isinstance(obj_or_text, str) else json.dumps(obj_or_text, indent=2) + "\n"
     write(name, text.encode())
+
+
+def write_mesh_corpus():
+    """bad_mesh/: what the PLY reader used to pass without understanding it."""
+    tri = ply_triangle()
+    write("ply_face_property_not_list.ply", ply(PLY_HEAD[:-1] + ["property int vertex_indices"], tri), "bad_mesh")
+    write("ply_face_before_vertex.ply", ply([PLY_HEAD[0]] + PLY_HEAD[8:] + PLY_HEAD[1:8], tri), "bad_mesh")
+    write("ply_format_two_formats.ply", ply(["format binary_little_endian ascii 1.0"] + PLY_HEAD[1:], tri), "bad_mesh")
+    write("ply_two_format_lines.ply", ply(PLY_HEAD[:1] + ["format ascii 1.0"] + PLY_HEAD[1:], tri), "bad_mesh")
+    write("ply_vertex_count_overflow.ply", ply(PLY_HEAD[:1] + ["element vertex 99999999999999999999999"] + PLY_HEAD[2:], tri),
+          "bad_mesh")
+    write("ply_normal_nan.ply", ply(PLY_HEAD, ply_triangle((float("nan"), 0.0, 1.0))), "bad_mesh")
+    write("ply_normal_inf.ply", ply(PLY_HEAD, ply_triangle((0.0, float("inf"), 1.0))), "bad_mesh")
+    write("ply_vertex_property_uchar.ply", ply(PLY_HEAD[:2] + ["property uchar x"] + PLY_HEAD[3:], tri), "bad_mesh")
+    write("ply_unknown_vertex_property.ply", ply(PLY_HEAD[:5] + ["property float w"] + PLY_HEAD[5:], tri), "bad_mesh")
+    write("ply_duplicate_property.ply", ply(PLY_HEAD[:3] + ["property float x"] + PLY_HEAD[3:], tri), "bad_mesh")
+    write("ply_bytes_after_faces.ply", ply(PLY_HEAD, tri + b"\0\0\0\0"), "bad_mesh")
+    quad = tri[:-13] + struct.pack("<B4I", 4, 0, 1, 2, 0)
+    write("ply_quad_face.ply", ply(PLY_HEAD, quad), "bad_mesh")
 
 
 def write_frame_corpus():
@@ -247,4 +282,5 @@ def main():
 
 if __name__ == "__main__":
     main()
+    write_mesh_corpus()
     write_frame_corpus()

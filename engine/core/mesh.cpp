@@ -1,6 +1,7 @@
 #include "core/mesh.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 
@@ -20,9 +21,21 @@ Status validateMesh(const Mesh& mesh, const std::string& what) {
       return makeError(ErrorCode::InvalidArgument, what + ": index " + std::to_string(mesh.indices[i]) +
                                                        " at " + std::to_string(i) + " is out of range (" +
                                                        std::to_string(n) + " vertices)");
-  for (const glm::vec3& p : mesh.positionsMm)
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-      return makeError(ErrorCode::NumericalFailure, what + ": a vertex position is not finite");
+  auto finite = [](const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+  auto text = [](const glm::vec3& v) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "(%g, %g, %g)", double(v.x), double(v.y), double(v.z));
+    return std::string(buf);
+  };
+  for (size_t i = 0; i < n; ++i)
+    if (!finite(mesh.positionsMm[i]))
+      return makeError(ErrorCode::NumericalFailure, what + ": the position of vertex " + std::to_string(i) + " " +
+                                                        text(mesh.positionsMm[i]) + " is not finite");
+  // A NaN normal renders as black or garbage shading; it is as wrong as a NaN position.
+  for (size_t i = 0; i < mesh.normals.size(); ++i)
+    if (!finite(mesh.normals[i]))
+      return makeError(ErrorCode::NumericalFailure, what + ": the normal of vertex " + std::to_string(i) + " " +
+                                                        text(mesh.normals[i]) + " is not finite");
   return {};
 }
 

@@ -16,6 +16,7 @@ add_library(af_io STATIC
   transform_json.cpp
   frame_files.cpp
   mesh_io.cpp
+  ply_reader.cpp
 )
 target_include_directories(af_io PUBLIC ${PROJECT_SOURCE_DIR}/engine)
 # nlohmann_json is public: volumeInfoJson() and the transform readers take or return json.

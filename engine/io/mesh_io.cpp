@@ -1,5 +1,4 @@
 #include "io/mesh_io.h"
-#include "core/read_faults.h"
 
 #include <algorithm>
 #include <bit>
@@ -7,11 +6,9 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <vector>
 
-#include "io/file_util.h"
 #include "io/output_file.h"
 
 namespace af::io {
@@ -118,81 +115,6 @@ Status writeMesh(const Mesh& mesh, const std::string& path, MeshFormat format) {
     case MeshFormat::Obj: return writeFileAtomically(path, objBytes(mesh));
   }
   return makeError(ErrorCode::InvalidArgument, "'" + path + "': unknown mesh format");
-}
-
-Result<Mesh> readPly(const std::string& path) {
-  AF_TRY(checkInputFile(path, "mesh"));
-  AF_TRY(checkInjectedReadFault(path));
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return makeError(ErrorCode::IoError, "cannot open '" + path + "'");
-  auto bad = [&](const std::string& why) { return makeError(ErrorCode::InvalidFile, "'" + path + "': " + why); };
-  std::string line;
-  if (!std::getline(f, line) || line != "ply") return bad("not a PLY file");
-  size_t vertices = 0, faces = 0;
-  int vertexFloats = 0;
-  bool binaryLe = false, inVertex = false, intIndices = false, normals = false;
-  while (std::getline(f, line) && line != "end_header") {
-    std::istringstream s(line);
-    std::string word;
-    s >> word;
-    if (word == "format") binaryLe = line.find("binary_little_endian") != std::string::npos;
-    if (word == "element") {
-      std::string what;
-      size_t count = 0;
-      // A count that is not a number or overflows size_t fails the stream (and would read as
-      // SIZE_MAX): refuse it rather than size anything by it.
-      if (!(s >> what >> count)) return bad("element count in '" + line.substr(0, 80) + "' is not a number");
-      inVertex = what == "vertex";
-      if (inVertex) vertices = count;
-      else if (what == "face") faces = count;
-      else return bad("unexpected element '" + what + "'");
-    }
-    if (word == "property") {
-      std::string type;
-      s >> type;
-      if (inVertex) {
-        if (type != "float") return bad("vertex properties must be float");
-        std::string name;
-        s >> name;
-        normals = normals || name == "nx";
-        ++vertexFloats;
-      } else if (type == "list") {
-        std::string countType, indexType;
-        s >> countType >> indexType;
-        if (countType != "uchar" || (indexType != "uint" && indexType != "int")) return bad("unsupported face list");
-        intIndices = true;
-      }
-    }
-  }
-  if (!binaryLe) return bad("only binary little-endian PLY is read");
-  if (vertexFloats != 3 && vertexFloats != 6) return bad("vertices need x y z [nx ny nz]");
-  if (faces > 0 && !intIndices) return bad("faces need a vertex index list");
-  // The header's counts must fit the bytes that follow it before anything is sized by them.
-  const auto dataStart = f.tellg();
-  f.seekg(0, std::ios::end);
-  const uint64_t dataBytes = uint64_t(f.tellg() - dataStart);
-  f.seekg(dataStart);
-  const uint64_t vertexBytes = uint64_t(vertexFloats) * 4, faceBytes = 13;  // uchar 3 + 3 int32
-  if (vertices > dataBytes / vertexBytes || faces > (dataBytes - vertices * vertexBytes) / faceBytes)
-    return bad("header claims " + std::to_string(vertices) + " vertices and " + std::to_string(faces) +
-               " faces, more than the " + std::to_string(dataBytes) + " bytes of data hold");
-  Mesh m;
-  m.positionsMm.resize(vertices);
-  if (normals) m.normals.resize(vertices);
-  for (size_t v = 0; v < vertices && f; ++v) {
-    f.read(reinterpret_cast<char*>(&m.positionsMm[v]), 12);
-    if (normals) f.read(reinterpret_cast<char*>(&m.normals[v]), 12);
-  }
-  m.indices.resize(3 * faces);
-  for (size_t t = 0; t < faces && f; ++t) {
-    uint8_t n = 0;
-    f.read(reinterpret_cast<char*>(&n), 1);
-    if (n != 3) return bad("face " + std::to_string(t) + " is not a triangle");
-    f.read(reinterpret_cast<char*>(&m.indices[3 * t]), 12);
-  }
-  if (!f) return bad("truncated data");
-  if (Status s = validateMesh(m, "'" + path + "'"); !s.ok()) return s.error();
-  return m;
 }
 
 }  // namespace af::io

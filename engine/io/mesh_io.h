@@ -20,8 +20,11 @@ Result<MeshFormat> meshFormatFromPath(const std::string& path);
 Status writeMesh(const Mesh& mesh, const std::string& path);  // format by extension
 Status writeMesh(const Mesh& mesh, const std::string& path, MeshFormat format);
 
-// Reads the PLY subset writeMesh produces (binary little endian, float x y z [nx ny nz],
-// faces as `list uchar uint` or `list uchar int` triangles). Errors name the path and problem.
+// Reads binary little-endian PLY (ply_reader.cpp): vertex properties x y z [nx ny nz], each
+// float or double, in any order and placed by name; an optional face element after the vertices
+// with one `list uchar int|uint vertex_indices` property of triangles. Everything else (other
+// elements, properties or formats, non-finite positions or normals, bytes after the last face)
+// is an InvalidFile error naming the path and the header line or value.
 Result<Mesh> readPly(const std::string& path);
 
 }  // namespace af::io

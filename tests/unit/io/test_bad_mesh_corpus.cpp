@@ -30,9 +30,24 @@ void requireRefused(const std::string& name, const std::string& path, Read read,
 
 TEST_CASE("every bad PLY is refused with a message naming it, without big allocations", "[io][corpus][mesh]") {
   const std::map<std::string, std::string> expected = {
-      {"ply_fuzz_count_overflow.ply", "is not a number"},
+      // Its garbage header line, which the reader used to skip, is now refused first; the count
+      // overflow it was kept for is ply_vertex_count_overflow.ply below.
+      {"ply_fuzz_count_overflow.ply", "unknown header line '&ft ma.1'"},
       {"ply_vertex_count_exceeds_file.ply", "header claims 1000000000 vertices and 1 faces, more than the 49 bytes"},
       {"ply_face_count_exceeds_file.ply", "header claims 3 vertices and 400000000 faces"},
+      // Issue 18: what the reader used to pass without understanding it.
+      {"ply_face_property_not_list.ply", "face property 'property int vertex_indices' is not a vertex index list"},
+      {"ply_face_before_vertex.ply", "unexpected element 'element face 1'"},
+      {"ply_format_two_formats.ply", "only 'format binary_little_endian 1.0' is read"},
+      {"ply_two_format_lines.ply", "a second format line"},
+      {"ply_normal_nan.ply", "the normal of vertex 0 (nan, 0, 1) is not finite"},
+      {"ply_normal_inf.ply", "the normal of vertex 0 (0, inf, 1) is not finite"},
+      {"ply_vertex_property_uchar.ply", "vertex property 'property uchar x' is not 'property float|double"},
+      {"ply_unknown_vertex_property.ply", "unknown vertex property 'property float w'"},
+      {"ply_duplicate_property.ply", "vertex property 'x' is declared twice"},
+      {"ply_bytes_after_faces.ply", "4 bytes follow the last face"},
+      {"ply_quad_face.ply", "face 0 has 4 vertices, not 3"},
+      {"ply_vertex_count_overflow.ply", "element count in 'element vertex 99999999999999999999999' is not a number"},
   };
   for (const auto& [name, fragment] : expected) {
     const std::string path = test::testDataDir() + "/bad_mesh/" + name;
