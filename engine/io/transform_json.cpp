@@ -47,14 +47,21 @@ Result<Mat4> readTransformFile(const std::string& path, bool requireRigid) {
     return makeError(ErrorCode::InvalidFile, "transform file '" + path + "' has no \"moving_from_fixed\" matrix");
   auto m = matrixFromJson(doc["moving_from_fixed"], "'" + path + "' moving_from_fixed");
   if (!m.ok()) return m.error();
-  if (requireRigid) {
-    const double det = glm::determinant(Mat3(*m));
-    if (orthonormalityError(*m) > 1e-6 || std::abs(det - 1.0) > 1e-6)
-      return makeError(ErrorCode::InvalidFile, "transform file '" + path +
-                                                   "': moving_from_fixed is not a rigid transform "
-                                                   "(rotation part not orthonormal with determinant +1)");
-  }
+  if (requireRigid) AF_TRY(checkRigid(*m, "transform file '" + path + "': moving_from_fixed"));
   return m;
+}
+
+Status checkRigid(const Mat4& m, const std::string& what) {
+  const double det = glm::determinant(Mat3(m));
+  const double offOrthonormal = orthonormalityError(m);
+  if (offOrthonormal > kRigidTolerance || std::abs(det - 1.0) > kRigidTolerance) {
+    const char* kind = det < 0.0 ? "a mirror" : std::abs(det) < kRigidTolerance ? "singular" : "not a rotation";
+    return makeError(ErrorCode::InvalidFile,
+                     what + " is not a rigid transform: its rotation part is " + kind + " (determinant " +
+                         formatNumber(det) + ", deviation from orthonormal " + formatNumber(offOrthonormal) +
+                         "; a rigid transform has an orthonormal rotation with determinant +1, to 1e-6)");
+  }
+  return {};
 }
 
 Status writeTransformFile(const Mat4& movingFromFixed, const std::string& path, const nlohmann::json& extra) {

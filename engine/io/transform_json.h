@@ -13,8 +13,13 @@ namespace af::io {
 // Parses a 4x4 row-major matrix from JSON; `what` names it in messages. Requires finite
 // entries and an affine last row (0 0 0 1).
 Result<Mat4> matrixFromJson(const nlohmann::json& value, const std::string& what);
-// Reads the "moving_from_fixed" matrix of a transform file and checks it is rigid
-// (orthonormal rotation with det +1, to 1e-6) when requireRigid is set.
+// A rigid transform's rotation part is orthonormal with determinant +1, to this tolerance.
+constexpr double kRigidTolerance = 1e-6;
+// InvalidFile naming `what` when m is not rigid (mirror, scale, shear or singular): the check of
+// transform files and of inline matrices (a scene's moving_from_fixed) alike.
+Status checkRigid(const Mat4& m, const std::string& what);
+// Reads the "moving_from_fixed" matrix of a transform file and checks it is rigid when
+// requireRigid is set.
 Result<Mat4> readTransformFile(const std::string& path, bool requireRigid = true);
 Status writeTransformFile(const Mat4& movingFromFixed, const std::string& path,
                           const nlohmann::json& extra = nlohmann::json::object());

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/json_util.h"
+
 namespace af::render {
 
 Result<TransferFunction> TransferFunction::create(std::vector<TransferPoint> points) {
@@ -42,6 +44,8 @@ Result<TransferFunction> TransferFunction::fromJson(const nlohmann::json& json) 
     const std::string where = "transfer function point " + std::to_string(i);
     if (!p.is_object() || !p.contains("value") || !p["value"].is_number())
       return makeError(ErrorCode::InvalidFile, where + ": needs a numeric \"value\"");
+    // scene.h promises that unknown keys are errors: a misspelt "opacity" must not fall back to 0.
+    AF_TRY(geometry::json_util::checkKeys(p, {"value", "rgb", "extinction_per_mm"}, where));
     TransferPoint tp;
     tp.value = p["value"].get<double>();
     if (p.contains("rgb")) {

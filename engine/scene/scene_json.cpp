@@ -71,7 +71,11 @@ Result<SoftTissueLayer> parseSoftTissue(const nlohmann::json& o, const std::stri
   AF_ASSIGN(s.file, getFile(o, what, baseDir));
   if (o.contains("moving_from_fixed") && o.contains("transform_file"))
     return ju::fileError(what + ": give either \"moving_from_fixed\" or \"transform_file\", not both");
-  if (o.contains("moving_from_fixed")) { AF_ASSIGN(s.movingFromFixed, io::matrixFromJson(o["moving_from_fixed"], what + ".moving_from_fixed")); }
+  if (o.contains("moving_from_fixed")) {
+    AF_ASSIGN(s.movingFromFixed, io::matrixFromJson(o["moving_from_fixed"], what + ".moving_from_fixed"));
+    // The same rule as a transform_file: a mirror, scale, shear or singular matrix would render.
+    AF_TRY(io::checkRigid(s.movingFromFixed, what + ".moving_from_fixed"));
+  }
   if (o.contains("transform_file")) {
     if (!o["transform_file"].is_string()) return ju::fileError(what + ".transform_file must be a string");
     AF_ASSIGN(s.movingFromFixed, io::readTransformFile(resolve(baseDir, o["transform_file"].get<std::string>())));

@@ -126,3 +126,41 @@ TEST_CASE("read faults: scene, pose and calibration files report each failed rea
   const std::string calibration = std::string(AF_SOURCE_DIR) + "/assets/calibration/sample_calibration.json";
   test::walkReadFaults("calibration", calibration, [&] { return geometry::loadCalibration(calibration); });
 }
+
+TEST_CASE("an inline moving_from_fixed must be rigid, as a transform_file must", "[scene]") {
+  // Issue 18: the inline matrix was checked for finiteness only, so these rendered.
+  const std::pair<const char*, nlohmann::json> cases[] = {
+      {"is a mirror", {{-1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}},
+      {"not a rotation", {{1.5, 0, 0, 0}, {0, 1.5, 0, 0}, {0, 0, 1.5, 0}, {0, 0, 0, 1}}},  // scale
+      {"not a rotation", {{1, 0.3, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}},      // shear
+      {"is singular", {{1, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}},
+  };
+  for (const auto& [fragment, matrix] : cases) {
+    nlohmann::json j = minimalScene();
+    j["soft_tissue"]["moving_from_fixed"] = matrix;
+    auto s = scene::sceneFromJson(j, "bad scene", "");
+    INFO(matrix.dump() << ": " << (s.ok() ? "accepted" : s.error().message));
+    REQUIRE_FALSE(s.ok());
+    CHECK_THAT(s.error().message, Catch::Contains("soft_tissue.moving_from_fixed is not a rigid transform") &&
+                                      Catch::Contains(fragment) && Catch::Contains("determinant"));
+  }
+  // A rotation with a translation stays fine.
+  nlohmann::json j = minimalScene();
+  j["soft_tissue"]["moving_from_fixed"] = {{0, -1, 0, 5}, {1, 0, 0, 0}, {0, 0, 1, -3}, {0, 0, 0, 1}};
+  CHECK(scene::sceneFromJson(j, "scene", "").ok());
+}
+
+TEST_CASE("unknown keys in transfer-function points are errors, as scene.h promises", "[scene]") {
+  nlohmann::json j = minimalScene();
+  j["soft_tissue"]["transfer_function"] = {{{"value", 0}, {"rgb", {0, 0, 0}}, {"extinction_per_mm", 0}},
+                                           {{"value", 100}, {"rgb", {1, 1, 1}}, {"opacity", 0.5}}};
+  auto s = scene::sceneFromJson(j, "bad scene", "");
+  REQUIRE_FALSE(s.ok());
+  CHECK_THAT(s.error().message, Catch::Contains("transfer_function") && Catch::Contains("transfer function point 1") &&
+                                    Catch::Contains("unknown key 'opacity'"));
+  auto direct = render::TransferFunction::fromJson(j["soft_tissue"]["transfer_function"]);
+  REQUIRE_FALSE(direct.ok());
+  CHECK(direct.error().code == ErrorCode::InvalidFile);
+  j["soft_tissue"]["transfer_function"][1].erase("opacity");
+  CHECK(scene::sceneFromJson(j, "scene", "").ok());
+}
