@@ -1,5 +1,7 @@
 // angiofuse carm: the C-arm matrices for one pose and the detector pixels of world points.
 #include <array>
+#include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -67,6 +69,11 @@ nlohmann::json rows(const Mat4& m) {
 }
 nlohmann::json vec(const Vec3& v) { return {clean(v.x), clean(v.y), clean(v.z)}; }
 nlohmann::json vec(const Vec2& v) { return {clean(v.x), clean(v.y)}; }
+std::string formatPoint(const Vec3& p) {
+  char text[96];
+  std::snprintf(text, sizeof text, "%.6g, %.6g, %.6g", p.x, p.y, p.z);
+  return text;
+}
 
 void CarmCommand::run() const {
   CarmPose pose;
@@ -127,9 +134,12 @@ void CarmCommand::run() const {
     const Vec3 p(o.pointsMm[k], o.pointsMm[k + 1], o.pointsMm[k + 2]);
     if (!allFinite(p)) throw CommandError("carm: --point #" + std::to_string(k / 3 + 1) + " must be finite");
     const ProjectedPoint q = project(g, p);
+    // Finite coordinates can still overflow in the projection (1e308 mm): JSON would print null.
+    if (!std::isfinite(q.pixel.x) || !std::isfinite(q.pixel.y) || !std::isfinite(q.depthMm))
+      throw CommandError("carm: --point #" + std::to_string(k / 3 + 1) + " (" + formatPoint(p) +
+                         " mm) has no finite detector pixel: its coordinates are too large to project");
     if (!q.inFront())
-      throw CommandError("carm: --point #" + std::to_string(k / 3 + 1) + " (" + std::to_string(p.x) + ", " +
-                         std::to_string(p.y) + ", " + std::to_string(p.z) +
+      throw CommandError("carm: --point #" + std::to_string(k / 3 + 1) + " (" + formatPoint(p) +
                          ") lies at or behind the source and has no detector pixel");
     pointsPx.push_back(vec(q.pixel));
     depths.push_back(q.depthMm);

@@ -65,6 +65,10 @@ void runDrr(const DrrArgs& a) {
   if (!geometryResult.ok()) throw CommandError("drr: pose '" + a.carm + "': " + geometryResult.error().message);
   const geometry::CarmGeometry& g = geometryResult.value();
   if (!(a.stepMm >= 0.01 && a.stepMm <= 100.0)) throw CommandError("drr: --step-mm must be in [0.01, 100] mm");
+  // The geometry the kernel gets, checked with the pose named before the volume is read.
+  const PerspectiveProjection projection = render::perspectiveFromCarm(g, a.stepMm);
+  if (const Status p = validatePerspectiveProjection(projection); !p.ok())
+    throw CommandError("drr: pose '" + a.carm + "': " + p.error().message);
   if (!(a.muWaterPerMm > 0.0 && a.muWaterPerMm < 10.0)) throw CommandError("drr: --mu-water must be in (0, 10) per mm");
   fluoro::DisplayWindow window;
   if (!a.window.empty()) {
@@ -84,11 +88,13 @@ void runDrr(const DrrArgs& a) {
   if (!texture.ok()) throw CommandError("drr: uploading '" + a.in + "': " + texture.error().message);
   const render::DrrRenderer drr = unwrap(render::DrrRenderer::create(**ctx));
   render::KernelTiming timing;
-  const PerspectiveProjection projection = render::perspectiveFromCarm(g, a.stepMm);
   const Image depth = unwrap(drr.lineIntegrals(*texture, volume->voxelFromWorld(), projection, attenuation, &timing));
 
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (float v : depth.pixels) lo = std::min(lo, double(v)), hi = std::max(hi, double(v));
+  bool finite = true;
+  for (float v : depth.pixels) lo = std::min(lo, double(v)), hi = std::max(hi, double(v)), finite = finite && std::isfinite(v);
+  if (!finite)  // never write an image of NaN or print what JSON shows as null
+    throw CommandError("drr: the line integrals of '" + a.in + "' through pose '" + a.carm + "' are not finite");
   if (a.window.empty()) window = fluoro::displayWindowForDepth(depth);
   check(io::writePng(fluoro::displayFromDepth(depth, window), a.out, {0.0, 1.0}, a.bits));
   if (!a.lineIntegrals.empty()) {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -16,6 +18,19 @@ Status validatePerspectiveProjection(const PerspectiveProjection& p) {
     return makeError(ErrorCode::InvalidArgument, "DRR step must be a finite number of mm above 1e-4");
   if (!allFinite(p.sourceMm) || !allFinite(p.pixelOriginMm) || !allFinite(p.duMm) || !allFinite(p.dvMm))
     return makeError(ErrorCode::InvalidArgument, "projection geometry has NaN or inf");
+  // Finite in double is not enough: the kernel computes in 32-bit floats, where a source at
+  // 1e299 mm (a pose with SID 1e300) is inf and every line integral NaN. 1e7 mm keeps a float's
+  // step at 1 mm or finer.
+  const auto maxAbs = [](const Vec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); };
+  const double far = std::max({maxAbs(p.sourceMm), maxAbs(p.pixelOriginMm), maxAbs(p.duMm) * p.width,
+                               maxAbs(p.dvMm) * p.height});
+  if (!(far <= kMaxProjectionDistanceMm)) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.6g", far);
+    return makeError(ErrorCode::InvalidArgument, std::string("projection geometry reaches ") + text +
+                                                     " mm from the origin along an axis; the DRR computes in 32-bit floats and "
+                                                     "takes at most 1e7 mm (source, detector and its extent)");
+  }
   if (glm::length(glm::cross(p.duMm, p.dvMm)) <= 0.0)
     return makeError(ErrorCode::InvalidArgument, "detector axes are degenerate");
   return {};

@@ -28,6 +28,8 @@ struct AttenuationMap {
   }
 };
 
+// Source, detector and its extent within this distance of the origin (see the .cpp for why).
+constexpr double kMaxProjectionDistanceMm = 1e7;
 Status validatePerspectiveProjection(const PerspectiveProjection& projection);
 
 // Line integral of mu (dimensionless optical depth) per pixel: the DRR before exp().

@@ -1,6 +1,7 @@
 #include "geometry/carm_geometry.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "geometry/sincos_deg.h"
 
@@ -118,6 +119,18 @@ Status updateCarmGeometry(const CarmPose& pose, const CalibrationTable* calibrat
   g.heightPx = pose.detectorHeightPx;
   g.magnificationAtIsocenter = f / isoDepth;
   g.calibrated = calibration != nullptr;
+  // A pose of finite values can still overflow here (SID 1e308 mm: f times the detector
+  // position is inf): check what was computed, so that no caller prints null or renders NaN.
+  const bool finite = allFinite(g.pixelFromWorld) && allFinite(g.clipFromWorld) && allFinite(g.detectorFromWorld) &&
+                      allFinite(g.projection) && allFinite(g.pixelFromProjected) && allFinite(source) &&
+                      allFinite(detector) && std::isfinite(g.magnificationAtIsocenter);
+  if (!finite) {
+    char text[160];
+    std::snprintf(text, sizeof text, "SID %.6g mm, SOD %.6g mm, pixel pitch %.6g x %.6g mm", pose.sidMm, pose.sodMm,
+                  pose.pixelPitchMm.x, pose.pixelPitchMm.y);
+    return makeError(ErrorCode::NumericalFailure, std::string("the C-arm geometry of this pose is not finite (") + text +
+                                                      "): its distances or offsets are too large to compute with");
+  }
   return {};
 }
 

@@ -144,3 +144,19 @@ TEST_CASE("bad pose files are rejected with the file and key named", "[geometry]
   REQUIRE_FALSE(missing.ok());
   CHECK(missing.error().code == ErrorCode::IoError);
 }
+
+TEST_CASE("a pose of finite values whose computed geometry overflows is refused, not printed as null", "[geometry][pose]") {
+  // Issue 18: `carm --sid 1e308 --sod 1e307` passed every check of the inputs and printed null.
+  for (const auto& [sid, sod] : {std::pair{1e308, 1e307}, std::pair{1.7e308, 1.0}}) {
+    CarmPose pose = testPose(0, 0);
+    pose.sidMm = sid;
+    pose.sodMm = sod;
+    INFO("SID " << sid);
+    REQUIRE(validateCarmPose(pose).ok());
+    const auto g = computeCarmGeometry(pose);
+    REQUIRE_FALSE(g.ok());
+    CHECK(g.error().code == ErrorCode::NumericalFailure);
+    CHECK_THAT(g.error().message, Catch::Contains("geometry of this pose is not finite") && Catch::Contains("SID"));
+  }
+  CHECK(computeCarmGeometry(testPose(0, 0)).ok());
+}
