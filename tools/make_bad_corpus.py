@@ -1,12 +1,15 @@
 #!/usr/bin/env python3
-"""Regenerates the NIfTI, raw-sidecar and miscellaneous files of tests/data/bad/.
+"""Regenerates the NIfTI, raw-sidecar and miscellaneous files of tests/data/bad/, and the crafted
+PLY, PNG and calibration files of tests/data/bad_mesh/, bad_frames/ and bad_calibration/ (the
+fuzzer finds there are kept byte for byte and not written here).
 
 Only the standard library is used (struct, gzip, json), so the committed corpus is reproducible
 on any machine; the tests read the committed files and never run this script. The DICOM folders
 come from the C++ tool make_dicom_corpus (tests/unit/io/make_dicom_corpus.cpp), since writing
 DICOM needs GDCM. Each file is described in tests/data/README.md.
 
-Usage: tools/make_bad_corpus.py [OUT_DIR]   (default: tests/data/bad next to this script)
+Usage: tools/make_bad_corpus.py [OUT_DIR]   (default: tests/data/bad next to this script; the
+other folders are OUT_DIR's siblings)
 """
 import gzip
 import json
@@ -167,6 +170,16 @@ def write_frame_corpus():
     write("frame_png_20000x20000.png", png(20000, 20000, 16, 6, [bomb]), "bad_frames")
 
 
+def write_calibration_corpus():
+    """bad_calibration/: 500 samples on a diagonal span a 500 x 500 grid."""
+    samples = [{"primary_deg": round(-100 + 0.4 * k, 6), "secondary_deg": round(-50 + 0.2 * k, 6),
+                "rotation_deg": [0, 0, 0], "source_offset_mm": [0, 0, 0], "detector_offset_mm": [0, 0, 0]}
+               for k in range(500)]
+    text = json.dumps({"format": "angiofuse-carm-calibration", "version": 1, "samples": samples},
+                      separators=(",", ":"))
+    write("calibration_diagonal_samples.json", text.encode() + b"\n", "bad_calibration")
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     good = nifti1() + data(64)
@@ -284,3 +297,4 @@ if __name__ == "__main__":
     main()
     write_mesh_corpus()
     write_frame_corpus()
+    write_calibration_corpus()

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "geometry/json_util.h"
 
@@ -94,26 +96,35 @@ Result<CalibrationTable> parseCalibrationJson(const std::string& text, const std
     AF_ASSIGN(const AngleGrid primary, recoverAxis(primaries, "primary"));
     AF_ASSIGN(const AngleGrid secondary, recoverAxis(secondaries, "secondary"));
 
+    // Completeness is decided on the samples themselves, sorted by grid node, before the grid is
+    // allocated: N samples on a diagonal span an N x N grid, and allocating that first turned a
+    // small file into a large allocation.
     const size_t cells = static_cast<size_t>(primary.count) * secondary.count;
-    std::vector<CalibrationDeviation> grid(cells);
-    std::vector<long long> from(cells, -1);  // which sample filled each node
+    std::vector<std::pair<size_t, size_t>> nodes;  // (grid node, sample index)
+    nodes.reserve(raw.size());
     for (size_t k = 0; k < raw.size(); ++k) {
       const int i = static_cast<int>(std::nearbyint((raw[k].primaryDeg - primary.startDeg) / primary.stepDeg));
       const int j = static_cast<int>(std::nearbyint((raw[k].secondaryDeg - secondary.startDeg) / secondary.stepDeg));
-      const size_t node = static_cast<size_t>(j) * primary.count + i;
-      if (from[node] >= 0)
-        return fileError("samples #" + std::to_string(from[node]) + " and #" + std::to_string(k) +
-                         " are both at primary " + fmt(primary.angleDeg(i)) + " secondary " +
-                         fmt(secondary.angleDeg(j)) + " deg (duplicate)");
-      from[node] = static_cast<long long>(k);
-      grid[node] = raw[k].deviation;
+      nodes.emplace_back(static_cast<size_t>(j) * primary.count + i, k);
     }
-    for (int j = 0; j < secondary.count; ++j)
-      for (int i = 0; i < primary.count; ++i)
-        if (from[static_cast<size_t>(j) * primary.count + i] < 0)
-          return fileError("the grid of " + std::to_string(primary.count) + " primary x " +
-                           std::to_string(secondary.count) + " secondary angles has no sample at primary " +
-                           fmt(primary.angleDeg(i)) + " secondary " + fmt(secondary.angleDeg(j)) + " deg");
+    std::sort(nodes.begin(), nodes.end());
+    const auto at = [&](size_t node) {
+      const int i = static_cast<int>(node % primary.count), j = static_cast<int>(node / primary.count);
+      return "primary " + fmt(primary.angleDeg(i)) + " secondary " + fmt(secondary.angleDeg(j)) + " deg";
+    };
+    for (size_t n = 1; n < nodes.size(); ++n)
+      if (nodes[n].first == nodes[n - 1].first)
+        return fileError("samples #" + std::to_string(nodes[n - 1].second) + " and #" + std::to_string(nodes[n].second) +
+                         " are both at " + at(nodes[n].first) + " (duplicate)");
+    if (nodes.size() != cells) {
+      size_t missing = 0;
+      while (missing < nodes.size() && nodes[missing].first == missing) ++missing;
+      return fileError("the grid of " + std::to_string(primary.count) + " primary x " +
+                       std::to_string(secondary.count) + " secondary angles has no sample at " + at(missing) + " (" +
+                       std::to_string(raw.size()) + " samples for " + std::to_string(cells) + " grid nodes)");
+    }
+    std::vector<CalibrationDeviation> grid(cells);
+    for (const auto& [node, k] : nodes) grid[node] = raw[k].deviation;
     auto table = CalibrationTable::create(primary, secondary, std::move(grid), description);
     if (!table.ok()) return fileError(table.error().message);
     return table;

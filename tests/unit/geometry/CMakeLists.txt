@@ -10,3 +10,5 @@ target_compile_definitions(test_geometry PRIVATE
   AF_GEOMETRY_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   AF_ASSETS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../../assets")
 af_add_catch_test(geometry test_geometry)
+# The largest single allocation, for the refused calibration files (tests/unit/io/alloc_probe.h).
+target_sources(test_geometry PRIVATE ../io/alloc_probe.cpp)

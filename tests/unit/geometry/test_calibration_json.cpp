@@ -8,6 +8,7 @@
 #include "geometry/calibration_json.h"
 #include "geometry/calibration_synthetic.h"
 #include "support/test_paths.h"
+#include "unit/io/alloc_probe.h"
 
 using namespace af;
 using namespace af::geometry;
@@ -150,4 +151,17 @@ TEST_CASE("crafted bad calibration tables are rejected with a reason", "[geometr
   j = smallTable();
   j["samples"][5]["primary_deg"] = 20.5;  // off the grid
   expectRejected(j.dump(), "primary");
+}
+
+TEST_CASE("samples on a diagonal are refused as an incomplete grid before the grid is allocated", "[geometry][calibration][json]") {
+  // Issue 18: 500 samples on a diagonal span a 500 x 500 grid; its 250000 nodes (18 MB) were
+  // allocated before the completeness check.
+  const std::string path = test::testDataDir() + "/bad_calibration/calibration_diagonal_samples.json";
+  test::resetLargestAllocation();
+  auto r = loadCalibration(path);
+  REQUIRE_FALSE(r.ok());
+  INFO(r.error().message);
+  CHECK_THAT(r.error().message, Catch::Contains(path) && Catch::Contains("500 primary x 500 secondary") &&
+                                    Catch::Contains("500 samples for 250000 grid nodes"));
+  CHECK(test::largestAllocation() < (size_t(1) << 20));
 }
