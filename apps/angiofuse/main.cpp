@@ -8,6 +8,7 @@
 #include <string>
 
 #include "apps/angiofuse/commands.h"
+#include "apps/cli/cli_values.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"angiofuse: fused 3DRA / CT-MR / fluoroscopy imaging for neuro-interventions"};
@@ -34,6 +35,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  af::app::refuseEmptyAndNonFiniteValues(app);  // after every command is registered
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

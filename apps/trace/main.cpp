@@ -11,6 +11,7 @@
 #include <string>
 
 #include "core/timing.h"
+#include "apps/cli/cli_values.h"
 #include "apps/session/phantom_session.h"
 #include "apps/trace/soak.h"
 #include "apps/session/frame_helpers.h"
@@ -254,6 +255,7 @@ int main(int argc, char** argv) {
                "minutes); default: back to back")
       ->needs("--soak-minutes");
   a.fault.addTo(app, "after the warm-up");
+  af::app::refuseEmptyAndNonFiniteValues(app);
   try {
     app.parse(argc, argv);
     return run(a);

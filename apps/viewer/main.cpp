@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "apps/cli/cli_values.h"
 #include "apps/session/frame_helpers.h"
 #include "apps/session/phantom_session.h"
 #include "apps/viewer/viewer_session.h"
@@ -136,6 +137,7 @@ int main(int argc, char** argv) {
   app.add_option("--fps", a.fps, "fluoroscopy frame rate")->check(CLI::IsMember({7.5, 15.0, 30.0}));
   app.add_flag("--validation", a.validation, "Khronos validation layer on; any message fails the run");
   a.fault.addTo(app, "after the first frame");
+  af::app::refuseEmptyAndNonFiniteValues(app);
   try {
     app.parse(argc, argv);
     return run(a);
