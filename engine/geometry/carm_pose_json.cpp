@@ -56,9 +56,8 @@ Result<CarmPoseFile> parseBody(const nlohmann::json& j, const std::string& baseD
     AF_ASSIGN(p.isocenterMm, json_util::getVec3(j, "isocenter_mm", "pose"));
   }
   if (j.contains("calibration")) {
-    if (!j["calibration"].is_string() || j["calibration"].get<std::string>().empty())
-      return fileError("pose: 'calibration' must be a non-empty file name");
-    const std::filesystem::path cal = j["calibration"].get<std::string>();
+    AF_ASSIGN(const std::string name, json_util::getFileName(j, "calibration", "pose"));
+    const std::filesystem::path cal = name;
     file.calibrationPath = (cal.is_absolute() || baseDir.empty()) ? cal.string()
                                                                    : (std::filesystem::path(baseDir) / cal).string();
   }

@@ -63,6 +63,16 @@ Result<Vec3> getVec3(const nlohmann::json& object, const char* key, const std::s
   return Vec3(v[0], v[1], v[2]);
 }
 
+Result<std::string> getFileName(const nlohmann::json& object, const char* key, const std::string& what) {
+  const auto it = object.find(key);
+  if (it == object.end()) return fileError(what + ": missing '" + key + "'");
+  if (!it->is_string() || it->get<std::string>().empty())
+    return fileError(what + ": '" + key + "' must be a non-empty file name");
+  std::string name = it->get<std::string>();
+  AF_TRY(io::checkFileNameText(name, what + ": '" + key + "'"));
+  return name;
+}
+
 Result<std::string> readTextFile(const std::string& path) {
   AF_TRY(io::checkInputFile(path));  // a FIFO would block the open; a folder is not "missing"
   AF_TRY(checkInjectedReadFault(path));

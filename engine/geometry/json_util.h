@@ -25,6 +25,8 @@ Result<int> getInt(const nlohmann::json& value, const std::string& what);
 Status getNumbers(const nlohmann::json& object, const char* key, double* out, int n,
                   const std::string& what);
 Result<Vec3> getVec3(const nlohmann::json& object, const char* key, const std::string& what);
+// A file name: a non-empty string without NUL characters (io::checkFileNameText).
+Result<std::string> getFileName(const nlohmann::json& object, const char* key, const std::string& what);
 
 Result<std::string> readTextFile(const std::string& path);
 // Atomically, under the output rule of io/output_file.h (pose and calibration files).

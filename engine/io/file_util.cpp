@@ -81,6 +81,15 @@ std::string kindText(fs::file_type type, const std::error_code& ec) {
 }
 }  // namespace
 
+Status checkFileNameText(const std::string& name, const std::string& what) {
+  const size_t nul = name.find('\0');
+  if (nul == std::string::npos) return {};
+  std::string shown;
+  for (char c : name) shown += c == '\0' ? std::string("\\u0000") : std::string(1, c);
+  return makeError(ErrorCode::InvalidFile, what + ": file name \"" + shown + "\" holds a NUL character (at " +
+                                               std::to_string(nul) + "); a file name cannot");
+}
+
 std::string fileKindText(const std::string& path) {
   std::error_code ec;
   const fs::file_type type = fs::symlink_status(path, ec).type();

@@ -19,6 +19,9 @@ bool hasSuffix(const std::string& path, const std::string& suffix);
 Result<uint64_t> fileSizeBytes(const std::string& path);
 bool isDirectory(const std::string& path);
 bool isRegularFile(const std::string& path);
+// File names that come from a file (JSON strings may hold "\u0000"): an embedded NUL would cut
+// the name at the C library and open another file without a word. InvalidFile naming `what`.
+Status checkFileNameText(const std::string& name, const std::string& what);
 // What lies at `path`, a final symbolic link not followed, for messages: "a regular file",
 // "a directory", "a FIFO", "a socket", "a character device", "a block device", "a symbolic
 // link", "nothing" (absent).

@@ -94,6 +94,7 @@ Result<RawSidecar> parseRawSidecar(const json& j, const std::string& sidecarPath
   const json& file = j.at("file");
   if (!file.is_string() || file.get<std::string>().empty())
     return fieldError(sidecarPath, "file", "must be a non-empty string");
+  AF_TRY(checkFileNameText(file.get<std::string>(), "'" + sidecarPath + "' field \"file\""));
   const fs::path dataPath(file.get<std::string>());
   s.dataPath = dataPath.is_absolute() ? dataPath.string() : (fs::path(sidecarPath).parent_path() / dataPath).string();
 

@@ -18,10 +18,9 @@ std::string resolve(const std::string& baseDir, const std::string& file) {
   return (fs::path(baseDir) / file).string();
 }
 
-Result<std::string> getFile(const nlohmann::json& o, const std::string& what, const std::string& baseDir) {
-  if (!o.contains("file") || !o["file"].is_string() || o["file"].get<std::string>().empty())
-    return ju::fileError(what + ": \"file\" must be a non-empty string");
-  return resolve(baseDir, o["file"].get<std::string>());
+Result<std::string> getFile(const nlohmann::json& o, const char* key, const std::string& what, const std::string& baseDir) {
+  AF_ASSIGN(const std::string name, ju::getFileName(o, key, what));
+  return resolve(baseDir, name);
 }
 
 Result<RegionBlend> parseRegion(const nlohmann::json& o, const std::string& what, RegionBlend r) {
@@ -68,7 +67,7 @@ Result<SoftTissueLayer> parseSoftTissue(const nlohmann::json& o, const std::stri
   AF_TRY(ju::checkKeys(o, {"file", "moving_from_fixed", "transform_file", "transfer_function", "slab",
                            "samples_per_voxel", "cull_transparent_slices", "preintegrated"}, what));
   SoftTissueLayer s;
-  AF_ASSIGN(s.file, getFile(o, what, baseDir));
+  AF_ASSIGN(s.file, getFile(o, "file", what, baseDir));
   if (o.contains("moving_from_fixed") && o.contains("transform_file"))
     return ju::fileError(what + ": give either \"moving_from_fixed\" or \"transform_file\", not both");
   if (o.contains("moving_from_fixed")) {
@@ -77,8 +76,8 @@ Result<SoftTissueLayer> parseSoftTissue(const nlohmann::json& o, const std::stri
     AF_TRY(io::checkRigid(s.movingFromFixed, what + ".moving_from_fixed"));
   }
   if (o.contains("transform_file")) {
-    if (!o["transform_file"].is_string()) return ju::fileError(what + ".transform_file must be a string");
-    AF_ASSIGN(s.movingFromFixed, io::readTransformFile(resolve(baseDir, o["transform_file"].get<std::string>())));
+    AF_ASSIGN(const std::string transformFile, getFile(o, "transform_file", what, baseDir));
+    AF_ASSIGN(s.movingFromFixed, io::readTransformFile(transformFile));
   }
   if (o.contains("transfer_function")) { AF_ASSIGN(s.transferFunction, parseTransferFunction(o["transfer_function"], what + ".transfer_function")); }
   if (o.contains("slab")) {
@@ -135,7 +134,7 @@ Result<Scene> sceneFromJson(const nlohmann::json& j, const std::string& src, con
     if (!m.is_object()) return ju::fileError(what + " must be an object");
     AF_TRY(ju::checkKeys(m, {"file", "rgb", "ambient"}, what));
     MeshLayer layer;
-    AF_ASSIGN(layer.file, getFile(m, what, baseDir));
+    AF_ASSIGN(layer.file, getFile(m, "file", what, baseDir));
     if (m.contains("rgb")) AF_TRY(ju::getNumbers(m, "rgb", layer.rgb.data(), 3, what));
     if (m.contains("ambient")) { AF_ASSIGN(layer.ambient, ju::getNumber(m, "ambient", what)); }
     for (double c : layer.rgb)
@@ -153,7 +152,7 @@ Result<Scene> sceneFromJson(const nlohmann::json& j, const std::string& src, con
     if (!f.is_object()) return ju::fileError(what + " must be an object");
     AF_TRY(ju::checkKeys(f, {"file", "fps"}, what));
     FluoroLayer layer;
-    AF_ASSIGN(layer.file, getFile(f, what, baseDir));
+    AF_ASSIGN(layer.file, getFile(f, "file", what, baseDir));
     if (f.contains("fps")) { AF_ASSIGN(layer.framesPerSecond, ju::getNumber(f, "fps", what)); }
     if (!(layer.framesPerSecond > 0.0 && layer.framesPerSecond <= 1000.0)) return ju::fileError(what + ".fps must be in (0, 1000]");
     s.fluoro = layer;

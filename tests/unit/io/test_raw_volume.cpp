@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "io/raw_volume.h"
+#include "io/volume_reader.h"
 #include "support/test_paths.h"
 
 using namespace af;
@@ -112,4 +113,15 @@ TEST_CASE("raw writer rejects other extensions and leaves no partial files", "[i
   CHECK_FALSE(io::writeRawVolume(v, dir + "/x.bin").ok());
   CHECK_FALSE(io::writeRawVolume(v, dir + "/no/such/folder/x.raw").ok());
   CHECK(std::filesystem::is_empty(dir));
+}
+
+TEST_CASE("a sidecar whose file name holds a NUL character is refused, not cut at the NUL", "[io][raw]") {
+  const std::string dir = test::makeTempDir("raw-nul");
+  std::ofstream(dir + "/v.raw", std::ios::binary) << std::string(64, '\0');
+  nlohmann::json j = {{"file", std::string("v.raw\0.bak", 10)}, {"dims", {4, 4, 4}}, {"voxel_type", "uint8"},
+                      {"spacing_mm", {1, 1, 1}}};
+  std::ofstream(dir + "/v.json") << j.dump();
+  const auto r = io::readVolume(dir + "/v.json");
+  REQUIRE_FALSE(r.ok());
+  CHECK_THAT(r.error().message, Catch::Contains("v.json") && Catch::Contains("\"v.raw\\u0000.bak\" holds a NUL character"));
 }

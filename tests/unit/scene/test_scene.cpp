@@ -164,3 +164,24 @@ TEST_CASE("unknown keys in transfer-function points are errors, as scene.h promi
   j["soft_tissue"]["transfer_function"][1].erase("opacity");
   CHECK(scene::sceneFromJson(j, "scene", "").ok());
 }
+
+TEST_CASE("a file name holding a NUL character is refused, not cut at the NUL", "[scene]") {
+  const std::string nul("vessels.ply\0.txt", 16);
+  for (const char* section : {"mesh", "soft_tissue", "fluoro"}) {
+    nlohmann::json j = minimalScene();
+    j[section]["file"] = nul;
+    auto s = scene::sceneFromJson(j, "bad scene", "");
+    INFO(section);
+    REQUIRE_FALSE(s.ok());
+    CHECK_THAT(s.error().message, Catch::Contains("holds a NUL character") && Catch::Contains("vessels.ply\\u0000.txt"));
+  }
+  nlohmann::json j = minimalScene();
+  j["soft_tissue"].erase("moving_from_fixed");
+  j["soft_tissue"]["transform_file"] = nul;
+  CHECK_FALSE(scene::sceneFromJson(j, "bad scene", "").ok());
+  j = minimalScene();
+  j["carm"]["calibration"] = nul;
+  auto pose = scene::sceneFromJson(j, "bad scene", "");
+  REQUIRE_FALSE(pose.ok());
+  CHECK_THAT(pose.error().message, Catch::Contains("'calibration'") && Catch::Contains("holds a NUL character"));
+}
