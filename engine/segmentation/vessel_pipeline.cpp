@@ -2,6 +2,7 @@
 #include "segmentation/vessel_pipeline.h"
 
 #include <chrono>
+#include <cmath>
 #include <sstream>
 
 #include "segmentation/marching_cubes.h"
@@ -29,6 +30,19 @@ Result<VesselSegmentation> segmentVessels(const Volume& volume, const VesselSegm
   if (o.smoothIterations < 0 || o.maxTriangles < 0 || o.minComponentVoxels < 0)
     return makeError(ErrorCode::InvalidArgument, "segmentation: smoothing iterations, triangle budget and minimum "
                                                  "component size must not be negative");
+  // NaN voxels slip through every threshold comparison and reached the mesh as NaN vertices,
+  // reported at the output file; refuse them here, as render, drr and register do.
+  if (volume.hasNonFinite()) {
+    const float* v = volume.data<float>();
+    int64_t first = 0, count = 0;
+    for (int64_t i = volume.voxelCount() - 1; i >= 0; --i)
+      if (!std::isfinite(v[i])) first = i, ++count;
+    const Dims3& d = volume.dims();
+    return makeError(ErrorCode::InvalidArgument,
+                     "the volume holds " + std::to_string(count) + " NaN or infinite voxels (the first at voxel (" +
+                         std::to_string(first % d.x) + ", " + std::to_string(first / d.x % d.y) + ", " +
+                         std::to_string(first / (int64_t(d.x) * d.y)) + ")); segmentation needs finite values");
+  }
   VesselSegmentation r;
   auto t = Clock::now();
   if (!o.lower || !o.upper) {

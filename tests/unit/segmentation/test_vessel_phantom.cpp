@@ -85,3 +85,19 @@ TEST_CASE("vessels down to 1 mm radius stay connected to the vessel tree", "[pip
   REQUIRE(points > 100);
   CHECK(inLargest == points);
 }
+
+TEST_CASE("a volume holding NaN voxels is refused before any threshold, naming the first one", "[pipeline]") {
+  // Issue 18: NaN voxels passed every comparison, reached the mesh as NaN vertices and were
+  // reported against the output mesh file.
+  Volume v = Volume::create({8, 8, 8}, VoxelType::Float32, Mat4(1.0)).value();
+  float* p = v.data<float>();
+  for (int i = 0; i < 512; ++i) p[i] = float(i % 7);
+  p[1 + 2 * 8 + 3 * 64] = std::nanf("");
+  p[500] = INFINITY;
+  seg::VesselSegmentationOptions o;
+  o.lower = 2.0;
+  o.upper = 5.0;
+  const auto r = seg::segmentVessels(v, o);
+  REQUIRE_FALSE(r.ok());
+  CHECK_THAT(r.error().message, Catch::Contains("2 NaN or infinite voxels") && Catch::Contains("voxel (1, 2, 3)"));
+}
