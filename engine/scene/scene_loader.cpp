@@ -26,13 +26,26 @@ Result<SceneResources> loadSceneResources(const Scene& scene) {
     AF_ASSIGN(r.calibration, geometry::loadCalibration(scene.calibrationFile));
   }
   if (scene.fluoro) {
-    const std::string ext = std::filesystem::path(scene.fluoro->file).extension().string();
+    const std::string& file = scene.fluoro->file;
+    const int w = scene.carm.detectorWidthPx, h = scene.carm.detectorHeightPx;
+    const std::string ext = std::filesystem::path(file).extension().string();
     if (ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".PNG") {
-      AF_ASSIGN(Image image, io::readImage(scene.fluoro->file));
+      // The frame must be the detector's size: say so from the header, before decoding a file
+      // that may claim far more pixels than it holds.
+      io::ImageLimits limits;
+      limits.maxWidthPx = w, limits.maxHeightPx = h, limits.maxPixels = int64_t(w) * h;
+      limits.reason = "the scene's C-arm detector";
+      AF_ASSIGN(Image image, io::readImage(file, limits));
       r.stillFrame = luminance(image);  // a colour file contributes its luma
     } else {
-      AF_ASSIGN(r.fluoro, io::openFrameSource(scene.fluoro->file, scene.fluoro->framesPerSecond));
+      AF_ASSIGN(r.fluoro, io::openFrameSource(file, scene.fluoro->framesPerSecond));
     }
+    const int fw = r.stillFrame ? r.stillFrame->width : r.fluoro->width();
+    const int fh = r.stillFrame ? r.stillFrame->height : r.fluoro->height();
+    if (fw != w || fh != h)
+      return makeError(ErrorCode::InvalidFile, "fluoroscopy '" + file + "' is " + std::to_string(fw) + " x " +
+                                                   std::to_string(fh) + " px, the scene's C-arm detector " +
+                                                   std::to_string(w) + " x " + std::to_string(h) + " px");
   }
   return r;
 }
@@ -42,7 +55,10 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(const vk::Context& 
   auto sr = std::unique_ptr<SceneRenderer>(new SceneRenderer());
   sr->resources_ = &resources;
   AF_ASSIGN(sr->fusion_, render::FusionRenderer::create(ctx, scene.carm.detectorWidthPx, scene.carm.detectorHeightPx));
-  if (scene.mesh && resources.mesh) AF_TRY(sr->fusion_->setMesh(&*resources.mesh, scene.mesh->rgb, scene.mesh->ambient));
+  // The renderer's errors do not know the files; the scene does.
+  if (scene.mesh && resources.mesh)
+    if (Status s = sr->fusion_->setMesh(&*resources.mesh, scene.mesh->rgb, scene.mesh->ambient); !s.ok())
+      return s.error().withContext("vessel mesh '" + scene.mesh->file + "'");
   if (scene.softTissue && resources.softTissue) {
     render::SoftTissueLayer layer;
     layer.volume = &*resources.softTissue;
@@ -52,12 +68,22 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(const vk::Context& 
     layer.samplesPerVoxel = scene.softTissue->samplesPerVoxel;
     layer.cullTransparentSlices = scene.softTissue->cullTransparentSlices;
     layer.preintegrated = scene.softTissue->preintegrated;
-    AF_TRY(sr->fusion_->setSoftTissue(&layer));
+    if (Status s = sr->fusion_->setSoftTissue(&layer); !s.ok())
+      return s.error().withContext("soft-tissue volume '" + scene.softTissue->file + "'");
   }
   return sr;
 }
 
 Result<render::FusionFrame> SceneRenderer::renderFrame(const Scene& scene, const Image* fluoroFrame) {
+  // The renderer's own check names neither the file nor the sizes.
+  if (fluoroFrame && (fluoroFrame->width != scene.carm.detectorWidthPx ||
+                      fluoroFrame->height != scene.carm.detectorHeightPx || fluoroFrame->channels != 1))
+    return makeError(ErrorCode::InvalidArgument,
+                     "fluoroscopy frame" + (scene.fluoro ? " from '" + scene.fluoro->file + "'" : std::string()) + " is " +
+                         std::to_string(fluoroFrame->width) + " x " + std::to_string(fluoroFrame->height) + " px with " +
+                         std::to_string(fluoroFrame->channels) + " channel(s); the C-arm detector is " +
+                         std::to_string(scene.carm.detectorWidthPx) + " x " + std::to_string(scene.carm.detectorHeightPx) +
+                         " px, one channel");
   const SceneRevisions& now = scene.revisions();
   const bool first = !last_.has_value();
   if (first || now.carm != last_->carm) {

@@ -6,7 +6,9 @@
 #include "geometry/calibration_json.h"
 #include "geometry/carm_pose_json.h"
 #include "support/read_fault_walk.h"
+#include "io/image_io.h"
 #include "scene/scene.h"
+#include "scene/scene_loader.h"
 #include "support/test_paths.h"
 
 using namespace af;
@@ -184,4 +186,23 @@ TEST_CASE("a file name holding a NUL character is refused, not cut at the NUL", 
   auto pose = scene::sceneFromJson(j, "bad scene", "");
   REQUIRE_FALSE(pose.ok());
   CHECK_THAT(pose.error().message, Catch::Contains("'calibration'") && Catch::Contains("holds a NUL character"));
+}
+
+TEST_CASE("a fluoroscopy frame must be the detector's size, checked from its header first", "[scene]") {
+  const std::string dir = test::makeTempDir("scene-frame");
+  REQUIRE(io::writePng(Image(4, 2), dir + "/small.png", {0.0, 1.0}).ok());
+  nlohmann::json j = minimalScene();
+  j.erase("mesh");
+  j.erase("soft_tissue");
+  j["fluoro"] = {{"file", "small.png"}};
+  const auto s = scene::sceneFromJson(j, "scene", dir).value();
+  const auto small = scene::loadSceneResources(s);
+  REQUIRE_FALSE(small.ok());
+  CHECK_THAT(small.error().message, Catch::Contains(dir + "/small.png") && Catch::Contains("4 x 2 px") &&
+                                        Catch::Contains("256 x 256 px") && Catch::Contains("the scene's C-arm detector"));
+  // 20000 x 20000 claimed by a 700-byte file: refused before a pixel buffer exists.
+  j["fluoro"]["file"] = test::testDataDir() + "/bad_frames/frame_png_20000x20000.png";
+  const auto bomb = scene::loadSceneResources(scene::sceneFromJson(j, "scene", dir).value());
+  REQUIRE_FALSE(bomb.ok());
+  CHECK_THAT(bomb.error().message, Catch::Contains("is 20000 x 20000 px") && Catch::Contains("refused before decoding"));
 }
