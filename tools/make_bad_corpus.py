@@ -1,12 +1,15 @@
 #!/usr/bin/env python3
-"""Regenerates the NIfTI, raw-sidecar and miscellaneous files of tests/data/bad/.
+"""Regenerates the NIfTI, raw-sidecar and miscellaneous files of tests/data/bad/, and the crafted
+PLY, PNG and calibration files of tests/data/bad_mesh/, bad_frames/ and bad_calibration/ (the
+fuzzer finds there are kept byte for byte and not written here).
 
 Only the standard library is used (struct, gzip, json), so the committed corpus is reproducible
 on any machine; the tests read the committed files and never run this script. The DICOM folders
 come from the C++ tool make_dicom_corpus (tests/unit/io/make_dicom_corpus.cpp), since writing
 DICOM needs GDCM. Each file is described in tests/data/README.md.
 
-Usage: tools/make_bad_corpus.py [OUT_DIR]   (default: tests/data/bad next to this script)
+Usage: tools/make_bad_corpus.py [OUT_DIR]   (default: tests/data/bad next to this script; the
+other folders are OUT_DIR's siblings)
 """
 import gzip
 import json
@@ -74,14 +77,107 @@ def random_bytes(seed, count):
     return bytes(rng.randrange(256) for _ in range(count))
 
 
-def write(name, content):
-    with open(os.path.join(OUT, name), "wb") as f:
+def write(name, content, folder=None):
+    out = OUT if folder is None else os.path.join(OUT, "..", folder)
+    os.makedirs(out, exist_ok=True)
+    with open(os.path.join(out, name), "wb") as f:
         f.write(content)
+
+
+def gzip_damaged(payload, how):
+    """A stored (uncompressed) gzip member whose deflate data stay valid, damaged so that only the
+    trailer check can tell: a flipped voxel byte, a wrong length, or no trailer at all."""
+    comp = bytearray(gzip.compress(payload, compresslevel=0, mtime=0))
+    if how == "crc":
+        at = bytes(comp).find(payload[352:352 + 32]) + 10
+        comp[at] ^= 0x01  # voxel 5 changes; CRC-32 no longer matches
+    elif how == "length":
+        struct.pack_into("<I", comp, len(comp) - 4, len(payload) + 2)
+    elif how == "cut":
+        del comp[-8:]
+    return bytes(comp)
+
+
+def ply(header_lines, body):
+    return ("ply\n" + "".join(line + "\n" for line in header_lines) + "end_header\n").encode() + body
+
+
+def ply_triangle(normal=(0.0, 0.0, 1.0)):
+    """Three vertices with normals and one triangle, as the writer lays them out."""
+    verts = [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0)]
+    body = b"".join(struct.pack("<6f", *v, *normal) for v in verts)
+    return body + struct.pack("<B3I", 3, 0, 1, 2)
+
+
+PLY_HEAD = ["format binary_little_endian 1.0", "element vertex 3", "property float x", "property float y",
+            "property float z", "property float nx", "property float ny", "property float nz", "element face 1",
+            "property list uchar uint vertex_indices"]
+
+
+def png_chunk(kind, data, crc=None):
+    c = zlib.crc32(kind + data) & 0xFFFFFFFF if crc is None else crc
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", c)
+
+
+def png(width, height, bit_depth, colour_type, idat_parts, idat_crc=None, iend_crc=None):
+    ihdr = struct.pack(">IIBBBBB", width, height, bit_depth, colour_type, 0, 0, 0)
+    chunks = [png_chunk(b"IHDR", ihdr)]
+    for k, part in enumerate(idat_parts):
+        chunks.append(png_chunk(b"IDAT", part, idat_crc if k == len(idat_parts) - 1 else None))
+    chunks.append(png_chunk(b"IEND", b"", iend_crc))
+    return b"\x89PNG\r\n\x1a\n" + b"".join(chunks)
 
 
 def write_json(name, obj_or_text):
     text = obj_or_text if isinstance(obj_or_text, str) else json.dumps(obj_or_text, indent=2) + "\n"
     write(name, text.encode())
+
+
+def write_mesh_corpus():
+    """bad_mesh/: what the PLY reader used to pass without understanding it."""
+    tri = ply_triangle()
+    write("ply_face_property_not_list.ply", ply(PLY_HEAD[:-1] + ["property int vertex_indices"], tri), "bad_mesh")
+    write("ply_face_before_vertex.ply", ply([PLY_HEAD[0]] + PLY_HEAD[8:] + PLY_HEAD[1:8], tri), "bad_mesh")
+    write("ply_format_two_formats.ply", ply(["format binary_little_endian ascii 1.0"] + PLY_HEAD[1:], tri), "bad_mesh")
+    write("ply_two_format_lines.ply", ply(PLY_HEAD[:1] + ["format ascii 1.0"] + PLY_HEAD[1:], tri), "bad_mesh")
+    write("ply_vertex_count_overflow.ply", ply(PLY_HEAD[:1] + ["element vertex 99999999999999999999999"] + PLY_HEAD[2:], tri),
+          "bad_mesh")
+    write("ply_normal_nan.ply", ply(PLY_HEAD, ply_triangle((float("nan"), 0.0, 1.0))), "bad_mesh")
+    write("ply_normal_inf.ply", ply(PLY_HEAD, ply_triangle((0.0, float("inf"), 1.0))), "bad_mesh")
+    write("ply_vertex_property_uchar.ply", ply(PLY_HEAD[:2] + ["property uchar x"] + PLY_HEAD[3:], tri), "bad_mesh")
+    write("ply_unknown_vertex_property.ply", ply(PLY_HEAD[:5] + ["property float w"] + PLY_HEAD[5:], tri), "bad_mesh")
+    write("ply_duplicate_property.ply", ply(PLY_HEAD[:3] + ["property float x"] + PLY_HEAD[3:], tri), "bad_mesh")
+    write("ply_bytes_after_faces.ply", ply(PLY_HEAD, tri + b"\0\0\0\0"), "bad_mesh")
+    quad = tri[:-13] + struct.pack("<B4I", 4, 0, 1, 2, 0)
+    write("ply_quad_face.ply", ply(PLY_HEAD, quad), "bad_mesh")
+
+
+def write_frame_corpus():
+    """bad_frames/: PNGs that OpenCV's imread loaded or decoded in full."""
+    rows = b"".join(b"\0" + bytes((x * 4 + y) & 255 for x in range(64)) for y in range(64))  # 64 x 64 grey
+    good = zlib.compress(rows)
+    adler = bytearray(good)
+    adler[-1] ^= 0xFF
+    # The Adler-32 alone in the last IDAT chunk: libpng checks it after the last row, as a
+    # "benign" error, which OpenCV's imread left a warning.
+    write("frame_png_adler32.png", png(64, 64, 8, 0, [bytes(adler[:-4]), bytes(adler[-4:])]), "bad_frames")
+    write("frame_png_idat_crc.png", png(64, 64, 8, 0, [good], idat_crc=0x12345678), "bad_frames")
+    write("frame_png_iend_crc.png", png(64, 64, 8, 0, [good], iend_crc=0), "bad_frames")
+    # A header claiming 20000 x 20000 RGBA 16-bit (3.2 GB decoded) over a few hundred bytes.
+    row = b"\0" + bytes(20000 * 8)
+    z = zlib.compressobj(9)
+    bomb = z.compress(row * 4) + z.flush(zlib.Z_SYNC_FLUSH)
+    write("frame_png_20000x20000.png", png(20000, 20000, 16, 6, [bomb]), "bad_frames")
+
+
+def write_calibration_corpus():
+    """bad_calibration/: 500 samples on a diagonal span a 500 x 500 grid."""
+    samples = [{"primary_deg": round(-100 + 0.4 * k, 6), "secondary_deg": round(-50 + 0.2 * k, 6),
+                "rotation_deg": [0, 0, 0], "source_offset_mm": [0, 0, 0], "detector_offset_mm": [0, 0, 0]}
+               for k in range(500)]
+    text = json.dumps({"format": "angiofuse-carm-calibration", "version": 1, "samples": samples},
+                      separators=(",", ":"))
+    write("calibration_diagonal_samples.json", text.encode() + b"\n", "bad_calibration")
 
 
 def main():
@@ -100,6 +196,9 @@ def main():
         corrupt[i] ^= 0x5A  # damage the deflate stream right after the gzip header
     write("nifti_gz_corrupt.nii.gz", bytes(corrupt))
     write("nifti_gz_not_gzip.nii.gz", b"\x1f\x8b\x08\x00" + random_bytes(7, 300))
+    write("nifti_gz_crc_mismatch.nii.gz", gzip_damaged(good, "crc"))
+    write("nifti_gz_length_mismatch.nii.gz", gzip_damaged(good, "length"))
+    write("nifti_gz_trailer_cut.nii.gz", gzip_damaged(good, "cut"))
     # --- dims ---
     write("nifti_dims_exceed_file.nii", nifti1(dims=(100, 100, 100)) + data(64))
     write("nifti_dims_1000_cubed.nii", nifti1(dims=(1000, 1000, 1000)) + data(64))
@@ -196,3 +295,6 @@ def main():
 
 if __name__ == "__main__":
     main()
+    write_mesh_corpus()
+    write_frame_corpus()
+    write_calibration_corpus()

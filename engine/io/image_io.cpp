@@ -1,38 +1,18 @@
 #include "io/image_io.h"
 #include "core/read_faults.h"
+#include "io/file_util.h"
+#include "io/png_reader.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <unistd.h>
 
 namespace af::io {
-
-std::string tempPathFor(const std::string& finalPath) {
-  static std::atomic<int> counter{0};
-  const std::filesystem::path p(finalPath);
-  // Keep the extension last: OpenCV picks the encoder from it.
-  return (p.parent_path() / (".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" +
-                             p.filename().string()))
-      .string();
-}
-
-Status commitTempFile(const std::string& tmpPath, const std::string& finalPath) {
-  std::error_code ec;
-  std::filesystem::rename(tmpPath, finalPath, ec);
-  if (ec) {
-    std::filesystem::remove(tmpPath, ec);
-    return makeError(ErrorCode::IoError, "cannot move the written file to '" + finalPath + "': " + ec.message());
-  }
-  return {};
-}
 
 PngWindow autoWindow(const Image& image) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -72,37 +52,47 @@ Status writePng(const Image& image, const std::string& path, PngWindow window, i
         if (bits == 8) mat.ptr<uint8_t>(y)[x * channels + c] = uint8_t(q);
         else mat.ptr<uint16_t>(y)[x * channels + c] = uint16_t(q);
       }
-  const std::string tmp = tempPathFor(path);
+  // OpenCV picks the encoder from the extension, so the temporary keeps it.
+  AF_ASSIGN(OutputFile out, OutputFile::begin(path, OutputFile::TempName::KeepExtension));
   bool written = false;
   try {
-    written = cv::imwrite(tmp, mat);
+    written = cv::imwrite(out.tempPath(), mat);
   } catch (const cv::Exception& e) {
     written = false;
   }
-  if (!written) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    return makeError(ErrorCode::IoError, "cannot write '" + path + "' (folder missing or not writable?)");
-  }
-  return commitTempFile(tmp, path);
+  if (!written) return makeError(ErrorCode::IoError, "cannot write '" + path + "' (folder not writable, or disk full?)");
+  return out.commit();
 }
 
-Result<Image> readImage(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    return makeError(ErrorCode::IoError, "cannot read image '" + path + "': no such file");
+Status checkImageSize(const std::string& path, int widthPx, int heightPx, const ImageLimits& limits) {
+  const std::string why = limits.reason.empty() ? "" : " (" + limits.reason + ")";
+  if (widthPx < 1 || heightPx < 1)
+    return makeError(ErrorCode::InvalidFile, "image '" + path + "' has no pixels (" + std::to_string(widthPx) + " x " +
+                                                 std::to_string(heightPx) + ")");
+  if (widthPx > limits.maxWidthPx || heightPx > limits.maxHeightPx || int64_t(widthPx) * heightPx > limits.maxPixels)
+    return makeError(ErrorCode::InvalidFile,
+                     "image '" + path + "' is " + std::to_string(widthPx) + " x " + std::to_string(heightPx) +
+                         " px, more than the " + std::to_string(limits.maxWidthPx) + " x " +
+                         std::to_string(limits.maxHeightPx) + " px (" + std::to_string(limits.maxPixels) +
+                         " pixels) allowed" + why + "; refused before decoding");
+  return {};
+}
+
+Result<Image> readImage(const std::string& path, const ImageLimits& limits) {
+  AF_TRY(checkInputFile(path, "image"));
   AF_TRY(checkInjectedReadFault(path));
   // cv::imread picks its decoder from the content, not the name, and Debian's OpenCV carries a
   // GDCM decoder: a file named .png that looks enough like DICOM went to GDCM, whose asserts
-  // abort the process (found by fuzz_frames). Only PNG and TIFF signatures go to OpenCV; with
-  // one of them at offset 0 its PNG or TIFF decoder is the one that matches.
+  // abort the process (found by fuzz_frames). Only PNG and TIFF signatures are decoded: PNG by
+  // libpng, TIFF by OpenCV, whose TIFF decoder is the one that matches a TIFF signature.
   {
     std::ifstream in(path, std::ios::binary);
     unsigned char magic[8] = {};
     in.read(reinterpret_cast<char*>(magic), sizeof magic);
     const bool png = in.gcount() == 8 && std::memcmp(magic, "\x89PNG\r\n\x1a\n", 8) == 0;
     const bool tiff = in.gcount() >= 4 && (std::memcmp(magic, "II*\0", 4) == 0 || std::memcmp(magic, "MM\0*", 4) == 0);
-    if (!png && !tiff) return makeError(ErrorCode::InvalidFile, "'" + path + "' is not a PNG or TIFF file (no PNG/TIFF signature)");
+    if (png) return readPng(path, limits);
+    if (!tiff) return makeError(ErrorCode::InvalidFile, "'" + path + "' is not a PNG or TIFF file (no PNG/TIFF signature)");
   }
   cv::Mat mat;
   try {
@@ -110,7 +100,8 @@ Result<Image> readImage(const std::string& path) {
   } catch (const cv::Exception& e) {
     return makeError(ErrorCode::InvalidFile, "cannot decode image '" + path + "': " + e.what());
   }
-  if (mat.empty()) return makeError(ErrorCode::InvalidFile, "cannot decode image '" + path + "' (not a PNG/TIFF?)");
+  if (mat.empty()) return makeError(ErrorCode::InvalidFile, "cannot decode image '" + path + "' (a damaged TIFF?)");
+  AF_TRY(checkImageSize(path, mat.cols, mat.rows, limits));
   const int depth = mat.depth();
   if (depth != CV_8U && depth != CV_16U)
     return makeError(ErrorCode::Unsupported, "image '" + path + "' is not 8- or 16-bit");

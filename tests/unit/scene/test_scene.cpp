@@ -6,7 +6,9 @@
 #include "geometry/calibration_json.h"
 #include "geometry/carm_pose_json.h"
 #include "support/read_fault_walk.h"
+#include "io/image_io.h"
 #include "scene/scene.h"
+#include "scene/scene_loader.h"
 #include "support/test_paths.h"
 
 using namespace af;
@@ -125,4 +127,82 @@ TEST_CASE("read faults: scene, pose and calibration files report each failed rea
   test::walkReadFaults("C-arm pose", dir + "/pose.json", [&] { return geometry::loadCarmPose(dir + "/pose.json"); });
   const std::string calibration = std::string(AF_SOURCE_DIR) + "/assets/calibration/sample_calibration.json";
   test::walkReadFaults("calibration", calibration, [&] { return geometry::loadCalibration(calibration); });
+}
+
+TEST_CASE("an inline moving_from_fixed must be rigid, as a transform_file must", "[scene]") {
+  // Issue 18: the inline matrix was checked for finiteness only, so these rendered.
+  const std::pair<const char*, nlohmann::json> cases[] = {
+      {"is a mirror", {{-1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}},
+      {"not a rotation", {{1.5, 0, 0, 0}, {0, 1.5, 0, 0}, {0, 0, 1.5, 0}, {0, 0, 0, 1}}},  // scale
+      {"not a rotation", {{1, 0.3, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}},      // shear
+      {"is singular", {{1, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}},
+  };
+  for (const auto& [fragment, matrix] : cases) {
+    nlohmann::json j = minimalScene();
+    j["soft_tissue"]["moving_from_fixed"] = matrix;
+    auto s = scene::sceneFromJson(j, "bad scene", "");
+    INFO(matrix.dump() << ": " << (s.ok() ? "accepted" : s.error().message));
+    REQUIRE_FALSE(s.ok());
+    CHECK_THAT(s.error().message, Catch::Contains("soft_tissue.moving_from_fixed is not a rigid transform") &&
+                                      Catch::Contains(fragment) && Catch::Contains("determinant"));
+  }
+  // A rotation with a translation stays fine.
+  nlohmann::json j = minimalScene();
+  j["soft_tissue"]["moving_from_fixed"] = {{0, -1, 0, 5}, {1, 0, 0, 0}, {0, 0, 1, -3}, {0, 0, 0, 1}};
+  CHECK(scene::sceneFromJson(j, "scene", "").ok());
+}
+
+TEST_CASE("unknown keys in transfer-function points are errors, as scene.h promises", "[scene]") {
+  nlohmann::json j = minimalScene();
+  j["soft_tissue"]["transfer_function"] = {{{"value", 0}, {"rgb", {0, 0, 0}}, {"extinction_per_mm", 0}},
+                                           {{"value", 100}, {"rgb", {1, 1, 1}}, {"opacity", 0.5}}};
+  auto s = scene::sceneFromJson(j, "bad scene", "");
+  REQUIRE_FALSE(s.ok());
+  CHECK_THAT(s.error().message, Catch::Contains("transfer_function") && Catch::Contains("transfer function point 1") &&
+                                    Catch::Contains("unknown key 'opacity'"));
+  auto direct = render::TransferFunction::fromJson(j["soft_tissue"]["transfer_function"]);
+  REQUIRE_FALSE(direct.ok());
+  CHECK(direct.error().code == ErrorCode::InvalidFile);
+  j["soft_tissue"]["transfer_function"][1].erase("opacity");
+  CHECK(scene::sceneFromJson(j, "scene", "").ok());
+}
+
+TEST_CASE("a file name holding a NUL character is refused, not cut at the NUL", "[scene]") {
+  const std::string nul("vessels.ply\0.txt", 16);
+  for (const char* section : {"mesh", "soft_tissue", "fluoro"}) {
+    nlohmann::json j = minimalScene();
+    j[section]["file"] = nul;
+    auto s = scene::sceneFromJson(j, "bad scene", "");
+    INFO(section);
+    REQUIRE_FALSE(s.ok());
+    CHECK_THAT(s.error().message, Catch::Contains("holds a NUL character") && Catch::Contains("vessels.ply\\u0000.txt"));
+  }
+  nlohmann::json j = minimalScene();
+  j["soft_tissue"].erase("moving_from_fixed");
+  j["soft_tissue"]["transform_file"] = nul;
+  CHECK_FALSE(scene::sceneFromJson(j, "bad scene", "").ok());
+  j = minimalScene();
+  j["carm"]["calibration"] = nul;
+  auto pose = scene::sceneFromJson(j, "bad scene", "");
+  REQUIRE_FALSE(pose.ok());
+  CHECK_THAT(pose.error().message, Catch::Contains("'calibration'") && Catch::Contains("holds a NUL character"));
+}
+
+TEST_CASE("a fluoroscopy frame must be the detector's size, checked from its header first", "[scene]") {
+  const std::string dir = test::makeTempDir("scene-frame");
+  REQUIRE(io::writePng(Image(4, 2), dir + "/small.png", {0.0, 1.0}).ok());
+  nlohmann::json j = minimalScene();
+  j.erase("mesh");
+  j.erase("soft_tissue");
+  j["fluoro"] = {{"file", "small.png"}};
+  const auto s = scene::sceneFromJson(j, "scene", dir).value();
+  const auto small = scene::loadSceneResources(s);
+  REQUIRE_FALSE(small.ok());
+  CHECK_THAT(small.error().message, Catch::Contains(dir + "/small.png") && Catch::Contains("4 x 2 px") &&
+                                        Catch::Contains("256 x 256 px") && Catch::Contains("the scene's C-arm detector"));
+  // 20000 x 20000 claimed by a 700-byte file: refused before a pixel buffer exists.
+  j["fluoro"]["file"] = test::testDataDir() + "/bad_frames/frame_png_20000x20000.png";
+  const auto bomb = scene::loadSceneResources(scene::sceneFromJson(j, "scene", dir).value());
+  REQUIRE_FALSE(bomb.ok());
+  CHECK_THAT(bomb.error().message, Catch::Contains("is 20000 x 20000 px") && Catch::Contains("refused before decoding"));
 }
