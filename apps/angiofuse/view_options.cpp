@@ -8,34 +8,20 @@
 
 namespace af::app {
 
-namespace {
-// CLI::Range lets NaN through (every comparison with it is false): this one does not.
-CLI::Validator finiteRange(double lo, double hi) {
-  return CLI::Validator(
-      [lo, hi](std::string& text) -> std::string {
-        double v = 0.0;
-        if (!CLI::detail::lexical_cast(text, v)) return "'" + text + "' is not a number";
-        if (!std::isfinite(v) || v < lo || v > hi)
-          return "value " + text + " is outside [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]";
-        return {};
-      },
-      "FINITE in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]");
-}
-}  // namespace
 
 void addCameraOptions(CLI::App* cmd, CameraArgs& a) {
   cmd->add_option("--carm", a.carm, "C-arm pose file POSE.json: the view is the C-arm's projection (detector size from the pose)");
   cmd->add_option("--calibration", a.calibration, "calibration table for --carm (default: the pose file's, else ideal)");
   cmd->add_option("--azimuth-deg", a.azimuthDeg, "orbit camera: turn about +z from the anterior view, degrees (default 0)")
-      ->check(finiteRange(-360.0, 360.0));
+      ->check(CLI::Range(-360.0, 360.0));
   cmd->add_option("--elevation-deg", a.elevationDeg, "orbit camera: tilt towards +z, degrees in (-90, 90) (default 0)")
-      ->check(finiteRange(-89.9, 89.9));
+      ->check(CLI::Range(-89.9, 89.9));
   cmd->add_option("--roll-deg", a.rollDeg, "orbit camera: roll about the view direction, degrees (default 0)")
-      ->check(finiteRange(-360.0, 360.0));
+      ->check(CLI::Range(-360.0, 360.0));
   cmd->add_option("--fov-deg", a.fovDeg, "orbit camera: vertical field of view, degrees (default 30)")
-      ->check(finiteRange(geometry::kMinFovDeg, geometry::kMaxFovDeg));
+      ->check(CLI::Range(geometry::kMinFovDeg, geometry::kMaxFovDeg));
   cmd->add_option("--distance-mm", a.distanceMm, "orbit camera: eye distance from the centre (default: the volume fills the view)")
-      ->check(finiteRange(0.0, 1e6));
+      ->check(CLI::Range(0.0, 1e6));
   cmd->add_option("--center", a.center, "orbit camera: centre X Y Z in world mm (default: the volume's centre)")->expected(3);
   cmd->add_flag("--ortho", a.ortho, "orbit camera: orthographic (parallel rays) instead of perspective");
   cmd->add_option("--width", a.width, "image width in pixels (default 512; --carm: the detector's)")
@@ -85,13 +71,13 @@ void addRenderOptions(CLI::App* cmd, RenderArgs& a) {
       ->check(CLI::IsMember({"nearest", "linear", "cubic"}));
   cmd->add_option("--gradient", a.gradient, "gradient operator for shading: central | sobel (default central)")
       ->check(CLI::IsMember({"central", "sobel"}));
-  cmd->add_option("--step-mm", a.stepMm, "sample spacing along each ray, mm (default 0.5)")->check(finiteRange(0.001, 100.0));
+  cmd->add_option("--step-mm", a.stepMm, "sample spacing along each ray, mm (default 0.5)")->check(CLI::Range(0.001, 100.0));
   cmd->add_option("--early-termination", a.earlyTermination,
                   "dvr: stop a ray when its transmittance falls below this (default 1/1024; 0: never)")
-      ->check(finiteRange(0.0, 0.5));
+      ->check(CLI::Range(0.0, 0.5));
   cmd->add_flag("--shading", a.shading, "dvr: Blinn-Phong shading on gradient normals (iso is always shaded)");
   cmd->add_option("--depth-shading", a.depthShading, "darken with depth by up to this fraction, 0..1 (default 0)")
-      ->check(finiteRange(0.0, 1.0));
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_flag("--no-skipping", a.noSkipping, "turn empty-space and result-bound skipping off (for comparison)");
   cmd->add_option("--window", a.window, "scalar modes: values shown black and white (default: the volume's range)")->expected(2);
   cmd->add_option("--iso", a.iso, "iso: surface value (default: the automatic vessel wall threshold)")->expected(1);

@@ -62,10 +62,6 @@ Result<TransferPreset> transferPresetFromJson(const nlohmann::json& json, const 
   } else if (!json.is_array()) {
     return ju::fileError(what + ": a transfer function is an array of points or an object with \"points\"");
   }
-  if (points.is_array())
-    for (size_t i = 0; i < points.size(); ++i)
-      if (points[i].is_object()) AF_TRY(ju::checkKeys(points[i], {"value", "rgb", "extinction_per_mm"},
-                                                      what + ": point " + std::to_string(i)));
   auto tf = TransferFunction::fromJson(points);
   if (!tf.ok()) return tf.error().withContext(what);
   if (preset.units == "vessel") {
