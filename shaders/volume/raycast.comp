@@ -115,9 +115,19 @@ void main() {
             // before the jump's end is kept as the front of the segment that follows.
             sampleInvisible = true;
             if ((!haveFront || frontInvisible) && kNext - 1 > k) {
+              // The front sample is needed only if the ray enters a visible brick next: when
+              // the brick at kNext is hidden too, that segment is dropped as well.
+              const bool nextHidden = kNext <= kLast &&
+                  bricks[brickIndex(brickOf(voxelFirst + (float(kNext - kFirst) * h) * voxelDir, u.bricks.xyz),
+                                    u.bricks.xyz)].visible < 0.5;
+              haveFront = false;
+              if (nextHidden) {
+                skipped += uint(kNext - k);
+                k = kNext;
+                continue;
+              }
               skipped += uint(kNext - 1 - k);
               k = kNext - 1;
-              haveFront = false;
             }
             brickLast = k;  // this one sample, then look at the grid again
           } else {
