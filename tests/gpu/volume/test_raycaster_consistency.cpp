@@ -233,3 +233,46 @@ TEST_CASE("bad render input is refused with a message", "[gpu][volume]") {
   CHECK(noVolume.error().message.find("needs a volume") != std::string::npos);
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
+
+TEST_CASE("texture slicing agrees with ray casting: exactly where they sample the same points", "[gpu][volume][slicing]") {
+  AF_REQUIRE_GPU();
+  auto rcOwner = raycasterFor(vessels());
+  for (Classification c : {Classification::Post, Classification::Preintegrated})
+    for (bool ortho : {true, false}) {
+      render::VolumeRenderSettings s = test::vesselDvrSettings();
+      s.classification = c;
+      s.earlyTerminationTransmittance = 0.0;
+      auto camera = test::orbitCamera(vessels(), 25, 10, 40, 32, ortho);
+      s.method = render::RenderMethod::RayCast;
+      auto cast = rcOwner->renderImage(*camera, s, 40, 32);
+      s.method = render::RenderMethod::Slicing;
+      auto sliced = rcOwner->renderImage(*camera, s, 40, 32);
+      REQUIRE(cast.ok());
+      REQUIRE(sliced.ok());
+      CHECK(sliced->stats.slicesDrawn > 10);
+      double worst = 0.0, sum = 0.0;
+      for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 40; ++x)
+          for (int ch = 0; ch < 4; ++ch) {
+            const double e = std::abs(double(cast->rgba.at(x, y, ch)) - sliced->rgba.at(x, y, ch));
+            worst = std::max(worst, e);
+            sum += e;
+          }
+      const double mean = sum / (40.0 * 32.0 * 4.0);
+      INFO(render::classificationName(c) << (ortho ? " orthographic" : " perspective") << ": max " << worst << " mean " << mean);
+      // Orthographic: slices at depths k h from the view point are the ray caster's lattice,
+      // so only the rasteriser's sample position (the fragment's interpolated world point, float)
+      // and the back-to-front blend order differ: 1e-3. Perspective: the slicer samples planes
+      // where the rays sample spheres, up to h / 2 apart at the image corners (the lattice
+      // positions of a vessel edge differ by up to half a step): 0.15 at a pixel on an edge,
+      // 5e-3 on average. Pre-integrated, the slicer also composites the segment from the last
+      // slice inside the grid to the next one (the texture clamps to the edge value), which the
+      // ray caster's lattice does not hold: where a vessel is cut by the grid's face that adds
+      // up to one segment's opacity at those pixels (measured 0.011 orthographic, 0.22
+      // perspective, on a handful of pixels; means 6e-6 and 1.6e-4).
+      const bool preint = c == Classification::Preintegrated;
+      CHECK(worst <= (ortho ? (preint ? 0.03 : 1e-3) : (preint ? 0.3 : 0.15)));
+      CHECK(mean <= (ortho ? 1e-4 : 5e-3));
+    }
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}
