@@ -34,4 +34,13 @@ log "capture range (stroke T2 -> T1)"
 "$b/bench_registration" --mode capture --size 64 --kind stroke --trials 8 --data "$data" > "$out/capture_stroke.json"
 log "fusion trace 512";              "$build/apps/angiofuse-trace" --out "$out/trace512" --size seed --width 512 --height 512 --frames 60 > "$out/trace512.json"
 log "fusion trace 1024";             "$build/apps/angiofuse-trace" --out "$out/trace1024" --size seed --width 1024 --height 1024 --frames 30 > "$out/trace1024.json"
+log "volume renderer time/error";   "$b/bench_volume_render" --in "$data/avm_angio.nii.gz" --label avm_angio --out "$out/volume_avm" --frames 10 > "$out/volume_avm.json"
+window=$($py -c "import json; d=json.load(open('$out/volume_avm/results.json')); print(*d['window'])")
+for mode in dvr mip; do
+  log "VTK volume rendering $mode"
+  xvfb-run -a -n 57 -s "-screen 0 1024x1024x24" $py "$root/tools/bench/vtk_volume_render.py" --in "$data/avm_angio.nii.gz" \
+    --mode $mode --tf "$out/volume_avm/tf.json" --window $window --width 512 --height 512 --orbit-deg 0 --fov-deg 30 \
+    --frames 10 --mapper both --sample-mm 0.5 --out-prefix "$out/volume_avm/vtk_$mode" > "$out/vtk_volume_$mode.json"
+done
+$py "$root/tools/bench/plot_time_error.py" "$out/volume_avm/time_error.csv" --out "$out/volume_avm/time_error.png" --goal-db 40
 log "done: $out"
