@@ -79,24 +79,12 @@ void runMpr(const MprArgs& a) {
   result["cursor_mm"] = vecJson(cursor);
   nlohmann::json outPlanes = nlohmann::json::array();
   for (render::MprOrientation o : planes) {
-    render::MprView view;
-    if (o == render::MprOrientation::Oblique) {
-      const Vec3 spacing = volume->spacingMm();
-      view.cursorMm = cursor;
-      view.normal = vec3Of(a.normal, "--normal");
-      view.up = vec3Of(a.up, "--up");
-      view.pixelMm = a.pixelMm > 0.0 ? a.pixelMm : std::min({spacing.x, spacing.y, spacing.z});
-      Vec3 lo, hi;
-      volume->worldBounds(lo, hi);
-      const int cover = std::clamp(int(std::ceil(glm::length(hi - lo) / view.pixelMm)), 1, geometry::kMaxCameraPx);
-      view.width = a.width > 0 ? a.width : cover;
-      view.height = a.height > 0 ? a.height : cover;
-      view.stepMm = 0.5 * std::min({spacing.x, spacing.y, spacing.z});
-    } else {
-      auto standard = render::standardMprView(o, cursor, *volume, a.pixelMm, a.width, a.height);
-      if (!standard.ok()) throw CommandError("mpr: " + standard.error().message);
-      view = *standard;
-    }
+    auto covering = o == render::MprOrientation::Oblique
+                        ? render::mprViewCovering(cursor, vec3Of(a.normal, "--normal"), vec3Of(a.up, "--up"), *volume,
+                                                  a.pixelMm, a.width, a.height)
+                        : render::standardMprView(o, cursor, *volume, a.pixelMm, a.width, a.height);
+    if (!covering.ok()) throw CommandError("mpr: " + covering.error().message);
+    render::MprView view = *covering;
     view.thicknessMm = a.thicknessMm;
     if (a.stepMm > 0.0) view.stepMm = a.stepMm;
     view.slab = a.slab == "minip" ? ProjectionMode::Minimum : a.slab == "average" ? ProjectionMode::Mean : ProjectionMode::Maximum;

@@ -53,15 +53,11 @@ Result<std::unique_ptr<GpuMetricEvaluator>> GpuMetricEvaluator::create(const vk:
   e->groups_ = uint32_t((count + e->samplesPerGroup_ - 1) / e->samplesPerGroup_);
   e->slabWords_ = uint32_t(AF_REGISTRATION_SLAB_HEADER_WORDS + AF_REGISTRATION_SLAB_CELL_WORDS * cells);
   try {
-    vk::KernelDesc desc;
-    desc.name = "joint_histogram";
-    desc.spirv = k_joint_histogram_comp_spv;
-    desc.spirvBytes = sizeof(k_joint_histogram_comp_spv);
-    desc.bindings = {vk::BindingType::CombinedImageSampler, vk::BindingType::StorageBuffer,
-                     vk::BindingType::StorageBuffer};
-    desc.pushConstantBytes = sizeof(gpu::RegistrationHistogramPush);
-    desc.specialization = {uint32_t(bins)};
-    e->kernel_ = vk::Kernel(ctx, desc);
+    e->kernel_ = vk::Kernel(
+        ctx, vk::describeKernel("joint_histogram", k_joint_histogram_comp_spv,
+                                {vk::BindingType::CombinedImageSampler, vk::BindingType::StorageBuffer,
+                                 vk::BindingType::StorageBuffer},
+                                sizeof(gpu::RegistrationHistogramPush), {uint32_t(bins)}));
     e->sampler_ = vk::Sampler::clampToEdge(ctx, VK_FILTER_LINEAR);
     // Bytes packed little-endian into uints, padded to a whole word.
     const size_t binBytes = (L.fixedBins.size() + 3) / 4 * 4;

@@ -17,13 +17,9 @@ Result<DrrRenderer> DrrRenderer::create(const vk::Context& ctx) {
   DrrRenderer r;
   r.ctx_ = &ctx;
   try {
-    vk::KernelDesc desc;
-    desc.name = "drr";
-    desc.spirv = k_drr_comp_spv;
-    desc.spirvBytes = sizeof(k_drr_comp_spv);
-    desc.bindings = {vk::BindingType::CombinedImageSampler, vk::BindingType::StorageBuffer};
-    desc.pushConstantBytes = sizeof(gpu::DrrPush);
-    r.kernel_ = vk::Kernel(ctx, desc);
+    r.kernel_ = vk::Kernel(ctx, vk::describeKernel("drr", k_drr_comp_spv,
+                                                   {vk::BindingType::CombinedImageSampler, vk::BindingType::StorageBuffer},
+                                                   sizeof(gpu::DrrPush)));
     r.sampler_ = vk::Sampler::clampToEdge(ctx, VK_FILTER_LINEAR);
   } catch (const vk::VulkanError& e) {
     return makeError(ErrorCode::DeviceLost, std::string("creating the DRR pipeline failed: ") + e.what());

@@ -18,14 +18,10 @@ Result<ProjectionRenderer> ProjectionRenderer::create(const vk::Context& ctx) {
   r.ctx_ = &ctx;
   try {
     for (int mode = 0; mode < 3; ++mode) {
-      vk::KernelDesc desc;
-      desc.name = "project";
-      desc.spirv = k_project_comp_spv;
-      desc.spirvBytes = sizeof(k_project_comp_spv);
-      desc.bindings = {vk::BindingType::CombinedImageSampler, vk::BindingType::StorageBuffer};
-      desc.pushConstantBytes = sizeof(gpu::ProjectionPush);
-      desc.specialization = {uint32_t(mode)};
-      r.kernels_[size_t(mode)] = vk::Kernel(ctx, desc);
+      r.kernels_[size_t(mode)] = vk::Kernel(
+          ctx, vk::describeKernel("project", k_project_comp_spv,
+                                  {vk::BindingType::CombinedImageSampler, vk::BindingType::StorageBuffer},
+                                  sizeof(gpu::ProjectionPush), {uint32_t(mode)}));
     }
     r.sampler_ = vk::Sampler::clampToEdge(ctx, VK_FILTER_LINEAR);
   } catch (const vk::VulkanError& e) {

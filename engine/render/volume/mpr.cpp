@@ -56,25 +56,31 @@ const char* mprOrientationName(MprOrientation o) {
   return "?";
 }
 
+Result<MprView> mprViewCovering(const Vec3& cursor, const Vec3& normal, const Vec3& up, const Volume& volume,
+                                double pixelMm, int width, int height) {
+  MprView v;
+  v.cursorMm = cursor;
+  v.normal = normal;
+  v.up = up;
+  const Vec3 spacing = volume.spacingMm();
+  const double smallest = std::min({spacing.x, spacing.y, spacing.z});
+  v.pixelMm = pixelMm > 0.0 ? pixelMm : smallest;
+  Vec3 lo, hi;
+  volume.worldBounds(lo, hi);
+  const int cover = std::clamp(int(std::ceil(glm::length(hi - lo) / v.pixelMm)), 1, geometry::kMaxCameraPx);
+  v.width = width > 0 ? width : cover;
+  v.height = height > 0 ? height : cover;
+  v.stepMm = 0.5 * smallest;
+  AF_TRY(validateMprView(v));
+  return v;
+}
+
 Result<MprView> standardMprView(MprOrientation o, const Vec3& cursor, const Volume& volume, double pixelMm, int width,
                                 int height) {
   if (o == MprOrientation::Oblique)
     return makeError(ErrorCode::InvalidArgument, "an oblique plane needs its normal and up vector");
-  MprView v;
-  v.cursorMm = cursor;
   const Axes axes = standardAxes(o);
-  v.normal = axes.normal;
-  v.up = axes.up;
-  const Vec3 spacing = volume.spacingMm();
-  v.pixelMm = pixelMm > 0.0 ? pixelMm : std::min({spacing.x, spacing.y, spacing.z});
-  Vec3 lo, hi;
-  volume.worldBounds(lo, hi);
-  const int cover = int(std::ceil(glm::length(hi - lo) / v.pixelMm));
-  v.width = width > 0 ? width : std::clamp(cover, 1, geometry::kMaxCameraPx);
-  v.height = height > 0 ? height : std::clamp(cover, 1, geometry::kMaxCameraPx);
-  v.stepMm = 0.5 * std::min({spacing.x, spacing.y, spacing.z});
-  AF_TRY(validateMprView(v));
-  return v;
+  return mprViewCovering(cursor, axes.normal, axes.up, volume, pixelMm, width, height);
 }
 
 Status validateMprView(const MprView& v) {

@@ -38,8 +38,12 @@ struct MprView {
   Interpolation interpolation = Interpolation::Linear;
 };
 
-// A standard plane through the cursor covering the volume: pixel size its smallest voxel
-// spacing (unless pixelMm > 0), size its bounding sphere's diameter (unless width/height > 0).
+// A plane through the cursor (viewing direction normal, image up) covering the volume: pixel
+// size its smallest voxel spacing (unless pixelMm > 0), size its bounding sphere's diameter
+// (unless width/height > 0), thick-slab step half the smallest spacing.
+Result<MprView> mprViewCovering(const Vec3& cursorMm, const Vec3& normal, const Vec3& up, const Volume& volume,
+                                double pixelMm = 0.0, int width = 0, int height = 0);
+// The same for a standard plane, with its radiological axes.
 Result<MprView> standardMprView(MprOrientation orientation, const Vec3& cursorMm, const Volume& volume,
                                 double pixelMm = 0.0, int width = 0, int height = 0);
 Status validateMprView(const MprView& view);

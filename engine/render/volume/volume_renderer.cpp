@@ -61,8 +61,6 @@ BrickCriterion criterionOf(const VolumeRenderSettings& s) {
 
 VolumeRenderer::VolumeRenderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 VolumeRenderer::~VolumeRenderer() = default;
-vk::FrameContext& VolumeRenderer::frame() { return impl_->frame; }
-const vk::VolumeTexture* VolumeRenderer::texture() const { return impl_->texture ? &*impl_->texture : nullptr; }
 const EmptySpaceGrid& VolumeRenderer::grid() const { return *impl_->grid; }
 
 Result<std::unique_ptr<VolumeRenderer>> VolumeRenderer::create(const vk::Context& ctx) {

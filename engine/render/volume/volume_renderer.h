@@ -45,7 +45,6 @@ class VolumeRenderer {
 
   // Uploads the volume and builds its brick ranges on the GPU.
   Status setVolume(const Volume& volume);
-  const vk::VolumeTexture* texture() const;
   const EmptySpaceGrid& grid() const;
 
   // Renders the camera's view (or a pixel region of it) into the target at the target's size.
@@ -56,8 +55,6 @@ class VolumeRenderer {
   // Convenience: a target of width x height, rendered and read back.
   Result<VolumeFrame> renderImage(const geometry::Camera& camera, const VolumeRenderSettings& settings, int width,
                                   int height);
-
-  vk::FrameContext& frame();
 
  private:
   struct Impl;
