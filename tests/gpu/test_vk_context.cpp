@@ -1,7 +1,10 @@
 #include <catch2/catch.hpp>
 
+#include <memory>
+
 #include "gpu/gpu_fixture.h"
 #include "vk/buffer.h"
+#include "vk/frame_context.h"
 #include "vk/commands.h"
 #include "vk/image.h"
 #include "vk/vk_check.h"
@@ -75,5 +78,36 @@ TEST_CASE("an injected Vulkan failure surfaces as a typed error and leaks nothin
   vk::injectFaultAfter(0, VK_SUCCESS);
   CHECK(threw);
   // Validation reports leaked objects at device destruction, so a leak fails main().
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}
+
+TEST_CASE("a frame context keeps retired objects until the GPU has finished the frame", "[gpu][vk]") {
+  AF_REQUIRE_GPU();
+  vk::FrameContext frame(test::gpu());
+  auto alive = std::make_shared<int>(1);
+  std::weak_ptr<int> watch = alive;
+  VkCommandBuffer cmd = frame.begin();
+  REQUIRE(cmd != VK_NULL_HANDLE);
+  vk::Buffer buffer(test::gpu(), 256, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUse::Readback);
+  vkCmdFillBuffer(cmd, buffer.handle(), 0, 256, 7u);
+  frame.retire(std::move(buffer));
+  frame.retire(std::move(alive));
+  CHECK(frame.retiredCount() == 2);
+  frame.submit();
+  CHECK(frame.pending());
+  CHECK_FALSE(watch.expired());  // submitted, not yet waited on: still alive
+  frame.wait();
+  CHECK_FALSE(frame.pending());
+  CHECK(frame.retiredCount() == 0);
+  CHECK(watch.expired());
+  // A frame begun and never submitted keeps what was retired during it until the next wait.
+  frame.begin();
+  auto kept = std::make_shared<int>(2);
+  std::weak_ptr<int> watchKept = kept;
+  frame.retire(std::move(kept));
+  frame.wait();
+  CHECK_FALSE(watchKept.expired());
+  frame.reset();
+  CHECK(watchKept.expired());
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }

@@ -276,3 +276,27 @@ TEST_CASE("texture slicing agrees with ray casting: exactly where they sample th
     }
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
+
+TEST_CASE("one render target serves frames of any size", "[gpu][volume]") {
+  AF_REQUIRE_GPU();
+  auto rcOwner = raycasterFor(vessels());
+  auto camera = test::orbitCamera(vessels(), 40, 0, 64, 48);
+  const render::VolumeRenderSettings s = test::vesselDvrSettings();
+  auto full = rcOwner->renderImage(*camera, s, 32, 24);
+  REQUIRE(full.ok());
+  auto target = render::RenderTarget::create(test::gpu(), 64, 48).value();
+  REQUIRE(rcOwner->render(*camera, s, target).ok());
+  // Resized between frames (a reduced-resolution frame while moving): the old image goes to the
+  // frame's deletion queue and the same view renders at the new size.
+  vk::FrameContext frame(test::gpu());
+  REQUIRE(target.resize(frame, 32, 24).ok());
+  CHECK(frame.retiredCount() == 2);
+  CHECK(target.width() == 32);
+  auto small = rcOwner->render(*camera, s, target);
+  REQUIRE(small.ok());
+  CHECK(test::maxAbsDifference(small->rgba, full->rgba) == 0.0);
+  CHECK(target.resize(frame, 32, 24).ok());  // same size: nothing retired
+  CHECK(frame.retiredCount() == 2);
+  CHECK_FALSE(target.resize(frame, 0, 24).ok());
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}
