@@ -77,6 +77,8 @@ Result<PinholeCamera> PinholeCamera::create(const PinholeParams& p) {
     return makeError(ErrorCode::InvalidArgument, "field of view " + std::to_string(p.fovDeg) + " degrees is outside [" +
                                                      std::to_string(kMinFovDeg) + ", " + std::to_string(kMaxFovDeg) + "]");
   if (!(p.nearMm >= 0.0 && p.nearMm < 1e6)) return makeError(ErrorCode::InvalidArgument, "near plane must be in [0, 1e6) mm");
+  if (!(std::abs(p.shiftPx) <= 4.0 * p.width))
+    return makeError(ErrorCode::InvalidArgument, "principal point shift must be finite and within 4 image widths");
   AF_TRY(viewBasis(p.direction, p.up, c.f_, c.r_, c.u_));
   c.p_ = p;
   c.s_ = 2.0 * std::tan(0.5 * degToRad(p.fovDeg)) / double(p.height);
@@ -86,7 +88,7 @@ Result<PinholeCamera> PinholeCamera::create(const PinholeParams& p) {
 RayGrid PinholeCamera::rayGrid() const {
   RayGrid g;
   g.origin00 = p_.eyeMm;
-  g.direction00 = f_ - 0.5 * (p_.width - 1) * s_ * r_ + 0.5 * (p_.height - 1) * s_ * u_;
+  g.direction00 = f_ - (0.5 * (p_.width - 1) + p_.shiftPx) * s_ * r_ + 0.5 * (p_.height - 1) * s_ * u_;
   g.directionDi = s_ * r_;
   g.directionDj = -s_ * u_;
   g.nearMm = p_.nearMm;
@@ -95,9 +97,10 @@ RayGrid PinholeCamera::rayGrid() const {
 
 Mat4 PinholeCamera::clipFromWorld(double nearMm, double farMm) const {
   // d = (x - E).f; pixel i = (W-1)/2 + a / s with a = (x - E).r / d, so x_ndc = 2 (i + 1/2) / W - 1
-  // = 2 a / (s W); y_ndc = -2 b / (s H) with b = (x - E).u / d (Vulkan's y points down).
+  // = 2 a / (s W); y_ndc = -2 b / (s H) with b = (x - E).u / d (Vulkan's y points down). A shifted
+  // principal point (i = (W-1)/2 + shift + a / s) adds 2 shift / W to x_ndc, i.e. that times d.
   const Vec4 rowDepth(f_, -glm::dot(f_, p_.eyeMm));
-  const Vec4 rowX = Vec4(r_, -glm::dot(r_, p_.eyeMm)) * (2.0 / (s_ * p_.width));
+  const Vec4 rowX = Vec4(r_, -glm::dot(r_, p_.eyeMm)) * (2.0 / (s_ * p_.width)) + rowDepth * (2.0 * p_.shiftPx / p_.width);
   const Vec4 rowY = Vec4(u_, -glm::dot(u_, p_.eyeMm)) * (-2.0 / (s_ * p_.height));
   const double kz = farMm / (farMm - nearMm);
   return fromRows(rowX, rowY, kz * (rowDepth - Vec4(0.0, 0.0, 0.0, nearMm)), rowDepth);

@@ -89,10 +89,13 @@ struct PinholeParams {
   double fovDeg = 30.0;   // spans the H rows edge to edge
   int width = 512, height = 512;
   double nearMm = 0.5;
+  // Horizontal shift of the principal point in pixels (0: the image centre): an off-axis view,
+  // as each eye of a stereo pair (angioscopy/stereo.h) needs. |shift| <= 4 W.
+  double shiftPx = 0.0;
 };
 
 // The endoscopic camera of DESIGN.md: f = D/|D|, r = normalize(f x U), u = r x f,
-// s = 2 tan(F/2) / H, direction(i, j) = f + (i - (W-1)/2) s r - (j - (H-1)/2) s u.
+// s = 2 tan(F/2) / H, direction(i, j) = f + (i - (W-1)/2 - shiftPx) s r - (j - (H-1)/2) s u.
 class PinholeCamera final : public Camera {
  public:
   static Result<PinholeCamera> create(const PinholeParams& params);

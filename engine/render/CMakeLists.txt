@@ -11,6 +11,7 @@ add_library(af_render STATIC
   fusion_renderer.cpp
   fusion_frame.cpp
   volume/render_settings.cpp
+  volume/ray_lattice.cpp
   volume/render_target.cpp
   volume/transfer_tables.cpp
   volume/empty_space_grid.cpp

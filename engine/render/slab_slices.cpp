@@ -50,16 +50,22 @@ std::vector<Vec3> clipPolygon(const std::vector<Vec3>& poly, const HalfSpace& h)
 
 SliceGeometry buildSlabSlices(const std::vector<HalfSpace>& region, const Vec3& sourceMm, const Vec3& centralRay,
                               double spacingMm, double depthMinMm, double depthMaxMm) {
+  const int k0 = int(std::ceil(depthMinMm / spacingMm)), k1 = int(std::floor(depthMaxMm / spacingMm));
+  std::vector<double> depths;
+  for (int k = k1; k >= k0; --k) depths.push_back(double(k) * spacingMm);  // back (far) to front (near)
+  return buildSlicesAtDepths(region, sourceMm, centralRay, depths);
+}
+
+SliceGeometry buildSlicesAtDepths(const std::vector<HalfSpace>& region, const Vec3& sourceMm, const Vec3& centralRay,
+                                  const std::vector<double>& depthsFarToNearMm) {
   SliceGeometry g;
   const Vec3 n = glm::normalize(centralRay);
   // An orthonormal basis of the slice planes.
   const Vec3 helper = std::abs(n.z) < 0.9 ? Vec3(0, 0, 1) : Vec3(1, 0, 0);
   const Vec3 a = glm::normalize(glm::cross(n, helper)), b = glm::cross(n, a);
-  const int k0 = int(std::ceil(depthMinMm / spacingMm)), k1 = int(std::floor(depthMaxMm / spacingMm));
   const double extent = 4000.0;  // larger than any region: the clip planes cut it down
-  for (int k = k1; k >= k0; --k) {  // back (far) to front (near)
+  for (const double depth : depthsFarToNearMm) {
     ++g.candidateSlices;
-    const double depth = double(k) * spacingMm;
     const Vec3 c = sourceMm + n * depth;
     std::vector<Vec3> poly = {c + extent * (a + b), c + extent * (-a + b), c + extent * (-a - b), c + extent * (a - b)};
     for (const HalfSpace& h : region) {

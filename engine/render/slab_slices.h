@@ -41,6 +41,9 @@ struct SliceGeometry {
 // set is stable while the slab moves (no shimmering).
 SliceGeometry buildSlabSlices(const std::vector<HalfSpace>& region, const Vec3& sourceMm, const Vec3& centralRay,
                               double spacingMm, double depthMinMm, double depthMaxMm);
+// The same at any depths (given far to near): the adaptive lattice of texture slicing.
+SliceGeometry buildSlicesAtDepths(const std::vector<HalfSpace>& region, const Vec3& sourceMm, const Vec3& centralRay,
+                                  const std::vector<double>& depthsFarToNearMm);
 
 // Clips a convex polygon (in a plane) by a half-space (Sutherland-Hodgman).
 std::vector<Vec3> clipPolygon(const std::vector<Vec3>& polygon, const HalfSpace& h);

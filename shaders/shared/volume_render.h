@@ -38,6 +38,7 @@ struct VolumeRenderUniforms {
   vec4 surface;          // rgb: iso-surface colour; w: bisection steps
   vec4 gradientTf;       // x: 1 / |gradient| per mm of the factor table's last entry (first: 0)
   vec4 clipPlanes[6];    // world n . x <= w
+  vec4 lattice;          // adaptive sampling: x: step h, y: full-resolution distance a, z: largest step, w: opacity correction (1/0)
   ivec4 counts;          // x: clip planes, y: target width, z: target height, w: unused
   ivec4 bricks;          // xyz: bricks per axis; w: unused
 };

@@ -14,6 +14,7 @@ struct VolumeSliceUniforms {
   vec4 valueMap;                 // x, y: physical = texel * x + y; z, w: u = (physical - z) * w
   vec4 shading;                  // ambient, diffuse, specular, shininess
   vec4 shading2;                 // x: min gradient, y: depth shading, z: depth near, w: depth far
+  vec4 lattice;                  // adaptive slices: x: h, y: full-resolution distance a (0: uniform), z: largest step, w: opacity correction
 };
 AF_NAMESPACE_END
 #endif

@@ -41,4 +41,23 @@ void latticeRange(float t0, float t1, float h, out int kFirst, out int kLast) {
   kLast = int(floor(t1 / h));
 }
 
+// The adaptive lattice of render/volume/ray_lattice.h, L = (h, a, hMax, opacity correction):
+// spacing h up to a mm from the eye, h t / a beyond, at most hMax. latticeIndex is u(t),
+// latticePosition its inverse t_k, latticeThickness the length sample k stands for.
+float latticeIndex(float t, vec4 L) {
+  const float ua = L.y / L.x, b = L.y * L.z / L.x;
+  if (t <= L.y) return t / L.x;
+  if (t <= b) return ua + ua * log(t / L.y);
+  return ua + ua * log(b / L.y) + (t - b) / L.z;
+}
+float latticePosition(int k, vec4 L) {
+  const float ua = L.y / L.x, b = L.y * L.z / L.x, ub = ua + ua * log(b / L.y), uk = float(k);
+  if (uk <= ua) return uk * L.x;
+  if (uk <= ub) return L.y * exp((uk - ua) / ua);
+  return b + (uk - ub) * L.z;
+}
+float latticeThickness(int k, vec4 L) {
+  return L.w > 0.5 ? latticePosition(k + 1, L) - latticePosition(k, L) : L.x;
+}
+
 #endif

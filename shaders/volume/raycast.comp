@@ -20,6 +20,7 @@ layout(constant_id = 3) const int kShading = 0;           // Blinn-Phong on grad
 layout(constant_id = 4) const int kSobel = 0;             // gradient operator: 0 central differences
 layout(constant_id = 5) const int kSkipping = 1;          // empty-space and result-bound skipping
 layout(constant_id = 6) const int kGradientOpacity = 0;   // 2-D transfer function (value x |gradient|)
+layout(constant_id = 7) const int kAdaptive = 0;          // adaptive lattice (ray.glsl) instead of t_k = k h
 
 layout(binding = 0) uniform sampler3D volumeTex;
 layout(binding = 1) uniform sampler2D tfTable;        // AF_TF_TABLE_SIZE x 1: rgb, tau
@@ -56,6 +57,16 @@ bool brickIsSkippable(Brick br, float current, bool cvpPending) {
   return br.minValue == br.maxValue;  // XrayAverage: a constant brick adds its value per sample
 }
 
+// Sample k's distance from the first sample kFirst (at tFirst), and the first sample at or past
+// tFirst + fromFirst: on the uniform lattice in relative form, so float error does not grow with
+// the distance of the ray's origin (an orthographic camera starts far behind the volume).
+float offsetOf(int k, int kFirst, float tFirst) {
+  return kAdaptive == 1 ? latticePosition(k, u.lattice) - tFirst : float(k - kFirst) * u.dims.w;
+}
+int firstSampleFrom(float fromFirst, int kFirst, float tFirst) {
+  return kAdaptive == 1 ? int(ceil(latticeIndex(tFirst + fromFirst, u.lattice))) : kFirst + int(ceil(fromFirst / u.dims.w));
+}
+
 void main() {
   const ivec2 pix = ivec2(gl_GlobalInvocationID.xy);
   uint taken = 0u, skipped = 0u;
@@ -71,7 +82,14 @@ void main() {
     clipToGrid(voxelOrigin, voxelDir, dims, t0, t1);
     for (int i = 0; i < u.counts.x; ++i) clipToHalfSpace(origin, dir, u.clipPlanes[i], t0, t1);
     int kFirst = 0, kLast = -1;
-    if (t0 <= t1) latticeRange(t0, t1, h, kFirst, kLast);
+    if (t0 <= t1) {
+      if (kAdaptive == 1) {
+        kFirst = int(ceil(latticeIndex(t0, u.lattice)));
+        kLast = int(floor(latticeIndex(t1, u.lattice)));
+      } else {
+        latticeRange(t0, t1, h, kFirst, kLast);
+      }
+    }
 
     OverAccumulator acc = overBegin();
     CvpState cvp = cvpBegin();
@@ -79,9 +97,8 @@ void main() {
     float previous = -3.4e38, front = 0.0;
     bool haveFront = false, frontInvisible = false, hit = false;
     vec3 hitRgb = vec3(0.0);
-    // Positions relative to the first sample, so float error does not grow with the distance
-    // of the ray's origin (an orthographic camera starts far behind the volume).
-    const float tFirst = float(kFirst) * h;
+    // Positions relative to the first sample (offsetOf).
+    const float tFirst = kAdaptive == 1 ? latticePosition(kFirst, u.lattice) : float(kFirst) * h;
     const vec3 voxelFirst = voxelOrigin + tFirst * voxelDir;
     int k = kFirst;
     int hitK = -1;  // iso: the first sample at or above the iso value
@@ -92,13 +109,13 @@ void main() {
     // lanes that jump wait for lanes that sample. The grid is read once per brick entered.
     while (k <= kLast) {
       if (kSkipping == 1 && k > brickLast) {
-        const vec3 voxelK = voxelFirst + (float(k - kFirst) * h) * voxelDir;
+        const vec3 voxelK = voxelFirst + offsetOf(k, kFirst, tFirst) * voxelDir;
         const ivec3 b = brickOf(voxelK, u.bricks.xyz);
         const Brick br = bricks[brickIndex(b, u.bricks.xyz)];
         const float exitFromFirst = brickExit(voxelFirst, voxelDir, b, 0);
         // The last lattice sample before the brick's exit (at least k: float rounding may put
         // sample k itself on the far side of the boundary).
-        brickLast = clamp(kFirst + int(ceil(exitFromFirst / h)) - 1, k, kLast);
+        brickLast = clamp(firstSampleFrom(exitFromFirst, kFirst, tFirst) - 1, k, kLast);
         sampleInvisible = false;
         if (brickIsSkippable(br, kMode == kModeCvp ? cvp.best : scalar, cvp.candidate > -3.0e38)) {
           // A hidden brick with a distance d > 1 sits in a cube of hidden bricks of radius
@@ -106,7 +123,7 @@ void main() {
           const bool hidden = br.visible < 0.5 && (kMode == kModeDvr || kMode == kModeIso || kMode == kModeXraySum);
           const int radius = hidden ? max(int(br.distance) - 1, 0) : 0;
           const float jumpFromFirst = radius > 0 ? brickExit(voxelFirst, voxelDir, b, radius) : exitFromFirst;
-          const int kNext = clamp(kFirst + int(ceil(jumpFromFirst / h)), k + 1, kLast + 1);
+          const int kNext = clamp(firstSampleFrom(jumpFromFirst, kFirst, tFirst), k + 1, kLast + 1);
           if (kClassification == kClassPreintegrated && kMode == kModeDvr) {
             // A segment may be dropped only when both its ends lie in hidden bricks: the ray
             // runs through adjacent bricks whose ranges (margins included) overlap, so the
@@ -118,7 +135,7 @@ void main() {
               // The front sample is needed only if the ray enters a visible brick next: when
               // the brick at kNext is hidden too, that segment is dropped as well.
               const bool nextHidden = kNext <= kLast &&
-                  bricks[brickIndex(brickOf(voxelFirst + (float(kNext - kFirst) * h) * voxelDir, u.bricks.xyz),
+                  bricks[brickIndex(brickOf(voxelFirst + offsetOf(kNext, kFirst, tFirst) * voxelDir, u.bricks.xyz),
                                     u.bricks.xyz)].visible < 0.5;
               haveFront = false;
               if (nextHidden) {
@@ -142,25 +159,26 @@ void main() {
           }
         }
       }
-      const float dt = float(k - kFirst) * h;  // from the first sample: see above
+      const float dt = offsetOf(k, kFirst, tFirst);  // from the first sample: see above
       const float t = tFirst + dt;
       const vec3 voxel = voxelFirst + dt * voxelDir;
+      const float hk = kAdaptive == 1 ? latticeThickness(k, u.lattice) : h;  // this sample's thickness
       taken += 1u;
       bool done = false;
       if (kMode == kModeDvr && kClassification == kClassPre) {
         const vec4 c = kInterpolation == kInterpNearest
                            ? texelFetch(classifiedTex, clamp(ivec3(floor(voxel + 0.5)), ivec3(0), ivec3(dims) - 1), 0)
                            : textureLod(classifiedTex, (voxel + 0.5) * invDims, 0.0);
-        const float alpha = oneMinusExpNeg(c.a * h);
-        if (alpha > 0.0) overAdd(acc, shadeSample(c.rgb / c.a, voxel, invDims, dir, t, kShading == 1), alpha, c.a * h);
+        const float alpha = oneMinusExpNeg(c.a * hk);
+        if (alpha > 0.0) overAdd(acc, shadeSample(c.rgb / c.a, voxel, invDims, dir, t, kShading == 1), alpha, c.a * hk);
       } else {
         const float value = fieldAt(voxel, invDims);
         if (kMode == kModeDvr && kClassification == kClassPost) {
           vec4 e = tableLookup(tfTable, tfCoord(value));
           if (kGradientOpacity == 1 && e.a > 0.0)
             e.a *= tableLookup(auxTable, length(worldGradient(voxel, invDims)) * u.gradientTf.x).r;
-          const float alpha = oneMinusExpNeg(e.a * h);
-          if (alpha > 0.0) overAdd(acc, shadeSample(e.rgb, voxel, invDims, dir, t, kShading == 1), alpha, e.a * h);
+          const float alpha = oneMinusExpNeg(e.a * hk);
+          if (alpha > 0.0) overAdd(acc, shadeSample(e.rgb, voxel, invDims, dir, t, kShading == 1), alpha, e.a * hk);
         } else if (kMode == kModeDvr) {  // pre-integrated: the segment from the previous sample to this one
           const float back = tfCoord(value);
           if (haveFront) {
@@ -198,10 +216,10 @@ void main() {
     if (kMode == kModeIso && hitK >= 0) {
       // The crossing: bisection of [t_k-1, t_k], then the secant through the bracket's ends.
       // After a skipped brick the previous sample was not taken: evaluate it.
-      const float dt = float(hitK - kFirst) * h;
+      const float dt = offsetOf(hitK, kFirst, tFirst);
       float hitFromFirst = dt;
       if (hitK > kFirst) {
-        float lo = dt - h, hi = dt, vHi = fieldAt(voxelFirst + dt * voxelDir, invDims);
+        float lo = offsetOf(hitK - 1, kFirst, tFirst), hi = dt, vHi = fieldAt(voxelFirst + dt * voxelDir, invDims);
         float vLo = previous > -3.0e38 ? previous : fieldAt(voxelFirst + lo * voxelDir, invDims);
         for (int i = 0; i < int(u.surface.w); ++i) {
           const float mid = 0.5 * (lo + hi);

@@ -5,9 +5,12 @@
 // slices are planes at depths k h from the view point, so an orthographic view samples the
 // same points as the ray caster; a perspective view samples planes where the ray caster
 // samples spheres. ds is the ray's length between two planes (h / cos of the ray's angle to the
-// view direction), so opacity is right across the field of view.
+// view direction), so opacity is right across the field of view. With adaptive sampling the
+// planes sit at the adaptive lattice's depths (volume/ray.glsl) and h is the slice's own
+// thickness, the distance to the next plane.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/volume_slicing.h"
+#include "volume/ray.glsl"
 #include "volume/sample.glsl"
 #include "volume/classify.glsl"
 #include "volume/shade.glsl"
@@ -43,7 +46,13 @@ void main() {
   const bool ortho = u.eye.w > 0.5;
   const vec3 dir = ortho ? u.forward.xyz : normalize(ray);
   const float t = ortho ? dot(ray, u.forward.xyz) : length(ray);
-  const float ds = ortho ? u.forward.w : u.forward.w * length(ray) / dot(ray, u.forward.xyz);
+  const float depth = dot(ray, u.forward.xyz);
+  float h = u.forward.w;
+  if (u.lattice.y > 0.0) {
+    const int k = int(round(latticeIndex(depth, u.lattice)));
+    h = latticeThickness(k, u.lattice);
+  }
+  const float ds = ortho ? h : h * length(ray) / depth;
   const float front = (fieldAt(worldPosition, invDims) - u.valueMap.z) * u.valueMap.w;
   if (kClassification == kClassPost) {
     const vec4 e = tableLookup(tfTable, front);

@@ -40,20 +40,19 @@ void clipToHalfSpace(const Vec3& o, const Vec3& d, const HalfSpace& h, double& t
 }  // namespace
 
 RaySpan clipRay(const Dims3& dims, const Mat4& voxelFromWorld, const std::vector<HalfSpace>& clipPlanes,
-                const Vec3& originMm, const Vec3& unitDirection, double nearMm, double stepMm) {
+                const Vec3& originMm, const Vec3& unitDirection, double nearMm, const RayLattice& lattice) {
   RaySpan r;
   r.originMm = originMm;
   r.direction = unitDirection;
   r.voxelOrigin = transformPoint(voxelFromWorld, originMm);
   r.voxelDirection = Mat3(voxelFromWorld) * unitDirection;
-  r.stepMm = stepMm;
+  r.lattice = lattice;
   double t0 = nearMm, t1 = kInf;
   clipToBox(r.voxelOrigin, r.voxelDirection, Vec3(-0.5), Vec3(double(dims.x), double(dims.y), double(dims.z)) - 0.5,
             t0, t1);
   for (const HalfSpace& h : clipPlanes) clipToHalfSpace(originMm, unitDirection, h, t0, t1);
   if (!(t0 <= t1)) return r;
-  r.kFirst = int64_t(std::ceil(t0 / stepMm));
-  r.kLast = int64_t(std::floor(t1 / stepMm));
+  lattice.range(t0, t1, r.kFirst, r.kLast);
   return r;
 }
 
@@ -68,7 +67,6 @@ std::array<double, 3> MarchContext::shadeSample(const std::array<double, 3>& rgb
 
 std::array<double, 4> marchDvr(const MarchContext& ctx, const RaySpan& ray, int64_t& samples) {
   const VolumeRenderSettings& s = ctx.settings;
-  const double h = ray.stepMm;
   // The optical depth so far gives the output alpha = 1 - exp(-depth) without cancellation;
   // T = prod (1 - alpha_k) weighs the samples (1 - alpha_k is exp(-tau_k h) to an ulp).
   double depth = 0.0, transmittance = 1.0;
@@ -82,7 +80,7 @@ std::array<double, 4> marchDvr(const MarchContext& ctx, const RaySpan& ray, int6
   double front = 0.0;
   bool haveFront = false;
   for (int64_t k = ray.kFirst; k <= ray.kLast; ++k) {
-    const double t = double(k) * h;
+    const double t = ray.lattice.position(k), h = ray.lattice.thickness(k);
     const Vec3 p = ray.voxelAt(t);
     ++samples;
     if (s.classification == Classification::Pre) {
@@ -123,18 +121,18 @@ std::array<double, 4> marchDvr(const MarchContext& ctx, const RaySpan& ray, int6
 
 std::array<double, 4> marchIso(const MarchContext& ctx, const RaySpan& ray, int64_t& samples) {
   const VolumeRenderSettings& s = ctx.settings;
-  const double h = ray.stepMm, iso = s.isoValue;
+  const double iso = s.isoValue;
   const int steps = ctx.options.convergedIso ? kConvergedBisectionSteps : s.bisectionSteps;
   double previous = 0.0;
   for (int64_t k = ray.kFirst; k <= ray.kLast; ++k) {
-    const double t = double(k) * h;
+    const double t = ray.lattice.position(k);
     const double value = ctx.value(ray.voxelAt(t));
     ++samples;
     if (value >= iso) {
       double tHit = t;
       if (k > ray.kFirst) {
         // Bisection of [t_k-1, t_k], then the secant through the bracket's end values.
-        double lo = double(k - 1) * h, hi = t, vLo = previous, vHi = value;
+        double lo = ray.lattice.position(k - 1), hi = t, vLo = previous, vHi = value;
         for (int i = 0; i < steps; ++i) {
           const double mid = 0.5 * (lo + hi);
           const double vm = ctx.value(ray.voxelAt(mid));
@@ -167,14 +165,14 @@ double marchScalar(const MarchContext& ctx, const RaySpan& ray, int64_t& samples
   bool pending = false;
   double candidate = 0.0;
   for (int64_t k = ray.kFirst; k <= ray.kLast; ++k) {
-    const double value = ctx.value(ray.voxelAt(double(k) * ray.stepMm));
+    const double value = ctx.value(ray.voxelAt(ray.lattice.position(k)));
     ++samples;
     switch (mode) {
       case CompositeMode::Mip: scalar = std::max(scalar, value); break;
       case CompositeMode::MinIp: scalar = std::min(scalar, value); break;
       case CompositeMode::XrayAverage: scalar += value; break;
       case CompositeMode::XraySum:
-        scalar += std::max(0.0, s.attenuation.muPerValue * value + s.attenuation.muOffset) * ray.stepMm;
+        scalar += std::max(0.0, s.attenuation.muPerValue * value + s.attenuation.muOffset) * ray.lattice.stepMm();
         break;
       case CompositeMode::Cvp:
         if (pending && candidate >= value) return candidate;

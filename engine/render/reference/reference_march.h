@@ -11,15 +11,17 @@
 #include "render/reference/reference_ray_caster.h"
 #include "render/reference/reference_sampling.h"
 #include "render/slab_slices.h"
+#include "render/volume/ray_lattice.h"
 #include "render/volume/render_settings.h"
 
 namespace af::render::reference {
 
-// A ray after clipping: the lattice samples t_k = k h for k in [kFirst, kLast].
+// A ray after clipping: the lattice samples t_k (render/volume/ray_lattice.h) for k in
+// [kFirst, kLast].
 struct RaySpan {
   Vec3 originMm{0.0}, direction{0.0, 0.0, 1.0};  // world, unit direction
   Vec3 voxelOrigin{0.0}, voxelDirection{0.0};    // voxel coordinates; voxels per mm along the ray
-  double stepMm = 1.0;
+  RayLattice lattice;
   int64_t kFirst = 0, kLast = -1;
 
   bool empty() const { return kFirst > kLast; }
@@ -29,7 +31,7 @@ struct RaySpan {
 // Clips o + t d to the grid's outer faces (voxel [-1/2, n - 1/2]), every half-space n . x <= c
 // and t >= nearMm, then takes the lattice range inside; span.empty() when nothing is left.
 RaySpan clipRay(const Dims3& dims, const Mat4& voxelFromWorld, const std::vector<HalfSpace>& clipPlanes,
-                const Vec3& originMm, const Vec3& unitDirection, double nearMm, double stepMm);
+                const Vec3& originMm, const Vec3& unitDirection, double nearMm, const RayLattice& lattice);
 
 // Everything a march reads besides the ray.
 struct MarchContext {

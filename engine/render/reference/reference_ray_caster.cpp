@@ -47,7 +47,7 @@ Result<ReferenceRayCaster> ReferenceRayCaster::create(const Volume& volume, cons
 std::array<double, 4> ReferenceRayCaster::castRay(const Vec3& originMm, const Vec3& unitDirection, double nearMm,
                                                   ReferenceStats* stats) const {
   const VolumeRenderSettings& s = settings_;
-  const RaySpan ray = clipRay(grid_.dims(), voxelFromWorld_, s.clipPlanes, originMm, unitDirection, nearMm, s.stepMm);
+  const RaySpan ray = clipRay(grid_.dims(), voxelFromWorld_, s.clipPlanes, originMm, unitDirection, nearMm, RayLattice(s.stepMm, s.adaptive));
   const MarchContext ctx{grid_, classified_ ? &*classified_ : nullptr, s, options_, worldGradientFromVoxelGradient_};
   int64_t samples = 0;
   std::array<double, 4> out;

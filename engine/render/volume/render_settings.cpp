@@ -98,6 +98,14 @@ Status validateRenderSettings(const VolumeRenderSettings& s) {
   }
   if (!s.gradientOpacity.empty() && s.classification != Classification::Post)
     return bad("a gradient (2-D) transfer function needs post-classification");
+  if (s.adaptive.enabled) {
+    if (auto st = validateAdaptiveSampling(s.adaptive, s.stepMm); !st.ok()) return st;
+    const bool lattice = s.mode == CompositeMode::Dvr || s.mode == CompositeMode::Iso || s.mode == CompositeMode::Mip ||
+                         s.mode == CompositeMode::MinIp || s.mode == CompositeMode::Cvp;
+    if (!lattice) return bad("adaptive sampling goes with dvr, iso, mip, minip and cvp (the x-ray modes sum equal steps)");
+    if (s.classification == Classification::Preintegrated)
+      return bad("adaptive sampling needs pre- or post-classification (the pre-integration table is for one step)");
+  }
   for (const HalfSpace& h : s.clipPlanes)
     if (!allFinite(h.normal) || !finite(h.offset) || !(glm::length(h.normal) > 1e-12))
       return bad("clip planes need a finite, non-zero normal and a finite offset");

@@ -9,7 +9,8 @@
 // t >= nearMm, giving [tEnter, tExit]; no interval means the ray misses (background, no work).
 // Samples lie at t_k = k h for every integer k with tEnter <= t_k <= tExit (h = stepMm): the
 // lattice is anchored at the ray's origin, so moving a clip plane or skipping empty space never
-// shifts the samples that remain.
+// shifts the samples that remain. With adaptive sampling t_k is the adaptive lattice of
+// render/volume/ray_lattice.h and every h below is sample k's thickness t_k+1 - t_k.
 //
 // Values. v_k is the physical value (rescale applied) at voxel coordinate p(t_k) by the chosen
 // interpolation, with clamp-to-edge addressing (beyond the outer voxel centres the edge value):
@@ -68,6 +69,7 @@
 #include "core/perspective_projection.h"
 #include "render/slab_slices.h"
 #include "render/transfer_function.h"
+#include "render/volume/ray_lattice.h"
 
 namespace af::render {
 
@@ -108,6 +110,9 @@ struct VolumeRenderSettings {
   Interpolation interpolation = Interpolation::Linear;
   GradientOperator gradient = GradientOperator::CentralDifference;
   double stepMm = 0.5;
+  // Spacing growing with the distance from the eye (render/volume/ray_lattice.h); perspective
+  // cameras only. Off: the uniform lattice t_k = k stepMm.
+  AdaptiveSampling adaptive;
 
   // Dvr
   TransferFunction transferFunction = TransferFunction::ctSoftTissuePreset();

@@ -27,7 +27,7 @@ VariantKey variantOf(const VolumeRenderSettings& s) {
   const bool dvr = s.mode == CompositeMode::Dvr;
   return {int(s.mode), dvr ? int(s.classification) : int(Classification::Post), int(s.interpolation),
           (dvr && s.shading) ? 1 : 0, s.gradient == GradientOperator::Sobel ? 1 : 0, s.emptySpaceSkipping ? 1 : 0,
-          (dvr && !s.gradientOpacity.empty()) ? 1 : 0};
+          (dvr && !s.gradientOpacity.empty()) ? 1 : 0, s.adaptive.enabled ? 1 : 0};
 }
 
 ClassificationKey keyOf(const VolumeRenderSettings& s) {
@@ -104,14 +104,14 @@ Status VolumeRenderer::Impl::ensureKernel(const VariantKey& key) {
   if (kernels.count(key)) return {};
   try {
     using B = vk::BindingType;
-    const auto& [mode, cls, interp, shade, sobel, skip, gradOpacity] = key;
+    const auto& [mode, cls, interp, shade, sobel, skip, gradOpacity, adaptive] = key;
     const vk::KernelDesc d = vk::describeKernel(
         "raycast", k_raycast_comp_spv,
         {B::CombinedImageSampler, B::CombinedImageSampler, B::CombinedImageSampler, B::CombinedImageSampler,
          B::StorageBuffer, B::StorageImage, B::StorageBuffer, B::UniformBuffer},
         0,
         {uint32_t(mode), uint32_t(cls), uint32_t(interp), uint32_t(shade), uint32_t(sobel), uint32_t(skip),
-         uint32_t(gradOpacity)});
+         uint32_t(gradOpacity), uint32_t(adaptive)});
     kernels.emplace(key, vk::Kernel(*ctx, d));
   } catch (const vk::VulkanError& e) {
     return makeError(ErrorCode::DeviceLost, std::string("creating a ray-cast pipeline failed: ") + e.what());
@@ -195,6 +195,7 @@ void VolumeRenderer::Impl::fillUniforms(const geometry::RayGrid& g, const Volume
   if (!s.gradientOpacity.empty()) gradientMax = std::max(s.gradientOpacity.back().gradientPerMm, 1e-12);
   u.gradientTf = v4(1.0 / gradientMax, 0.0, 0.0, 0.0);
   for (size_t i = 0; i < s.clipPlanes.size(); ++i) u.clipPlanes[i] = v4(s.clipPlanes[i].normal, s.clipPlanes[i].offset);
+  u.lattice = v4(s.stepMm, s.adaptive.fullResolutionMm, s.adaptive.maxStepMm, s.adaptive.opacityCorrection ? 1.0 : 0.0);
   u.counts = {int32_t(s.clipPlanes.size()), width, height, 0};
   const Dims3 b = grid->brickCount();
   u.bricks = {int32_t(b.x), int32_t(b.y), int32_t(b.z), 0};
@@ -259,6 +260,8 @@ Result<VolumeFrame> VolumeRenderer::render(const geometry::Camera& camera, const
   if (s.clipPlanes.size() > 6) return makeError(ErrorCode::InvalidArgument, "at most 6 clip planes");
   if (s.classification == Classification::Pre && s.interpolation == Interpolation::Cubic && s.mode == CompositeMode::Dvr)
     return makeError(ErrorCode::InvalidArgument, "pre-classification interpolates the classified voxels: use nearest or linear");
+  if (s.adaptive.enabled && camera.orthographic())
+    return makeError(ErrorCode::InvalidArgument, "adaptive sampling grows with the distance from an eye: it needs a perspective camera");
   const bool slicing = s.method == RenderMethod::Slicing;
   if (slicing && region) return makeError(ErrorCode::InvalidArgument, "texture slicing draws the whole view (no region)");
   if (!slicing) AF_TRY(m.ensureKernel(variantOf(s)));

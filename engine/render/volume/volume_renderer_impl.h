@@ -33,7 +33,7 @@ inline gpu::mat4 m4(const Mat4& m) {
 }
 
 // The specialization constants of raycast.comp, in constant_id order.
-using VariantKey = std::tuple<int, int, int, int, int, int, int>;
+using VariantKey = std::tuple<int, int, int, int, int, int, int, int>;
 // Those of slice_volume.frag: classification, interpolation, shading.
 using SliceVariantKey = std::tuple<int, int, int>;
 

@@ -95,7 +95,17 @@ Result<int> VolumeRenderer::Impl::recordSlices(VkCommandBuffer cmd, const geomet
   const double nearMm = camera.orthographic() ? 0.0 : camera.rayGrid().nearMm;
   depthMin = std::max(depthMin, nearMm);
   if (depthMax <= depthMin) return 0;
-  const SliceGeometry slices = buildSlabSlices(region, eye, f, s.stepMm, depthMin, depthMax);
+  SliceGeometry slices;
+  if (s.adaptive.enabled) {  // planes at the adaptive lattice's depths (render/volume/ray_lattice.h)
+    const RayLattice lattice(s.stepMm, s.adaptive);
+    int64_t k0 = 0, k1 = -1;
+    lattice.range(depthMin, depthMax, k0, k1);
+    std::vector<double> depths;
+    for (int64_t k = k1; k >= k0; --k) depths.push_back(lattice.position(k));
+    slices = buildSlicesAtDepths(region, eye, f, depths);
+  } else {
+    slices = buildSlabSlices(region, eye, f, s.stepMm, depthMin, depthMax);
+  }
   if (slices.trianglesMm.empty()) return 0;
 
   const size_t vertexBytes = slices.trianglesMm.size() * sizeof(glm::vec3);
@@ -119,6 +129,8 @@ Result<int> VolumeRenderer::Impl::recordSlices(VkCommandBuffer cmd, const geomet
   u.valueMap = v4(texture->valueScale, texture->valueOffset, tf.valueMin(), 1.0 / (tf.valueMax() - tf.valueMin()));
   u.shading = v4(s.shade.ambient, s.shade.diffuse, s.shade.specular, s.shade.shininess);
   u.shading2 = v4(s.shade.minGradientPerMm, s.depthShading, s.depthNearMm, s.depthFarMm);
+  u.lattice = v4(s.stepMm, s.adaptive.enabled ? s.adaptive.fullResolutionMm : 0.0, s.adaptive.maxStepMm,
+                 s.adaptive.opacityCorrection ? 1.0 : 0.0);
   if (sliceUniforms.size() == 0)
     sliceUniforms = vk::Buffer(*ctx, sizeof(u), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, vk::MemoryUse::Upload);
   std::memcpy(sliceUniforms.mapped(), &u, sizeof(u));

@@ -7,6 +7,7 @@ add_executable(test_gpu_volume
   test_raycaster_consistency.cpp
   test_raycaster_vs_reference.cpp
   test_mpr.cpp
+  test_adaptive_sampling.cpp
 )
 target_include_directories(test_gpu_volume PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(test_gpu_volume PRIVATE Catch2::Catch2 af_test_main af_render af_render_reference af_vk af_geometry)

@@ -70,6 +70,33 @@ render::VolumeRenderSettings vesselDvrSettings() {
   return s;
 }
 
+std::unique_ptr<geometry::Camera> angioscopyCamera(const Volume& volume, int width, int height) {
+  const double n = double(volume.dims().x);
+  geometry::PinholeParams p;
+  p.eyeMm = transformPoint(volume.worldFromVoxel(), Vec3(0.5 * n, 0.45 * n, 0.2 * n));
+  p.direction = Vec3(volume.worldFromVoxel()[2]);
+  p.up = Vec3(volume.worldFromVoxel()[1]);
+  p.fovDeg = 90.0;
+  p.width = width;
+  p.height = height;
+  p.nearMm = 0.2;
+  return std::make_unique<geometry::PinholeCamera>(geometry::PinholeCamera::create(p).value());
+}
+
+render::VolumeRenderSettings angioscopySettings() {
+  render::VolumeRenderSettings s;
+  s.transferFunction = render::TransferFunction::create({{0.0, {0.6, 0.25, 0.2}, 3.0},
+                                                         {180.0, {0.85, 0.45, 0.35}, 3.0},
+                                                         {260.0, {0.95, 0.7, 0.6}, 0.0},
+                                                         {400.0, {1.0, 1.0, 1.0}, 0.0}})
+                           .value();
+  s.stepMm = 0.2;
+  s.depthShading = 0.6;
+  s.depthNearMm = 0.0;
+  s.depthFarMm = 40.0;
+  return s;
+}
+
 double maxAbsDifference(const Image& a, const Image& b, int channels) {
   double e = 0.0;
   for (int y = 0; y < a.height; ++y)

@@ -21,6 +21,12 @@ std::unique_ptr<geometry::Camera> orbitCamera(const Volume& volume, double azimu
 // DVR settings for makeVesselVolume: transparent background, opaque lumen.
 render::VolumeRenderSettings vesselDvrSettings();
 
+// Angioscopy: an endoscopic camera inside the straight tube of makeVesselVolume, a quarter of the
+// way along it, looking along its axis (fov 90 degrees), and settings that make the bright lumen
+// transparent and the darker wall opaque (physical 0 .. 400), depth-shaded.
+std::unique_ptr<geometry::Camera> angioscopyCamera(const Volume& volume, int width, int height);
+render::VolumeRenderSettings angioscopySettings();
+
 double maxAbsDifference(const Image& a, const Image& b, int channels = 4);
 
 }  // namespace af::test
