@@ -19,13 +19,14 @@ add_library(af_render STATIC
   volume/volume_slicer.cpp
   volume/tf_presets.cpp
   volume/mpr.cpp
+  volume/target_ops.cpp
 )
 af_add_shaders(af_render render
   project.comp drr.comp
   mesh.vert mesh.frag slice.vert slice.frag fullscreen.vert fluoro_blend.frag)
 af_add_shaders(af_render volume
   raycast.comp block_range.comp brick_range.comp brick_visibility.comp brick_distance.comp preintegrate.comp preclassify.comp
-  slice_volume.vert slice_volume.frag)
+  slice_volume.vert slice_volume.frag upscale.comp)
 target_include_directories(af_render PUBLIC ${PROJECT_SOURCE_DIR}/engine ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(af_render PUBLIC af_core af_vk af_geometry af_segmentation nlohmann_json::nlohmann_json)
 af_embed_tf_presets(af_render)

@@ -6,5 +6,6 @@ add_library(af_render_reference STATIC
   reference_classify.cpp
   reference_march.cpp
   reference_ray_caster.cpp
+  reference_upscale.cpp
 )
 target_link_libraries(af_render_reference PUBLIC af_render Threads::Threads PRIVATE af_warnings)

@@ -29,6 +29,7 @@ Result<std::vector<GradientOpacityPoint>> gradientPointsFromJson(const nlohmann:
 }  // namespace
 
 double placeRelativeValue(double r, const TransferPreset& p) {
+  if (p.units == "contrast") return p.backgroundValue + r * (p.vesselValue - p.backgroundValue);
   // Piecewise linear through (0, background), (1/2, wall), (1, vessel), extended beyond 1.
   if (r <= 0.5) return p.backgroundValue + 2.0 * r * (p.wallValue - p.backgroundValue);
   return p.wallValue + 2.0 * (r - 0.5) * (p.vesselValue - p.wallValue);
@@ -53,8 +54,8 @@ Result<TransferPreset> transferPresetFromJson(const nlohmann::json& json, const 
     if (json.contains("units")) {
       if (!json["units"].is_string()) return ju::fileError(what + ": \"units\" must be a string");
       preset.units = json["units"].get<std::string>();
-      if (preset.units != "hu" && preset.units != "physical" && preset.units != "vessel")
-        return ju::fileError(what + ": units '" + preset.units + "' is not hu, physical or vessel");
+      if (preset.units != "hu" && preset.units != "physical" && preset.units != "vessel" && preset.units != "contrast")
+        return ju::fileError(what + ": units '" + preset.units + "' is not hu, physical, vessel or contrast");
     }
     if (json.contains("gradient_opacity")) {
       AF_ASSIGN(preset.gradientOpacity, gradientPointsFromJson(json["gradient_opacity"], what));
@@ -64,10 +65,10 @@ Result<TransferPreset> transferPresetFromJson(const nlohmann::json& json, const 
   }
   auto tf = TransferFunction::fromJson(points);
   if (!tf.ok()) return tf.error().withContext(what);
-  if (preset.units == "vessel") {
+  if (preset.units == "vessel" || preset.units == "contrast") {
     auto thresholds = seg::automaticThresholds(volume);
     if (!thresholds.ok())
-      return makeError(ErrorCode::InvalidArgument, what + ": relative (vessel) units need the volume's vessel and background modes: " +
+      return makeError(ErrorCode::InvalidArgument, what + ": relative (" + preset.units + ") units need the volume's vessel and background modes: " +
                                                        thresholds.error().message);
     preset.backgroundValue = thresholds->backgroundValue;
     preset.wallValue = thresholds->lower;

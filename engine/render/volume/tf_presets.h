@@ -4,11 +4,14 @@
 // used as written; one in "vessel" units is relative to the volume: value 0 = its background
 // mode, 1/2 = its vessel wall threshold (the hysteresis lower threshold, which already clears
 // tissue classes such as bone), 1 = its vessel (contrast) mode, linear in between and beyond,
-// so one preset serves scanners of any intensity scale.
+// so one preset serves scanners of any intensity scale. One in "contrast" units is linear between
+// the background mode (0) and the vessel mode (1) alone, so 1/2 is the half-maximum between the
+// lumen and its background, the full-width-at-half-maximum wall of vessel sizing (angioscopy's
+// preset: picks and rulers measure the lumen there).
 //
 // A transfer-function file (--tf TF.json) is either a bare array of points (DESIGN.md, "Volume
 // rendering model") or an object like the presets: {"points": [...], "units": "hu"|"physical"|
-// "vessel", "gradient_opacity": [{"gradient_per_mm", "factor"}...]}; unknown keys are errors.
+// "vessel"|"contrast", "gradient_opacity": [{"gradient_per_mm", "factor"}...]}; unknown keys are errors.
 #pragma once
 
 #include <string>
@@ -23,8 +26,8 @@ struct TransferPreset {
   TransferFunction transferFunction;
   std::vector<GradientOpacityPoint> gradientOpacity;
   std::string name;    // preset name, or the file path
-  std::string units;   // "hu", "physical" or "vessel"
-  double backgroundValue = 0.0, wallValue = 0.5, vesselValue = 1.0;  // the volume's, when units are "vessel"
+  std::string units;   // "hu", "physical", "vessel" or "contrast"
+  double backgroundValue = 0.0, wallValue = 0.5, vesselValue = 1.0;  // the volume's, when units are relative
 };
 
 // The physical value of relative value r under the preset's three anchors.

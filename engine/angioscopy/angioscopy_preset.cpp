@@ -1,0 +1,29 @@
+#include "angioscopy/angioscopy_preset.h"
+
+#include <algorithm>
+
+namespace af::angioscopy {
+
+Result<render::TransferPreset> angioscopyTransferPreset(const Volume& volume, const std::string& nameOrPath) {
+  return render::loadTransferPreset(nameOrPath.empty() ? kAngioscopyPresetName : nameOrPath, volume);
+}
+
+render::VolumeRenderSettings angioscopySettings(const Volume& volume, const render::TransferPreset& preset) {
+  render::VolumeRenderSettings s;
+  s.mode = render::CompositeMode::Dvr;
+  s.classification = render::Classification::Post;
+  s.interpolation = render::Interpolation::Linear;
+  s.transferFunction = preset.transferFunction;
+  s.gradientOpacity = preset.gradientOpacity;
+  const Vec3 sp = volume.spacingMm();
+  s.stepMm = std::clamp(0.5 * std::min({sp.x, sp.y, sp.z}), 1e-3, 100.0);
+  s.adaptive.enabled = true;
+  s.adaptive.fullResolutionMm = 5.0;
+  s.adaptive.maxStepMm = 4.0 * s.stepMm;
+  s.depthShading = 0.5;
+  s.depthNearMm = 0.0;
+  s.depthFarMm = 60.0;
+  return s;
+}
+
+}  // namespace af::angioscopy
