@@ -50,5 +50,7 @@ void registerRenderCommand(CLI::App& app);
 void registerRegisterCommand(CLI::App& app);
 void registerVrCommand(CLI::App& app);
 void registerMprCommand(CLI::App& app);
+void registerEndoscopeCommand(CLI::App& app);
+void registerPickCommand(CLI::App& app);
 
 }  // namespace af::app

@@ -27,5 +27,14 @@ target_link_libraries(bench_soak_control PRIVATE af_core CLI11::CLI11 af_warning
 # The volume renderer's run time against error for every method and setting, scored against the
 # CPU reference in double; tools/bench/vtk_volume_render.py measures VTK on the same view.
 add_executable(bench_volume_render bench_volume_render.cpp)
+target_include_directories(bench_volume_render PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(bench_volume_render PRIVATE af_render_reference af_render af_segmentation af_io af_vk af_core
+  CLI11::CLI11 nlohmann_json::nlohmann_json af_warnings)
+
+# Virtual angioscopy inside a vessel: the still frame, zoom rendering and its controller, run
+# time against error against the CPU reference from the same eye (VTK beside it:
+# tools/bench/vtk_volume_render.py --eye ... --center ...).
+add_executable(bench_angioscopy bench_angioscopy.cpp)
+target_include_directories(bench_angioscopy PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(bench_angioscopy PRIVATE af_angioscopy af_render_reference af_render af_io af_vk af_core
   CLI11::CLI11 nlohmann_json::nlohmann_json af_warnings)

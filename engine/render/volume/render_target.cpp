@@ -22,7 +22,8 @@ Result<RenderTarget> RenderTarget::create(const vk::Context& ctx, int width, int
   t.width_ = width;
   t.height_ = height;
   try {
-    VkImageUsageFlags usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+    VkImageUsageFlags usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
+                              VK_IMAGE_USAGE_SAMPLED_BIT;
     if (ctx.supportsFormatFeature(kRenderTargetFormat, VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BLEND_BIT))
       usage |= VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
     t.image_ = vk::Image(ctx, {VK_IMAGE_TYPE_2D, kRenderTargetFormat, {uint32_t(width), uint32_t(height), 1}, usage,

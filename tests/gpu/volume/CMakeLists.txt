@@ -8,7 +8,8 @@ add_executable(test_gpu_volume
   test_raycaster_vs_reference.cpp
   test_mpr.cpp
   test_adaptive_sampling.cpp
+  test_interactive_view.cpp
 )
 target_include_directories(test_gpu_volume PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(test_gpu_volume PRIVATE Catch2::Catch2 af_test_main af_render af_render_reference af_vk af_geometry)
+target_link_libraries(test_gpu_volume PRIVATE Catch2::Catch2 af_test_main af_render af_render_reference af_angioscopy af_vk af_geometry)
 af_add_catch_test(gpu_volume test_gpu_volume)
