@@ -44,7 +44,7 @@ struct EndoscopeArgs {
   std::string in, out, device, tf, method = "raycast", stereo;
   EndoscopeCameraArgs camera;
   std::vector<double> stepMm, hqRegion;
-  double adaptiveNearMm = 5.0, adaptiveMaxStepFactor = 4.0, depthShading = 0.5, eyeSeparationMm = 1.0,
+  double adaptiveNearMm = 10.0, adaptiveMaxStepFactor = 4.0, depthShading = 0.5, eyeSeparationMm = 1.0,
          convergenceMm = 15.0, targetFps = 30.0, hqStepFactor = 0.25;
   int frames = 1;
   bool noAdaptive = false, shading = false, interactive = false, reference = false;
@@ -281,7 +281,7 @@ void registerEndoscopeCommand(CLI::App& app) {
       ->expected(1)
       ->check(CLI::Range(0.001, 100.0));
   cmd->add_flag("--no-adaptive", a->noAdaptive, "uniform sampling instead of adaptive");
-  cmd->add_option("--adaptive-near-mm", a->adaptiveNearMm, "adaptive: full resolution up to this distance, mm (default 5)")
+  cmd->add_option("--adaptive-near-mm", a->adaptiveNearMm, "adaptive: full resolution up to this distance, mm (default 10)")
       ->check(CLI::Range(0.01, 1e5));
   cmd->add_option("--adaptive-max-step", a->adaptiveMaxStepFactor, "adaptive: the largest spacing, in steps (default 4)")
       ->check(CLI::Range(1.0, 100.0));

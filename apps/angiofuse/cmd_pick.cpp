@@ -21,8 +21,8 @@ constexpr const char* kPickHelp = R"(Traces the ray from --eye along --dir front
 function (default: the volume's angioscopy preset) and stops where the accumulated opacity first
 exceeds --opacity-threshold; samples whose own opacity is below --sample-threshold count as zero.
 The point is where the opacity crosses the threshold inside the last segment (exact for the
-sampled field). With the angioscopy preset a threshold of 0.25 lands within 0.05 mm of the
-half-maximum wall. --ruler-dir X Y Z picks a second point along another ray from the same eye
+sampled field). With the angioscopy preset a threshold of 0.3 lands within 0.1 mm of the
+half-maximum wall (engine/angioscopy/picking.h). --ruler-dir X Y Z picks a second point along another ray from the same eye
 and reports the distance between the two in mm. A ray that reaches no wall prints "hit": false
 (exit 0). Prints {"hit", "point_mm", "distance_mm", "accumulated_opacity", "value", "normal",
 "samples", "tf", ...}.)";

@@ -18,7 +18,7 @@ render::VolumeRenderSettings angioscopySettings(const Volume& volume, const rend
   const Vec3 sp = volume.spacingMm();
   s.stepMm = std::clamp(0.5 * std::min({sp.x, sp.y, sp.z}), 1e-3, 100.0);
   s.adaptive.enabled = true;
-  s.adaptive.fullResolutionMm = 5.0;
+  s.adaptive.fullResolutionMm = 10.0;
   s.adaptive.maxStepMm = 4.0 * s.stepMm;
   s.depthShading = 0.5;
   s.depthNearMm = 0.0;

@@ -2,7 +2,8 @@
 // preset (assets/tf/angioscopy.json: the bright lumen transparent, the wall and everything darker
 // opaque, placed by the volume's automatic vessel thresholds) and settings for a fly-through:
 // post-classified DVR with trilinear sampling at half the smallest voxel spacing, adaptive
-// sampling (full resolution to 5 mm from the eye, at most 4 steps apart beyond), depth shading
+// sampling (full resolution to 10 mm from the eye, at most 4 steps apart beyond: nearer, the
+// wall of a large vessel aliases, bench_angioscopy), depth shading
 // as the depth cue over 60 mm.
 #pragma once
 

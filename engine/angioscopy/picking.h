@@ -8,9 +8,10 @@
 // A <- A + (1 - A) alpha_k. The hit is where A crosses the threshold T inside the segment that
 // makes it cross: t0 + k h + ln((1 - A) / (1 - T)) / tau_k (exact for the piecewise-constant
 // field the samples define). t0 is where the ray enters the grid (or the near distance).
-// Where the wall's extinction rises to tau_wall, the pick lies ln(1 / (1 - T)) / tau_wall beyond
-// the rise along the ray: with the angioscopy preset (6 per mm) T = 1/4 puts it within 0.05 mm of
-// the half-maximum wall, T = 1/2 about 0.12 mm beyond it.
+// Where the wall's extinction rises to tau_wall, the pick lies about ln(1 / (1 - T)) / tau_wall
+// beyond the rise along the ray: with the angioscopy preset (3 per mm across 30-70 % of the
+// contrast) on a wall blurred by 0.25 mm, T = 0.3 puts it 0.1 mm beyond the half-maximum wall at
+// normal incidence and within 0.01 mm of it at 65 degrees; T = 0.5 0.23 and 0.07 mm.
 #pragma once
 
 #include "angioscopy/opacity_field.h"

@@ -111,6 +111,13 @@ int main(int argc, char** argv) {
   slicingUniform.method = render::RenderMethod::Slicing;
   rows.push_back({"still_uniform", uniform, 1.0});
   rows.push_back({"still_adaptive", base, 1.0});
+  // The adaptive lattice's knobs: full resolution to A mm, spacing at most F steps.
+  for (const auto& [nearMm, factor] : std::vector<std::pair<double, double>>{{5.0, 2.0}, {5.0, 4.0}, {20.0, 4.0}, {10.0, 8.0}}) {
+    render::VolumeRenderSettings a = base;
+    a.adaptive.fullResolutionMm = nearMm;
+    a.adaptive.maxStepMm = factor * base.stepMm;
+    rows.push_back({"still_adaptive_a" + std::to_string(int(nearMm)) + "_x" + std::to_string(int(factor)), a, 1.0});
+  }
   rows.push_back({"still_adaptive_shaded", shaded, 1.0});
   rows.push_back({"still_slicing_uniform", slicingUniform, 1.0});
   rows.push_back({"still_slicing_adaptive", slicing, 1.0});

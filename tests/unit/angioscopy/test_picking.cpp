@@ -29,7 +29,7 @@ TEST_CASE("a pick from inside the lumen stops at the wall within half a voxel", 
     if (preset) tf = angioscopyTransferPreset(tube).value().transferFunction;
     const OpacityField field = OpacityField::create(tube, tf).value();
     PickSettings s;
-    s.opacityThreshold = 0.5;
+    s.opacityThreshold = preset ? 0.3 : 0.5;
     double worst = 0.0;
     for (int a = 0; a < 24; ++a) {
       const double angle = 2.0 * M_PI * a / 24.0, tilt = 0.3 * std::sin(3.0 * a);
@@ -69,9 +69,10 @@ TEST_CASE("samples below the sample threshold count as zero, and a clear ray mis
 }
 
 TEST_CASE("a ruler across the tube measures its diameter within 2 %, and its ends follow the wall", "[angioscopy][ruler]") {
-  // The accumulated-opacity pick lies ln(1 / (1 - T)) / tau beyond where the wall's opacity
-  // starts (picking.h): with the preset's 6 per mm, a threshold of 1/4 lands within 0.03 mm of
-  // the half-maximum wall (1/2 lands 0.12 mm beyond it, 3 % of a 3 mm vessel).
+  // The accumulated-opacity pick lies about ln(1 / (1 - T)) / tau beyond where the wall's opacity
+  // starts (picking.h): with the preset, a threshold of 0.3 lands within 0.01 mm of the
+  // half-maximum wall for these oblique rays and 0.1 mm beyond it at normal incidence (0.5: 0.07
+  // and 0.23 mm).
   for (const double radius : {1.0, 1.5, 2.5, 4.0}) {
     test::TubeSpec spec;
     spec.radiusMm = radius;
@@ -88,7 +89,7 @@ TEST_CASE("a ruler across the tube measures its diameter within 2 %, and its end
     p.height = 129;
     const geometry::PinholeCamera camera = geometry::PinholeCamera::create(p).value();
     PickSettings s;
-    s.opacityThreshold = 0.25;
+    s.opacityThreshold = 0.3;
     Ruler ruler = Ruler::fromPixels(field, s, camera, {10.0, 64.0}, {118.0, 64.0}).value();
     INFO("radius " << radius << ": ruler " << ruler.lengthMm() << " mm");
     CHECK(ruler.lengthMm() == Approx(2.0 * radius).epsilon(0.02));
