@@ -1,5 +1,4 @@
 add_executable(test_angioscopy
-  tube_volume.cpp
   test_picking.cpp
   test_camera_physics.cpp
   test_stereo.cpp

@@ -8,7 +8,7 @@
 #include <random>
 
 #include "angioscopy/camera_physics.h"
-#include "tube_volume.h"
+#include "tube_wall.h"
 
 using namespace af;
 using namespace af::angioscopy;

@@ -9,7 +9,7 @@
 #include "angioscopy/angioscopy_preset.h"
 #include "angioscopy/picking.h"
 #include "angioscopy/ruler.h"
-#include "tube_volume.h"
+#include "tube_wall.h"
 
 using namespace af;
 using namespace af::angioscopy;

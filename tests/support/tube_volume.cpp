@@ -1,4 +1,4 @@
-#include "tube_volume.h"
+#include "support/tube_volume.h"
 
 #include <cmath>
 
@@ -20,14 +20,6 @@ Volume makeTubeVolume(const TubeSpec& t) {
       for (int i = 0; i < nx; ++i) data[v.index(i, j, k)] = value;
     }
   return v;
-}
-
-render::TransferFunction tubeWallFunction(double contrast, double tauMax) {
-  return render::TransferFunction::create({{0.0, {0.8, 0.4, 0.35}, tauMax},
-                                           {0.4 * contrast, {0.85, 0.45, 0.4}, tauMax},
-                                           {0.6 * contrast, {0.95, 0.7, 0.6}, 0.0},
-                                           {contrast, {1.0, 1.0, 1.0}, 0.0}})
-      .value();
 }
 
 }  // namespace af::test

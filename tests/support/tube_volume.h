@@ -5,7 +5,6 @@
 #pragma once
 
 #include "core/volume.h"
-#include "render/transfer_function.h"
 
 namespace af::test {
 
@@ -18,9 +17,5 @@ struct TubeSpec {
   double marginMm = 4.0;   // beyond the radius on y and z
 };
 Volume makeTubeVolume(const TubeSpec& spec);
-
-// The angioscopy classification in physical units of such a tube: opaque (tauMax per mm)
-// below 40 % of the contrast, transparent above 60 %, linear in between.
-render::TransferFunction tubeWallFunction(double contrast, double tauMax);
 
 }  // namespace af::test
