@@ -9,6 +9,7 @@ add_library(af_angioscopy STATIC
   stereo.cpp
   angioscopy_preset.cpp
   interactive_view.cpp
+  fly_through.cpp
 )
 target_include_directories(af_angioscopy PUBLIC ${PROJECT_SOURCE_DIR}/engine)
 target_link_libraries(af_angioscopy PUBLIC af_render af_render_reference af_geometry af_core)
