@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 namespace af::test {
 
@@ -17,6 +18,13 @@ struct CliResult {
 CliResult runCli(const std::string& args);
 // The same for another program of the project (e.g. tracePath()).
 CliResult runProgram(const std::string& program, const std::string& args);
+// Runs program with exactly these arguments (no shell), stdin from /dev/null, killed after
+// timeoutSeconds (exit code 124, timedOut set). A signal gives 128 + its number.
+struct ArgvResult : CliResult {
+  bool timedOut = false;
+  double seconds = 0.0;
+};
+ArgvResult runArgv(const std::string& program, const std::vector<std::string>& args, double timeoutSeconds);
 std::string cliPath();
 std::string tracePath();   // angiofuse-trace
 std::string viewerPath();  // angiofuse-viewer

@@ -29,6 +29,7 @@
 #include "io/volume_reader.h"
 #include "render/reference/reference_ray_caster.h"
 #include "render/volume/tf_presets.h"
+#include "render/volume/target_ops.h"
 #include "render/volume/volume_renderer.h"
 #include "segmentation/thresholds.h"
 #include "vk/context.h"
@@ -47,6 +48,7 @@ namespace {
 struct Config {
   std::string group, label;
   render::VolumeRenderSettings settings;
+  double zoomScale = 1.0;  // < 1: rendered at this fraction of W x H, enlarged bicubically (zoom rendering)
 };
 
 std::string fmt(double v) {
@@ -86,6 +88,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   auto renderer = render::VolumeRenderer::create(**ctx).value();
+  auto ops = render::TargetOps::create(**ctx).value();
   if (!renderer->setVolume(*volume).ok()) return 1;
 
   Vec3 lo, hi;
@@ -143,9 +146,8 @@ int main(int argc, char** argv) {
     std::cerr << "reference " << modeName << ": " << refMs << " ms, " << refStats.samples << " samples\n";
 
     std::vector<Config> configs;
-    auto add = [&](const std::string& group, const std::string& setting, render::VolumeRenderSettings s) {
-      configs.push_back({group, setting, s});
-    };
+    auto add = [&](const std::string& group, const std::string& setting, render::VolumeRenderSettings s,
+                   double zoomScale = 1.0) { configs.push_back({group, setting, s, zoomScale}); };
     for (double h : steps) {
       render::VolumeRenderSettings s = ref;
       s.stepMm = h;
@@ -182,21 +184,44 @@ int main(int argc, char** argv) {
         add("no early termination", "step 0.5", s);
       }
     }
+    {
+      // Zoom rendering (render/volume/target_ops.h): the interactive frame at a reduced
+      // resolution, enlarged bicubically on the GPU, scored at full size like every other row.
+      render::VolumeRenderSettings s = ref;
+      s.stepMm = ref.mode == CompositeMode::Dvr ? 1.0 : 0.5;
+      s.earlyTerminationTransmittance = 1.0 / 1024.0;
+      if (ref.mode == CompositeMode::Dvr) s.classification = Classification::Preintegrated;
+      for (double scale : {0.5, 0.7})
+        add("zoom", (ref.mode == CompositeMode::Dvr ? "preintegrated step 1 x" : "step 0.5 x") + fmt(scale), s, scale);
+    }
 
     for (const Config& c : configs) {
       std::vector<double> ms;
       Image first;
       render::VolumeRenderStats stats;
       auto target = render::RenderTarget::create(**ctx, width, height).value();
+      const bool zoom = c.zoomScale < 1.0;
+      auto reduced = render::RenderTarget::create(**ctx, std::max(8, int(std::lround(width * c.zoomScale))),
+                                                  std::max(8, int(std::lround(height * c.zoomScale))))
+                         .value();
+      render::RenderTarget& drawn = zoom ? reduced : target;
       // One untimed frame first: pipeline creation and the classification rebuild.
-      (void)renderer->render(*cameraAt(-1.0), c.settings, target, false);
+      (void)renderer->render(*cameraAt(-1.0), c.settings, drawn, false);
       for (int f = 0; f < frames; ++f) {
         const auto camera = cameraAt(double(f));
         const auto started = std::chrono::steady_clock::now();
-        auto frame = renderer->render(*camera, c.settings, target, f == 0);
+        auto frame = renderer->render(*camera, c.settings, drawn, f == 0 && !zoom);
         if (!frame.ok()) {
           std::cerr << "bench_volume_render: " << c.group << " " << c.label << ": " << frame.error().message << "\n";
           return 1;
+        }
+        if (zoom) {
+          auto enlarged = ops->upscale(reduced, target, f == 0);
+          if (!enlarged.ok()) {
+            std::cerr << "bench_volume_render: zoom: " << enlarged.error().message << "\n";
+            return 1;
+          }
+          if (f == 0) frame->rgba = std::move(enlarged).value();
         }
         ms.push_back(millisecondsSince(started));
         if (f == 0) {
