@@ -49,21 +49,6 @@ double percentile(std::vector<double> v, double q) {
   return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v[i];
 }
 
-// The rendered RGB; for xraysum without --window the grey is re-windowed over the image's own
-// optical depths (its range is not known before rendering).
-Image displayImage(const Image& rgba, const render::VolumeRenderSettings& s, bool windowGiven) {
-  Image rgb(rgba.width, rgba.height, 3);
-  double maxDepth = 0.0;
-  if (s.mode == render::CompositeMode::XraySum && !windowGiven)
-    for (int y = 0; y < rgba.height; ++y)
-      for (int x = 0; x < rgba.width; ++x) maxDepth = std::max(maxDepth, double(rgba.at(x, y, 3)));
-  for (int y = 0; y < rgba.height; ++y)
-    for (int x = 0; x < rgba.width; ++x)
-      for (int c = 0; c < 3; ++c)
-        rgb.at(x, y, c) = maxDepth > 0.0 ? float(1.0 - std::clamp(rgba.at(x, y, 3) / maxDepth, 0.0, 1.0)) : rgba.at(x, y, c);
-  return rgb;
-}
-
 // The CPU reference in double (render/reference): the ground truth of the error figures.
 void runReference(const VrArgs& a, const Volume& volume, const ResolvedRender& resolved,
                   const render::VolumeRenderSettings& settings, const geometry::Camera& camera, int width, int height) {
@@ -73,7 +58,7 @@ void runReference(const VrArgs& a, const Volume& volume, const ResolvedRender& r
   auto image = render::reference::referenceVolumeRender(volume, camera, settings, width, height, {}, &stats);
   if (!image.ok()) throw CommandError("vr: --reference: " + image.error().message);
   const double ms = millisecondsSince(started);
-  check(io::writePng(displayImage(*image, settings, resolved.windowGiven), a.out, {0.0, 1.0}, 8));
+  check(io::writePng(displayRgb(*image, settings, resolved.windowGiven), a.out, {0.0, 1.0}, 8));
   nlohmann::ordered_json result;
   result["out"] = a.out;
   result["mode"] = render::compositeModeName(settings.mode);
@@ -130,7 +115,7 @@ void runVr(const VrArgs& a) {
       firstStats = frame->stats;
     }
   }
-  check(io::writePng(displayImage(first, settings, resolved.windowGiven), a.out, {0.0, 1.0}, 8));
+  check(io::writePng(displayRgb(first, settings, resolved.windowGiven), a.out, {0.0, 1.0}, 8));
 
   nlohmann::ordered_json result;
   result["out"] = a.out;

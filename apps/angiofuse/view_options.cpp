@@ -1,10 +1,10 @@
 #include "apps/angiofuse/view_options.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "apps/angiofuse/commands.h"
 #include "geometry/carm_geometry.h"
-#include "segmentation/thresholds.h"
 
 namespace af::app {
 
@@ -40,16 +40,14 @@ std::unique_ptr<geometry::Camera> makeCamera(const std::string& command, const C
     if (!g.ok()) throw CommandError(command + ": pose '" + a.carm + "': " + g.error().message);
     return std::make_unique<geometry::CarmCamera>(*g);
   }
-  Vec3 lo, hi;
-  volume.worldBounds(lo, hi);
   geometry::OrbitParams p;
-  p.centerMm = a.center.size() == 3 ? Vec3(a.center[0], a.center[1], a.center[2]) : 0.5 * (lo + hi);
+  if (a.center.size() == 3) p.centerMm = Vec3(a.center[0], a.center[1], a.center[2]);
+  render::fitOrbitToVolume(volume, p, a.center.size() == 3);
   if (!allFinite(p.centerMm)) throw CommandError(command + ": --center must be finite");
   p.azimuthDeg = a.azimuthDeg + frameTurnDeg;
   p.elevationDeg = a.elevationDeg;
   p.rollDeg = a.rollDeg;
   p.distanceMm = a.distanceMm;
-  p.fitRadiusMm = 0.5 * glm::length(hi - lo);
   p.fovDeg = a.fovDeg;
   p.orthographic = a.ortho;
   p.width = a.width;
@@ -86,52 +84,42 @@ void addRenderOptions(CLI::App* cmd, RenderArgs& a) {
 }
 
 ResolvedRender makeRenderSettings(const std::string& command, const RenderArgs& a, const Volume& volume) {
-  ResolvedRender r;
-  render::VolumeRenderSettings& s = r.settings;
-  s.mode = unwrap(render::compositeModeFromName(a.mode));
-  s.method = a.method == "slicing" ? render::RenderMethod::Slicing : render::RenderMethod::RayCast;
-  s.classification = unwrap(render::classificationFromName(a.classification));
-  s.interpolation = unwrap(render::interpolationFromName(a.interpolation));
-  s.gradient = a.gradient == "sobel" ? render::GradientOperator::Sobel : render::GradientOperator::CentralDifference;
-  s.stepMm = a.stepMm;
-  s.earlyTerminationTransmittance = a.earlyTermination;
-  s.shading = a.shading;
-  s.depthShading = a.depthShading;
-  s.emptySpaceSkipping = !a.noSkipping;
-  if (s.mode == render::CompositeMode::Dvr) {
-    auto preset = render::loadTransferPreset(a.tf, volume);
-    if (!preset.ok()) throw CommandError(command + ": --tf: " + preset.error().message);
-    s.transferFunction = preset->transferFunction;
-    s.gradientOpacity = preset->gradientOpacity;
-    r.tfName = preset->name;
-  }
-  const ValueRange range = volume.valueRange();
-  if (a.window.size() == 2) {
-    if (!std::isfinite(a.window[0]) || !std::isfinite(a.window[1]) || !(a.window[0] < a.window[1]))
-      throw CommandError(command + ": --window needs finite LOW < HIGH");
-    s.windowLow = a.window[0];
-    s.windowHigh = a.window[1];
-    r.windowGiven = true;
-  } else {
-    s.windowLow = range.min;
-    s.windowHigh = range.max > range.min ? range.max : range.min + 1.0;
-  }
-  s.missValue = s.mode == render::CompositeMode::MinIp ? range.max : range.min;
-  const bool needsThreshold = (s.mode == render::CompositeMode::Iso && a.iso.empty()) ||
-                              (s.mode == render::CompositeMode::Cvp && a.cvpThreshold.empty());
-  if (needsThreshold) {
-    auto t = seg::automaticThresholds(volume);
-    if (!t.ok())
-      throw CommandError(command + ": no automatic vessel threshold for this volume (" + t.error().message + "); give --" +
-                         (s.mode == render::CompositeMode::Iso ? "iso" : "cvp-threshold"));
-    s.isoValue = s.cvpThreshold = t->lower;
-  }
-  if (!a.iso.empty()) s.isoValue = a.iso[0];
-  if (!a.cvpThreshold.empty()) s.cvpThreshold = a.cvpThreshold[0];
-  if (!std::isfinite(s.isoValue) || !std::isfinite(s.cvpThreshold)) throw CommandError(command + ": --iso and --cvp-threshold must be finite");
-  const Status valid = render::validateRenderSettings(s);
-  if (!valid.ok()) throw CommandError(command + ": " + valid.error().message);
-  return r;
+  if (a.window.size() == 2 && (!std::isfinite(a.window[0]) || !std::isfinite(a.window[1]) || !(a.window[0] < a.window[1])))
+    throw CommandError(command + ": --window needs finite LOW < HIGH");
+  render::RenderSpec spec;
+  spec.mode = a.mode;
+  spec.method = a.method;
+  spec.tf = a.tf;
+  spec.classification = a.classification;
+  spec.interpolation = a.interpolation;
+  spec.gradient = a.gradient;
+  spec.stepMm = a.stepMm;
+  spec.earlyTermination = a.earlyTermination;
+  spec.depthShading = a.depthShading;
+  spec.shading = a.shading;
+  spec.skipping = !a.noSkipping;
+  if (a.window.size() == 2) spec.window = std::array<double, 2>{a.window[0], a.window[1]};
+  if (!a.iso.empty()) spec.iso = a.iso[0];
+  if (!a.cvpThreshold.empty()) spec.cvpThreshold = a.cvpThreshold[0];
+  auto resolved = render::resolveRenderSpec(spec, volume);
+  // The messages name the fields as the scene file does (tf, iso, ...), the same words as the options.
+  if (!resolved.ok()) throw CommandError(command + ": " + resolved.error().message);
+  return std::move(resolved).value();
+}
+
+// The rendered RGB; for xraysum without --window the grey is re-windowed over the image's own
+// optical depths (its range is not known before rendering).
+Image displayRgb(const Image& rgba, const render::VolumeRenderSettings& s, bool windowGiven) {
+  Image rgb(rgba.width, rgba.height, 3);
+  double maxDepth = 0.0;
+  if (s.mode == render::CompositeMode::XraySum && !windowGiven)
+    for (int y = 0; y < rgba.height; ++y)
+      for (int x = 0; x < rgba.width; ++x) maxDepth = std::max(maxDepth, double(rgba.at(x, y, 3)));
+  for (int y = 0; y < rgba.height; ++y)
+    for (int x = 0; x < rgba.width; ++x)
+      for (int c = 0; c < 3; ++c)
+        rgb.at(x, y, c) = maxDepth > 0.0 ? float(1.0 - std::clamp(rgba.at(x, y, 3) / maxDepth, 0.0, 1.0)) : rgba.at(x, y, c);
+  return rgb;
 }
 
 }  // namespace af::app

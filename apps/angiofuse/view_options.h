@@ -12,6 +12,7 @@
 #include "core/volume.h"
 #include "geometry/camera.h"
 #include "render/volume/render_settings.h"
+#include "render/volume/render_spec.h"
 #include "render/volume/tf_presets.h"
 
 namespace af::app {
@@ -37,11 +38,12 @@ struct RenderArgs {
   bool shading = false, noSkipping = false;
 };
 void addRenderOptions(CLI::App* cmd, RenderArgs& a);
-struct ResolvedRender {
-  render::VolumeRenderSettings settings;
-  std::string tfName;
-  bool windowGiven = false;
-};
+using render::ResolvedRender;
+// Through render::resolveRenderSpec, the resolution the scene file's volume view uses too.
 ResolvedRender makeRenderSettings(const std::string& command, const RenderArgs& a, const Volume& volume);
+
+// The rendered RGB as vr writes it; for xraysum without a window the grey is re-windowed over
+// the image's own optical depths (their range is not known before rendering).
+Image displayRgb(const Image& rgba, const render::VolumeRenderSettings& s, bool windowGiven);
 
 }  // namespace af::app

@@ -20,6 +20,7 @@ add_library(af_render STATIC
   volume/tf_presets.cpp
   volume/mpr.cpp
   volume/target_ops.cpp
+  volume/render_spec.cpp
 )
 af_add_shaders(af_render render
   project.comp drr.comp

@@ -14,8 +14,19 @@
 //     "fluoro": {"file": "frames/ | frame.png | run.avi", "fps": 15},
 //     "blend": {"background": {"layer_weight": 0, "fluoro_weight": 0.6, "processed": false},
 //               "vessel": {...}, "slab": {...},
-//               "temporal_weight": 0.5, "sharpen": 1.0, "tint": [1, 1, 1]}
+//               "temporal_weight": 0.5, "sharpen": 1.0, "tint": [1, 1, 1]},
+//     "volume_view": {"file": "angio.nii.gz",
+//                     "camera": "carm" (the scene's C-arm pose)
+//                               | {"orbit": {"azimuth_deg", "elevation_deg", "roll_deg", "fov_deg",
+//                                            "distance_mm", "center_mm": [x, y, z], "orthographic"}}
+//                               | {"endoscope": {"eye_mm": [x, y, z], "dir": [x, y, z], "up": [x, y, z],
+//                                                "fov_deg", "near_mm"}},
+//                     "width": 512, "height": 512,   (orbit and endoscope; the C-arm's is its detector)
+//                     "render": { ...render/volume/render_spec.h: mode, method, tf, classification, ...}}
 //   }
+// The volume view is the general volume renderer's view of a volume (`angiofuse render --view
+// volume`): every method of render/volume selectable by the file, resolved exactly as `vr`
+// resolves its options.
 // Unknown keys are errors, so a misspelt setting is never silently ignored.
 #pragma once
 
@@ -32,6 +43,7 @@
 #include "geometry/carm_pose.h"
 #include "render/slab_slices.h"
 #include "render/transfer_function.h"
+#include "render/volume/render_spec.h"
 
 namespace af::scene {
 
@@ -56,6 +68,17 @@ struct FluoroLayer {
   double framesPerSecond = 15.0;
 };
 
+enum class ViewCamera { Carm, Orbit, Endoscope };
+
+struct VolumeView {
+  std::string file;
+  ViewCamera camera = ViewCamera::Orbit;
+  geometry::OrbitParams orbit;
+  bool orbitCentreGiven = false;
+  geometry::PinholeParams endoscope;
+  render::RenderSpec render;
+};
+
 // Revision counters: each setter bumps the counter of what it changed.
 struct SceneRevisions {
   uint64_t carm = 0, slab = 0, transferFunction = 0, mesh = 0, softTissue = 0, blend = 0;
@@ -70,6 +93,7 @@ class Scene {
   std::optional<MeshLayer> mesh;
   std::optional<SoftTissueLayer> softTissue;
   std::optional<FluoroLayer> fluoro;
+  std::optional<VolumeView> volumeView;
   geometry::CarmPose carm;
   std::string calibrationFile;
   FluoroBlendSettings blend = defaultBlend();

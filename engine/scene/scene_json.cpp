@@ -105,6 +105,73 @@ Result<SoftTissueLayer> parseSoftTissue(const nlohmann::json& o, const std::stri
   return s;
 }
 
+Result<VolumeView> parseVolumeView(const nlohmann::json& o, const std::string& what, const std::string& baseDir) {
+  if (!o.is_object()) return ju::fileError(what + " must be an object");
+  AF_TRY(ju::checkKeys(o, {"file", "camera", "width", "height", "render"}, what));
+  VolumeView v;
+  AF_ASSIGN(v.file, getFile(o, "file", what, baseDir));
+  int width = 512, height = 512;
+  if (o.contains("width")) { AF_ASSIGN(width, ju::getInt(o["width"], what + ".width")); }
+  if (o.contains("height")) { AF_ASSIGN(height, ju::getInt(o["height"], what + ".height")); }
+  if (width < 1 || height < 1 || width > geometry::kMaxCameraPx || height > geometry::kMaxCameraPx)
+    return ju::fileError(what + ": width and height must be 1.." + std::to_string(geometry::kMaxCameraPx) + " pixels");
+  v.orbit.width = v.endoscope.width = width;
+  v.orbit.height = v.endoscope.height = height;
+  if (o.contains("camera")) {
+    const auto& c = o["camera"];
+    const std::string w = what + ".camera";
+    if (c.is_string() && c.get<std::string>() == "carm") {
+      v.camera = ViewCamera::Carm;
+    } else if (c.is_object() && c.size() == 1 && c.contains("orbit")) {
+      const auto& b = c["orbit"];
+      const std::string wo = w + ".orbit";
+      if (!b.is_object()) return ju::fileError(wo + " must be an object");
+      AF_TRY(ju::checkKeys(b, {"azimuth_deg", "elevation_deg", "roll_deg", "fov_deg", "distance_mm", "center_mm",
+                               "orthographic"}, wo));
+      geometry::OrbitParams& p = v.orbit;
+      if (b.contains("azimuth_deg")) { AF_ASSIGN(p.azimuthDeg, ju::getNumber(b, "azimuth_deg", wo)); }
+      if (b.contains("elevation_deg")) { AF_ASSIGN(p.elevationDeg, ju::getNumber(b, "elevation_deg", wo)); }
+      if (b.contains("roll_deg")) { AF_ASSIGN(p.rollDeg, ju::getNumber(b, "roll_deg", wo)); }
+      if (b.contains("fov_deg")) { AF_ASSIGN(p.fovDeg, ju::getNumber(b, "fov_deg", wo)); }
+      if (b.contains("distance_mm")) { AF_ASSIGN(p.distanceMm, ju::getNumber(b, "distance_mm", wo)); }
+      if (b.contains("center_mm")) {
+        AF_ASSIGN(p.centerMm, ju::getVec3(b, "center_mm", wo));
+        v.orbitCentreGiven = true;
+      }
+      if (b.contains("orthographic")) {
+        if (!b["orthographic"].is_boolean()) return ju::fileError(wo + ".orthographic must be true or false");
+        p.orthographic = b["orthographic"].get<bool>();
+      }
+      v.camera = ViewCamera::Orbit;
+    } else if (c.is_object() && c.size() == 1 && c.contains("endoscope")) {
+      const auto& b = c["endoscope"];
+      const std::string we = w + ".endoscope";
+      if (!b.is_object()) return ju::fileError(we + " must be an object");
+      AF_TRY(ju::checkKeys(b, {"eye_mm", "dir", "up", "fov_deg", "near_mm"}, we));
+      if (!b.contains("eye_mm") || !b.contains("dir")) return ju::fileError(we + " needs \"eye_mm\" and \"dir\"");
+      geometry::PinholeParams& p = v.endoscope;
+      AF_ASSIGN(p.eyeMm, ju::getVec3(b, "eye_mm", we));
+      AF_ASSIGN(p.direction, ju::getVec3(b, "dir", we));
+      if (b.contains("up")) { AF_ASSIGN(p.up, ju::getVec3(b, "up", we)); }
+      if (b.contains("fov_deg")) { AF_ASSIGN(p.fovDeg, ju::getNumber(b, "fov_deg", we)); }
+      if (b.contains("near_mm")) { AF_ASSIGN(p.nearMm, ju::getNumber(b, "near_mm", we)); }
+      auto check = geometry::PinholeCamera::create(p);
+      if (!check.ok()) return ju::fileError(we + ": " + check.error().message);
+      v.camera = ViewCamera::Endoscope;
+    } else {
+      return ju::fileError(w + " must be \"carm\", {\"orbit\": {...}} or {\"endoscope\": {...}}");
+    }
+  }
+  if (v.camera == ViewCamera::Orbit) {
+    geometry::OrbitParams probe = v.orbit;  // the ranges, checked before any volume is read
+    probe.fitRadiusMm = 1.0;
+    auto check = geometry::makeOrbitCamera(probe);
+    if (!check.ok()) return ju::fileError(what + ".camera.orbit: " + check.error().message);
+  }
+  if (o.contains("render")) { AF_ASSIGN(v.render, render::renderSpecFromJson(o["render"], what + ".render", baseDir)); }
+  return v;
+}
+
 }  // namespace
 
 FluoroBlendSettings Scene::defaultBlend() {
@@ -122,7 +189,7 @@ FluoroBlendSettings Scene::defaultBlend() {
 
 Result<Scene> sceneFromJson(const nlohmann::json& j, const std::string& src, const std::string& baseDir) {
   if (!j.is_object()) return ju::fileError(src + ": a scene must be a JSON object");
-  AF_TRY(ju::checkKeys(j, {"carm", "mesh", "soft_tissue", "fluoro", "blend"}, src));
+  AF_TRY(ju::checkKeys(j, {"carm", "mesh", "soft_tissue", "fluoro", "blend", "volume_view"}, src));
   Scene s;
   if (!j.contains("carm")) return ju::fileError(src + ": \"carm\" (the C-arm pose) is required");
   AF_ASSIGN(geometry::CarmPoseFile pose, geometry::carmPoseFromJson(j["carm"], src + " carm", baseDir));
@@ -146,6 +213,7 @@ Result<Scene> sceneFromJson(const nlohmann::json& j, const std::string& src, con
     if (!j["soft_tissue"].is_object()) return ju::fileError(src + " soft_tissue must be an object");
     AF_ASSIGN(s.softTissue, parseSoftTissue(j["soft_tissue"], src + " soft_tissue", baseDir));
   }
+  if (j.contains("volume_view")) { AF_ASSIGN(s.volumeView, parseVolumeView(j["volume_view"], src + " volume_view", baseDir)); }
   if (j.contains("fluoro")) {
     const auto& f = j["fluoro"];
     const std::string what = src + " fluoro";
@@ -200,6 +268,26 @@ nlohmann::json sceneToJson(const Scene& s) {
   blend["sharpen"] = s.blend.sharpenAmount;
   blend["tint"] = s.blend.tint;
   j["blend"] = blend;
+  if (s.volumeView) {
+    const VolumeView& v = *s.volumeView;
+    nlohmann::json view = {{"file", v.file}, {"width", v.orbit.width}, {"height", v.orbit.height},
+                           {"render", render::renderSpecToJson(v.render)}};
+    auto vec = [](const Vec3& x) { return nlohmann::json::array({x.x, x.y, x.z}); };
+    if (v.camera == ViewCamera::Carm) {
+      view["camera"] = "carm";
+    } else if (v.camera == ViewCamera::Orbit) {
+      nlohmann::json o = {{"azimuth_deg", v.orbit.azimuthDeg}, {"elevation_deg", v.orbit.elevationDeg},
+                          {"roll_deg", v.orbit.rollDeg},       {"fov_deg", v.orbit.fovDeg},
+                          {"distance_mm", v.orbit.distanceMm}, {"orthographic", v.orbit.orthographic}};
+      if (v.orbitCentreGiven) o["center_mm"] = vec(v.orbit.centerMm);
+      view["camera"] = {{"orbit", o}};
+    } else {
+      view["camera"] = {{"endoscope", {{"eye_mm", vec(v.endoscope.eyeMm)}, {"dir", vec(v.endoscope.direction)},
+                                       {"up", vec(v.endoscope.up)}, {"fov_deg", v.endoscope.fovDeg},
+                                       {"near_mm", v.endoscope.nearMm}}}};
+    }
+    j["volume_view"] = view;
+  }
   return j;
 }
 

@@ -8,8 +8,42 @@
 #include "io/image_io.h"
 #include "io/mesh_io.h"
 #include "io/volume_reader.h"
+#include "render/volume/volume_renderer.h"
 
 namespace af::scene {
+
+Result<VolumeViewSetup> loadVolumeView(const Scene& scene, const SceneResources& resources) {
+  if (!scene.volumeView) return makeError(ErrorCode::InvalidArgument, "the scene has no \"volume_view\"");
+  const VolumeView& v = *scene.volumeView;
+  VolumeViewSetup out;
+  auto volume = io::readVolume(v.file);
+  if (!volume.ok()) return volume.error().withContext("volume_view");
+  out.volume = std::move(volume).value();
+  switch (v.camera) {
+    case ViewCamera::Carm: {
+      const geometry::CalibrationTable* table = resources.calibration ? &*resources.calibration : nullptr;
+      AF_ASSIGN(geometry::CarmGeometry g, geometry::computeCarmGeometry(scene.carm, table));
+      out.camera = std::make_unique<geometry::CarmCamera>(g);
+      break;
+    }
+    case ViewCamera::Orbit: {
+      geometry::OrbitParams p = v.orbit;
+      render::fitOrbitToVolume(out.volume, p, v.orbitCentreGiven);
+      AF_ASSIGN(out.camera, geometry::makeOrbitCamera(p));
+      break;
+    }
+    case ViewCamera::Endoscope: {
+      AF_ASSIGN(geometry::PinholeCamera c, geometry::PinholeCamera::create(v.endoscope));
+      out.camera = std::make_unique<geometry::PinholeCamera>(c);
+      break;
+    }
+  }
+  auto resolved = render::resolveRenderSpec(v.render, out.volume);
+  if (!resolved.ok()) return resolved.error().withContext("volume_view.render");
+  out.render = std::move(resolved).value();
+  if (out.render.settings.depthShading > 0.0) render::setDepthRangeFromVolume(out.volume, *out.camera, out.render.settings);
+  return out;
+}
 
 Result<SceneResources> loadSceneResources(const Scene& scene) {
   SceneResources r;

@@ -10,8 +10,10 @@
 #include "core/mesh.h"
 #include "core/volume.h"
 #include "geometry/calibration.h"
+#include "geometry/camera.h"
 #include "geometry/carm_geometry.h"
 #include "render/fusion_renderer.h"
+#include "render/volume/render_spec.h"
 #include "scene/scene.h"
 
 namespace af::vk {
@@ -29,6 +31,16 @@ struct SceneResources {
 };
 
 Result<SceneResources> loadSceneResources(const Scene& scene);
+
+// The scene's volume view, ready to render with render::VolumeRenderer: its volume, its camera
+// (the C-arm pose with the scene's calibration, the orbit about the volume, or the endoscope) and
+// its settings, resolved as `vr` resolves its options (render/volume/render_spec.h).
+struct VolumeViewSetup {
+  Volume volume;
+  std::unique_ptr<geometry::Camera> camera;
+  render::ResolvedRender render;
+};
+Result<VolumeViewSetup> loadVolumeView(const Scene& scene, const SceneResources& resources);
 
 class SceneRenderer {
  public:

@@ -133,3 +133,45 @@ TEST_CASE("cli: mpr writes the three planes through one cursor with their geomet
   CHECK(oblique.err.find("--normal") != std::string::npos);
   CHECK_FALSE(fs::exists(dir + "/o.png"));
 }
+
+TEST_CASE("cli: a scene's volume view renders what vr renders from the same description", "[golden][cli][vr]") {
+  const std::string dir = test::makeTempDir("golden-volume-view");
+  struct Pair {
+    std::string render, flags;
+  };
+  const std::vector<Pair> pairs = {
+      {R"({"mode": "mip"})", "--mode mip"},
+      {R"({"mode": "dvr", "tf": "3dra", "classification": "preintegrated", "step_mm": 0.8, "shading": true})",
+       "--tf 3dra --classification preintegrated --step-mm 0.8 --shading"},
+      {R"({"mode": "iso", "interpolation": "cubic"})", "--mode iso --interpolation cubic"},
+  };
+  int n = 0;
+  for (const Pair& p : pairs) {
+    const std::string scenePath = dir + "/scene" + std::to_string(n) + ".json";
+    std::ofstream(scenePath) << R"({"carm": {"primary_deg": 0, "secondary_deg": 0, "sid_mm": 1200, "sod_mm": 800,
+        "detector_px": [64, 64], "pixel_mm": 0.8},
+      "volume_view": {"file": ")" << phantom() << R"(", "width": 40, "height": 32,
+        "camera": {"orbit": {"azimuth_deg": 30, "elevation_deg": 15}}, "render": )" << p.render << "}}";
+    const std::string a = dir + "/scene" + std::to_string(n) + ".png", b = dir + "/vr" + std::to_string(n) + ".png";
+    const auto viaScene = test::runCli("render --scene " + scenePath + " --view volume --out " + a);
+    INFO(p.render << "\n" << viaScene.err);
+    REQUIRE(viaScene.exitCode == 0);
+    CHECK(viaScene.json()["view"] == "volume");
+    REQUIRE(vr(p.flags + " --azimuth-deg 30 --elevation-deg 15 --width 40 --height 32 --out " + b).exitCode == 0);
+    const Image ia = io::readImage(a).value(), ib = io::readImage(b).value();
+    REQUIRE(ia.width == ib.width);
+    REQUIRE(ia.height == ib.height);
+    CHECK(ia.pixels == ib.pixels);
+    ++n;
+  }
+  // A scene without a volume view, and a volume view that cannot be resolved, are refused.
+  std::ofstream(dir + "/plain.json") << R"({"carm": {"primary_deg": 0, "secondary_deg": 0, "sid_mm": 1200,
+      "sod_mm": 800, "detector_px": [64, 64], "pixel_mm": 0.8}})";
+  requireRefused(test::runCli("render --scene " + dir + "/plain.json --view volume --out " + dir + "/x.png"),
+                 "volume_view", dir + "/x.png");
+  std::ofstream(dir + "/badtf.json") << R"({"carm": {"primary_deg": 0, "secondary_deg": 0, "sid_mm": 1200,
+      "sod_mm": 800, "detector_px": [64, 64], "pixel_mm": 0.8},
+      "volume_view": {"file": ")" << phantom() << R"(", "render": {"tf": "rainbow"}}})";
+  requireRefused(test::runCli("render --scene " + dir + "/badtf.json --view volume --out " + dir + "/y.png"), "rainbow",
+                 dir + "/y.png");
+}

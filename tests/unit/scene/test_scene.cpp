@@ -206,3 +206,66 @@ TEST_CASE("a fluoroscopy frame must be the detector's size, checked from its hea
   REQUIRE_FALSE(bomb.ok());
   CHECK_THAT(bomb.error().message, Catch::Contains("is 20000 x 20000 px") && Catch::Contains("refused before decoding"));
 }
+
+TEST_CASE("a scene's volume view selects every method of the volume renderer and round-trips", "[scene][volume-view]") {
+  nlohmann::json j = minimalScene();
+  j["volume_view"] = nlohmann::json::parse(R"({
+    "file": "angio.nii.gz", "width": 64, "height": 48,
+    "camera": {"orbit": {"azimuth_deg": 30, "elevation_deg": 10, "fov_deg": 25, "center_mm": [1, 2, 3]}},
+    "render": {"mode": "dvr", "method": "slicing", "classification": "preintegrated", "interpolation": "cubic",
+               "tf": "tf/vessels.json", "step_mm": 0.8, "shading": true, "depth_shading": 0.3,
+               "clip_planes": [{"normal": [0, 0, 1], "offset": 5}]}
+  })");
+  const std::string dir = test::makeTempDir("scene-volume-view");
+  auto s = scene::sceneFromJson(j, "test scene", dir);
+  REQUIRE(s.ok());
+  REQUIRE(s->volumeView);
+  const scene::VolumeView& v = *s->volumeView;
+  CHECK(v.file == dir + "/angio.nii.gz");
+  CHECK(v.camera == scene::ViewCamera::Orbit);
+  CHECK(v.orbit.azimuthDeg == 30.0);
+  CHECK(v.orbit.width == 64);
+  CHECK(v.orbitCentreGiven);
+  CHECK(v.render.method == "slicing");
+  CHECK(v.render.classification == "preintegrated");
+  CHECK(v.render.tf == dir + "/tf/vessels.json");  // a TF file, relative to the scene's folder
+  REQUIRE(v.render.clipPlanes.size() == 1);
+  CHECK(v.render.clipPlanes[0].offset == 5.0);
+  REQUIRE(scene::saveScene(*s, dir + "/scene.json").ok());
+  auto back = scene::loadScene(dir + "/scene.json");
+  REQUIRE(back.ok());
+  REQUIRE(back->volumeView);
+  CHECK(render::renderSpecToJson(back->volumeView->render) == render::renderSpecToJson(v.render));
+  CHECK(back->volumeView->orbit.elevationDeg == 10.0);
+  // The C-arm and the endoscope.
+  j["volume_view"]["camera"] = "carm";
+  CHECK(scene::sceneFromJson(j, "s", dir)->volumeView->camera == scene::ViewCamera::Carm);
+  j["volume_view"]["camera"] = nlohmann::json::parse(R"({"endoscope": {"eye_mm": [0, 0, 0], "dir": [0, 1, 0], "fov_deg": 70}})");
+  auto e = scene::sceneFromJson(j, "s", dir);
+  REQUIRE(e.ok());
+  CHECK(e->volumeView->endoscope.fovDeg == 70.0);
+}
+
+TEST_CASE("bad volume views are refused naming the field", "[scene][volume-view]") {
+  auto expectError = [](const std::string& view, const std::string& fragment) {
+    nlohmann::json j = minimalScene();
+    j["volume_view"] = nlohmann::json::parse(view);
+    auto s = scene::sceneFromJson(j, "bad scene", "");
+    REQUIRE_FALSE(s.ok());
+    INFO(s.error().message);
+    CHECK(s.error().message.find(fragment) != std::string::npos);
+  };
+  expectError(R"({"camera": "carm"})", "file");
+  expectError(R"({"file": "a.nii", "colour": 1})", "colour");
+  expectError(R"({"file": "a.nii", "camera": "side"})", "camera");
+  expectError(R"({"file": "a.nii", "width": 0})", "width");
+  expectError(R"({"file": "a.nii", "camera": {"orbit": {"fov_deg": 200}}})", "field of view");
+  expectError(R"({"file": "a.nii", "camera": {"endoscope": {"eye_mm": [0, 0, 0], "dir": [0, 0, 0]}}})", "endoscope");
+  expectError(R"({"file": "a.nii", "camera": {"endoscope": {"dir": [0, 1, 0]}}})", "eye_mm");
+  expectError(R"({"file": "a.nii", "render": {"mode": 3}})", "mode");
+  expectError(R"({"file": "a.nii", "render": {"glow": true}})", "glow");
+  expectError(R"({"file": "a.nii", "render": {"step_mm": "fine"}})", "step_mm");
+  expectError(R"({"file": "a.nii", "render": {"tf": 7}})", "tf");
+  expectError(R"({"file": "a.nii", "render": {"clip_planes": [{"normal": [0, 0, 1]}]}})", "offset");
+  expectError(R"({"file": "a.nii", "render": {"adaptive": {"near": 2}}})", "near");
+}

@@ -1,0 +1,61 @@
+// A volume rendering as the user describes it, by names and numbers (the command line's vr
+// options, a scene file's "volume_view"), and its one resolution against a volume: the transfer
+// function preset or file placed on the volume, the display window defaulting to the volume's
+// range, the iso and CVP thresholds to its automatic vessel wall threshold. The command line and
+// the scene file go through the same resolution, so one description renders the same image.
+//
+// JSON (every key optional; unknown keys are errors):
+//   {"mode": "dvr"|"mip"|"minip"|"xray"|"xraysum"|"cvp"|"iso", "method": "raycast"|"slicing",
+//    "tf": "auto" | a preset name | a TF file (relative to the scene's folder) | [points] | {preset object},
+//    "classification": "pre"|"post"|"preintegrated", "interpolation": "nearest"|"linear"|"cubic",
+//    "gradient": "central"|"sobel", "step_mm": 0.5, "early_termination": 0.0009765625,
+//    "shading": false, "depth_shading": 0.0, "skipping": true, "window": [low, high],
+//    "iso": value, "cvp_threshold": value,
+//    "adaptive": {"full_resolution_mm": 10, "max_step_mm": 2, "opacity_correction": true},
+//    "clip_planes": [{"normal": [x, y, z], "offset": c}, ...]}     (n . x <= c keeps x)
+#pragma once
+
+#include <array>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/volume.h"
+#include "geometry/camera.h"
+#include "render/volume/render_settings.h"
+
+namespace af::render {
+
+struct RenderSpec {
+  std::string mode = "dvr", method = "raycast", tf = "auto", classification = "post", interpolation = "linear",
+              gradient = "central";
+  nlohmann::json inlineTf;  // a transfer function given inline (null: `tf` names a preset or a file)
+  double stepMm = 0.5, earlyTermination = 1.0 / 1024.0, depthShading = 0.0;
+  std::optional<std::array<double, 2>> window;
+  std::optional<double> iso, cvpThreshold;
+  bool shading = false, skipping = true;
+  AdaptiveSampling adaptive;
+  std::vector<HalfSpace> clipPlanes;
+};
+
+struct ResolvedRender {
+  VolumeRenderSettings settings;
+  std::string tfName;
+  bool windowGiven = false;
+};
+// Errors name the field ("mode", "tf", "window", ...).
+Result<ResolvedRender> resolveRenderSpec(const RenderSpec& spec, const Volume& volume);
+
+// Parses the JSON above; `what` names the object in messages, baseDir resolves a relative TF file.
+Result<RenderSpec> renderSpecFromJson(const nlohmann::json& json, const std::string& what, const std::string& baseDir);
+
+// The JSON of a spec (renderSpecFromJson reads it back to the same spec; a TF file stays as its
+// resolved path).
+nlohmann::json renderSpecToJson(const RenderSpec& spec);
+
+// The orbit camera's centre (the volume's centre unless centreGiven) and fit radius (the
+// bounding sphere of the volume's extent), as vr and the scene's volume view place it.
+void fitOrbitToVolume(const Volume& volume, geometry::OrbitParams& params, bool centreGiven);
+
+}  // namespace af::render
