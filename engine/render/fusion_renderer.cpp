@@ -7,6 +7,7 @@
 #include "core/mesh_topology.h"
 #include "render/fusion_impl.h"
 #include "render/preintegration.h"
+#include "render/volume/empty_space_grid.h"
 #include "shared/fusion.h"
 #include "vk/context.h"
 #include "vk/vk_check.h"
@@ -95,7 +96,9 @@ Status FusionRenderer::setSoftTissue(const SoftTissueLayer* layer) {
   s.sliceSpacingMm = std::min({spacing.x, spacing.y, spacing.z}) / layer->samplesPerVoxel;
   s.cull = layer->cullTransparentSlices;
   s.preintegrated = layer->preintegrated;
-  s.bricks = computeBrickRange(*layer->volume, 8);
+  // The slab culls by the volume renderers' one empty-space grid, built on the GPU, its 4-voxel
+  // bricks merged into 8-voxel ones (fewer corners to sort by depth each frame).
+  AF_ASSIGN(s.bricks, EmptySpaceGrid::buildRanges(*impl_->ctx, s.texture, 2));
   try {
     vk::GraphicsPipeline& pipeline = s.preintegrated ? impl_->pipelines.slicePreintegrated : impl_->pipelines.slice;
     if (!pipeline.valid()) pipeline = createSlicePipeline(*impl_->ctx, impl_->targets.clearPass, s.preintegrated);

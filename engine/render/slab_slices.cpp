@@ -86,37 +86,4 @@ SliceGeometry buildSlicesAtDepths(const std::vector<HalfSpace>& region, const Ve
   return g;
 }
 
-BrickRange computeBrickRange(const Volume& volume, int brickSize) {
-  BrickRange r;
-  r.brickSize = brickSize;
-  const Dims3& d = volume.dims();
-  r.bricks = {(d.x + brickSize - 1) / brickSize, (d.y + brickSize - 1) / brickSize, (d.z + brickSize - 1) / brickSize};
-  const size_t n = size_t(r.bricks.count());
-  r.minValue.assign(n, std::numeric_limits<float>::infinity());
-  r.maxValue.assign(n, -std::numeric_limits<float>::infinity());
-  // A brick covers its voxels plus one on the far side: trilinear samples between two bricks
-  // read both, so each brick's range must include its neighbour's first layer.
-  for (int64_t k = 0; k < d.z; ++k)
-    for (int64_t j = 0; j < d.y; ++j)
-      for (int64_t i = 0; i < d.x; ++i) {
-        const float v = float(volume.valueAt(i, j, k));
-        const int64_t bi[2] = {i / brickSize, i > 0 && i % brickSize == 0 ? i / brickSize - 1 : -1};
-        const int64_t bj[2] = {j / brickSize, j > 0 && j % brickSize == 0 ? j / brickSize - 1 : -1};
-        const int64_t bk[2] = {k / brickSize, k > 0 && k % brickSize == 0 ? k / brickSize - 1 : -1};
-        for (int64_t z : bk) {
-          if (z < 0) continue;
-          for (int64_t y : bj) {
-            if (y < 0) continue;
-            for (int64_t x : bi) {
-              if (x < 0) continue;
-              const size_t b = size_t(x + r.bricks.x * (y + r.bricks.y * z));
-              r.minValue[b] = std::min(r.minValue[b], v);
-              r.maxValue[b] = std::max(r.maxValue[b], v);
-            }
-          }
-        }
-      }
-  return r;
-}
-
 }  // namespace af::render

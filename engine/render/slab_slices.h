@@ -48,14 +48,13 @@ SliceGeometry buildSlicesAtDepths(const std::vector<HalfSpace>& region, const Ve
 // Clips a convex polygon (in a plane) by a half-space (Sutherland-Hodgman).
 std::vector<Vec3> clipPolygon(const std::vector<Vec3>& polygon, const HalfSpace& h);
 
-// Depth range (along centralRay from the source) of the corners of grid bricks whose values can
-// be visible (isVisible(min, max) true) and that intersect the region's bounding box of depth;
-// used to cull transparent slices. Returns false when no brick is visible.
+// Per-brick physical value ranges: the fused view's slab clips and culls its slices to the bricks
+// its transfer function can see. Built from the volume renderers' empty-space grid on the GPU
+// (render/volume/empty_space_grid.h, EmptySpaceGrid::buildRanges).
 struct BrickRange {
   std::vector<float> minValue, maxValue;  // physical, per brick
   Dims3 bricks;
   int brickSize = 8;
 };
-BrickRange computeBrickRange(const Volume& volume, int brickSize);
 
 }  // namespace af::render

@@ -7,6 +7,7 @@
 
 #include "vk/commands.h"
 #include "vk/context.h"
+#include "vk/frame_context.h"
 #include "vk/vk_check.h"
 #include "volume/brick_range.comp.h"
 #include "volume/block_range.comp.h"
@@ -47,6 +48,23 @@ constexpr VkBufferUsageFlags kBrickUsage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | 
 Dims3 brickCountFor(const Dims3& d) {
   const int64_t b = AF_BRICK_SIZE;
   return {(d.x + b - 1) / b, (d.y + b - 1) / b, (d.z + b - 1) / b};
+}
+
+BrickRange coarsenBrickRanges(const std::vector<BrickRecord>& bricks, const Dims3& n, int factor) {
+  BrickRange r;
+  r.brickSize = AF_BRICK_SIZE * factor;
+  r.bricks = {(n.x + factor - 1) / factor, (n.y + factor - 1) / factor, (n.z + factor - 1) / factor};
+  r.minValue.assign(size_t(r.bricks.count()), std::numeric_limits<float>::infinity());
+  r.maxValue.assign(size_t(r.bricks.count()), -std::numeric_limits<float>::infinity());
+  for (int64_t z = 0; z < n.z; ++z)
+    for (int64_t y = 0; y < n.y; ++y)
+      for (int64_t x = 0; x < n.x; ++x) {
+        const BrickRecord& b = bricks[size_t(x + n.x * (y + n.y * z))];
+        const size_t c = size_t(x / factor + r.bricks.x * (y / factor + r.bricks.y * (z / factor)));
+        r.minValue[c] = std::min(r.minValue[c], b.minValue);
+        r.maxValue[c] = std::max(r.maxValue[c], b.maxValue);
+      }
+  return r;
 }
 
 std::vector<BrickRecord> referenceBrickRanges(const Volume& volume) {
@@ -183,6 +201,19 @@ std::vector<BrickRecord> EmptySpaceGrid::read() const {
   std::vector<BrickRecord> out(size_t(count_.count()));
   std::memcpy(out.data(), bricks_.mapped(), out.size() * sizeof(BrickRecord));
   return out;
+}
+
+Result<BrickRange> EmptySpaceGrid::buildRanges(const vk::Context& ctx, const vk::VolumeTexture& texture, int factor) {
+  AF_ASSIGN(EmptySpaceGrid grid, create(ctx));
+  try {
+    vk::FrameContext frame(ctx);
+    grid.recordBuild(frame.begin(), texture);
+    frame.submit();
+    frame.wait();
+  } catch (const vk::VulkanError& e) {
+    return makeError(ErrorCode::DeviceLost, std::string("building the brick ranges failed: ") + e.what());
+  }
+  return coarsenBrickRanges(grid.read(), grid.brickCount(), factor);
 }
 
 }  // namespace af::render

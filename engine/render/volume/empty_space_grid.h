@@ -10,6 +10,7 @@
 
 #include "core/result.h"
 #include "core/volume.h"
+#include "render/slab_slices.h"
 #include "shared/volume_render.h"
 #include "vk/buffer.h"
 #include "vk/kernel.h"
@@ -42,6 +43,10 @@ std::vector<BrickRecord> referenceBrickRanges(const Volume& volume);
 // distance in bricks to the nearest visible brick, capped at kDistanceRadius + 1.
 std::vector<float> referenceBrickDistances(const std::vector<BrickRecord>& bricks, const Dims3& count);
 
+// The grid's ranges merged factor^3 bricks at a time (min of the minima, max of the maxima):
+// coarser bricks for the fused view's slab, which culls slices by the depth of whole bricks.
+BrickRange coarsenBrickRanges(const std::vector<BrickRecord>& bricks, const Dims3& count, int factor);
+
 class EmptySpaceGrid {
  public:
   static Result<EmptySpaceGrid> create(const vk::Context& ctx);
@@ -59,6 +64,9 @@ class EmptySpaceGrid {
   const Dims3& brickCount() const { return count_; }
   // The bricks as last written (host-visible buffer), after the frame that wrote them.
   std::vector<BrickRecord> read() const;
+  // Builds the ranges of a texture in a submission of its own and reads them back, merged
+  // factor^3 bricks at a time (coarsenBrickRanges): the fused view's slab uses this grid too.
+  static Result<BrickRange> buildRanges(const vk::Context& ctx, const vk::VolumeTexture& texture, int factor);
 
  private:
   const vk::Context* ctx_ = nullptr;
