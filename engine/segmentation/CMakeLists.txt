@@ -3,6 +3,7 @@
 add_library(af_segmentation STATIC
   histogram.cpp
   thresholds.cpp
+  half_maximum.cpp
   connected_components.cpp
   hysteresis.cpp
   mc_case_table.cpp

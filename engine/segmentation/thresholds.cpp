@@ -1,6 +1,9 @@
 #include "segmentation/thresholds.h"
 
+#include "segmentation/parallel.h"
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -49,6 +52,9 @@ double refinedPeak(const std::vector<double>& h, int b) {
 // vessel peak.
 constexpr double kTissueEndFraction = 0.2;
 constexpr double kValleyFraction = 0.5;
+// A candidate class most of whose voxels lie within two voxels of a brighter one is the
+// partial-volume edge of the brighter class.
+constexpr double kPartialVolumeFraction = 0.5;
 
 }  // namespace
 
@@ -61,7 +67,11 @@ Status validateThresholds(double lower, double upper) {
   return {};
 }
 
-Result<VesselThresholds> automaticThresholds(const Histogram& hist, double noiseSigma, const ThresholdOptions& o) {
+Result<VesselThresholds> automaticThresholds(const Histogram& hist, double noiseSigma, const ThresholdOptions& o,
+                                            const PartialVolumeTest* partialVolume) {
+  if (!(o.selectionFraction > 0.0 && o.selectionFraction < 1.0))
+    return makeError(ErrorCode::InvalidArgument, "automatic thresholds: the selection fraction must lie in (0, 1), not " +
+                                                     num(o.selectionFraction));
   if (hist.total == 0 || hist.counts.empty())
     return makeError(ErrorCode::InvalidArgument, "automatic thresholds: the volume is empty");
   const int n = hist.bins();
@@ -116,14 +126,22 @@ Result<VesselThresholds> automaticThresholds(const Histogram& hist, double noise
     if (endValue >= t.vesselValue - 2.0 * t.noiseSigma) continue;  // runs into the vessels
     const double valley = *std::min_element(hs.begin() + end, hs.begin() + vessel + 1);
     if (valley >= kValleyFraction * hs[size_t(vessel)]) continue;   // no gap before the vessels
+    // Partial-volume voxels of a two-class edge fill the range between background and lumen,
+    // and on a regular grid their values repeat (a vessel along an axis shows the same
+    // cross-section in every slice), so the smoothed histogram there is a row of bumps with
+    // empty valleys: each passes the tests above. They are not a class: they lie against the
+    // lumen, which the caller can check in the volume.
+    if (partialVolume && (*partialVolume)(valueAt(refinedPeak(hs, b)) - 2.0 * t.noiseSigma, endValue,
+                                          0.5 * (hist.binCenter(b) + t.vesselValue)))
+      continue;
     t.tissueModeFound = true;
     t.tissueValue = valueAt(refinedPeak(hs, b));
     t.tissueEnd = endValue;
     guard = endValue + o.tissueSigmas * t.noiseSigma;
     break;
   }
-  const double halfWay = 0.5 * (t.backgroundValue + t.vesselValue);
-  t.lower = std::max({floorValue, halfWay, guard});
+  const double selection = t.backgroundValue + o.selectionFraction * (t.vesselValue - t.backgroundValue);
+  t.lower = std::max({floorValue, selection, guard});
   if (t.lower >= t.vesselValue)
     return makeError(ErrorCode::InvalidArgument,
                      "automatic thresholds: the brightest mode " + num(t.vesselValue) + " does not clear the bone/tissue mode " +
@@ -132,9 +150,49 @@ Result<VesselThresholds> automaticThresholds(const Histogram& hist, double noise
   return t;
 }
 
+namespace {
+
+bool liesAgainstBrighter(const Volume& volume, double lo, double hi, double brighter, int threads) {
+  // Every 7th voxel (deterministic; a prime stride does not alias with the grid's rows): those in
+  // [lo, hi], and among them those with a voxel >= brighter within two voxels along an axis.
+  const Dims3& d = volume.dims();
+  const int64_t n = volume.voxelCount(), stride = 7;
+  std::atomic<int64_t> inRange{0}, against{0};
+  parallelChunks((n + stride - 1) / stride, 65536, resolveThreads(threads), [&](int64_t begin, int64_t end) {
+    int64_t localIn = 0, localAgainst = 0;
+    for (int64_t s = begin; s < end; ++s) {
+      const int64_t idx = s * stride;
+      const double v = volume.rescaleSlope() * volume.storedAt(idx) + volume.rescaleIntercept();
+      if (v < lo || v > hi) continue;
+      ++localIn;
+      const int64_t i = idx % d.x, j = idx / d.x % d.y, k = idx / (d.x * d.y);
+      bool near = false;
+      for (int axis = 0; axis < 3 && !near; ++axis)
+        for (int step : {-2, -1, 1, 2}) {
+          const int64_t x = i + (axis == 0) * step, y = j + (axis == 1) * step, z = k + (axis == 2) * step;
+          if (x < 0 || y < 0 || z < 0 || x >= d.x || y >= d.y || z >= d.z) continue;
+          if (volume.valueAt(x, y, z) >= brighter) {
+            near = true;
+            break;
+          }
+        }
+      localAgainst += near;
+    }
+    inRange += localIn;
+    against += localAgainst;
+  });
+  // Counts are sums of integers: the same for any thread count.
+  return inRange > 0 && double(against) >= kPartialVolumeFraction * double(inRange);
+}
+
+}  // namespace
+
 Result<VesselThresholds> automaticThresholds(const Volume& volume, const ThresholdOptions& options) {
   AF_ASSIGN(const Histogram h, physicalHistogram(volume, options.bins, options.threads));
-  return automaticThresholds(h, estimateNoiseSigma(volume), options);
+  const PartialVolumeTest test = [&](double lo, double hi, double brighter) {
+    return liesAgainstBrighter(volume, lo, hi, brighter, options.threads);
+  };
+  return automaticThresholds(h, estimateNoiseSigma(volume), options, &test);
 }
 
 }  // namespace af::seg

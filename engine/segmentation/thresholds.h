@@ -17,14 +17,20 @@
 //     supra-threshold noise voxels of bone percolate (26-connected site percolation needs ~10%
 //     of them), so the lower threshold clears that end by k_tissue = 1 sigma (mode + 2.9 sigma
 //     for a Gaussian bone mode, plateau top + 1.9 sigma: 0.2-3% of bone voxels above it). A mode whose tail runs into the vessels without a valley (partial
-//     volume of small vessels, diluted contrast) is not a separate class.
-//  4. lower = max(T0, half-way between background and vessel mode, bone guard): the half-way
-//     value is where a partial-volume voxel is half vessel, so the segmentation (and the mesh at
+//     volume of small vessels, diluted contrast) is not a separate class, and neither is a mode
+//     most of whose voxels lie within two voxels (along an axis) of a voxel brighter than
+//     half-way from it to the vessel mode (issue 14): on a clean two-class volume the partial-volume
+//     edge voxels repeat slice after slice along an axis-aligned vessel and make isolated
+//     histogram bumps, which once raised the lower threshold to ~70 % of the contrast.
+//  4. lower = max(T0, background + selectionFraction (vessel mode - background), bone guard),
+//     by default half-way: the half-way value is where a partial-volume voxel is half vessel, so the segmentation (and the mesh at
 //     this iso-value) follows the true vessel wall. upper = half-way between lower and the
 //     vessel mode: voxels closer to full contrast than to the wall are sure vessel seeds.
 // Errors: empty or constant volume, no significant mode above the background (no vessels),
 // a vessel mode that does not clear the bone guard.
 #pragma once
+
+#include <functional>
 
 #include "core/volume.h"
 #include "segmentation/histogram.h"
@@ -35,6 +41,10 @@ struct ThresholdOptions {
   double backgroundSigmas = 5.0;         // k_bg
   double tissueSigmas = 1.0;             // k_tissue, beyond the end of the bone mode
   double tissueContrastFraction = 0.7;   // modes below this fraction of the vessel contrast are tissue
+  // lower = max(T0, background + selectionFraction * contrast, bone guard). 0.5 (the wall) for
+  // the segmentation; the vessel analysis selects from 0.3 so that vessels blurred below half
+  // contrast still get a centreline (their wall is still at the half-maximum, half_maximum.h).
+  double selectionFraction = 0.5;
   int bins = 1024;
   int threads = 0;
 };
@@ -48,8 +58,13 @@ struct VesselThresholds {
   double tissueValue = 0.0, tissueEnd = 0.0;  // the bone guard's mode and its upper end, when found
 };
 
+// Whether the voxels valued in [lo, hi] are mostly the partial-volume edge of voxels valued at
+// least `brighter` (they lie against them). The volume overload answers it from the volume.
+using PartialVolumeTest = std::function<bool(double lo, double hi, double brighter)>;
+
 Result<VesselThresholds> automaticThresholds(const Histogram& histogram, double noiseSigma,
-                                            const ThresholdOptions& options = {});
+                                            const ThresholdOptions& options = {},
+                                            const PartialVolumeTest* partialVolume = nullptr);
 Result<VesselThresholds> automaticThresholds(const Volume& volume, const ThresholdOptions& options = {});
 
 // Both finite and lower <= upper; the message names both values.

@@ -76,13 +76,28 @@ Result<VesselSegmentation> segmentVessels(const Volume& volume, const VesselSegm
     return makeError(ErrorCode::InvalidArgument, "segmentation: every vessel component is smaller than " +
                                                      std::to_string(o.minComponentVoxels) + " voxels");
 
+  if (o.halfMaximumWall && r.automatic) {
+    t = Clock::now();
+    HalfMaximumOptions hm = o.halfMaximum;
+    hm.threads = o.threads;
+    AF_ASSIGN(const LocalBackground background, estimateLocalBackground(volume, r.lower, r.automatic->backgroundValue, hm));
+    AF_ASSIGN(r.wallField, halfMaximumField(volume, background, r.automatic->vesselValue, o.threads));
+    r.wallAtHalfMaximum = true;
+    r.backgroundMs = millisecondsSince(t);
+  }
   if (o.buildMesh) {
     t = Clock::now();
     IsoSurfaceOptions mo;
     mo.threads = o.threads;
     mo.computeNormals = o.computeNormals;
     mo.mask = &r.hysteresis.labels;
-    AF_ASSIGN(r.mesh, extractIsoSurface(volume, r.lower, mo));
+    if (r.wallAtHalfMaximum) {
+      AF_ASSIGN(const Volume grown, dilateLabels(r.hysteresis.labels, o.threads));
+      mo.mask = &grown;
+      AF_ASSIGN(r.mesh, extractIsoSurface(r.wallField, kHalfMaximumLevel, mo));
+    } else {
+      AF_ASSIGN(r.mesh, extractIsoSurface(volume, r.lower, mo));
+    }
     r.meshMs = millisecondsSince(t);
     if (o.smoothIterations > 0) {
       t = Clock::now();

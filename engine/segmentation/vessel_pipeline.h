@@ -7,12 +7,21 @@
 // shift thin vessels and lose their calibre), and the mask restricts it to exactly the
 // voxels the hysteresis kept, so the mesh encloses the labelled voxels and nothing else
 // (bone or noise above the lower threshold but not connected to a vessel stays outside).
+//
+// Where the wall is (issue 14): with automatic thresholds the mesh is the 0.5 iso-surface of the
+// half-maximum field (segmentation/half_maximum.h: half-way between the lumen mode and the
+// local background), kept in the result for the vessel analysis; the lower threshold only
+// selects the voxels, and the mesh's mask is the labels grown by one voxel, so that the wall
+// may lie just outside the selected voxels (bone beside a vessel stays out: measured against
+// its own local background it is far below the wall level). With both thresholds given there is no lumen mode to take half of, and
+// the mesh is drawn at the lower threshold, as the user asked.
 #pragma once
 
 #include <optional>
 
 #include "core/mesh.h"
 #include "core/volume.h"
+#include "segmentation/half_maximum.h"
 #include "segmentation/hysteresis.h"
 #include "segmentation/thresholds.h"
 
@@ -27,6 +36,8 @@ struct VesselSegmentationOptions {
   bool computeNormals = true;
   int smoothIterations = 0;            // Taubin lambda/mu pairs; 0: none
   int64_t maxTriangles = 0;            // decimation budget; 0: none
+  bool halfMaximumWall = true;         // false: the mesh at the lower threshold, as before issue 14
+  HalfMaximumOptions halfMaximum;
   int threads = 0;
 };
 
@@ -35,8 +46,10 @@ struct VesselSegmentation {
   bool automaticLower = false, automaticUpper = false;
   std::optional<VesselThresholds> automatic;  // when either threshold was automatic
   HysteresisResult hysteresis;
+  bool wallAtHalfMaximum = false;
+  Volume wallField;                    // Float32 half-maximum field when wallAtHalfMaximum (else empty)
   Mesh mesh;
-  double thresholdsMs = 0.0, hysteresisMs = 0.0, meshMs = 0.0, smoothMs = 0.0, decimateMs = 0.0, totalMs = 0.0;
+  double backgroundMs = 0.0, thresholdsMs = 0.0, hysteresisMs = 0.0, meshMs = 0.0, smoothMs = 0.0, decimateMs = 0.0, totalMs = 0.0;
 };
 
 // Errors: empty or constant volume, no vessels (no contrast mode, or no voxel at or above the

@@ -4,8 +4,9 @@ add_executable(test_segmentation
   test_hysteresis.cpp
   test_mesh_postprocess.cpp
   test_vessel_phantom.cpp
+  test_half_maximum.cpp
 )
-target_link_libraries(test_segmentation PRIVATE af_test_main af_segmentation af_sim af_mesh_io)
+target_link_libraries(test_segmentation PRIVATE af_test_main af_segmentation af_sim af_mesh_io af_analysis_phantoms)
 target_include_directories(test_segmentation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 af_add_catch_test(segmentation test_segmentation)
 
