@@ -62,8 +62,8 @@ include(cmake/Shaders.cmake)
 include(cmake/EmbedPresets.cmake)
 
 # Modules, in dependency order: core <- io, vk <- geometry, sim, registration, segmentation
-# <- render <- fluoro, scene <- apps; platform (GLFW window) <- the viewer only.
-foreach(module core io vk platform geometry sim registration segmentation render fluoro scene)
+# <- render <- fluoro, scene <- apps; segmentation <- analysis <- apps; platform (GLFW window) <- the viewer only.
+foreach(module core io vk platform geometry sim registration segmentation analysis render fluoro scene)
   add_subdirectory(engine/${module})
 endforeach()
 add_subdirectory(apps)

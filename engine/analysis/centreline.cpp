@@ -1,0 +1,342 @@
+#include "analysis/centreline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <queue>
+
+#include "analysis/distance_transform.h"
+
+namespace af::analysis {
+
+const char* nodeKindName(NodeKind kind) { return kind == NodeKind::Branch ? "branch" : "end"; }
+
+double segmentLengthMm(const CentrelineSegment& s) {
+  double len = 0.0;
+  for (size_t i = 1; i < s.pointsMm.size(); ++i) len += glm::length(s.pointsMm[i] - s.pointsMm[i - 1]);
+  return len;
+}
+
+namespace {
+
+struct Grid {
+  Dims3 dims;
+  int64_t ox = 0, oy = 0, oz = 0;  // crop origin in the labels' grid
+  Vec3 spacing{1.0};
+  double minSpacing = 1.0;
+  struct Step {
+    int64_t offset;
+    int dx, dy, dz;
+    double lengthMm;
+  };
+  std::vector<Step> steps;  // the 26 neighbours
+};
+
+// One vessel piece: its voxels in breadth-first order from its lowest-index voxel.
+class PieceTracer {
+ public:
+  // index: grid -> position in the mask's voxel list (-1 outside); dt, piece and local are per
+  // list entry (local: the position within its piece while that piece is traced).
+  PieceTracer(const Grid& g, const std::vector<int32_t>& index, const std::vector<float>& dt, const std::vector<int32_t>& piece,
+              std::vector<int32_t>& local, const CentrelineOptions& o)
+      : g_(g), index_(index), dt_(dt), piece_(piece), local_(local), o_(o) {}
+
+  void trace(int32_t pieceId, const std::vector<int64_t>& voxels, CentrelineGraph& graph) {
+    id_ = pieceId;
+    vox_ = voxels;
+    const int32_t n = int32_t(vox_.size());
+    for (int32_t i = 0; i < n; ++i) local_[size_t(index_[size_t(vox_[size_t(i)])])] = i;
+    const int32_t root = n - 1;  // last in breadth-first order: farthest from the first voxel
+    std::vector<int32_t> hops = breadthFirst(root);
+    shortestPathTree(root);
+    std::vector<int32_t> targets(static_cast<size_t>(n));
+    for (int32_t i = 0; i < n; ++i) targets[size_t(i)] = i;
+    std::sort(targets.begin(), targets.end(), [&](int32_t a, int32_t b) {
+      return hops[size_t(a)] != hops[size_t(b)] ? hops[size_t(a)] > hops[size_t(b)] : a < b;
+    });
+    valid_.assign(size_t(n), 1);
+    onSkeleton_.assign(size_t(n), 0);
+    onSkeleton_[size_t(root)] = 1;
+    invalidate(root);
+    std::vector<std::vector<int32_t>> paths;
+    for (int32_t t : targets) {
+      if (!valid_[size_t(t)]) continue;
+      std::vector<int32_t> path{t};
+      double lengthMm = 0.0;
+      for (int32_t cur = t; !onSkeleton_[size_t(cur)];) {
+        const int32_t p = parent_[size_t(cur)];
+        lengthMm += glm::length(position(p) - position(cur));
+        path.push_back(p);
+        cur = p;
+      }
+      const double junctionDt = dtOf(path.back());
+      const bool keep = lengthMm >= junctionDt + double(o_.minBranchVoxels) * g_.minSpacing;
+      for (int32_t v : path) invalidate(v);
+      valid_[size_t(t)] = 0;
+      if (!keep) continue;
+      for (int32_t v : path) onSkeleton_[size_t(v)] = 1;
+      paths.push_back(std::move(path));
+    }
+    buildGraph(root, paths, graph);
+    for (int64_t v : vox_) local_[size_t(index_[size_t(v)])] = -1;
+  }
+
+ private:
+  Vec3 position(int32_t l) const {  // voxel coordinates in the crop
+    const int64_t v = vox_[size_t(l)];
+    return Vec3(double(v % g_.dims.x), double(v / g_.dims.x % g_.dims.y), double(v / (g_.dims.x * g_.dims.y)));
+  }
+  Vec3 positionMm(int32_t l) const { return position(l) * g_.spacing; }
+
+  template <typename Visit>
+  void forNeighbours(int64_t v, const Visit& visit) const {
+    const int64_t x = v % g_.dims.x, y = v / g_.dims.x % g_.dims.y, z = v / (g_.dims.x * g_.dims.y);
+    for (const Grid::Step& s : g_.steps) {
+      const int64_t nx = x + s.dx, ny = y + s.dy, nz = z + s.dz;
+      if (nx < 0 || ny < 0 || nz < 0 || nx >= g_.dims.x || ny >= g_.dims.y || nz >= g_.dims.z) continue;
+      const int32_t li = index_[size_t(v + s.offset)];
+      if (li < 0 || piece_[size_t(li)] != id_) continue;
+      visit(local_[size_t(li)], s.lengthMm);
+    }
+  }
+
+  std::vector<int32_t> breadthFirst(int32_t from) const {
+    std::vector<int32_t> hops(vox_.size(), -1);
+    std::deque<int32_t> queue{from};
+    hops[size_t(from)] = 0;
+    while (!queue.empty()) {
+      const int32_t c = queue.front();
+      queue.pop_front();
+      forNeighbours(vox_[size_t(c)], [&](int32_t nb, double) {
+        if (hops[size_t(nb)] < 0) {
+          hops[size_t(nb)] = hops[size_t(c)] + 1;
+          queue.push_back(nb);
+        }
+      });
+    }
+    return hops;
+  }
+
+  void shortestPathTree(int32_t root) {
+    const size_t n = vox_.size();
+    std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+    parent_.assign(n, -1);
+    using Item = std::pair<double, int32_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+    dist[size_t(root)] = 0.0;
+    heap.push({0.0, root});
+    while (!heap.empty()) {
+      const auto [d, c] = heap.top();
+      heap.pop();
+      if (d > dist[size_t(c)]) continue;
+      forNeighbours(vox_[size_t(c)], [&](int32_t nb, double lengthMm) {
+        const double r = dtOf(nb) / g_.minSpacing;
+        const double nd = d + lengthMm / (r * r);
+        if (nd < dist[size_t(nb)] || (nd == dist[size_t(nb)] && c < parent_[size_t(nb)])) {
+          dist[size_t(nb)] = nd;
+          parent_[size_t(nb)] = c;
+          heap.push({nd, nb});
+        }
+      });
+    }
+  }
+
+  void invalidate(int32_t l) {
+    const int64_t v = vox_[size_t(l)];
+    const double inval = o_.invalidationMm > 0.0 ? o_.invalidationMm : g_.minSpacing;
+    const double r = o_.invalidationScale * dtOf(l) + inval;
+    const int64_t x = v % g_.dims.x, y = v / g_.dims.x % g_.dims.y, z = v / (g_.dims.x * g_.dims.y);
+    const int64_t ey = int64_t(r / g_.spacing.y), ez = int64_t(r / g_.spacing.z);
+    for (int64_t k = std::max<int64_t>(0, z - ez); k <= std::min(g_.dims.z - 1, z + ez); ++k) {
+      const double dz = double(k - z) * g_.spacing.z;
+      for (int64_t j = std::max<int64_t>(0, y - ey); j <= std::min(g_.dims.y - 1, y + ey); ++j) {
+        const double dy = double(j - y) * g_.spacing.y;
+        const double rest = r * r - dz * dz - dy * dy;
+        if (rest < 0.0) continue;
+        const int64_t span = int64_t(std::sqrt(rest) / g_.spacing.x);
+        const int64_t row = g_.dims.x * (j + g_.dims.y * k);
+        for (int64_t i = std::max<int64_t>(0, x - span); i <= std::min(g_.dims.x - 1, x + span); ++i) {
+          const int32_t li = index_[size_t(row + i)];
+          if (li >= 0 && piece_[size_t(li)] == id_) valid_[size_t(local_[size_t(li)])] = 0;
+        }
+      }
+    }
+  }
+
+  void buildGraph(int32_t root, const std::vector<std::vector<int32_t>>& paths, CentrelineGraph& graph) const {
+    if (paths.empty()) return;
+    std::vector<int32_t> skel;
+    std::vector<std::vector<int32_t>> adj;
+    std::vector<int32_t> skelId(vox_.size(), -1);
+    auto idOf = [&](int32_t l) {
+      if (skelId[size_t(l)] < 0) {
+        skelId[size_t(l)] = int32_t(skel.size());
+        skel.push_back(l);
+        adj.emplace_back();
+      }
+      return skelId[size_t(l)];
+    };
+    idOf(root);
+    for (const auto& path : paths)
+      for (size_t i = 0; i + 1 < path.size(); ++i) {
+        const int32_t a = idOf(path[i]), b = idOf(path[i + 1]);
+        adj[size_t(a)].push_back(b);
+        adj[size_t(b)].push_back(a);
+      }
+    for (auto& a : adj) std::sort(a.begin(), a.end());
+    std::vector<int32_t> nodeOf(skel.size(), -1);
+    auto makeNode = [&](int32_t s) {
+      if (nodeOf[size_t(s)] < 0) {
+        CentrelineNode node;
+        node.id = int(graph.nodes.size());
+        node.kind = adj[size_t(s)].size() >= 3 ? NodeKind::Branch : NodeKind::End;
+        node.pointMm = world(skel[size_t(s)]);
+        nodeOf[size_t(s)] = node.id;
+        graph.nodes.push_back(node);
+      }
+      return nodeOf[size_t(s)];
+    };
+    std::deque<int32_t> queue{0};
+    makeNode(0);
+    std::vector<uint8_t> done(skel.size(), 0);
+    done[0] = 1;
+    while (!queue.empty()) {
+      const int32_t start = queue.front();
+      queue.pop_front();
+      for (int32_t next : adj[size_t(start)]) {
+        if (done[size_t(next)]) continue;
+        CentrelineSegment seg;
+        seg.id = int(graph.segments.size());
+        seg.fromNode = nodeOf[size_t(start)];
+        std::vector<int32_t> chain{start};
+        int32_t prev = start, cur = next;
+        while (true) {
+          chain.push_back(cur);
+          done[size_t(cur)] = 1;
+          if (adj[size_t(cur)].size() != 2) break;
+          const int32_t n2 = adj[size_t(cur)][0] == prev ? adj[size_t(cur)][1] : adj[size_t(cur)][0];
+          prev = cur;
+          cur = n2;
+        }
+        seg.toNode = makeNode(cur);
+        for (int32_t s : chain) {
+          seg.pointsMm.push_back(world(skel[size_t(s)]));
+          seg.radiusMm.push_back(dtOf(skel[size_t(s)]));
+        }
+        graph.segments.push_back(std::move(seg));
+        queue.push_back(cur);
+      }
+    }
+  }
+
+  double dtOf(int32_t l) const { return double(dt_[size_t(index_[size_t(vox_[size_t(l)])])]); }
+
+  Vec3 world(int32_t l) const {
+    const Vec3 p = position(l) + Vec3(double(g_.ox), double(g_.oy), double(g_.oz));
+    return transformPoint(worldFromVoxel_, p);
+  }
+
+ public:
+  Mat4 worldFromVoxel_{1.0};
+
+ private:
+  const Grid& g_;
+  const std::vector<int32_t>& index_;
+  const std::vector<float>& dt_;
+  const std::vector<int32_t>& piece_;
+  std::vector<int32_t>& local_;
+  const CentrelineOptions& o_;
+  int32_t id_ = -1;
+  std::vector<int64_t> vox_;
+  std::vector<int32_t> parent_;
+  std::vector<uint8_t> valid_, onSkeleton_;
+};
+
+}  // namespace
+
+Result<CentrelineGraph> extractCentrelines(const Volume& labels, const CentrelineOptions& o) {
+  if (labels.type() != VoxelType::UInt8) return makeError(ErrorCode::InvalidArgument, "centrelines: the label map must be uint8");
+  if (labels.voxelCount() <= 0 || labels.bytes().size() != size_t(labels.voxelCount()))
+    return makeError(ErrorCode::InvalidArgument, "centrelines: the label map is empty");
+  if (!(o.invalidationScale >= 0.0) || !(o.invalidationMm >= 0.0) || o.minBranchVoxels < 0 || o.minComponentVoxels < 1)
+    return makeError(ErrorCode::InvalidArgument, "centrelines: invalid options (negative scale, length or size)");
+  const Dims3& d = labels.dims();
+  const uint8_t* lab = labels.data<uint8_t>();
+  int64_t lo[3] = {d.x, d.y, d.z}, hi[3] = {-1, -1, -1};
+  for (int64_t k = 0; k < d.z; ++k)
+    for (int64_t j = 0; j < d.y; ++j) {
+      const uint8_t* row = lab + d.x * (j + d.y * k);
+      for (int64_t i = 0; i < d.x; ++i)
+        if (row[i]) {
+          lo[0] = std::min(lo[0], i), hi[0] = std::max(hi[0], i);
+          lo[1] = std::min(lo[1], j), hi[1] = std::max(hi[1], j);
+          lo[2] = std::min(lo[2], k), hi[2] = std::max(hi[2], k);
+        }
+    }
+  CentrelineGraph graph;
+  if (hi[0] < 0) return graph;
+  Grid g;
+  for (int a = 0; a < 3; ++a) lo[a] = std::max<int64_t>(0, lo[a] - 1), hi[a] = std::min<int64_t>(d[a] - 1, hi[a] + 1);
+  g.ox = lo[0], g.oy = lo[1], g.oz = lo[2];
+  g.dims = Dims3{hi[0] - lo[0] + 1, hi[1] - lo[1] + 1, hi[2] - lo[2] + 1};
+  g.spacing = labels.spacingMm();
+  g.minSpacing = std::min({g.spacing.x, g.spacing.y, g.spacing.z});
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (!dx && !dy && !dz) continue;
+        g.steps.push_back({dx + g.dims.x * (dy + g.dims.y * dz), dx, dy, dz,
+                           glm::length(Vec3(dx, dy, dz) * g.spacing)});
+      }
+  const int64_t n = g.dims.count();
+  // The vessel voxels as a list (in grid order) and a grid-wide index into it: every other
+  // array is per vessel voxel, a few per cent of the grid.
+  std::vector<int64_t> voxels;
+  std::vector<int32_t> index(static_cast<size_t>(n), -1);
+  for (int64_t k = 0; k < g.dims.z; ++k)
+    for (int64_t j = 0; j < g.dims.y; ++j) {
+      const uint8_t* row = lab + labels.index(g.ox, j + g.oy, k + g.oz);
+      for (int64_t i = 0; i < g.dims.x; ++i)
+        if (row[i]) {
+          const int64_t v = i + g.dims.x * (j + g.dims.y * k);
+          index[size_t(v)] = int32_t(voxels.size());
+          voxels.push_back(v);
+        }
+    }
+  if (voxels.size() >= size_t(std::numeric_limits<int32_t>::max()))
+    return makeError(ErrorCode::InvalidArgument, "centrelines: too many vessel voxels");
+  std::vector<float> dt = distanceToBackgroundMm(voxels, index, g.dims, g.spacing);
+  for (float& v : dt)
+    if (!std::isfinite(v)) v = 1e6f;  // a mask with no background: every voxel equally deep
+
+  std::vector<int32_t> piece(voxels.size(), -1), local(voxels.size(), -1);
+  PieceTracer tracer(g, index, dt, piece, local, o);
+  tracer.worldFromVoxel_ = labels.worldFromVoxel();
+  int32_t pieces = 0;
+  std::vector<int64_t> members;
+  for (size_t first = 0; first < voxels.size(); ++first) {
+    if (piece[first] >= 0) continue;
+    const int32_t id = pieces++;
+    members.assign(1, voxels[first]);
+    piece[first] = id;
+    for (size_t head = 0; head < members.size(); ++head) {
+      const int64_t v = members[head];
+      const int64_t x = v % g.dims.x, y = v / g.dims.x % g.dims.y, z = v / (g.dims.x * g.dims.y);
+      for (const Grid::Step& s : g.steps) {
+        const int64_t nx = x + s.dx, ny = y + s.dy, nz = z + s.dz;
+        if (nx < 0 || ny < 0 || nz < 0 || nx >= g.dims.x || ny >= g.dims.y || nz >= g.dims.z) continue;
+        const int64_t nv = v + s.offset;
+        const int32_t li = index[size_t(nv)];
+        if (li >= 0 && piece[size_t(li)] < 0) {
+          piece[size_t(li)] = id;
+          members.push_back(nv);
+        }
+      }
+    }
+    if (int64_t(members.size()) >= o.minComponentVoxels) tracer.trace(id, members, graph);
+  }
+  return graph;
+}
+
+}  // namespace af::analysis

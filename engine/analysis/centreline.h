@@ -1,0 +1,44 @@
+// Centreline extraction from the vessel label map: TEASAR (Sato et al. 2000), the tree-structure
+// skeletoniser that the connectomics pipelines (Kimimaro) use on blobby neurons, because it is
+// robust to exactly what a vessel tree carries: aneurysm sacs and nidus tangles.
+//
+// Per 26-connected vessel piece:
+//  1. distance to the background (exact EDT, distance_transform.h);
+//  2. root: the voxel geodesically farthest from the piece's first voxel (a tree end);
+//  3. a shortest-path tree from the root whose step cost is length / dt^2, so paths keep to
+//     the middle of the lumen at every calibre (cost grows 4x for half the distance);
+//  4. repeatedly, the remaining voxel geodesically farthest from the root (breadth-first hop
+//     count) is traced back along that tree to the skeleton built so far, and every voxel within
+//     invalidationScale * dt + invalidationMm of the new path is removed from the candidates:
+//     a blob is swallowed by the balls of the one path that enters it instead of sprouting a
+//     spur per bump. A path shorter than the junction's dt + minBranchVoxels voxels is a spur of
+//     the wall and is dropped (its voxels still removed);
+//  5. the union of the paths is a tree; nodes where its degree is not 2, segments the chains
+//     in between, numbered in breadth-first order from the root.
+// Ties are broken by voxel index everywhere and only the EDT runs on several threads (line by
+// line), so the graph is identical for any thread count. Radii are the EDT at each point (the
+// caller replaces them with measured ones). Points are voxel centres; cross_section.h re-centres
+// them on the measured lumen.
+#pragma once
+
+#include <cstdint>
+
+#include "analysis/centreline_graph.h"
+#include "core/result.h"
+#include "core/volume.h"
+
+namespace af::analysis {
+
+struct CentrelineOptions {
+  double invalidationScale = 2.0;
+  double invalidationMm = 0.0;     // 0: one voxel (the smallest spacing)
+  int minBranchVoxels = 2;
+  int64_t minComponentVoxels = 30; // smaller pieces get no centreline
+  int threads = 0;
+};
+
+// labels: uint8 on the volume grid (non-zero = vessel), with its worldFromVoxel.
+// Errors: not a uint8 volume, empty volume. No vessel voxel gives an empty graph.
+Result<CentrelineGraph> extractCentrelines(const Volume& labels, const CentrelineOptions& options = {});
+
+}  // namespace af::analysis

@@ -1,0 +1,56 @@
+#include "analysis/vessel_analysis.h"
+
+#include <chrono>
+
+#include "core/mesh_topology.h"
+#include "core/timing.h"
+
+namespace af::analysis {
+
+Result<VesselAnalysis> analyzeVessels(const Volume& volume, const VesselAnalysisOptions& o) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  if (o.segmentation.lower || o.segmentation.upper)
+    return makeError(ErrorCode::InvalidArgument, "vessel analysis: the thresholds must be automatic (the wall is half-way "
+                                                 "to the lumen mode the histogram gives)");
+  VesselAnalysis a;
+  seg::VesselSegmentationOptions so = o.segmentation;
+  so.halfMaximumWall = true;
+  so.thresholds.selectionFraction = o.selectionFraction;
+  so.threads = o.threads;
+  AF_ASSIGN(a.segmentation, seg::segmentVessels(volume, so));
+  if (!a.segmentation.wallAtHalfMaximum)
+    return makeError(ErrorCode::InvalidArgument, "vessel analysis: no half-maximum wall (no automatic lumen mode)");
+  a.volumeMm3 = a.segmentation.mesh.triangleCount() > 0 ? enclosedVolumeMm3(a.segmentation.mesh) : 0.0;
+  a.segmentationMs = a.segmentation.totalMs;
+
+  auto t = Clock::now();
+  CentrelineOptions co = o.centrelines;
+  co.threads = o.threads;
+  AF_ASSIGN(a.graph, extractCentrelines(a.segmentation.hysteresis.labels, co));
+  a.centrelineMs = millisecondsSince(t);
+
+  t = Clock::now();
+  CrossSectionOptions xo = o.crossSections;
+  xo.threads = o.threads;
+  AF_ASSIGN(a.measures, measureCrossSections(a.segmentation.wallField, a.graph, xo));
+  a.crossSectionMs = millisecondsSince(t);
+
+  t = Clock::now();
+  a.stenoses = findStenoses(a.graph, a.measures, o.stenoses);
+  a.stenosisMs = millisecondsSince(t);
+
+  t = Clock::now();
+  if (o.aneurysmSeedMm) {
+    AF_ASSIGN(const AneurysmMeasures m, measureAneurysmAt(a.graph, a.segmentation.hysteresis.labels,
+                                                          a.segmentation.wallField, *o.aneurysmSeedMm, o.aneurysms));
+    a.aneurysms.push_back(m);
+  } else {
+    a.aneurysms = findAneurysms(a.graph, a.segmentation.hysteresis.labels, a.segmentation.wallField, o.aneurysms);
+  }
+  a.aneurysmMs = millisecondsSince(t);
+  a.totalMs = millisecondsSince(start);
+  return a;
+}
+
+}  // namespace af::analysis

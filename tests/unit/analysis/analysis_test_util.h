@@ -1,0 +1,38 @@
+// Helpers for the analysis tests: which measured centreline points belong to a true tube, and
+// the mean of a measure over them.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "analysis/vessel_analysis.h"
+#include "unit/analysis/tube_phantom.h"
+
+namespace af::test {
+
+struct PointRef {
+  size_t segment, index;
+};
+
+// Measured points within `reach` mm of the true axis and accepted by `keep` (a predicate on
+// the true axis point nearest to them, e.g. away from junctions and free ends).
+inline std::vector<PointRef> pointsNear(const analysis::VesselAnalysis& a, const std::vector<Vec3>& axis, double reach,
+                                        const std::function<bool(const Vec3&)>& keep) {
+  std::vector<PointRef> out;
+  for (size_t s = 0; s < a.graph.segments.size(); ++s)
+    for (size_t i = 0; i < a.graph.segments[s].pointsMm.size(); ++i) {
+      const Vec3 p = a.graph.segments[s].pointsMm[i];
+      if (distanceToPolyline(axis, p) > reach) continue;
+      if (keep && !keep(p)) continue;
+      out.push_back({s, i});
+    }
+  return out;
+}
+
+inline double meanDiameter(const analysis::VesselAnalysis& a, const std::vector<PointRef>& pts) {
+  double sum = 0.0;
+  for (const PointRef& r : pts) sum += a.measures.segments[r.segment][r.index].meanDiameterMm;
+  return pts.empty() ? 0.0 : sum / double(pts.size());
+}
+
+}  // namespace af::test
