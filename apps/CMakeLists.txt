@@ -12,11 +12,13 @@ add_executable(angiofuse
   angiofuse/cmd_register.cpp
   angiofuse/cmd_vr.cpp
   angiofuse/cmd_mpr.cpp
+  angiofuse/cmd_analyze.cpp
   angiofuse/view_options.cpp
 )
 target_include_directories(angiofuse PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(angiofuse PRIVATE af_session af_registration af_fluoro af_segmentation af_scene af_render af_render_reference af_geometry af_sim af_io af_vk af_core
   CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(angiofuse PRIVATE af_analysis)
 
 # The phantom session shared by the demo, the trace tool and the viewer, and their frame helpers.
 add_library(af_session STATIC session/phantom_session.cpp session/frame_helpers.cpp)

@@ -50,5 +50,6 @@ void registerRenderCommand(CLI::App& app);
 void registerRegisterCommand(CLI::App& app);
 void registerVrCommand(CLI::App& app);
 void registerMprCommand(CLI::App& app);
+void registerAnalyzeCommand(CLI::App& app);
 
 }  // namespace af::app

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   af::app::registerRegisterCommand(app);
   af::app::registerVrCommand(app);
   af::app::registerMprCommand(app);
+  af::app::registerAnalyzeCommand(app);
   if (argc > 1 && argv[1][0] != '-') {
     // CLI11 would only say "a subcommand is required": name the word it did not know.
     bool known = false;

@@ -1,5 +1,7 @@
 #include "analysis/aneurysm.h"
 
+#include "analysis/field_sampler.h"
+
 #include <algorithm>
 #include <array>
 #include <limits>
@@ -103,21 +105,26 @@ Result<AneurysmMeasures> measureSac(const SacContext& ctx, int sacSegment, const
         plo[a] = std::max(lo[a], int64_t(std::floor(pv[a] - r / sp[a])));
         phi[a] = std::min(hi[a], int64_t(std::ceil(pv[a] + r / sp[a])));
       }
+      const Mat4& w = labels.worldFromVoxel();
+      const Vec3 ax(w[0]);
+      const double r2 = r * r;
       for (int64_t k = plo[2]; k <= phi[2]; ++k)
-        for (int64_t j = plo[1]; j <= phi[1]; ++j)
+        for (int64_t j = plo[1]; j <= phi[1]; ++j) {
+          const Vec3 rowStart = transformPoint(w, Vec3(double(plo[0]), double(j), double(k))) - p;
           for (int64_t i = plo[0]; i <= phi[0]; ++i) {
-            const Vec3 q = transformPoint(labels.worldFromVoxel(), Vec3(double(i), double(j), double(k)));
-            if (glm::length(q - p) <= r) tube[boxIndex(i, j, k)] = 1;
+            const Vec3 q = rowStart + double(i - plo[0]) * ax;
+            if (glm::dot(q, q) <= r2) tube[boxIndex(i, j, k)] = 1;
           }
+        }
     }
   }
   // Vessel voxels here are those inside the wall (labelled and at or above the half-maximum):
   // the selection reaches below the wall, and that thin shell outside the parent's balls would
   // connect the sac to every vessel around it.
-  const float* fv = ctx.field.data<float>();
+  const FieldSampler fs(ctx.field);
   auto vessel = [&](int64_t x, int64_t y, int64_t z) {
     const int64_t idx = labels.index(x, y, z);
-    return lab[idx] != 0 && fv[idx] >= 0.5f;
+    return lab[idx] != 0 && fs.at(idx) >= 0.5;
   };
   int64_t si = si0, sj = sj0, sk = sk0;
   if (strictStart && (!vessel(si, sj, sk) || tube[boxIndex(si, sj, sk)]))
@@ -196,22 +203,8 @@ Result<AneurysmMeasures> measureSac(const SacContext& ctx, int sacSegment, const
   m.neckNormal = normal;
   m.neckWidthMm = largestDistance(neck);
   // Dome: wall points along rays from the sac centroid (Fibonacci sphere directions).
-  const Volume& f = ctx.field;
   const double minSp = std::min({sp.x, sp.y, sp.z}), step = 0.2 * minSp;
-  auto fieldAt = [&](const Vec3& mm) {
-    const Vec3 v = glm::clamp(transformPoint(f.voxelFromWorld(), mm), Vec3(0.0), Vec3(double(d.x - 1), double(d.y - 1), double(d.z - 1)));
-    const int64_t x0 = std::min<int64_t>(int64_t(v.x), std::max<int64_t>(0, d.x - 2)), y0 = std::min<int64_t>(int64_t(v.y), std::max<int64_t>(0, d.y - 2)),
-                  z0 = std::min<int64_t>(int64_t(v.z), std::max<int64_t>(0, d.z - 2));
-    const double wx = v.x - double(x0), wy = v.y - double(y0), wz = v.z - double(z0);
-    double s = 0.0;
-    for (int dz = 0; dz < 2; ++dz)
-      for (int dy = 0; dy < 2; ++dy)
-        for (int dx = 0; dx < 2; ++dx) {
-          const int64_t x = std::min(x0 + dx, d.x - 1), y = std::min(y0 + dy, d.y - 1), z = std::min(z0 + dz, d.z - 1);
-          s += (dx ? wx : 1 - wx) * (dy ? wy : 1 - wy) * (dz ? wz : 1 - wz) * double(fv[x + d.x * (y + d.y * z)]);
-        }
-    return s;
-  };
+  auto fieldAt = [&](const Vec3& mm) { return fs.atWorld(mm); };
   auto inTube = [&](const Vec3& mm) {
     const Vec3 v = transformPoint(labels.voxelFromWorld(), mm);
     const int64_t x = roundIndex(v.x), y = roundIndex(v.y), z = roundIndex(v.z);
@@ -252,9 +245,14 @@ Result<AneurysmMeasures> measureSac(const SacContext& ctx, int sacSegment, const
   int64_t above = 0;
   for (const auto& [i, j, k] : voxels) {
     const Vec3 p = transformPoint(labels.worldFromVoxel(), Vec3(double(i), double(j), double(k)));
-    if (glm::dot(p - centre, normal) > 0.0 && fv[f.index(i, j, k)] >= 0.5) ++above;
+    if (glm::dot(p - centre, normal) > 0.0 && fs.at(i, j, k) >= 0.5) ++above;
   }
   m.volumeMm3 = double(above) * voxelMm3;
+  // A bump at a bifurcation or a knot of the nidus is not a saccular aneurysm: the dome must
+  // rise a sac's diameter above its neck.
+  if (m.domeHeightMm < 2.0 * ctx.o.minSacRadiusMm)
+    return makeError(ErrorCode::InvalidArgument, "aneurysm: the dome rises only " + std::to_string(m.domeHeightMm) +
+                                                     " mm above its neck (under " + std::to_string(2.0 * ctx.o.minSacRadiusMm) + " mm)");
   if (sacVoxelsOut)
     for (const auto& [i, j, k] : voxels) sacVoxelsOut->push_back(labels.index(i, j, k));
   return m;
@@ -326,8 +324,8 @@ SacContext makeContext(const CentrelineGraph& graph, const Volume& labels, const
 }
 
 bool inputsUsable(const Volume& labels, const Volume& field) {
-  return labels.type() == VoxelType::UInt8 && field.type() == VoxelType::Float32 && labels.dims() == field.dims() &&
-         labels.voxelCount() > 0;
+  return labels.type() == VoxelType::UInt8 && labels.dims() == field.dims() && labels.voxelCount() > 0 &&
+         field.bytes().size() == size_t(field.voxelCount()) * field.voxelSize();
 }
 
 }  // namespace
@@ -351,6 +349,7 @@ std::vector<AneurysmMeasures> findAneurysms(const CentrelineGraph& graph, const 
     for (size_t i = 0; i < s.radiusMm.size(); ++i)
       if (s.radiusMm[i] > s.radiusMm[deepest]) deepest = i;
     const double maxR = s.radiusMm[deepest];
+    if (maxR < o.minSacRadiusMm) continue;
     int branch = -1;
     if (isTerminal(graph, s, branch) && segmentLengthMm(s) <= o.maxLengthRadii * maxR) {
       // A short spur into a sac: its own median is the sac's; compare with the vessels it leaves.
@@ -392,7 +391,7 @@ std::vector<AneurysmMeasures> findAneurysms(const CentrelineGraph& graph, const 
 Result<AneurysmMeasures> measureAneurysmAt(const CentrelineGraph& graph, const Volume& labels, const Volume& field,
                                            const Vec3& seedMm, const AneurysmOptions& o) {
   if (!inputsUsable(labels, field))
-    return makeError(ErrorCode::InvalidArgument, "aneurysm: labels (uint8) and field (float) must share one non-empty grid");
+    return makeError(ErrorCode::InvalidArgument, "aneurysm: the labels (uint8) and the wall field must share one non-empty grid");
   if (!allFinite(seedMm)) return makeError(ErrorCode::InvalidArgument, "aneurysm: the seed point is not finite");
   int nearest = -1;
   double best = std::numeric_limits<double>::infinity();

@@ -1,6 +1,6 @@
 // Saccular aneurysm measures: dome height and width, neck width, aspect ratio, volume.
 //
-// Finding one on the tree: a terminal segment (one end a tree end, the other a branch point)
+// Finding one on the tree: a sac of at least minSacRadiusMm and either a terminal segment (one end a tree end, the other a branch point)
 // whose largest lumen radius is at least minRadiusRatio times the median radius of the other
 // segments at its branch point, and no longer than maxLengthRadii of its own largest radii (a
 // sac, not a thick vessel). Given a seed point instead, the terminal segment nearest to it
@@ -34,9 +34,10 @@ namespace af::analysis {
 
 struct AneurysmOptions {
   double minRadiusRatio = 1.5;
+  double minSacRadiusMm = 1.0;  // a dome under 2 mm across is not measured as an aneurysm (an infundibulum)
   double maxLengthRadii = 4.0;
   double boxRadii = 3.0;
-  int domeRays = 400;
+  int domeRays = 200;
 };
 
 struct AneurysmMeasures {
@@ -46,7 +47,7 @@ struct AneurysmMeasures {
   int64_t sacVoxels = 0;
 };
 
-// labels: uint8 vessel labels; field: the Float32 half-maximum field on the same grid.
+// labels: uint8 vessel labels; field: the half-maximum field on the same grid (any voxel type).
 std::vector<AneurysmMeasures> findAneurysms(const CentrelineGraph& graph, const Volume& labels, const Volume& field,
                                             const AneurysmOptions& options = {});
 

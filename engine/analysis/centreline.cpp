@@ -72,7 +72,13 @@ class PieceTracer {
       }
       const double junctionDt = dtOf(path.back());
       const bool keep = lengthMm >= junctionDt + double(o_.minBranchVoxels) * g_.minSpacing;
-      for (int32_t v : path) invalidate(v);
+      // Consecutive balls overlap almost wholly: one every dt (in voxels) along the path, and
+      // the path's ends, remove the same voxels for a fraction of the work.
+      for (size_t i = 0, next = 0; i < path.size(); ++i) {
+        if (i != next && i + 1 != path.size()) continue;
+        invalidate(path[i]);
+        next = i + std::max<size_t>(1, size_t(dtOf(path[i]) / g_.minSpacing));
+      }
       valid_[size_t(t)] = 0;
       if (!keep) continue;
       for (int32_t v : path) onSkeleton_[size_t(v)] = 1;
@@ -91,10 +97,7 @@ class PieceTracer {
 
   template <typename Visit>
   void forNeighbours(int64_t v, const Visit& visit) const {
-    const int64_t x = v % g_.dims.x, y = v / g_.dims.x % g_.dims.y, z = v / (g_.dims.x * g_.dims.y);
-    for (const Grid::Step& s : g_.steps) {
-      const int64_t nx = x + s.dx, ny = y + s.dy, nz = z + s.dz;
-      if (nx < 0 || ny < 0 || nz < 0 || nx >= g_.dims.x || ny >= g_.dims.y || nz >= g_.dims.z) continue;
+    for (const Grid::Step& s : g_.steps) {  // the grid is padded: every neighbour exists
       const int32_t li = index_[size_t(v + s.offset)];
       if (li < 0 || piece_[size_t(li)] != id_) continue;
       visit(local_[size_t(li)], s.lengthMm);
@@ -122,6 +125,11 @@ class PieceTracer {
     const size_t n = vox_.size();
     std::vector<double> dist(n, std::numeric_limits<double>::infinity());
     parent_.assign(n, -1);
+    weight_.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      const double r = dtOf(int32_t(i)) / g_.minSpacing;
+      weight_[i] = 1.0 / (r * r);
+    }
     using Item = std::pair<double, int32_t>;
     std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
     dist[size_t(root)] = 0.0;
@@ -131,8 +139,7 @@ class PieceTracer {
       heap.pop();
       if (d > dist[size_t(c)]) continue;
       forNeighbours(vox_[size_t(c)], [&](int32_t nb, double lengthMm) {
-        const double r = dtOf(nb) / g_.minSpacing;
-        const double nd = d + lengthMm / (r * r);
+        const double nd = d + lengthMm * weight_[size_t(nb)];
         if (nd < dist[size_t(nb)] || (nd == dist[size_t(nb)] && c < parent_[size_t(nb)])) {
           dist[size_t(nb)] = nd;
           parent_[size_t(nb)] = c;
@@ -250,6 +257,7 @@ class PieceTracer {
   int32_t id_ = -1;
   std::vector<int64_t> vox_;
   std::vector<int32_t> parent_;
+  std::vector<double> weight_;  // 1 / dt^2 (dt in voxels) per piece voxel
   std::vector<uint8_t> valid_, onSkeleton_;
 };
 
@@ -277,7 +285,10 @@ Result<CentrelineGraph> extractCentrelines(const Volume& labels, const Centrelin
   CentrelineGraph graph;
   if (hi[0] < 0) return graph;
   Grid g;
-  for (int a = 0; a < 3; ++a) lo[a] = std::max<int64_t>(0, lo[a] - 1), hi[a] = std::min<int64_t>(d[a] - 1, hi[a] + 1);
+  // The bounding box of the vessels with one voxel more all round, so that every neighbour of a
+  // vessel voxel exists: a layer inside the image is background (index -1), one beyond it is
+  // marked -2 (the vessel goes on outside the field of view, it is not the wall).
+  for (int a = 0; a < 3; ++a) lo[a] -= 1, hi[a] += 1;
   g.ox = lo[0], g.oy = lo[1], g.oz = lo[2];
   g.dims = Dims3{hi[0] - lo[0] + 1, hi[1] - lo[1] + 1, hi[2] - lo[2] + 1};
   g.spacing = labels.spacingMm();
@@ -296,13 +307,21 @@ Result<CentrelineGraph> extractCentrelines(const Volume& labels, const Centrelin
   std::vector<int32_t> index(static_cast<size_t>(n), -1);
   for (int64_t k = 0; k < g.dims.z; ++k)
     for (int64_t j = 0; j < g.dims.y; ++j) {
-      const uint8_t* row = lab + labels.index(g.ox, j + g.oy, k + g.oz);
-      for (int64_t i = 0; i < g.dims.x; ++i)
-        if (row[i]) {
-          const int64_t v = i + g.dims.x * (j + g.dims.y * k);
-          index[size_t(v)] = int32_t(voxels.size());
-          voxels.push_back(v);
+      const int64_t gj = j + g.oy, gk = k + g.oz, base = g.dims.x * (j + g.dims.y * k);
+      if (gj < 0 || gk < 0 || gj >= d.y || gk >= d.z) {
+        std::fill(index.begin() + base, index.begin() + base + g.dims.x, -2);
+        continue;
+      }
+      const uint8_t* row = lab + labels.index(0, gj, gk);
+      for (int64_t i = 0; i < g.dims.x; ++i) {
+        const int64_t gi = i + g.ox;
+        if (gi < 0 || gi >= d.x) {
+          index[size_t(base + i)] = -2;
+        } else if (row[gi]) {
+          index[size_t(base + i)] = int32_t(voxels.size());
+          voxels.push_back(base + i);
         }
+      }
     }
   if (voxels.size() >= size_t(std::numeric_limits<int32_t>::max()))
     return makeError(ErrorCode::InvalidArgument, "centrelines: too many vessel voxels");
@@ -322,10 +341,7 @@ Result<CentrelineGraph> extractCentrelines(const Volume& labels, const Centrelin
     piece[first] = id;
     for (size_t head = 0; head < members.size(); ++head) {
       const int64_t v = members[head];
-      const int64_t x = v % g.dims.x, y = v / g.dims.x % g.dims.y, z = v / (g.dims.x * g.dims.y);
       for (const Grid::Step& s : g.steps) {
-        const int64_t nx = x + s.dx, ny = y + s.dy, nz = z + s.dz;
-        if (nx < 0 || ny < 0 || nz < 0 || nx >= g.dims.x || ny >= g.dims.y || nz >= g.dims.z) continue;
         const int64_t nv = v + s.offset;
         const int32_t li = index[size_t(nv)];
         if (li >= 0 && piece[size_t(li)] < 0) {

@@ -4,29 +4,12 @@
 #include <cmath>
 
 #include "analysis/blurred_disk.h"
+#include "analysis/field_sampler.h"
 #include "segmentation/parallel.h"
 
 namespace af::analysis {
 
 namespace {
-
-// Trilinear sample of a float grid at a voxel coordinate, clamped to the edge voxels.
-double sampleField(const float* f, const Dims3& d, const Vec3& v) {
-  const double x = std::clamp(v.x, 0.0, double(d.x - 1)), y = std::clamp(v.y, 0.0, double(d.y - 1)),
-               z = std::clamp(v.z, 0.0, double(d.z - 1));
-  const int64_t x0 = std::min<int64_t>(int64_t(x), std::max<int64_t>(0, d.x - 2));
-  const int64_t y0 = std::min<int64_t>(int64_t(y), std::max<int64_t>(0, d.y - 2));
-  const int64_t z0 = std::min<int64_t>(int64_t(z), std::max<int64_t>(0, d.z - 2));
-  const int64_t x1 = std::min(x0 + 1, d.x - 1), y1 = std::min(y0 + 1, d.y - 1), z1 = std::min(z0 + 1, d.z - 1);
-  const double wx = x - double(x0), wy = y - double(y0), wz = z - double(z0);
-  auto at = [&](int64_t i, int64_t j, int64_t k) { return double(f[i + d.x * (j + d.y * k)]); };
-  const double c00 = at(x0, y0, z0) + wx * (at(x1, y0, z0) - at(x0, y0, z0));
-  const double c10 = at(x0, y1, z0) + wx * (at(x1, y1, z0) - at(x0, y1, z0));
-  const double c01 = at(x0, y0, z1) + wx * (at(x1, y0, z1) - at(x0, y0, z1));
-  const double c11 = at(x0, y1, z1) + wx * (at(x1, y1, z1) - at(x0, y1, z1));
-  const double c0 = c00 + wy * (c10 - c00), c1 = c01 + wy * (c11 - c01);
-  return c0 + wz * (c1 - c0);
-}
 
 struct RawSection {
   CrossSection cs;
@@ -37,7 +20,7 @@ struct RawSection {
 
 class Sampler {
  public:
-  Sampler(const Volume& field, const CrossSectionOptions& o) : field_(field), o_(o) {
+  Sampler(const Volume& field, const CrossSectionOptions& o) : field_(field), values_(field), o_(o) {
     const Vec3 sp = field.spacingMm();
     minSpacing_ = std::min({sp.x, sp.y, sp.z});
     stepMm_ = o.stepVoxels * minSpacing_;
@@ -47,16 +30,15 @@ class Sampler {
   void ray(const Vec3& centreMm, const Vec3& dirMm, double out[3]) const {
     const Mat4& vfw = field_.voxelFromWorld();
     const Vec3 c = transformPoint(vfw, centreMm), dv = transformVector(vfw, dirMm);
-    const float* f = field_.data<float>();
     const double levels[3] = {0.75, 0.5, 0.25};
     out[0] = out[1] = out[2] = -1.0;
-    double prev = sampleField(f, field_.dims(), c);
+    double prev = values_.trilinear(c);
     int next = 0;
     if (prev < levels[0]) next =  // the centre is below a level already: no crossing for it
         prev < levels[1] ? (prev < levels[2] ? 3 : 2) : 1;
     const int steps = int(o_.maxRadiusMm / stepMm_);
     for (int s = 1; s <= steps && next < 3; ++s) {
-      const double v = sampleField(f, field_.dims(), c + (double(s) * stepMm_) * dv);
+      const double v = values_.trilinear(c + (double(s) * stepMm_) * dv);
       while (next < 3 && v < levels[next]) {
         const double w = (prev - levels[next]) / (prev - v);
         out[next] = (double(s - 1) + w) * stepMm_;
@@ -67,7 +49,7 @@ class Sampler {
   }
 
   double centre(const Vec3& p) const {
-    return sampleField(field_.data<float>(), field_.dims(), transformPoint(field_.voxelFromWorld(), p));
+    return values_.atWorld(p);
   }
 
   RawSection measure(Vec3& centreMm, const Vec3& tangent, bool recentre) const {
@@ -190,6 +172,7 @@ class Sampler {
 
  private:
   const Volume& field_;
+  const FieldSampler values_;
   const CrossSectionOptions& o_;
   double minSpacing_ = 1.0, stepMm_ = 0.2;
 };
@@ -205,8 +188,8 @@ void smoothInterior(std::vector<Vec3>& p, int passes) {
 }  // namespace
 
 Result<VesselMeasures> measureCrossSections(const Volume& field, CentrelineGraph& graph, const CrossSectionOptions& o) {
-  if (field.type() != VoxelType::Float32 || field.voxelCount() <= 0)
-    return makeError(ErrorCode::InvalidArgument, "cross sections: the wall field must be a non-empty float volume");
+  if (field.voxelCount() <= 0 || field.bytes().size() != size_t(field.voxelCount()) * field.voxelSize())
+    return makeError(ErrorCode::InvalidArgument, "cross sections: the wall field is empty");
   if (o.rays < 8 || o.rays % 2 || !(o.stepVoxels > 0.0 && o.stepVoxels <= 1.0) || !(o.maxRadiusMm > 0.0))
     return makeError(ErrorCode::InvalidArgument, "cross sections: rays must be even and >= 8, the step in (0, 1] voxel and "
                                                  "the maximum radius positive");

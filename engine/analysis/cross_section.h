@@ -33,7 +33,7 @@
 namespace af::analysis {
 
 struct CrossSectionOptions {
-  int rays = 24;                 // even, >= 8
+  int rays = 16;                 // even, >= 8
   double stepVoxels = 0.2;
   double maxRadiusMm = 25.0;
   bool correctBlur = true;
@@ -53,7 +53,7 @@ struct VesselMeasures {
   int psfSamples = 0;
 };
 
-// field: the Float32 half-maximum field. Re-centres graph's interior points and replaces every
+// field: the half-maximum field (any voxel type, analysis/field_sampler.h). Re-centres graph's interior points and replaces every
 // radiusMm with half the corrected mean diameter. Errors: not a float field, bad options.
 Result<VesselMeasures> measureCrossSections(const Volume& field, CentrelineGraph& graph,
                                             const CrossSectionOptions& options = {});

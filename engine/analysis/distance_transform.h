@@ -19,7 +19,8 @@
 namespace af::analysis {
 
 // The mask as its voxels' grid indices (`voxels`) and a grid-wide index (`index[v]` is v's
-// position in `voxels`, -1 outside the mask). Returns the distance (mm) for each entry of
+// position in `voxels`, -1 outside the mask, -2 beyond the image: not outside). The grid must
+// have a layer of non-mask voxels all round (the caller pads it), so neighbours always exist. Returns the distance (mm) for each entry of
 // `voxels`; +inf where no outside voxel exists in the grid.
 std::vector<float> distanceToBackgroundMm(const std::vector<int64_t>& voxels, const std::vector<int32_t>& index,
                                           const Dims3& dims, const Vec3& spacingMm);

@@ -194,30 +194,57 @@ Result<Volume> halfMaximumField(const Volume& volume, const LocalBackground& bac
 Result<Volume> dilateLabels(const Volume& labels, int threads) {
   if (labels.type() != VoxelType::UInt8 || labels.voxelCount() <= 0 || labels.bytes().size() != size_t(labels.voxelCount()))
     return makeError(ErrorCode::InvalidArgument, "dilating labels: a non-empty uint8 label volume is needed");
-  Volume out = labels;
   const Dims3& d = labels.dims();
-  std::vector<uint8_t> tmp(out.bytes().size());
-  const int workers = resolveThreads(threads);
-  for (int axis = 0; axis < 3; ++axis) {
-    const uint8_t* in = out.data<uint8_t>();
-    const int64_t n = d[axis];
-    const int64_t stride = axis == 0 ? 1 : axis == 1 ? d.x : d.x * d.y;
-    parallelChunks(d.y * d.z, 32, workers, [&](int64_t begin, int64_t end) {
-      for (int64_t row = begin; row < end; ++row) {
-        const int64_t base = d.x * row;
-        for (int64_t i = 0; i < d.x; ++i) {
-          const int64_t idx = base + i;
-          const int64_t t = axis == 0 ? i : axis == 1 ? row % d.y : row / d.y;
-          uint8_t v = in[idx];
-          if (t > 0) v = std::max(v, in[idx - stride]);
-          if (t + 1 < n) v = std::max(v, in[idx + stride]);
-          tmp[size_t(idx)] = v;
+  AF_ASSIGN(Volume out, Volume::create(d, VoxelType::UInt8, labels.worldFromVoxel()));
+  const uint8_t* in = labels.data<uint8_t>();
+  uint8_t* o = out.data<uint8_t>();
+  // Per output row: the OR of the 3 x 3 input rows around it (contiguous, so whole words at a
+  // time), then the OR along the row. Labels are 0 or 1 (any non-zero reads as 1).
+  // Vessels are sparse: rows without a label are skipped (the output starts all zero).
+  std::vector<uint8_t> rowUsed(size_t(d.y * d.z), 0);
+  parallelChunks(d.y * d.z, 256, resolveThreads(threads), [&](int64_t begin, int64_t end) {
+    for (int64_t row = begin; row < end; ++row) {
+      const uint8_t* src = in + d.x * row;
+      rowUsed[size_t(row)] = std::any_of(src, src + d.x, [](uint8_t v) { return v != 0; });
+    }
+  });
+  parallelChunks(d.y * d.z, 64, resolveThreads(threads), [&](int64_t begin, int64_t end) {
+    std::vector<uint8_t> acc(size_t(d.x));
+    for (int64_t row = begin; row < end; ++row) {
+      const int64_t j = row % d.y, k = row / d.y;
+      bool any = false;
+      for (int64_t z = std::max<int64_t>(0, k - 1); z <= std::min(d.z - 1, k + 1); ++z)
+        for (int64_t y = std::max<int64_t>(0, j - 1); y <= std::min(d.y - 1, j + 1); ++y) {
+          if (!rowUsed[size_t(y + d.y * z)]) continue;
+          if (!any) std::fill(acc.begin(), acc.end(), uint8_t(0));
+          any = true;
+          const uint8_t* src = in + d.x * (y + d.y * z);
+          for (int64_t i = 0; i < d.x; ++i) acc[size_t(i)] |= src[i];
         }
+      if (!any) continue;
+      uint8_t* dst = o + d.x * row;
+      for (int64_t i = 0; i < d.x; ++i) {
+        const uint8_t v = acc[size_t(i)] | (i > 0 ? acc[size_t(i - 1)] : 0) | (i + 1 < d.x ? acc[size_t(i + 1)] : 0);
+        dst[i] = v ? 1 : 0;
       }
-    });
-    std::copy(tmp.begin(), tmp.end(), out.bytes().begin());
-  }
+    }
+  });
   return out;
+}
+
+bool backgroundIsUniform(const LocalBackground& background, double value, double tolerance) {
+  for (float b : background.values)
+    if (!(std::abs(double(b) - value) <= tolerance)) return false;
+  return true;
+}
+
+Result<Volume> uniformHalfMaximumField(const Volume& volume, double background, double lumenValue) {
+  const double contrast = lumenValue - background;
+  if (!std::isfinite(contrast) || !(contrast > 0.0))
+    return makeError(ErrorCode::InvalidArgument, "half-maximum field: the lumen value must lie above the background");
+  std::vector<uint8_t> bytes = volume.bytes();
+  return Volume::adopt(volume.dims(), volume.type(), volume.worldFromVoxel(), volume.rescaleSlope() / contrast,
+                       (volume.rescaleIntercept() - background) / contrast, std::move(bytes));
 }
 
 }  // namespace af::seg

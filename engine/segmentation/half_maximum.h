@@ -44,6 +44,14 @@ Result<LocalBackground> estimateLocalBackground(const Volume& volume, double low
 Result<Volume> halfMaximumField(const Volume& volume, const LocalBackground& background, double lumenValue,
                                 int threads = 0);
 
+// Whether every block's background lies within `tolerance` (physical units) of `value`: the
+// field is then an affine map of the volume, f = (v - value) / (lumen - value), and
+// uniformHalfMaximumField gives it as the volume's own voxels with that rescale (a copy of the
+// bytes, a quarter of a float field's memory for uint8 data, and the same surface: marching
+// cubes interpolates the same values).
+bool backgroundIsUniform(const LocalBackground& background, double value, double tolerance);
+Result<Volume> uniformHalfMaximumField(const Volume& volume, double background, double lumenValue);
+
 constexpr double kHalfMaximumLevel = 0.5;
 
 // The labels grown by one voxel (3x3x3 cube), the mask of the half-maximum mesh: when the

@@ -76,12 +76,23 @@ Result<VesselSegmentation> segmentVessels(const Volume& volume, const VesselSegm
     return makeError(ErrorCode::InvalidArgument, "segmentation: every vessel component is smaller than " +
                                                      std::to_string(o.minComponentVoxels) + " voxels");
 
+  bool growMask = false;
   if (o.halfMaximumWall && r.automatic) {
     t = Clock::now();
     HalfMaximumOptions hm = o.halfMaximum;
     hm.threads = o.threads;
-    AF_ASSIGN(const LocalBackground background, estimateLocalBackground(volume, r.lower, r.automatic->backgroundValue, hm));
-    AF_ASSIGN(r.wallField, halfMaximumField(volume, background, r.automatic->vesselValue, o.threads));
+    const double bg = r.automatic->backgroundValue, lumen = r.automatic->vesselValue;
+    AF_ASSIGN(const LocalBackground background, estimateLocalBackground(volume, r.lower, bg, hm));
+    // A background uniform to 2 % of the contrast (air around the vessels, as in most 3DRA):
+    // the field is the volume rescaled, and where the selection threshold is not above the
+    // wall level the labels hold every wall voxel, so they need not grow.
+    const bool uniform = backgroundIsUniform(background, bg, 0.02 * (lumen - bg));
+    if (uniform) {
+      AF_ASSIGN(r.wallField, uniformHalfMaximumField(volume, bg, lumen));
+    } else {
+      AF_ASSIGN(r.wallField, halfMaximumField(volume, background, lumen, o.threads));
+    }
+    growMask = !uniform || r.lower > bg + kHalfMaximumLevel * (lumen - bg);
     r.wallAtHalfMaximum = true;
     r.backgroundMs = millisecondsSince(t);
   }
@@ -92,8 +103,11 @@ Result<VesselSegmentation> segmentVessels(const Volume& volume, const VesselSegm
     mo.computeNormals = o.computeNormals;
     mo.mask = &r.hysteresis.labels;
     if (r.wallAtHalfMaximum) {
-      AF_ASSIGN(const Volume grown, dilateLabels(r.hysteresis.labels, o.threads));
-      mo.mask = &grown;
+      Volume grown;
+      if (growMask) {
+        AF_ASSIGN(grown, dilateLabels(r.hysteresis.labels, o.threads));
+        mo.mask = &grown;
+      }
       AF_ASSIGN(r.mesh, extractIsoSurface(r.wallField, kHalfMaximumLevel, mo));
     } else {
       AF_ASSIGN(r.mesh, extractIsoSurface(volume, r.lower, mo));

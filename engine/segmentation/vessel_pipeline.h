@@ -47,7 +47,8 @@ struct VesselSegmentation {
   std::optional<VesselThresholds> automatic;  // when either threshold was automatic
   HysteresisResult hysteresis;
   bool wallAtHalfMaximum = false;
-  Volume wallField;                    // Float32 half-maximum field when wallAtHalfMaximum (else empty)
+  Volume wallField;                    // the half-maximum field when wallAtHalfMaximum (else empty): Float32, or
+                                       // the volume's own type rescaled when its background is uniform
   Mesh mesh;
   double backgroundMs = 0.0, thresholdsMs = 0.0, hysteresisMs = 0.0, meshMs = 0.0, smoothMs = 0.0, decimateMs = 0.0, totalMs = 0.0;
 };

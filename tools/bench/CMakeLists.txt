@@ -29,3 +29,12 @@ target_link_libraries(bench_soak_control PRIVATE af_core CLI11::CLI11 af_warning
 add_executable(bench_volume_render bench_volume_render.cpp)
 target_link_libraries(bench_volume_render PRIVATE af_render_reference af_render af_segmentation af_io af_vk af_core
   CLI11::CLI11 nlohmann_json::nlohmann_json af_warnings)
+
+# Vessel analysis of avm_angio step by step and the diameter error on the test phantoms, which
+# it writes for tools/bench/skimage_vessels.py (the scikit-image peer). The phantoms live with
+# the tests (tests/unit/analysis), so this needs them built.
+if(AF_BUILD_TESTS)
+  add_executable(bench_analysis bench_analysis.cpp)
+  target_link_libraries(bench_analysis PRIVATE af_analysis af_analysis_phantoms af_io af_core nlohmann_json::nlohmann_json)
+  target_include_directories(bench_analysis PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/engine)
+endif()

@@ -1,0 +1,149 @@
+// Benchmark of the vessel analysis (issue 14): the whole analysis of avm_angio step by step, the
+// segmentation plus mesh alone (issue 5's 300 ms budget), and the diameter error on the tree
+// phantoms of the tests (straight and curved, point spread 0.5 and 1 voxel). It writes the
+// phantoms and their truth to OUT so that tools/bench/skimage_vessels.py measures the
+// scikit-image peer (skeletonize + distance transform) on the same volumes at the same threshold.
+//
+//   bench_analysis --avm PATH --out DIR [--repeats 5] [--threads 2]
+//
+// Prints one JSON object: per step the min and median milliseconds over the repeats (after one
+// warm-up run), and per phantom branch the true and measured mean diameters.
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/vessel_analysis.h"
+#include "io/nifti_writer.h"
+#include "io/output_file.h"
+#include "io/volume_reader.h"
+#include "unit/analysis/analysis_test_util.h"
+
+using namespace af;
+
+namespace {
+
+struct Stat {
+  std::vector<double> v;
+  nlohmann::json json() const {
+    std::vector<double> s = v;
+    std::sort(s.begin(), s.end());
+    return {{"min_ms", s.front()}, {"median_ms", s[s.size() / 2]}};
+  }
+};
+
+nlohmann::json benchAvm(const Volume& volume, int repeats, int threads) {
+  analysis::VesselAnalysisOptions o;
+  o.threads = threads;
+  Stat seg, wall, mesh, centre, cross, sten, aneu, total, segOnly;
+  nlohmann::json out;
+  for (int r = 0; r <= repeats; ++r) {
+    auto a = analysis::analyzeVessels(volume, o);
+    if (!a.ok()) return {{"error", a.error().message}};
+    seg::VesselSegmentationOptions so;
+    so.threads = threads;
+    auto s = seg::segmentVessels(volume, so);
+    if (!s.ok()) return {{"error", s.error().message}};
+    if (r == 0) {
+      int branches = 0;
+      for (const auto& n : a->graph.nodes) branches += n.kind == analysis::NodeKind::Branch;
+      size_t points = 0;
+      for (const auto& sgm : a->graph.segments) points += sgm.pointsMm.size();
+      out = {{"segments", a->graph.segments.size()}, {"branch_points", branches}, {"centreline_points", points},
+             {"vessel_voxels", a->segmentation.hysteresis.vesselVoxels}, {"lower", a->segmentation.lower},
+             {"psf_sigma_mm", a->measures.psfSigmaMm}, {"stenoses", a->stenoses.size()}, {"aneurysms", a->aneurysms.size()},
+             {"volume_mm3", a->volumeMm3}, {"triangles", a->segmentation.mesh.triangleCount()}};
+      continue;  // warm-up
+    }
+    seg.v.push_back(a->segmentationMs);
+    wall.v.push_back(a->segmentation.backgroundMs);
+    mesh.v.push_back(a->segmentation.meshMs);
+    centre.v.push_back(a->centrelineMs);
+    cross.v.push_back(a->crossSectionMs);
+    sten.v.push_back(a->stenosisMs);
+    aneu.v.push_back(a->aneurysmMs);
+    total.v.push_back(a->totalMs);
+    segOnly.v.push_back(s->totalMs);
+  }
+  out["segmentation"] = seg.json();
+  out["wall_field"] = wall.json();
+  out["mesh"] = mesh.json();
+  out["centrelines"] = centre.json();
+  out["cross_sections"] = cross.json();
+  out["stenoses_step"] = sten.json();
+  out["aneurysms_step"] = aneu.json();
+  out["total"] = total.json();
+  out["segmentation_and_mesh_alone"] = segOnly.json();
+  out["threads"] = threads;
+  return out;
+}
+
+nlohmann::json benchPhantoms(const std::string& dir, int threads) {
+  nlohmann::json cases = nlohmann::json::array();
+  for (bool curved : {false, true})
+    for (double psf : {0.5, 1.0}) {
+      const test::TreePhantom t = test::diameterTreePhantom(curved, psf, 11);
+      const Volume v = test::makeTubePhantom(t.spec);
+      const std::string name = std::string(curved ? "curved" : "straight") + "_psf" + (psf == 0.5 ? "05" : "10");
+      const std::string path = dir + "/tree_" + name + ".nii.gz";
+      if (auto w = io::writeNifti(v, path); !w.ok()) return {{"error", w.error().message}};
+      analysis::VesselAnalysisOptions o;
+      o.threads = threads;
+      auto a = analysis::analyzeVessels(v, o);
+      if (!a.ok()) return {{"error", a.error().message}};
+      nlohmann::json branches = nlohmann::json::array();
+      for (int b = -1; b < int(t.branches.size()); ++b) {
+        const std::vector<Vec3>& axis = b < 0 ? t.trunk : t.branches[size_t(b)];
+        const double r = b < 0 ? t.trunkRadiusMm : t.branchRadiiMm[size_t(b)];
+        const auto pts = test::pointsNear(*a, axis, std::max(1.0, b < 0 ? 2.0 : r),
+                                          [&](const Vec3& p) { return test::diameterSamplePoint(t, b, p); });
+        nlohmann::json axisJson = nlohmann::json::array();
+        for (const Vec3& p : axis) axisJson.push_back({p.x, p.y, p.z});
+        branches.push_back({{"branch", b}, {"true_diameter_mm", 2.0 * r}, {"points", pts.size()},
+                            {"measured_diameter_mm", test::meanDiameter(*a, pts)}, {"axis_mm", axisJson},
+                            {"reach_mm", std::max(1.0, b < 0 ? 2.0 : r)}});
+      }
+      nlohmann::json c = {{"case", name}, {"volume", path}, {"lower", a->segmentation.lower},
+                          {"psf_voxels", psf}, {"curved", curved}, {"psf_sigma_mm", a->measures.psfSigmaMm},
+                          {"milliseconds", a->totalMs}, {"trunk_y", t.trunkY}, {"trunk_radius_mm", t.trunkRadiusMm},
+                          {"branches", branches}};
+      if (auto w = io::writeFileAtomically(dir + "/tree_" + name + "_truth.json", c.dump(1)); !w.ok())
+        return {{"error", w.error().message}};
+      for (auto& br : c["branches"]) br.erase("axis_mm");
+      cases.push_back(c);
+    }
+  return cases;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string avm, out = ".";
+  int repeats = 5, threads = 2;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--avm")) avm = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--out")) out = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--repeats")) repeats = std::max(1, std::atoi(argv[i + 1]));
+    else if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
+    else {
+      std::fprintf(stderr, "bench_analysis: unknown option %s\n", argv[i]);
+      return 2;
+    }
+  }
+  nlohmann::json r;
+  if (!avm.empty()) {
+    auto v = io::readVolume(avm);
+    if (!v.ok()) {
+      std::fprintf(stderr, "bench_analysis: %s\n", v.error().message.c_str());
+      return 1;
+    }
+    r["avm_angio"] = benchAvm(*v, repeats, threads);
+  }
+  r["phantoms"] = benchPhantoms(out, threads);
+  std::cout << r.dump(2) << std::endl;
+  return 0;
+}
