@@ -17,6 +17,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench_stat.h"
+
 #include "analysis/vessel_analysis.h"
 #include "io/nifti_writer.h"
 #include "io/output_file.h"
@@ -27,14 +29,7 @@ using namespace af;
 
 namespace {
 
-struct Stat {
-  std::vector<double> v;
-  nlohmann::json json() const {
-    std::vector<double> s = v;
-    std::sort(s.begin(), s.end());
-    return {{"min_ms", s.front()}, {"median_ms", s[s.size() / 2]}};
-  }
-};
+using bench::Stat;
 
 nlohmann::json benchAvm(const Volume& volume, int repeats, int threads) {
   analysis::VesselAnalysisOptions o;

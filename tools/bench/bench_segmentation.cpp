@@ -16,6 +16,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench_stat.h"
+
 #include "io/volume_reader.h"
 #include "segmentation/marching_cubes.h"
 #include "segmentation/vessel_pipeline.h"
@@ -26,14 +28,7 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-struct Stat {
-  std::vector<double> v;
-  nlohmann::json json() const {
-    std::vector<double> s = v;
-    std::sort(s.begin(), s.end());
-    return {{"min_ms", s.front()}, {"median_ms", s[s.size() / 2]}};
-  }
-};
+using bench::Stat;
 
 nlohmann::json benchPipeline(const Volume& volume, int repeats, int threads) {
   seg::VesselSegmentationOptions o;
