@@ -5,9 +5,9 @@
 // Why local: beside bone or dense soft tissue the background is higher than in air, so a
 // global iso-value puts the wall too far out there and too far in elsewhere. The background is
 // estimated per block of blockVoxels^3 voxels as the median of the voxels (every other one
-// along each axis) below the lower
-// hysteresis threshold (the non-vessel voxels; a block's partial-volume edge voxels are a small
-// minority and barely move a median), blocks with too few such voxels take the mean of their
+// along each axis) below a cutoff (the pipeline's: a quarter of the contrast, or the end of a
+// bone class; a block's partial-volume edge voxels are a small minority and barely move a
+// median), blocks with too few such voxels take the mean of their
 // valid neighbours (repeatedly, then the global background), and the value at a voxel is the
 // trilinear interpolation of the block centres. The field
 //     f(x) = (v(x) - b(x)) / (lumen - b(x))

@@ -2,6 +2,7 @@
 #include "segmentation/vessel_pipeline.h"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -82,7 +83,13 @@ Result<VesselSegmentation> segmentVessels(const Volume& volume, const VesselSegm
     HalfMaximumOptions hm = o.halfMaximum;
     hm.threads = o.threads;
     const double bg = r.automatic->backgroundValue, lumen = r.automatic->vesselValue;
-    AF_ASSIGN(const LocalBackground background, estimateLocalBackground(volume, r.lower, bg, hm));
+    // Background voxels: below a quarter of the contrast, or up to the end of a tissue class
+    // (bone) when the histogram has one, so that bone is the background beside it. Not the
+    // selection threshold: the estimate would then depend on it, and at half contrast it takes
+    // in the partial-volume edges.
+    double cutoff = bg + 0.25 * (lumen - bg);
+    if (r.automatic->tissueModeFound) cutoff = std::max(cutoff, r.automatic->tissueEnd + r.automatic->noiseSigma);
+    AF_ASSIGN(const LocalBackground background, estimateLocalBackground(volume, cutoff, bg, hm));
     // A background uniform to 2 % of the contrast (air around the vessels, as in most 3DRA):
     // the field is the volume rescaled, and where the selection threshold is not above the
     // wall level the labels hold every wall voxel, so they need not grow.
@@ -93,6 +100,7 @@ Result<VesselSegmentation> segmentVessels(const Volume& volume, const VesselSegm
       AF_ASSIGN(r.wallField, halfMaximumField(volume, background, lumen, o.threads));
     }
     growMask = !uniform || r.lower > bg + kHalfMaximumLevel * (lumen - bg);
+    r.uniformBackground = uniform;
     r.wallAtHalfMaximum = true;
     r.backgroundMs = millisecondsSince(t);
   }

@@ -47,6 +47,7 @@ struct VesselSegmentation {
   std::optional<VesselThresholds> automatic;  // when either threshold was automatic
   HysteresisResult hysteresis;
   bool wallAtHalfMaximum = false;
+  bool uniformBackground = false;      // the field is the volume rescaled (half_maximum.h)
   Volume wallField;                    // the half-maximum field when wallAtHalfMaximum (else empty): Float32, or
                                        // the volume's own type rescaled when its background is uniform
   Mesh mesh;

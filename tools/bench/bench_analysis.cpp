@@ -51,7 +51,9 @@ nlohmann::json benchAvm(const Volume& volume, int repeats, int threads) {
       out = {{"segments", a->graph.segments.size()}, {"branch_points", branches}, {"centreline_points", points},
              {"vessel_voxels", a->segmentation.hysteresis.vesselVoxels}, {"lower", a->segmentation.lower},
              {"psf_sigma_mm", a->measures.psfSigmaMm}, {"stenoses", a->stenoses.size()}, {"aneurysms", a->aneurysms.size()},
-             {"volume_mm3", a->volumeMm3}, {"triangles", a->segmentation.mesh.triangleCount()}};
+             {"volume_mm3", a->volumeMm3}, {"triangles", a->segmentation.mesh.triangleCount()},
+             {"uniform_background", a->segmentation.uniformBackground},
+             {"segmentation_alone_uniform_background", s->uniformBackground}};
       continue;  // warm-up
     }
     seg.v.push_back(a->segmentationMs);
