@@ -7,6 +7,7 @@
 #include <queue>
 
 #include "analysis/distance_transform.h"
+#include "segmentation/parallel.h"
 
 namespace af::analysis {
 
@@ -330,9 +331,9 @@ Result<CentrelineGraph> extractCentrelines(const Volume& labels, const Centrelin
     if (!std::isfinite(v)) v = 1e6f;  // a mask with no background: every voxel equally deep
 
   std::vector<int32_t> piece(voxels.size(), -1), local(voxels.size(), -1);
-  PieceTracer tracer(g, index, dt, piece, local, o);
-  tracer.worldFromVoxel_ = labels.worldFromVoxel();
   int32_t pieces = 0;
+  std::vector<std::vector<int64_t>> traced;  // the pieces large enough, in the order found
+  std::vector<int32_t> tracedId;
   std::vector<int64_t> members;
   for (size_t first = 0; first < voxels.size(); ++first) {
     if (piece[first] >= 0) continue;
@@ -350,7 +351,38 @@ Result<CentrelineGraph> extractCentrelines(const Volume& labels, const Centrelin
         }
       }
     }
-    if (int64_t(members.size()) >= o.minComponentVoxels) tracer.trace(id, members, graph);
+    if (int64_t(members.size()) >= o.minComponentVoxels) {
+      traced.push_back(members);
+      tracedId.push_back(id);
+    }
+  }
+  // Pieces are independent: traced on the threads, largest first so that the big tree does not
+  // start last, each into its own graph; the graphs are then joined in the order the pieces
+  // were found, so ids do not depend on the thread count.
+  std::vector<size_t> bySize(traced.size());
+  for (size_t i = 0; i < bySize.size(); ++i) bySize[i] = i;
+  std::stable_sort(bySize.begin(), bySize.end(), [&](size_t a, size_t b) { return traced[a].size() > traced[b].size(); });
+  std::vector<CentrelineGraph> parts(traced.size());
+  seg::parallelChunks(int64_t(traced.size()), 1, seg::resolveThreads(o.threads), [&](int64_t begin, int64_t end) {
+    for (int64_t t = begin; t < end; ++t) {
+      const size_t i = bySize[size_t(t)];
+      PieceTracer tracer(g, index, dt, piece, local, o);
+      tracer.worldFromVoxel_ = labels.worldFromVoxel();
+      tracer.trace(tracedId[i], traced[i], parts[i]);
+    }
+  });
+  for (CentrelineGraph& part : parts) {
+    const int nodeBase = int(graph.nodes.size()), segBase = int(graph.segments.size());
+    for (CentrelineNode& n : part.nodes) {
+      n.id += nodeBase;
+      graph.nodes.push_back(n);
+    }
+    for (CentrelineSegment& s : part.segments) {
+      s.id += segBase;
+      s.fromNode += nodeBase;
+      s.toNode += nodeBase;
+      graph.segments.push_back(std::move(s));
+    }
   }
   return graph;
 }

@@ -15,8 +15,9 @@
 //     the wall and is dropped (its voxels still removed);
 //  5. the union of the paths is a tree; nodes where its degree is not 2, segments the chains
 //     in between, numbered in breadth-first order from the root.
-// Ties are broken by voxel index everywhere and only the EDT runs on several threads (line by
-// line), so the graph is identical for any thread count. Radii are the EDT at each point (the
+// Ties are broken by voxel index everywhere; pieces are traced on several threads, each into
+// its own graph, joined in the order the pieces were found: the graph is identical for any
+// thread count. Radii are the EDT at each point (the
 // caller replaces them with measured ones). Points are voxel centres; cross_section.h re-centres
 // them on the measured lumen.
 #pragma once
