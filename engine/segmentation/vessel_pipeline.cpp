@@ -2,6 +2,7 @@
 #include "segmentation/vessel_pipeline.h"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -76,13 +77,49 @@ Result<VesselSegmentation> segmentVessels(const Volume& volume, const VesselSegm
     return makeError(ErrorCode::InvalidArgument, "segmentation: every vessel component is smaller than " +
                                                      std::to_string(o.minComponentVoxels) + " voxels");
 
+  bool growMask = false;
+  if (o.halfMaximumWall && r.automatic) {
+    t = Clock::now();
+    HalfMaximumOptions hm = o.halfMaximum;
+    hm.threads = o.threads;
+    const double bg = r.automatic->backgroundValue, lumen = r.automatic->vesselValue;
+    // Background voxels: below a quarter of the contrast, or up to the end of a tissue class
+    // (bone) when the histogram has one, so that bone is the background beside it. Not the
+    // selection threshold: the estimate would then depend on it, and at half contrast it takes
+    // in the partial-volume edges.
+    double cutoff = bg + 0.25 * (lumen - bg);
+    if (r.automatic->tissueModeFound) cutoff = std::max(cutoff, r.automatic->tissueEnd + r.automatic->noiseSigma);
+    AF_ASSIGN(const LocalBackground background, estimateLocalBackground(volume, cutoff, bg, hm));
+    // A background uniform to 2 % of the contrast (air around the vessels, as in most 3DRA):
+    // the field is the volume rescaled, and where the selection threshold is not above the
+    // wall level the labels hold every wall voxel, so they need not grow.
+    const bool uniform = backgroundIsUniform(background, bg, 0.02 * (lumen - bg));
+    if (uniform) {
+      AF_ASSIGN(r.wallField, uniformHalfMaximumField(volume, bg, lumen));
+    } else {
+      AF_ASSIGN(r.wallField, halfMaximumField(volume, background, lumen, o.threads));
+    }
+    growMask = !uniform || r.lower > bg + kHalfMaximumLevel * (lumen - bg);
+    r.uniformBackground = uniform;
+    r.wallAtHalfMaximum = true;
+    r.backgroundMs = millisecondsSince(t);
+  }
   if (o.buildMesh) {
     t = Clock::now();
     IsoSurfaceOptions mo;
     mo.threads = o.threads;
     mo.computeNormals = o.computeNormals;
     mo.mask = &r.hysteresis.labels;
-    AF_ASSIGN(r.mesh, extractIsoSurface(volume, r.lower, mo));
+    if (r.wallAtHalfMaximum) {
+      Volume grown;
+      if (growMask) {
+        AF_ASSIGN(grown, dilateLabels(r.hysteresis.labels, o.threads));
+        mo.mask = &grown;
+      }
+      AF_ASSIGN(r.mesh, extractIsoSurface(r.wallField, kHalfMaximumLevel, mo));
+    } else {
+      AF_ASSIGN(r.mesh, extractIsoSurface(volume, r.lower, mo));
+    }
     r.meshMs = millisecondsSince(t);
     if (o.smoothIterations > 0) {
       t = Clock::now();

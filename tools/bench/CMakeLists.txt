@@ -38,3 +38,12 @@ add_executable(bench_angioscopy bench_angioscopy.cpp)
 target_include_directories(bench_angioscopy PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(bench_angioscopy PRIVATE af_angioscopy af_render_reference af_render af_io af_vk af_core
   CLI11::CLI11 nlohmann_json::nlohmann_json af_warnings)
+
+# Vessel analysis of avm_angio step by step and the diameter error on the test phantoms, which
+# it writes for tools/bench/skimage_vessels.py (the scikit-image peer). The phantoms live with
+# the tests (tests/unit/analysis), so this needs them built.
+if(AF_BUILD_TESTS)
+  add_executable(bench_analysis bench_analysis.cpp)
+  target_link_libraries(bench_analysis PRIVATE af_analysis af_analysis_phantoms af_io af_core nlohmann_json::nlohmann_json)
+  target_include_directories(bench_analysis PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/engine)
+endif()
