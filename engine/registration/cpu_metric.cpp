@@ -39,6 +39,8 @@ Result<JointHistogram> CpuMetricEvaluator::histogram(const Mat4& movingFromFixed
     for (int64_t row = t; row < rows; row += threads) {
       const int64_t j = row % lat.dims.y, k = row / lat.dims.y;
       for (int64_t i = 0; i < lat.dims.x; ++i) {
+        const uint8_t fixedBin = L.fixedBins[size_t(row * lat.dims.x + i)];
+        if (fixedBin >= bins) continue;  // outside the fixed mask
         const auto v = lat.fixedPoint(i, j, k);
         const Vec4 tc = tcFromVoxel * Vec4(v[0], v[1], v[2], 1.0);
         if (tc.x < 0.0 || tc.y < 0.0 || tc.z < 0.0 || tc.x > 1.0 || tc.y > 1.0 || tc.z > 1.0) {
@@ -50,7 +52,7 @@ Result<JointHistogram> CpuMetricEvaluator::histogram(const Mat4& movingFromFixed
         const double tb = std::clamp((value - spec.movingRange.min) * movingScale, 0.0, double(bins - 1));
         const int b0 = std::min(int(tb), bins - 2);
         const uint64_t w1 = uint64_t(std::floor((tb - double(b0)) * weightOne + 0.5));
-        const size_t cell = size_t(L.fixedBins[size_t(row * lat.dims.x + i)]) * size_t(bins) + size_t(b0);
+        const size_t cell = size_t(fixedBin) * size_t(bins) + size_t(b0);
         part.counts[cell] += spec.weightOne - w1;
         part.counts[cell + 1] += w1;
       }
@@ -64,7 +66,7 @@ Result<JointHistogram> CpuMetricEvaluator::histogram(const Mat4& movingFromFixed
   JointHistogram h;
   h.bins = bins;
   h.weightOne = spec.weightOne;
-  h.samples = lat.count();
+  h.samples = L.sampleCount;
   h.counts.assign(size_t(bins) * size_t(bins), 0);
   for (const Partial& p : partials) {
     h.outside += p.outside;

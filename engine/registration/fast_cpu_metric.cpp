@@ -53,6 +53,8 @@ Result<JointHistogram> FastCpuMetricEvaluator::histogram(const Mat4& movingFromF
     const int64_t first = rows * t / threads, last = rows * (t + 1) / threads;
     for (int64_t row = first; row < last; ++row) {
       for (int64_t i = 0; i < lat.dims.x; ++i) {
+        const uint8_t fixedBin = L.fixedBins[size_t(row * lat.dims.x + i)];
+        if (fixedBin >= bins) continue;  // outside the fixed mask
         const std::array<float, 3>& fv = points_[size_t(row * lat.dims.x + i)];
         float p[3];
         bool in = true;
@@ -82,7 +84,7 @@ Result<JointHistogram> FastCpuMetricEvaluator::histogram(const Mat4& movingFromF
         const float tb = std::clamp(value * scale + offset, 0.0f, float(bins - 1));
         const int b0 = std::min(int(tb), bins - 2);
         const uint32_t w1 = uint32_t((tb - float(b0)) * weightOne + 0.5f);
-        const size_t cell = size_t(L.fixedBins[size_t(row * lat.dims.x + i)]) * size_t(bins) + size_t(b0);
+        const size_t cell = size_t(fixedBin) * size_t(bins) + size_t(b0);
         h[cell] += L.spec.weightOne - w1;
         h[cell + 1] += w1;
       }
@@ -96,7 +98,7 @@ Result<JointHistogram> FastCpuMetricEvaluator::histogram(const Mat4& movingFromF
   JointHistogram out;
   out.bins = bins;
   out.weightOne = L.spec.weightOne;
-  out.samples = lat.count();
+  out.samples = L.sampleCount;
   out.counts.assign(size_t(bins) * size_t(bins), 0);
   for (int t = 0; t < threads; ++t) {
     out.outside += outside[size_t(t)];

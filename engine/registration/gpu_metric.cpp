@@ -130,7 +130,7 @@ Result<JointHistogram> GpuMetricEvaluator::histogram(const Mat4& movingFromFixed
   JointHistogram h;
   h.bins = bins;
   h.weightOne = L.spec.weightOne;
-  h.samples = lat.count();
+  h.samples = L.sampleCount;
   try {
     vk::OneShot once(*ctx_);
     queries_.resetQueries(once.cmd());

@@ -1,5 +1,6 @@
 #include "registration/joint_histogram.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -108,6 +109,39 @@ Result<MetricValue> metricFromHistogram(const JointHistogram& hist, MetricKind k
     if (!(e.joint > 0.0))
       return makeError(ErrorCode::NumericalFailure, "joint entropy is zero (both images constant over the overlap): NMI undefined");
     v.value = (e.fixed + e.moving) / e.joint;
+  }
+  if (!std::isfinite(v.value)) return makeError(ErrorCode::NumericalFailure, "metric is not finite");
+  return v;
+}
+
+Result<MetricValue> metricOverAllSamples(const JointHistogram& hist, const std::vector<uint64_t>& fixedBinTotals,
+                                           MetricKind kind, double minOverlapFraction) {
+  AF_ASSIGN(MetricValue v, metricFromHistogram(hist, kind, minOverlapFraction));  // the checks and the overlap
+  const int n = hist.bins;
+  if (fixedBinTotals.size() != size_t(n))
+    return makeError(ErrorCode::InvalidArgument, "fixed bin totals do not match the histogram's bins");
+  std::vector<double> joint(size_t(n) * size_t(n), 0.0), fixedMarginal(size_t(n), 0.0), movingMarginal(size_t(n), 0.0);
+  double total = 0.0;
+  for (int f = 0; f < n; ++f) {
+    double inside = 0.0;
+    for (int m = 0; m < n; ++m) inside += double(hist.counts[size_t(f * n + m)]);
+    // The samples of this fixed bin that fell outside, spread evenly: "moving value unknown".
+    const double outside = std::max(0.0, double(fixedBinTotals[size_t(f)]) * double(hist.weightOne) - inside);
+    for (int m = 0; m < n; ++m) {
+      const double c = double(hist.counts[size_t(f * n + m)]) + outside / double(n);
+      joint[size_t(f * n + m)] = c;
+      movingMarginal[size_t(m)] += c;
+    }
+    fixedMarginal[size_t(f)] = inside + outside;
+    total += inside + outside;
+  }
+  if (!(total > 0.0)) return makeError(ErrorCode::NumericalFailure, "joint histogram holds no weight");
+  const double hf = entropy(fixedMarginal, total), hm = entropy(movingMarginal, total), hj = entropy(joint, total);
+  if (kind == MetricKind::MutualInformation) {
+    v.value = hf + hm - hj;
+  } else {
+    if (!(hj > 0.0)) return makeError(ErrorCode::NumericalFailure, "joint entropy is zero: NMI undefined");
+    v.value = (hf + hm) / hj;
   }
   if (!std::isfinite(v.value)) return makeError(ErrorCode::NumericalFailure, "metric is not finite");
   return v;

@@ -92,4 +92,18 @@ struct MetricValue {
 Result<MetricValue> metricFromHistogram(const JointHistogram& histogram, MetricKind kind,
                                         double minOverlapFraction);
 
+// The same measures over every sampled point (issue 15: a metric that does not reward shrinking
+// overlap). The plain estimate above counts only samples inside the moving grid, so a pose
+// that pushes the hard-to-explain part of the fixed volume out of the moving field of view
+// scores higher (tests/unit/registration/test_foreground_mask.cpp has a four-bin example where it
+// does). Here the samples outside stay in the histogram with their fixed bins (fixedBinTotals[f]
+// minus the inside weight of bin f: exact, since every inside sample contributes weightOne) and
+// a moving value that is unknown: spread evenly over the moving bins. H(F) is then the same at
+// every pose, and a region that leaves the overlap counts as if its moving values were noise, so
+// hiding a region the images disagree on gains nothing. (A separate "outside" moving class
+// would not do: the label itself tells the regions apart, and rewards the shrinking again.)
+// The overlap threshold still applies.
+Result<MetricValue> metricOverAllSamples(const JointHistogram& histogram, const std::vector<uint64_t>& fixedBinTotals,
+                                           MetricKind kind, double minOverlapFraction);
+
 }  // namespace af::registration

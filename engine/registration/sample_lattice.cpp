@@ -1,6 +1,7 @@
 #include "registration/sample_lattice.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/sampling.h"
 #include "shared/registration.h"
@@ -44,27 +45,72 @@ SampleLattice makeSampleLattice(const Dims3& fixedDims, int64_t maxSamples, uint
   return l;
 }
 
+namespace {
+// Whether lattice point (i, j, k) is sampled: its nearest fixed voxel is in the mask.
+bool inMask(const SampleLattice& l, const Volume& mask, int64_t i, int64_t j, int64_t k) {
+  const auto p = l.fixedPoint(i, j, k);
+  return mask.storedAt(mask.index(int64_t(std::lround(p[0])), int64_t(std::lround(p[1])), int64_t(std::lround(p[2])))) >
+         0.0;
+}
+
+int64_t maskedCount(const SampleLattice& l, const Volume& mask) {
+  int64_t n = 0;
+  for (int64_t k = 0; k < l.dims.z; ++k)
+    for (int64_t j = 0; j < l.dims.y; ++j)
+      for (int64_t i = 0; i < l.dims.x; ++i) n += inMask(l, mask, i, j, k) ? 1 : 0;
+  return n;
+}
+}  // namespace
+
 Result<std::shared_ptr<const MetricLevel>> makeMetricLevel(Volume fixed, Volume moving, HistogramSpec spec,
-                                                           int64_t maxSamples, uint32_t jitterSeed) {
+                                                           int64_t maxSamples, uint32_t jitterSeed,
+                                                           const Volume* fixedMask) {
   if (fixed.hasNonFinite())
     return makeError(ErrorCode::NumericalFailure, "the fixed volume holds NaN or inf voxels");
   if (moving.hasNonFinite())
     return makeError(ErrorCode::NumericalFailure, "the moving volume holds NaN or inf voxels");
+  if (fixedMask) {
+    const Dims3& md = fixedMask->dims();
+    if (md.x != fixed.dims().x || md.y != fixed.dims().y || md.z != fixed.dims().z)
+      return makeError(ErrorCode::InvalidArgument, "the sampling mask is not on the fixed volume's grid");
+    if (spec.bins > int(kMaskedOutBin))
+      return makeError(ErrorCode::InvalidArgument, "a masked registration allows at most 255 histogram bins");
+  }
   auto level = std::make_shared<MetricLevel>();
   level->lattice = makeSampleLattice(fixed.dims(), maxSamples, jitterSeed);
+  if (fixedMask) {
+    // The stride that keeps the sampled points (not all lattice points) within maxSamples.
+    for (int s = 1; s <= 32; ++s) {
+      SampleLattice l = makeSampleLattice(fixed.dims(), 0, jitterSeed);
+      l.strideVoxels = s;
+      l.dims = {(fixed.dims().x + s - 1) / s, (fixed.dims().y + s - 1) / s, (fixed.dims().z + s - 1) / s};
+      level->lattice = l;
+      if (maxSamples <= 0 || maskedCount(l, *fixedMask) <= maxSamples) break;
+    }
+    level->masked = true;
+  }
   spec.weightOne = weightOneForSamples(level->lattice.count());
   if (spec.weightOne == 0)
     return makeError(ErrorCode::InvalidArgument, "too many samples per evaluation for the histogram counts");
   AF_TRY(validateHistogramSpec(spec));
   const SampleLattice& l = level->lattice;
   level->fixedBins.resize(size_t(l.count()));
+  level->fixedBinTotals.assign(size_t(spec.bins), 0);
   for (int64_t k = 0; k < l.dims.z; ++k)
     for (int64_t j = 0; j < l.dims.y; ++j)
       for (int64_t i = 0; i < l.dims.x; ++i) {
+        uint8_t& bin = level->fixedBins[size_t((k * l.dims.y + j) * l.dims.x + i)];
+        if (fixedMask && !inMask(l, *fixedMask, i, j, k)) {
+          bin = kMaskedOutBin;
+          continue;
+        }
         const auto p = l.fixedPoint(i, j, k);
-        level->fixedBins[size_t((k * l.dims.y + j) * l.dims.x + i)] =
-            uint8_t(fixedBinOf(sampleTrilinear(fixed, Vec3(p[0], p[1], p[2])), spec.fixedRange, spec.bins));
+        bin = uint8_t(fixedBinOf(sampleTrilinear(fixed, Vec3(p[0], p[1], p[2])), spec.fixedRange, spec.bins));
+        level->fixedBinTotals[bin]++;
+        level->sampleCount++;
       }
+  if (level->sampleCount == 0)
+    return makeError(ErrorCode::InvalidArgument, "the sampling mask leaves no sample on the fixed grid");
   level->fixed = std::move(fixed);
   level->moving = std::move(moving);
   level->spec = spec;

@@ -46,19 +46,32 @@ struct SampleLattice {
 // The smallest stride whose lattice has at most maxSamples points (maxSamples <= 0: stride 1).
 SampleLattice makeSampleLattice(const Dims3& fixedDims, int64_t maxSamples, uint32_t jitterSeed);
 
+// The fixed bin of a lattice point outside the fixed mask: every evaluator skips it (it counts
+// neither inside nor outside the moving grid). Masked levels therefore allow at most 255 bins.
+constexpr uint8_t kMaskedOutBin = 255;
+
 // Everything one pyramid level's evaluations read. Shared (const) by the evaluators.
 struct MetricLevel {
   Volume fixed;    // this level's fixed volume: its worldFromVoxel places the lattice
   Volume moving;   // this level's moving volume (resampled under the transform)
   SampleLattice lattice;
   HistogramSpec spec;
-  std::vector<uint8_t> fixedBins;  // one per lattice point, x fastest
+  std::vector<uint8_t> fixedBins;  // one per lattice point, x fastest (kMaskedOutBin: not sampled)
+  int64_t sampleCount = 0;         // lattice points that are sampled (all of them without a mask)
+  // Sampled points per fixed bin: with the histogram's inside counts this gives how many samples
+  // of each fixed bin fell outside the moving grid (metricOverAllSamples).
+  std::vector<uint64_t> fixedBinTotals;
+  bool masked = false;
 };
 
 // Builds a level: lattice, weightOne for its sample count, and the fixed bins. Fails when the
 // spec is invalid (constant volume, bad bin count) or a volume holds NaN/inf voxels.
+// fixedMask (optional, on the fixed grid, foreground_mask.h): only points whose nearest voxel
+// is in the mask are sampled, and the stride is the smallest that keeps those within maxSamples
+// (the lattice itself may then hold more points, which the evaluators skip cheaply).
 Result<std::shared_ptr<const MetricLevel>> makeMetricLevel(Volume fixed, Volume moving, HistogramSpec spec,
-                                                           int64_t maxSamples, uint32_t jitterSeed);
+                                                           int64_t maxSamples, uint32_t jitterSeed,
+                                                           const Volume* fixedMask = nullptr);
 
 // Texture coordinate mapping of the moving grid: (voxel + 0.5) / dims (the sampler's
 // convention, so [0, 1] covers the grid's outer faces).

@@ -87,12 +87,14 @@ void main() {
           const vec3 jitter = point - vec3(v0);
           tc += jitter.x * stepX + jitter.y * vec3(r0.y, r1.y, r2.y) + jitter.z * vec3(r0.z, r1.z, r2.z);
         }
+        // A fixed bin >= kBins marks a point outside the fixed mask (sample_lattice.h): skipped.
+        const uint fixedBin = (fixedBins[linear >> 2u] >> ((linear & 3u) * 8u)) & 0xffu;
         const bool inside = all(greaterThanEqual(tc, vec3(0.0))) && all(lessThanEqual(tc, vec3(1.0)));
-        if (inside) {
+        if (fixedBin >= kBins) {
+        } else if (inside) {
           const float t = clamp(textureLod(movingTex, tc, 0.0).r * p.binScale + p.binOffset, 0.0, maxBin);
           const uint b0 = min(uint(t), kBins - 2u);
           const uint w1 = uint((t - float(b0)) * float(p.weightOne) + 0.5);
-          const uint fixedBin = (fixedBins[linear >> 2u] >> ((linear & 3u) * 8u)) & 0xffu;
           atomicAdd(localCount[fixedBin * kBins + b0], 1u);
           atomicAdd(localUpper[fixedBin * kBins + b0], w1);
         } else {
