@@ -9,6 +9,10 @@ add_library(af_registration STATIC
   rigid_parameters.cpp
   powell.cpp
   quadratic_polish.cpp
+  foreground_mask.cpp
+  level_metric.cpp
+  global_search.cpp
+  verdict.cpp
   registration.cpp
   target_error.cpp
 )

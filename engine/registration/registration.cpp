@@ -8,12 +8,13 @@
 #include <optional>
 #include <utility>
 
-#include "registration/fast_cpu_metric.h"
-#include "registration/gpu_metric.h"
+#include "registration/global_search.h"
+#include "registration/level_metric.h"
 #include "registration/powell.h"
 #include "registration/pyramid.h"
 #include "registration/quadratic_polish.h"
 #include "registration/rigid_parameters.h"
+#include "registration/target_error.h"
 
 namespace af::registration {
 
@@ -36,59 +37,6 @@ double smallestSpacing(const Volume& v) {
   const Vec3 s = v.spacingMm();
   return std::min({s.x, s.y, s.z});
 }
-
-Result<std::unique_ptr<MetricEvaluator>> makeEvaluator(const vk::Context* ctx, std::shared_ptr<const MetricLevel> level,
-                                                       int cpuThreads) {
-  if (!ctx) return std::unique_ptr<MetricEvaluator>(new FastCpuMetricEvaluator(std::move(level), cpuThreads));
-  AF_ASSIGN(auto gpu, GpuMetricEvaluator::create(*ctx, std::move(level)));
-  return std::unique_ptr<MetricEvaluator>(std::move(gpu));
-}
-
-// One pyramid level's metric: the forward evaluator (fixed lattice, moving resampled under T)
-// and, for the symmetric metric, the inverse one (moving lattice, fixed resampled under T^-1,
-// ranges swapped). Device errors come back as the outer error; a metric that cannot be computed
-// at this transform (too little overlap) is the inner one.
-class LevelMetric {
- public:
-  static Result<LevelMetric> create(const vk::Context* ctx, const Volume& fixed, const Volume& moving,
-                                    const HistogramSpec& spec, const RegistrationOptions& o) {
-    LevelMetric m;
-    m.kind_ = o.metric;
-    m.minOverlap_ = o.minOverlapFraction;
-    AF_ASSIGN(m.forwardLevel_, makeMetricLevel(fixed, moving, spec, o.maxSamplesPerLevel, o.samplingSeed));
-    AF_ASSIGN(m.forward_, makeEvaluator(ctx, m.forwardLevel_, o.cpuThreads));
-    if (o.symmetric) {
-      HistogramSpec swapped = spec;
-      std::swap(swapped.fixedRange, swapped.movingRange);
-      AF_ASSIGN(auto inverseLevel, makeMetricLevel(moving, fixed, swapped, o.maxSamplesPerLevel, o.samplingSeed));
-      AF_ASSIGN(m.inverse_, makeEvaluator(ctx, std::move(inverseLevel), o.cpuThreads));
-    }
-    return m;
-  }
-
-  Result<Result<MetricValue>> evaluate(const Mat4& movingFromFixed) {
-    AF_ASSIGN(const JointHistogram h, forward_->histogram(movingFromFixed));
-    Result<MetricValue> v = metricFromHistogram(h, kind_, minOverlap_);
-    if (!inverse_ || !v.ok()) return v;
-    AF_ASSIGN(const JointHistogram hi, inverse_->histogram(glm::inverse(movingFromFixed)));
-    Result<MetricValue> vi = metricFromHistogram(hi, kind_, minOverlap_);
-    if (!vi.ok()) return vi;
-    MetricValue mean = *v;
-    mean.value = 0.5 * (v->value + vi->value);
-    mean.overlapFraction = std::min(v->overlapFraction, vi->overlapFraction);
-    return Result<MetricValue>(mean);
-  }
-
-  // Forward evaluation only (what the result's shared-information check reads).
-  Result<JointHistogram> forwardHistogram(const Mat4& movingFromFixed) { return forward_->histogram(movingFromFixed); }
-  const MetricLevel& forwardLevel() const { return *forwardLevel_; }
-
- private:
-  MetricKind kind_ = MetricKind::MutualInformation;
-  double minOverlap_ = 0.1;
-  std::shared_ptr<const MetricLevel> forwardLevel_;
-  std::unique_ptr<MetricEvaluator> forward_, inverse_;
-};
 
 std::string percent(double fraction) {
   char buf[32];
@@ -124,6 +72,12 @@ Status validateRegistrationOptions(const RegistrationOptions& o) {
     return makeError(ErrorCode::InvalidArgument, "optimizer tolerances and limits must be positive");
   if (!(o.polishStepVoxels > 0.0 && o.polishStepVoxels <= 1.0))
     return makeError(ErrorCode::InvalidArgument, "the polish stencil must be in (0, 1] voxel");
+  if (!(o.searchRotationDeg >= 0.0 && o.searchRotationDeg <= 90.0) ||
+      !(o.searchTranslationMm >= 0.0 && o.searchTranslationMm <= 200.0) || o.localSearches < 0 || o.localSearches > 32)
+    return makeError(ErrorCode::InvalidArgument,
+                     "the global search range must be 0..90 degrees and 0..200 mm with 0..32 local searches");
+  if (!(o.peakStepMm >= 0.0 && o.peakStepMm <= 50.0))
+    return makeError(ErrorCode::InvalidArgument, "the verdict's perturbation must be in [0, 50] mm (0: automatic)");
   if (!allFinite(o.initialMovingFromFixed) || orthonormalityError(o.initialMovingFromFixed) > 1e-6 ||
       glm::determinant(Mat3(o.initialMovingFromFixed)) < 0.0)
     return makeError(ErrorCode::InvalidArgument, "the initial transform is not rigid (rotation + translation)");
@@ -169,24 +123,82 @@ Vec3 intensityCentreOfMass(const Volume& v) {
   return transformPoint(v.worldFromVoxel(), sum / weight);
 }
 
+
+namespace {
+
+struct SamplingMasks {
+  Volume fixed, moving;  // empty: sample everywhere
+  std::string fixedKind = "none", movingKind = "none";
+  double fixedFraction = 1.0, movingFraction = 1.0;
+};
+
+Result<SamplingMasks> chooseMasks(const Volume& fixed, const Volume& moving, const RegistrationOptions& o) {
+  SamplingMasks m;
+  const Volume* given[2] = {o.fixedMask, o.movingMask};
+  const Volume* images[2] = {&fixed, &moving};
+  Volume* out[2] = {&m.fixed, &m.moving};
+  std::string* kinds[2] = {&m.fixedKind, &m.movingKind};
+  double* fractions[2] = {&m.fixedFraction, &m.movingFraction};
+  const char* names[2] = {"fixed", "moving"};
+  for (int i = 0; i < 2; ++i) {
+    if (given[i]) {
+      AF_ASSIGN(*out[i], maskForImage(*given[i], *images[i], std::string("the ") + names[i] + " mask",
+                                      std::string("the ") + names[i] + " volume"));
+      *kinds[i] = "file";
+    } else if (o.automaticMasks) {
+      *out[i] = automaticForegroundMask(*images[i]);
+      if (out[i]->voxelCount() > 0) *kinds[i] = "automatic";
+    }
+    if (out[i]->voxelCount() > 0) *fractions[i] = double(maskVoxelCount(*out[i])) / double(out[i]->voxelCount());
+  }
+  return m;
+}
+
+// The metric's value where the images share nothing (MI 0, NMI 1): gaps and drops are measured
+// above it, so that they mean the same for both metrics.
+double noInformationValue(MetricKind kind) { return kind == MetricKind::MutualInformation ? 0.0 : 1.0; }
+
+}  // namespace
+
 Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& moving, const RegistrationOptions& o,
                                          const vk::Context* ctx, const ProgressCallback& progress) {
   const auto start = std::chrono::steady_clock::now();
   AF_TRY(validateRegistrationOptions(o));
   AF_TRY(validateRegistrationInputs(fixed, moving));
+  AF_ASSIGN(const SamplingMasks masks, chooseMasks(fixed, moving, o));
   const int levelCount = o.levels > 0 ? o.levels : automaticLevelCount(fixed.dims(), moving.dims());
   AF_ASSIGN(std::vector<Volume> fixedPyramid, buildPyramid(fixed, levelCount));
   AF_ASSIGN(std::vector<Volume> movingPyramid, buildPyramid(moving, levelCount));
+  std::vector<Volume> fixedMaskPyramid, movingMaskPyramid;  // averages: > 0 where any fine voxel is in
+  if (masks.fixed.voxelCount() > 0) {
+    AF_ASSIGN(fixedMaskPyramid, buildPyramid(masks.fixed, levelCount));
+  }
+  if (masks.moving.voxelCount() > 0) {
+    AF_ASSIGN(movingMaskPyramid, buildPyramid(masks.moving, levelCount));
+  }
 
   HistogramSpec spec;
   spec.bins = o.bins;
   spec.fixedRange = fixed.valueRange();
   spec.movingRange = moving.valueRange();
   spec.minOverlapFraction = o.minOverlapFraction;
+  LevelMetricSetup setup;
+  setup.kind = o.metric;
+  setup.minOverlapFraction = o.minOverlapFraction;
+  setup.maxSamples = o.maxSamplesPerLevel;
+  setup.samplingSeed = o.samplingSeed;
+  setup.symmetric = o.symmetric || !movingMaskPyramid.empty();
+  setup.allSamples = o.allSamples;
+  setup.cpuThreads = o.cpuThreads;
 
   RegistrationResult result;
   result.metric = o.metric;
   result.backend = ctx ? "gpu" : "cpu";
+  result.fixedMask = masks.fixedKind;
+  result.movingMask = masks.movingKind;
+  result.fixedMaskFraction = masks.fixedFraction;
+  result.movingMaskFraction = masks.movingFraction;
+  result.symmetricUsed = setup.symmetric;
   RigidParametrization param;
   param.centerMm = fixed.centerWorld();
   {
@@ -195,40 +207,40 @@ Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& movi
     param.radiusMm = std::max(1.0, 0.5 * (hi - lo).x + 0.5 * (hi - lo).y + 0.5 * (hi - lo).z) / 3.0;
   }
   const double finestSpacing = smallestSpacing(fixedPyramid[0]);
+  const std::vector<Vec3> posePoints = targetPointsInFixed(fixed, 5);
+  const double baseline = noInformationValue(o.metric);
   Mat4 current = o.initialMovingFromFixed;
+  Mat4 searchCentre = current;
+  std::vector<SearchPose> optima;  // the coarsest level's local optima, best first
+  auto maskAt = [](const std::vector<Volume>& pyramid, int l) { return pyramid.empty() ? nullptr : &pyramid[size_t(l)]; };
 
-  std::optional<LevelMetric> finestMetric;  // kept for the check at the result
+  std::optional<LevelMetric> finestMetric;  // kept for the checks at the result
   for (int l = levelCount - 1; l >= 0; --l) {
     const auto levelStart = std::chrono::steady_clock::now();
-    AF_ASSIGN(LevelMetric metric, LevelMetric::create(ctx, fixedPyramid[size_t(l)], movingPyramid[size_t(l)], spec, o));
-
-    if (l == levelCount - 1) {
-      // Starting point: the given transform, or that transform moved so the centres of mass meet.
-      AF_ASSIGN(Result<MetricValue> atInitial, metric.evaluate(current));
-      result.evaluations++;
-      result.preAlignmentUsed = "initial";
-      if (o.preAlignment != PreAlignment::None) {
-        const Vec3 comFixed = intensityCentreOfMass(fixedPyramid[size_t(l)]);
-        const Vec3 comMoving = intensityCentreOfMass(movingPyramid[size_t(l)]);
-        const Mat4 atCom = glm::translate(Mat4(1.0), comMoving - transformPoint(current, comFixed)) * current;
-        AF_ASSIGN(Result<MetricValue> comValue, metric.evaluate(atCom));
-        result.evaluations++;
-        const bool useCom = o.preAlignment == PreAlignment::CentreOfMass
-                                ? comValue.ok()
-                                : comValue.ok() && (!atInitial.ok() || comValue->value > atInitial->value);
-        if (useCom) {
-          current = atCom;
-          atInitial = comValue;
-          result.preAlignmentUsed = "centre_of_mass";
-        }
+    AF_ASSIGN(LevelMetric metric, LevelMetric::create(ctx, fixedPyramid[size_t(l)], movingPyramid[size_t(l)], spec, setup,
+                                                      maskAt(fixedMaskPyramid, l), maskAt(movingMaskPyramid, l)));
+    double bestValue = -1e300, bestOverlap = 0.0;
+    int levelEvaluations = 0;
+    const int evaluationsBefore = result.evaluations;
+    // One evaluation with progress and cancellation: the cost (or kNoOverlapCost) of a pose.
+    auto costOf = [&](const Mat4& m) -> Result<double> {
+      AF_ASSIGN(const Result<MetricValue> v, metric.evaluate(m));  // device errors abort
+      ++levelEvaluations;
+      if (v.ok() && v->value > bestValue) {
+        bestValue = v->value;
+        bestOverlap = v->overlapFraction;
       }
-      if (!atInitial.ok())
-        return makeError(ErrorCode::InvalidArgument,
-                         "the fields of view do not overlap at the start (" + atInitial.error().message +
-                             "); give a rough alignment with --init" +
-                             (o.preAlignment == PreAlignment::None ? " or allow --prealign auto" : ""));
-      result.startMovingFromFixed = current;
-    }
+      if (progress) {
+        RegistrationProgress pr{l, levelCount, evaluationsBefore + levelEvaluations, bestValue, false, m};
+        if (!progress(pr)) return makeError(ErrorCode::Cancelled, "registration cancelled by the caller");
+      }
+      return v.ok() ? -v->value : kNoOverlapCost;
+    };
+    CostFunction cost = [&](const std::vector<double>& x) -> Result<double> {
+      RigidParameters p;
+      std::copy(x.begin(), x.end(), p.begin());
+      return costOf(param.movingFromFixed(p));
+    };
 
     const double spacing = smallestSpacing(fixedPyramid[size_t(l)]);
     const double scale = spacing / finestSpacing;
@@ -240,31 +252,79 @@ Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& movi
     po.parameterTolerance = 2.0 * o.toleranceMm * scale;
     po.relativeTolerance = o.relativeTolerance;
     po.maxStep = std::max(60.0, 30.0 * spacing);
-    param.base = current;
 
-    double bestValue = -1e300, bestOverlap = 0.0;
-    int levelEvaluations = 0;
-    const int evaluationsBefore = result.evaluations;
-    CostFunction cost = [&](const std::vector<double>& x) -> Result<double> {
-      RigidParameters p;
-      std::copy(x.begin(), x.end(), p.begin());
-      const Mat4 m = param.movingFromFixed(p);
-      AF_ASSIGN(const Result<MetricValue> v, metric.evaluate(m));  // device errors abort
-      ++levelEvaluations;
-      const double c = v.ok() ? -v->value : kNoOverlapCost;
-      if (v.ok() && v->value > bestValue) {
-        bestValue = v->value;
-        bestOverlap = v->overlapFraction;
-      }
-      if (progress) {
-        RegistrationProgress pr{l, levelCount, evaluationsBefore + levelEvaluations, bestValue, false, m};
-        if (!progress(pr)) {
-          return makeError(ErrorCode::Cancelled, "registration cancelled by the caller");
+    std::vector<Mat4> starts{current};
+    if (l == levelCount - 1) {
+      // Starting point: the given transform, or that transform moved so the centres of mass meet.
+      AF_ASSIGN(Result<MetricValue> atInitial, metric.evaluate(current));
+      result.evaluations++;
+      result.preAlignmentUsed = "initial";
+      std::optional<Mat4> other;  // the start not taken, also searched around
+      if (o.preAlignment != PreAlignment::None) {
+        const Vec3 comFixed = intensityCentreOfMass(fixedPyramid[size_t(l)]);
+        const Vec3 comMoving = intensityCentreOfMass(movingPyramid[size_t(l)]);
+        const Mat4 atCom = glm::translate(Mat4(1.0), comMoving - transformPoint(current, comFixed)) * current;
+        AF_ASSIGN(Result<MetricValue> comValue, metric.evaluate(atCom));
+        result.evaluations++;
+        const bool useCom = o.preAlignment == PreAlignment::CentreOfMass
+                                ? comValue.ok()
+                                : comValue.ok() && (!atInitial.ok() || comValue->value > atInitial->value);
+        if (useCom) {
+          if (atInitial.ok()) other = current;
+          current = atCom;
+          atInitial = comValue;
+          result.preAlignmentUsed = "centre_of_mass";
+        } else if (comValue.ok()) {
+          other = atCom;
         }
       }
-      return c;
-    };
-    AF_ASSIGN(PowellResult pr, minimizePowell(cost, std::vector<double>(6, 0.0), po));
+      if (!atInitial.ok())
+        return makeError(ErrorCode::InvalidArgument,
+                         "the fields of view do not overlap at the start (" + atInitial.error().message +
+                             "); give a rough alignment with --init" +
+                             (o.preAlignment == PreAlignment::None ? " or allow --prealign auto" : ""));
+      result.startMovingFromFixed = current;
+      searchCentre = current;
+      starts = {current};
+      if (o.globalSearch) {
+        // Score the grid around the start (and around the other start), then optimise from the
+        // best distinct poses; the start itself is always one of them.
+        std::vector<SearchPose> scored;
+        std::vector<Mat4> centres{current};
+        if (other && poseDistanceMm(*other, current, posePoints) > kDistinctMm) centres.push_back(*other);
+        for (const Mat4& centre : centres)
+          for (const Mat4& pose : searchGrid(centre, param, o.searchRotationDeg, o.searchTranslationMm)) {
+            AF_ASSIGN(const double c, costOf(pose));
+            scored.push_back({pose, -c, c < kNoOverlapCost});
+          }
+        result.searchPoses = int(scored.size());
+        const double distinctMm = std::max(kDistinctMm, 2.0 * spacing);
+        for (const SearchPose& p : bestDistinct(scored, o.localSearches, distinctMm, posePoints))
+          if (poseDistanceMm(p.movingFromFixed, current, posePoints) > 1e-6) starts.push_back(p.movingFromFixed);
+      }
+    }
+
+    // The local optimiser from each start (one, except on the coarsest level of a global search).
+    PowellResult pr;
+    Mat4 levelBest = current;
+    std::vector<SearchPose> levelOptima;
+    int sweeps = 0;
+    for (const Mat4& s : starts) {
+      param.base = s;
+      AF_ASSIGN(PowellResult run, minimizePowell(cost, std::vector<double>(6, 0.0), po));
+      RigidParameters x;
+      std::copy(run.x.begin(), run.x.end(), x.begin());
+      const Mat4 pose = param.movingFromFixed(x);
+      sweeps += run.iterations;
+      levelOptima.push_back({pose, -run.cost, run.cost < kNoOverlapCost});
+      if (levelOptima.size() == 1 || run.cost < pr.cost) {
+        pr = run;
+        levelBest = pose;
+      }
+    }
+    param.base = levelBest;
+    pr.x.assign(6, 0.0);
+    if (l == levelCount - 1) optima = levelOptima;
     std::string polishReport;
     if (l == 0 && o.polish) {
       // Newton steps on the quadratic model until one moves less than the tolerance or a tenth of
@@ -294,10 +354,10 @@ Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& movi
     rep.fixedDims = level.fixed.dims();
     rep.movingDims = level.moving.dims();
     rep.fixedSpacingMm = spacing;
-    rep.samples = level.lattice.count();
+    rep.samples = level.sampleCount;
     rep.strideVoxels = level.lattice.strideVoxels;
     rep.evaluations = levelEvaluations;
-    rep.iterations = pr.iterations;
+    rep.iterations = starts.size() > 1 ? sweeps : pr.iterations;
     rep.value = -pr.cost;
     rep.overlapFraction = bestOverlap;
     rep.converged = pr.converged;
@@ -335,6 +395,43 @@ Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& movi
   result.value = finest.value;
   result.overlapFraction = finest.overlapFraction;
   result.converged = finest.converged;
+
+  // The evidence for the verdict (verdict.h).
+  VerdictEvidence& ev = result.evidence;
+  ev.converged = result.converged;
+  ev.overlapFraction = result.overlapFraction;
+  ev.sharedInformation = result.sharedInformation;
+  ev.peakStepMm = o.peakStepMm > 0.0 ? o.peakStepMm : std::max(2.0, 2.0 * finestSpacing);
+  {
+    AF_ASSIGN(const Result<MetricValue> at, finestMetric->evaluate(current));
+    const double v0 = at.ok() ? at->value : baseline;
+    double drop = 1e300;
+    param.base = current;
+    for (int i = 0; i < 12; ++i) {
+      RigidParameters p{};
+      p[size_t(i / 2)] = (i % 2 ? -1.0 : 1.0) * ev.peakStepMm;
+      AF_ASSIGN(const Result<MetricValue> v, finestMetric->evaluate(param.movingFromFixed(p)));
+      const double vi = v.ok() ? v->value : baseline;
+      drop = std::min(drop, (v0 - vi) / std::max(1e-12, v0 - baseline));
+    }
+    result.evaluations += 13;
+    ev.peakDrop = drop;
+  }
+  ev.localSearches = int(optima.size());
+  if (optima.size() > 1) {
+    std::vector<SearchPose> sorted = bestDistinct(optima, int(optima.size()), 0.0, posePoints);
+    const SearchPose& winner = sorted.front();
+    for (size_t i = 1; i < sorted.size(); ++i) {
+      const double d = poseDistanceMm(sorted[i].movingFromFixed, winner.movingFromFixed, posePoints);
+      if (d < kDistinctMm) continue;
+      ev.runnerUpGap = (winner.value - sorted[i].value) / std::max(1e-12, winner.value - baseline);
+      ev.runnerUpDistanceMm = d;
+      break;
+    }
+  }
+  ev.beyondSearch = o.globalSearch && beyondSearchRegion(current, searchCentre, param.centerMm, o.searchRotationDeg,
+                                                          o.searchTranslationMm);
+  result.verdict = judgeRegistration(ev);
   result.seconds = seconds(start);
   return result;
 }

@@ -13,6 +13,15 @@
 // translated so that the intensity centres of mass coincide; the better (higher metric,
 // or the only one with enough overlap) is used. That recovers volumes whose world origins
 // disagree by a lot. Centres of mass weight voxels by (value - min), so air counts as zero.
+//
+// Issue 15 (overlays you can trust) adds, in this order: foreground masks that decide where
+// each grid is sampled (foreground_mask.h: automatic for volumes that are mostly one value, or
+// given); the metric over every sample, those outside the moving grid counted with unknown moving values
+// (joint_histogram.h, metricOverAllSamples), which does not reward shrinking overlap; a coarse
+// global search over the capture range on the coarsest level (global_search.h) whose best
+// distinct poses each get the local optimiser there; and, at the end, the verdict with its
+// confidence and evidence (verdict.h). A moving mask samples the moving grid, so it turns on the
+// symmetric metric (the only half that samples there).
 #pragma once
 
 #include <functional>
@@ -20,7 +29,9 @@
 #include <vector>
 
 #include "core/volume.h"
+#include "registration/foreground_mask.h"
 #include "registration/joint_histogram.h"
+#include "registration/verdict.h"
 
 namespace af::vk {
 class Context;
@@ -63,6 +74,17 @@ struct RegistrationOptions {
   bool polish = false;
   double polishStepVoxels = 0.025;
   int cpuThreads = 0;                    // CPU backend only; 0: all cores
+  // Sampling masks (0 = not sampled) on the fixed / moving grid, checked by maskForImage; null:
+  // the automatic mask when automaticMasks is set (foreground_mask.h), else everywhere.
+  const Volume* fixedMask = nullptr;
+  const Volume* movingMask = nullptr;
+  bool automaticMasks = true;
+  bool allSamples = true;              // false: the plain inside-only estimate (before issue 15)
+  bool globalSearch = true;
+  double searchRotationDeg = 20.0;       // the capture range the search covers around the start
+  double searchTranslationMm = 15.0;
+  int localSearches = 4;                 // distinct grid poses the coarsest level optimises from
+  double peakStepMm = 0.0;               // the verdict's perturbation; 0: max(2 mm, 2 finest voxels)
 };
 
 Status validateRegistrationOptions(const RegistrationOptions& options);
@@ -110,6 +132,12 @@ struct RegistrationResult {
   bool converged = false;  // the finest level met its tolerances (never true for a failed run)
   std::string backend;     // "gpu" or "cpu"
   std::vector<LevelReport> levels;  // in the order run (coarsest first)
+  std::string fixedMask, movingMask;      // "file", "automatic" or "none"
+  double fixedMaskFraction = 1.0, movingMaskFraction = 1.0;  // of each grid sampled
+  bool symmetricUsed = false;
+  int searchPoses = 0;                    // grid poses scored by the global search (0: not run)
+  VerdictEvidence evidence;
+  RegistrationVerdict verdict;
 };
 
 // Checks both volumes can be registered: 3-D grids (>= 4 voxels per axis), finite invertible
@@ -118,6 +146,8 @@ Status validateRegistrationInputs(const Volume& fixed, const Volume& moving, con
                                   const std::string& movingName = "moving");
 
 // ctx == nullptr runs on the CPU (fast_cpu_metric.h, all cores): the fallback without a device.
+// A result that is computed but not confirmed is still returned (ok), with verdict.confirmed
+// false: callers decide how to refuse it (the command line exits 3).
 Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& moving, const RegistrationOptions& options,
                                          const vk::Context* ctx, const ProgressCallback& progress = {});
 
