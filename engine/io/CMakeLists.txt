@@ -14,6 +14,7 @@ add_library(af_io STATIC
   image_io.cpp
   png_reader.cpp
   transform_json.cpp
+  itk_transform.cpp
   frame_files.cpp
   mesh_io.cpp
   ply_reader.cpp

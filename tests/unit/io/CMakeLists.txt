@@ -18,6 +18,7 @@ add_executable(test_io
   test_output_file.cpp
   test_png_reader.cpp
   test_ply_reader.cpp
+  test_itk_transform.cpp
 )
 target_link_libraries(test_io PRIVATE af_io_test_fixtures af_test_main af_io opencv_core opencv_imgcodecs af_warnings)
 # Unit tests and the bad-input corpus always run; the real-data tests run as their own entry,
