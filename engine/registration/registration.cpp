@@ -188,7 +188,9 @@ Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& movi
   setup.maxSamples = o.maxSamplesPerLevel;
   setup.samplingSeed = o.samplingSeed;
   setup.symmetric = o.symmetric || !movingMaskPyramid.empty();
-  setup.allSamples = o.allSamples;
+  setup.allSamples = o.sampleCounting == RegistrationOptions::SampleCounting::AllSamples ||
+                     (o.sampleCounting == RegistrationOptions::SampleCounting::Auto &&
+                      (!fixedMaskPyramid.empty() || !movingMaskPyramid.empty()));
   setup.cpuThreads = o.cpuThreads;
 
   RegistrationResult result;
@@ -199,6 +201,7 @@ Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& movi
   result.fixedMaskFraction = masks.fixedFraction;
   result.movingMaskFraction = masks.movingFraction;
   result.symmetricUsed = setup.symmetric;
+  result.allSamplesUsed = setup.allSamples;
   RigidParametrization param;
   param.centerMm = fixed.centerWorld();
   {
@@ -309,9 +312,14 @@ Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& movi
     Mat4 levelBest = current;
     std::vector<SearchPose> levelOptima;
     int sweeps = 0;
-    for (const Mat4& s : starts) {
+    for (size_t si = 0; si < starts.size(); ++si) {
+      const Mat4& s = starts[si];
       param.base = s;
-      AF_ASSIGN(PowellResult run, minimizePowell(cost, std::vector<double>(6, 0.0), po));
+      // The start itself gets the level's full budget; the search's other poses a quarter: on
+      // this coarse grid a genuine optimum is reached in well under that.
+      PowellOptions runOptions = po;
+      if (si > 0) runOptions.maxEvaluations = std::max(100, po.maxEvaluations / 4);
+      AF_ASSIGN(PowellResult run, minimizePowell(cost, std::vector<double>(6, 0.0), runOptions));
       RigidParameters x;
       std::copy(run.x.begin(), run.x.end(), x.begin());
       const Mat4 pose = param.movingFromFixed(x);

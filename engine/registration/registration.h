@@ -17,7 +17,8 @@
 // Issue 15 (overlays you can trust) adds, in this order: foreground masks that decide where
 // each grid is sampled (foreground_mask.h: automatic for volumes that are mostly one value, or
 // given); the metric over every sample, those outside the moving grid counted with unknown moving values
-// (joint_histogram.h, metricOverAllSamples), which does not reward shrinking overlap; a coarse
+// (joint_histogram.h, metricOverAllSamples), which does not reward shrinking overlap (used with
+// masks, see sampleCounting); a coarse
 // global search over the capture range on the coarsest level (global_search.h) whose best
 // distinct poses each get the local optimiser there; and, at the end, the verdict with its
 // confidence and evidence (verdict.h). A moving mask samples the moving grid, so it turns on the
@@ -79,11 +80,18 @@ struct RegistrationOptions {
   const Volume* fixedMask = nullptr;
   const Volume* movingMask = nullptr;
   bool automaticMasks = true;
-  bool allSamples = true;              // false: the plain inside-only estimate (before issue 15)
+  // Which samples the metric counts (joint_histogram.h, metricOverAllSamples): Auto counts every
+  // sample, those outside the moving grid with unknown values, when a sampling mask is in effect
+  // (the masked, mostly empty volumes where a shrinking overlap paid), and only the inside ones
+  // otherwise. Measured on the 96^3 CT phantom pair, counting all samples of an unmasked 3DRA whose
+  // cube reaches beyond the CT's field of view at the truth (5 % of its samples) biased the
+  // result: 0.31 against 0.08 mm (MI) and 0.65 against 0.14 mm (NMI).
+  enum class SampleCounting { Auto, AllSamples, InsideOnly };
+  SampleCounting sampleCounting = SampleCounting::Auto;
   bool globalSearch = true;
   double searchRotationDeg = 20.0;       // the capture range the search covers around the start
   double searchTranslationMm = 15.0;
-  int localSearches = 4;                 // distinct grid poses the coarsest level optimises from
+  int localSearches = 3;                 // distinct grid poses the coarsest level optimises from (besides the start)
   double peakStepMm = 0.0;               // the verdict's perturbation; 0: max(2 mm, 2 finest voxels)
 };
 
@@ -135,6 +143,7 @@ struct RegistrationResult {
   std::string fixedMask, movingMask;      // "file", "automatic" or "none"
   double fixedMaskFraction = 1.0, movingMaskFraction = 1.0;  // of each grid sampled
   bool symmetricUsed = false;
+  bool allSamplesUsed = false;            // the metric counted the samples outside the moving grid
   int searchPoses = 0;                    // grid poses scored by the global search (0: not run)
   VerdictEvidence evidence;
   RegistrationVerdict verdict;
