@@ -1,9 +1,11 @@
 // angiofuse render --scene SCENE.json --out IMAGE.png: one fused frame, headless.
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 
 #include "apps/angiofuse/commands.h"
 #include "apps/angiofuse/json_output.h"
+#include "apps/session/frame_helpers.h"
 #include "io/image_io.h"
 #include "scene/scene_loader.h"
 #include "vk/context.h"
@@ -35,7 +37,14 @@ void registerRenderCommand(CLI::App& app) {
       if (next) frame = std::move(next->image);
     }
     if (!frame) frame = Image(s.carm.detectorWidthPx, s.carm.detectorHeightPx);  // no fluoroscopy: black
-    const render::FusionFrame out = unwrap(renderer->renderFrame(s, &*frame));
+    render::FusionFrame out = unwrap(renderer->renderFrame(s, &*frame));
+    // A registration that is not confirmed is shown as such (registration/verdict.h).
+    const bool unconfirmed = s.softTissue && s.softTissue->registrationUnconfirmed();
+    if (unconfirmed) {
+      markUnconfirmedRegistration(out.rgb);
+      std::fprintf(stderr, "render: the soft-tissue registration is not confirmed (%s); the frame is marked\n",
+                   s.softTissue->registrationVerdict.c_str());
+    }
     check(io::writePng(out.rgb, a->out, {0.0, 1.0}));
     const std::vector<uint8_t> stencil = unwrap(renderer->fusion().readStencil());
     if (!a->masks.empty()) writeRegionMasks(stencil, out.rgb.width, out.rgb.height, a->masks);
@@ -51,7 +60,9 @@ void registerRenderCommand(CLI::App& app) {
                  {"slices_culled", t.slicesCulled},
                  {"gpu_ms", {{"mesh", t.meshMs}, {"slab", t.slabMs},
                              {"blend", t.blendMs}, {"copy", t.copyMs}, {"total", t.gpuTotalMs}}},
-                 {"cpu_ms", t.cpuTotalMs}});
+                 {"cpu_ms", t.cpuTotalMs},
+                 {"registration", {{"verdict", s.softTissue ? s.softTissue->registrationVerdict : ""},
+                                   {"unconfirmed", unconfirmed}}}});
   });
 }
 

@@ -86,4 +86,19 @@ Result<render::FusionFrame> renderReduced(render::FusionRenderer& reduced, const
   return frame;
 }
 
+void markUnconfirmedRegistration(Image& rgb) {
+  if (rgb.channels < 3 || rgb.width <= 0 || rgb.height <= 0) return;
+  const int border = std::max(4, std::min(rgb.width, rgb.height) / 40);
+  const int stripe = 2 * border;
+  for (int y = 0; y < rgb.height; ++y)
+    for (int x = 0; x < rgb.width; ++x) {
+      const int edge = std::min({x, y, rgb.width - 1 - x, rgb.height - 1 - y});
+      if (edge >= border) continue;
+      const bool amber = ((x + y) / stripe) % 2 == 0;
+      rgb.at(x, y, 0) = amber ? 1.0f : 0.0f;
+      rgb.at(x, y, 1) = amber ? 0.7f : 0.0f;
+      rgb.at(x, y, 2) = 0.0f;
+    }
+}
+
 }  // namespace af::app

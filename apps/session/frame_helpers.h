@@ -55,4 +55,10 @@ geometry::CarmGeometry geometryFor(const geometry::CarmPose& pose, int factor);
 Result<render::FusionFrame> renderReduced(render::FusionRenderer& reduced, const geometry::CarmPose& pose, int factor,
                                           const Image& fluoroFull, const FluoroBlendSettings& blend, int width, int height);
 
+// The fused view's mark of a registration that is not confirmed (registration/verdict.h): a
+// border of amber and black stripes, min(w, h) / 40 pixels wide (at least 4), drawn over the
+// frame's edge, where it covers no anatomy at the centre and cannot be taken for an image
+// feature. Every program that shows the fused view applies it (render, trace, viewer).
+void markUnconfirmedRegistration(Image& rgb);
+
 }  // namespace af::app

@@ -54,9 +54,12 @@ Result<std::unique_ptr<PhantomSession>> buildPhantomSession(const vk::Context& c
                                                             registration::targetPointsInFixed(s->angio.volume));
     s->movingFromFixed = r.movingFromFixed;
     s->registration = {{"converged", r.converged}, {"evaluations", r.evaluations}, {"seconds", r.seconds},
-                       {"value", r.value}, {"mean_tre_mm", tre.meanMm}, {"max_tre_mm", tre.maxMm}};
+                       {"value", r.value}, {"mean_tre_mm", tre.meanMm}, {"max_tre_mm", tre.maxMm},
+                       {"verdict", r.verdict.reason}, {"confidence", r.verdict.confidence}};
+    s->registrationUnconfirmed = !r.verdict.confirmed;
     s->timingsMs["registration"] = millisecondsSince(t0);
-    if (!r.converged) logWarn("registration did not converge; the fused slab may be misplaced");
+    if (!r.verdict.confirmed)
+      logWarn("registration is not confirmed (" + r.verdict.detail + "); the fused view marks it as unconfirmed");
   }
 
   seg::VesselSegmentationOptions so;

@@ -40,6 +40,7 @@ struct PhantomSession {
   Mat4 trueMovingFromFixed{1.0};
   Mat4 movingFromFixed{1.0};   // what the renderer uses (registered or true)
   nlohmann::json registration; // registration report when it ran
+  bool registrationUnconfirmed = false;  // its verdict was not "confirmed": frames get marked
   seg::VesselSegmentation vessels;
   Mesh previewMesh;            // decimated copy for moving frames (the full mesh when small enough)
   geometry::CarmPose pose;

@@ -43,6 +43,13 @@ struct TraceArgs {
   app::FaultInjectionOptions fault;    // armed after the warm-up (testing)
 };
 
+// The frame as the fused view shows it: marked when the registration is not confirmed.
+Image shownFrame(const Image& rgb, bool registrationUnconfirmed) {
+  Image out = rgb;
+  if (registrationUnconfirmed) app::markUnconfirmedRegistration(out);
+  return out;
+}
+
 void fill(trace::FrameRecord& r, const render::FusionFrame& f) {
   const render::FusionTimings& t = f.timings;
   r.gpuMs = t.gpuTotalMs;
@@ -211,6 +218,7 @@ int run(const TraceArgs& a) {
   summary["mesh_triangles"] = s.vessels.mesh.triangleCount();
   summary["preview_mesh_triangles"] = s.previewMesh.triangleCount();
   summary["session_setup_ms"] = s.timingsMs;
+  if (!s.registration.is_null()) summary["registration"] = s.registration;
   nlohmann::json q = nlohmann::json::array();
   for (const auto& p : quality) q.push_back({{"resolution", p.label}, {"p50_ms", p.ms}, {"mean_abs_error", p.meanAbsError}});
   summary["time_against_error"] = q;
@@ -226,7 +234,7 @@ int run(const TraceArgs& a) {
   for (const Status& st : {trace::writeCsv(records, dir + "trace.csv"), trace::plotFrameTimes(records, dir + "frame_times.png"),
                            trace::plotTimeAgainstError(quality, dir + "time_against_error.png"),
                            trace::plotTimeAgainstError(slabQuality, dir + "slab_sampling_time_against_error.png"),
-                           io::writePng(reference.rgb, dir + "reference_frame.png", {0, 1})})
+                           io::writePng(shownFrame(reference.rgb, s.registrationUnconfirmed), dir + "reference_frame.png", {0, 1})})
     if (!st.ok()) throw std::runtime_error(st.error().message);
   if (auto st = trace::writeJsonAtomic(doc, dir + "trace.json"); !st.ok()) throw std::runtime_error(st.error().message);
   std::printf("%s\n", summary.dump(2).c_str());

@@ -16,7 +16,14 @@ ViewerSession::ViewerSession(PhantomSession& session, render::FusionRenderer& fu
 }
 
 void ViewerSession::keep(const render::FusionFrame& frame) {
-  const float* p = frame.rgb.pixels.data();
+  const Image* shown = &frame.rgb;
+  Image marked;
+  if (s_.registrationUnconfirmed) {  // the fused view marks an unconfirmed registration
+    marked = frame.rgb;
+    markUnconfirmedRegistration(marked);
+    shown = &marked;
+  }
+  const float* p = shown->pixels.data();
   for (size_t i = 0, n = rgba_.size() / 4; i < n; ++i, p += 3) {
     for (int c = 0; c < 3; ++c) rgba_[i * 4 + c] = uint8_t(std::lround(std::clamp(p[c], 0.0f, 1.0f) * 255.0f));
     rgba_[i * 4 + 3] = 255;

@@ -64,6 +64,17 @@ Status checkRigid(const Mat4& m, const std::string& what) {
   return {};
 }
 
+std::string transformFileVerdict(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return "";
+  try {
+    const nlohmann::json doc = nlohmann::json::parse(in);
+    if (doc.is_object() && doc.contains("verdict") && doc["verdict"].is_string()) return doc["verdict"].get<std::string>();
+  } catch (const nlohmann::json::exception&) {
+  }
+  return "";
+}
+
 Status writeTransformFile(const Mat4& movingFromFixed, const std::string& path, const nlohmann::json& extra) {
   nlohmann::json doc = extra.is_object() ? extra : nlohmann::json::object();
   nlohmann::json rows = nlohmann::json::array();

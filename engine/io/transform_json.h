@@ -21,6 +21,10 @@ Status checkRigid(const Mat4& m, const std::string& what);
 // Reads the "moving_from_fixed" matrix of a transform file and checks it is rigid when
 // requireRigid is set.
 Result<Mat4> readTransformFile(const std::string& path, bool requireRigid = true);
+// The "verdict" a registration stamped into a transform file ("confirmed" or the reason it is
+// not, registration/verdict.h); "" when the file has none (hand-written, or written before the
+// verdict existed). Read after readTransformFile accepted the file.
+std::string transformFileVerdict(const std::string& path);
 Status writeTransformFile(const Mat4& movingFromFixed, const std::string& path,
                           const nlohmann::json& extra = nlohmann::json::object());
 

@@ -44,6 +44,11 @@ struct MeshLayer {
 struct SoftTissueLayer {
   std::string file;
   Mat4 movingFromFixed{1.0};
+  // The verdict of the registration that produced movingFromFixed (a transform_file written by
+  // `register`): "confirmed", the reason it is not, or "" (no verdict recorded). The fused view
+  // marks a layer whose verdict is neither "" nor "confirmed" as unconfirmed.
+  std::string registrationVerdict;
+  bool registrationUnconfirmed() const { return !registrationVerdict.empty() && registrationVerdict != "confirmed"; }
   render::TransferFunction transferFunction = render::TransferFunction::ctSoftTissuePreset();
   render::Slab slab;
   double samplesPerVoxel = 2.0;

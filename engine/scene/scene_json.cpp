@@ -78,6 +78,7 @@ Result<SoftTissueLayer> parseSoftTissue(const nlohmann::json& o, const std::stri
   if (o.contains("transform_file")) {
     AF_ASSIGN(const std::string transformFile, getFile(o, "transform_file", what, baseDir));
     AF_ASSIGN(s.movingFromFixed, io::readTransformFile(transformFile));
+    s.registrationVerdict = io::transformFileVerdict(transformFile);
   }
   if (o.contains("transfer_function")) { AF_ASSIGN(s.transferFunction, parseTransferFunction(o["transfer_function"], what + ".transfer_function")); }
   if (o.contains("slab")) {
