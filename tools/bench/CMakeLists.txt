@@ -29,3 +29,8 @@ target_link_libraries(bench_soak_control PRIVATE af_core CLI11::CLI11 af_warning
 add_executable(bench_volume_render bench_volume_render.cpp)
 target_link_libraries(bench_volume_render PRIVATE af_render_reference af_render af_segmentation af_io af_vk af_core
   CLI11::CLI11 nlohmann_json::nlohmann_json af_warnings)
+
+# Issue 15: vessel-only volumes against a whole-head MR from many starts: correct rate and
+# whether every incorrect result is flagged (tools/bench/elastix_trust.sh: elastix, same starts).
+add_executable(bench_trust bench_trust.cpp)
+target_link_libraries(bench_trust PRIVATE af_registration af_sim af_io af_vk af_core nlohmann_json::nlohmann_json)

@@ -4,6 +4,7 @@ add_executable(test_gpu_registration
   test_gpu_metric.cpp
   test_gpu_registration.cpp
   test_gpu_registration_stroke.cpp
+  test_gpu_registration_trust.cpp
 )
 target_include_directories(test_gpu_registration PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(test_gpu_registration PRIVATE Catch2::Catch2 af_test_main af_registration af_sim af_io af_warnings)
