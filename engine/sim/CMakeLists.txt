@@ -9,6 +9,7 @@ add_library(af_sim STATIC
   vessel_field.cpp
   anatomy.cpp
   phantom.cpp
+  vessel_only.cpp
 )
 target_include_directories(af_sim PUBLIC ${PROJECT_SOURCE_DIR}/engine)
 target_link_libraries(af_sim PUBLIC af_core PRIVATE af_warnings)
