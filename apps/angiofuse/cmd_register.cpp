@@ -117,7 +117,7 @@ void run(const RegisterArgs& a) {
                       {"moving_dims", {l.movingDims.x, l.movingDims.y, l.movingDims.z}},
                       {"fixed_spacing_mm", l.fixedSpacingMm}, {"samples", l.samples}, {"stride", l.strideVoxels},
                       {"evaluations", l.evaluations}, {"iterations", l.iterations}, {"value", l.value},
-                      {"converged", l.converged}, {"stop_reason", l.stopReason}, {"polish", l.polish},
+                      {"converged", l.converged}, {"stop_reason", l.stopReason}, {"polish", l.polish}, {"backend", l.backend},
                       {"seconds", l.seconds}});
   nlohmann::json out;
   out["moving_from_fixed"] = matrixJson(r.movingFromFixed);
@@ -174,7 +174,7 @@ void registerRegisterCommand(CLI::App& app) {
   cmd->add_option("--out-itk", a->outItk, "also write the result as an ITK transform file (.tfm, LPS; 3D Slicer and ITK read it)");
   cmd->add_option("--fixed-mask", a->fixedMask, "sample the fixed volume only where this mask (same grid) is non-zero");
   cmd->add_option("--moving-mask", a->movingMask,
-                  "sample the moving volume only where this mask (same grid) is non-zero (turns on --symmetric)");
+                  "sample the moving volume only where this mask (same grid) is non-zero (turns on --symmetric: only its inverse half samples the moving grid)");
   cmd->add_flag("--no-auto-mask", a->noAutoMask,
                 "do not mask volumes that are mostly one value (vessel-only, background masked) automatically");
   cmd->add_flag("--no-global-search", a->noGlobalSearch, "start the local optimiser at the start only");

@@ -9,9 +9,15 @@
 namespace af::registration {
 
 namespace {
+// Levels with fewer samples than this run on the fast CPU path even when a device is given:
+// there the fixed cost of a dispatch (record, submit, fence wait, read back 48 slabs), about
+// 3 ms per evaluation on lavapipe, outweighs the work (measured on the coarse level of the
+// vessel-only benchmark pair: 1247 evaluations of 25,777 samples took 4.5 s on the device).
+constexpr int64_t kMinSamplesForDevice = 65536;
+
 Result<std::unique_ptr<MetricEvaluator>> makeEvaluator(const vk::Context* ctx, std::shared_ptr<const MetricLevel> level,
                                                        int cpuThreads) {
-  if (!ctx) return std::unique_ptr<MetricEvaluator>(new FastCpuMetricEvaluator(std::move(level), cpuThreads));
+  if (!ctx || level->sampleCount < kMinSamplesForDevice) return std::unique_ptr<MetricEvaluator>(new FastCpuMetricEvaluator(std::move(level), cpuThreads));
   AF_ASSIGN(auto gpu, GpuMetricEvaluator::create(*ctx, std::move(level)));
   return std::unique_ptr<MetricEvaluator>(std::move(gpu));
 }

@@ -36,6 +36,7 @@ class LevelMetric {
   // Forward evaluation only (what the result's shared-information check reads).
   Result<JointHistogram> forwardHistogram(const Mat4& movingFromFixed) { return forward_->histogram(movingFromFixed); }
   const MetricLevel& forwardLevel() const { return forward_->level(); }
+  std::string backendName() const { return forward_->backendName(); }  // "gpu", or "cpu-fast" for small levels
 
  private:
   Result<MetricValue> score(const JointHistogram& h, const MetricLevel& level) const;

@@ -187,7 +187,10 @@ Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& movi
   setup.minOverlapFraction = o.minOverlapFraction;
   setup.maxSamples = o.maxSamplesPerLevel;
   setup.samplingSeed = o.samplingSeed;
-  setup.symmetric = o.symmetric || !movingMaskPyramid.empty();
+  // The moving grid is sampled only by the symmetric metric's inverse half: a moving mask turns
+  // it on when it is the only mask (a whole-head fixed volume against a vessel-only moving one);
+  // with both masked, the forward half already samples where the fixed volume shows something.
+  setup.symmetric = o.symmetric || (!movingMaskPyramid.empty() && (fixedMaskPyramid.empty() || o.movingMask));
   setup.allSamples = o.sampleCounting == RegistrationOptions::SampleCounting::AllSamples ||
                      (o.sampleCounting == RegistrationOptions::SampleCounting::Auto &&
                       (!fixedMaskPyramid.empty() || !movingMaskPyramid.empty()));
@@ -371,6 +374,7 @@ Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& movi
     rep.converged = pr.converged;
     rep.stopReason = pr.stopReason;
     rep.polish = polishReport;
+    rep.backend = metric.backendName();
     rep.seconds = seconds(levelStart);
     result.levels.push_back(rep);
     if (pr.cost >= kNoOverlapCost)

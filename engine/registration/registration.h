@@ -22,7 +22,8 @@
 // global search over the capture range on the coarsest level (global_search.h) whose best
 // distinct poses each get the local optimiser there; and, at the end, the verdict with its
 // confidence and evidence (verdict.h). A moving mask samples the moving grid, so it turns on the
-// symmetric metric (the only half that samples there).
+// symmetric metric (the only half that samples there) when it is given, or when it is the only
+// mask in effect.
 #pragma once
 
 #include <functional>
@@ -122,6 +123,7 @@ struct LevelReport {
   bool converged = false;
   std::string stopReason;
   std::string polish;  // the finest level's quadratic polish: outcome, step, stencil (empty: not run)
+  std::string backend;  // "gpu", or "cpu-fast" (levels of few samples run on the CPU, level_metric.cpp)
   double seconds = 0.0;
 };
 
@@ -138,7 +140,7 @@ struct RegistrationResult {
   int evaluations = 0;
   double seconds = 0.0;
   bool converged = false;  // the finest level met its tolerances (never true for a failed run)
-  std::string backend;     // "gpu" or "cpu"
+  std::string backend;     // "gpu" or "cpu" (with a device, levels of few samples still run on the CPU)
   std::vector<LevelReport> levels;  // in the order run (coarsest first)
   std::string fixedMask, movingMask;      // "file", "automatic" or "none"
   double fixedMaskFraction = 1.0, movingMaskFraction = 1.0;  // of each grid sampled

@@ -137,4 +137,19 @@ TEST_CASE("cli: masks on the wrong grid or empty, and transforms that are not ri
   requireFailure(test::runCli(base + "--fixed-mask " + dir + "/missing.nii.gz"), "missing.nii.gz");
   CHECK_FALSE(fs::exists(dir + "/t.json"));
   CHECK_FALSE(fs::exists(dir + "/t.tfm"));
+
+  // The positive control: a mask on the fixed grid (the phantom's vessel mask) is taken as given.
+  REQUIRE(test::runCli("phantom --kind angio --size 24 --out " + dir + "/angio2.nii.gz --mask " + dir + "/vessels.nii.gz").exitCode == 0);
+  auto mask = io::readVolume(dir + "/vessels.nii.gz");
+  REQUIRE(mask.ok());
+  int64_t inMask = 0;
+  for (int64_t i = 0; i < mask->voxelCount(); ++i) inMask += mask->storedAt(i) != 0.0 ? 1 : 0;
+  auto masked = test::runCli("register --fixed " + dir + "/angio2.nii.gz --moving " + dir + "/ct.nii.gz --backend cpu --out " +
+                             dir + "/m.json --fixed-mask " + dir + "/vessels.nii.gz --no-global-search");
+  INFO("stderr: " << masked.err);
+  CHECK((masked.exitCode == 0 || masked.exitCode == 3));  // confirmed or not: the mask is what is checked here
+  REQUIRE(masked.json().is_object());
+  CHECK(masked.json()["fixed_mask"]["kind"] == "file");
+  CHECK(masked.json()["fixed_mask"]["fraction"].get<double>() == Approx(double(inMask) / double(mask->voxelCount())));
+  CHECK(masked.json()["all_samples_used"] == true);
 }

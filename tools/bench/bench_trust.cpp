@@ -92,7 +92,9 @@ int main(int argc, char** argv) {
   }
   Volume fixed, moving;
   Mat4 truth(1.0);
-  if (a.kase == "phantom") {
+  if (a.kase == "phantom" || a.kase == "ct" || a.kase == "mr") {
+    // The 3DRA phantom (vessel-only for "phantom", whole for the capture cases whose range of
+    // 25 degrees / 35 mm must be kept) against the MR or CT phantom of the same head.
     truth = rigidFromRotationVector(glm::normalize(Vec3(0.3, -0.5, 0.8)) * degToRad(8.0),
                                     glm::normalize(Vec3(0.6, 0.7, -0.4)) * 10.0);
     sim::PhantomOptions po;
@@ -100,25 +102,13 @@ int main(int argc, char** argv) {
     po.size = a.angioSize;
     auto angio = sim::generatePhantom(po);
     if (!angio.ok()) die(angio.error().message);
-    auto vessels = sim::vesselOnlyVolume(*angio, 100.0);
-    if (!vessels.ok()) die(vessels.error().message);
-    fixed = std::move(vessels).value();
-    po.kind = sim::PhantomKind::Mr;
-    po.size = a.mrSize;
-    po.movingFromFixed = truth;
-    auto mr = sim::generatePhantom(po);
-    if (!mr.ok()) die(mr.error().message);
-    moving = std::move(mr->volume);
-  } else if (a.kase == "ct" || a.kase == "mr") {
-    // The whole-head pairs whose capture range must be kept (25 degrees / 35 mm).
-    truth = rigidFromRotationVector(glm::normalize(Vec3(0.3, -0.5, 0.8)) * degToRad(8.0),
-                                    glm::normalize(Vec3(0.6, 0.7, -0.4)) * 10.0);
-    sim::PhantomOptions po;
-    po.kind = sim::PhantomKind::Angio;
-    po.size = a.angioSize;
-    auto angio = sim::generatePhantom(po);
-    if (!angio.ok()) die(angio.error().message);
-    fixed = std::move(angio->volume);
+    if (a.kase == "phantom") {
+      auto vessels = sim::vesselOnlyVolume(*angio, 100.0);
+      if (!vessels.ok()) die(vessels.error().message);
+      fixed = std::move(vessels).value();
+    } else {
+      fixed = std::move(angio->volume);
+    }
     po.kind = a.kase == "ct" ? sim::PhantomKind::Ct : sim::PhantomKind::Mr;
     po.size = a.mrSize;
     po.movingFromFixed = truth;

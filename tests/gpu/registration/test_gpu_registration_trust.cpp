@@ -30,6 +30,14 @@ const Volume& vesselOnly() {
   return v;
 }
 
+// The pair: the vessel-only fixed volume, the MR phantom under the known truth, target points.
+struct VesselPair {
+  Mat4 truth = test::knownRigid(8.0, 10.0);
+  const Volume& fixed = vesselOnly();
+  const Volume& moving = test::cachedPhantom(sim::PhantomKind::Mr, kMrSize, truth).volume;
+  std::vector<Vec3> points = targetPointsInFixed(fixed);
+};
+
 // A start `angleDeg` / `shiftMm` away from the truth, rotated about the fixed volume's centre.
 Mat4 startFrom(const Mat4& truth, const Vec3& axis, double angleDeg, const Vec3& direction, double shiftMm) {
   const Vec3 c = vesselOnly().centerWorld();
@@ -42,18 +50,15 @@ Mat4 startFrom(const Mat4& truth, const Vec3& axis, double angleDeg, const Vec3&
 TEST_CASE("A vessel-only 3DRA phantom is registered to the whole-head MR within 2 mm from 20 degrees / 15 mm, and confirmed",
           "[gpu][registration][trust]") {
   AF_REQUIRE_GPU();
-  const Mat4 truth = test::knownRigid(8.0, 10.0);
-  const sim::Phantom& mr = test::cachedPhantom(sim::PhantomKind::Mr, kMrSize, truth);
-  const Volume& fixed = vesselOnly();
-  const std::vector<Vec3> points = targetPointsInFixed(fixed);
+  const VesselPair pair;
   struct Start { Vec3 axis; double deg; Vec3 dir; double mm; };
   for (const Start& s : {Start{Vec3(1, 0.2, -0.3), 20.0, Vec3(-0.2, 1, 0.5), 15.0},
                          Start{Vec3(-0.4, 0.3, 1), 14.0, Vec3(1, -0.6, 0.3), 12.0}}) {
     RegistrationOptions o;
-    o.initialMovingFromFixed = startFrom(truth, s.axis, s.deg, s.dir, s.mm);
-    auto r = registerRigid(fixed, mr.volume, o, &test::gpu());
+    o.initialMovingFromFixed = startFrom(pair.truth, s.axis, s.deg, s.dir, s.mm);
+    auto r = registerRigid(pair.fixed, pair.moving, o, &test::gpu());
     REQUIRE(r.ok());
-    const double tre = targetRegistrationError(r->movingFromFixed, truth, points).meanMm;
+    const double tre = targetRegistrationError(r->movingFromFixed, pair.truth, pair.points).meanMm;
     CAPTURE(s.deg, s.mm, tre, r->verdict.detail, r->seconds, r->evaluations);
     CHECK(r->fixedMask == "automatic");
     CHECK(r->fixedMaskFraction < 0.5);
@@ -71,10 +76,7 @@ TEST_CASE("The registration before issue 15 fails on the vessel-only pair, and t
   AF_REQUIRE_GPU();
   // Plain MI everywhere, no global search (about a second per run): bench_trust --plain found
   // half of the starts ending 12-119 mm from the truth, the issue's report.
-  const Mat4 truth = test::knownRigid(8.0, 10.0);
-  const sim::Phantom& mr = test::cachedPhantom(sim::PhantomKind::Mr, kMrSize, truth);
-  const Volume& fixed = vesselOnly();
-  const std::vector<Vec3> points = targetPointsInFixed(fixed);
+  const VesselPair pair;
   int failures = 0;
   for (int k = 0; k < 6; ++k) {
     const double t = double(k) / 5.0;
@@ -82,10 +84,10 @@ TEST_CASE("The registration before issue 15 fails on the vessel-only pair, and t
     o.automaticMasks = false;
     o.globalSearch = false;
     o.sampleCounting = RegistrationOptions::SampleCounting::InsideOnly;
-    o.initialMovingFromFixed = startFrom(truth, Vec3(std::cos(3.0 * k), std::sin(3.0 * k), 0.5), 5.0 + 15.0 * t,
+    o.initialMovingFromFixed = startFrom(pair.truth, Vec3(std::cos(3.0 * k), std::sin(3.0 * k), 0.5), 5.0 + 15.0 * t,
                                          Vec3(std::sin(2.0 * k), 0.4, std::cos(2.0 * k)), 5.0 + 10.0 * t);
-    auto r = registerRigid(fixed, mr.volume, o, &test::gpu());
-    const double tre = r.ok() ? targetRegistrationError(r->movingFromFixed, truth, points).meanMm : 1e9;
+    auto r = registerRigid(pair.fixed, pair.moving, o, &test::gpu());
+    const double tre = r.ok() ? targetRegistrationError(r->movingFromFixed, pair.truth, pair.points).meanMm : 1e9;
     CAPTURE(k, tre, r.ok() ? r->verdict.detail : r.error().message);
     if (tre < 2.0) continue;
     ++failures;
