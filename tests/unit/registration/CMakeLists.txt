@@ -6,6 +6,7 @@ add_executable(test_registration
   test_cpu_metric.cpp
   test_registration_cpu.cpp
   test_foreground_mask.cpp
+  test_verdict.cpp
 )
 target_link_libraries(test_registration PRIVATE af_test_main af_registration af_sim af_warnings)
 af_add_catch_test(registration test_registration)
