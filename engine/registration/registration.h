@@ -13,6 +13,17 @@
 // translated so that the intensity centres of mass coincide; the better (higher metric,
 // or the only one with enough overlap) is used. That recovers volumes whose world origins
 // disagree by a lot. Centres of mass weight voxels by (value - min), so air counts as zero.
+//
+// Issue 15 (overlays you can trust) adds, in this order: foreground masks that decide where
+// each grid is sampled (foreground_mask.h: automatic for volumes that are mostly one value, or
+// given); the metric over every sample, those outside the moving grid counted with unknown moving values
+// (joint_histogram.h, metricOverAllSamples), which does not reward shrinking overlap (used with
+// masks, see sampleCounting); a coarse
+// global search over the capture range on the coarsest level (global_search.h) whose best
+// distinct poses each get the local optimiser there; and, at the end, the verdict with its
+// confidence and evidence (verdict.h). A moving mask samples the moving grid, so it turns on the
+// symmetric metric (the only half that samples there) when it is given, or when it is the only
+// mask in effect.
 #pragma once
 
 #include <functional>
@@ -20,7 +31,9 @@
 #include <vector>
 
 #include "core/volume.h"
+#include "registration/foreground_mask.h"
 #include "registration/joint_histogram.h"
+#include "registration/verdict.h"
 
 namespace af::vk {
 class Context;
@@ -63,6 +76,24 @@ struct RegistrationOptions {
   bool polish = false;
   double polishStepVoxels = 0.025;
   int cpuThreads = 0;                    // CPU backend only; 0: all cores
+  // Sampling masks (0 = not sampled) on the fixed / moving grid, checked by maskForImage; null:
+  // the automatic mask when automaticMasks is set (foreground_mask.h), else everywhere.
+  const Volume* fixedMask = nullptr;
+  const Volume* movingMask = nullptr;
+  bool automaticMasks = true;
+  // Which samples the metric counts (joint_histogram.h, metricOverAllSamples): Auto counts every
+  // sample, those outside the moving grid with unknown values, when a sampling mask is in effect
+  // (the masked, mostly empty volumes where a shrinking overlap paid), and only the inside ones
+  // otherwise. Measured on the 96^3 CT phantom pair, counting all samples of an unmasked 3DRA whose
+  // cube reaches beyond the CT's field of view at the truth (5 % of its samples) biased the
+  // result: 0.31 against 0.08 mm (MI) and 0.65 against 0.14 mm (NMI).
+  enum class SampleCounting { Auto, AllSamples, InsideOnly };
+  SampleCounting sampleCounting = SampleCounting::Auto;
+  bool globalSearch = true;
+  double searchRotationDeg = 20.0;       // the capture range the search covers around the start
+  double searchTranslationMm = 15.0;
+  int localSearches = 3;                 // distinct grid poses the coarsest level optimises from (besides the start)
+  double peakStepMm = 0.0;               // the verdict's perturbation; 0: max(2 mm, 2 finest voxels)
 };
 
 Status validateRegistrationOptions(const RegistrationOptions& options);
@@ -92,6 +123,7 @@ struct LevelReport {
   bool converged = false;
   std::string stopReason;
   std::string polish;  // the finest level's quadratic polish: outcome, step, stencil (empty: not run)
+  std::string backend;  // "gpu", or "cpu-fast" (levels of few samples run on the CPU, level_metric.cpp)
   double seconds = 0.0;
 };
 
@@ -108,8 +140,15 @@ struct RegistrationResult {
   int evaluations = 0;
   double seconds = 0.0;
   bool converged = false;  // the finest level met its tolerances (never true for a failed run)
-  std::string backend;     // "gpu" or "cpu"
+  std::string backend;     // "gpu" or "cpu" (with a device, levels of few samples still run on the CPU)
   std::vector<LevelReport> levels;  // in the order run (coarsest first)
+  std::string fixedMask, movingMask;      // "file", "automatic" or "none"
+  double fixedMaskFraction = 1.0, movingMaskFraction = 1.0;  // of each grid sampled
+  bool symmetricUsed = false;
+  bool allSamplesUsed = false;            // the metric counted the samples outside the moving grid
+  int searchPoses = 0;                    // grid poses scored by the global search (0: not run)
+  VerdictEvidence evidence;
+  RegistrationVerdict verdict;
 };
 
 // Checks both volumes can be registered: 3-D grids (>= 4 voxels per axis), finite invertible
@@ -118,6 +157,8 @@ Status validateRegistrationInputs(const Volume& fixed, const Volume& moving, con
                                   const std::string& movingName = "moving");
 
 // ctx == nullptr runs on the CPU (fast_cpu_metric.h, all cores): the fallback without a device.
+// A result that is computed but not confirmed is still returned (ok), with verdict.confirmed
+// false: callers decide how to refuse it (the command line exits 3).
 Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& moving, const RegistrationOptions& options,
                                          const vk::Context* ctx, const ProgressCallback& progress = {});
 

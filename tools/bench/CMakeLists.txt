@@ -47,3 +47,8 @@ if(AF_BUILD_TESTS)
   target_link_libraries(bench_analysis PRIVATE af_analysis af_analysis_phantoms af_io af_core nlohmann_json::nlohmann_json)
   target_include_directories(bench_analysis PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/engine)
 endif()
+
+# Issue 15: vessel-only volumes against a whole-head MR from many starts: correct rate and
+# whether every incorrect result is flagged (tools/bench/elastix_trust.sh: elastix, same starts).
+add_executable(bench_trust bench_trust.cpp)
+target_link_libraries(bench_trust PRIVATE af_registration af_sim af_io af_vk af_core nlohmann_json::nlohmann_json)
