@@ -17,6 +17,7 @@ add_executable(angiofuse
   angiofuse/endoscope_options.cpp
   angiofuse/cmd_endoscope.cpp
   angiofuse/cmd_pick.cpp
+  angiofuse/cmd_fly.cpp
 )
 target_include_directories(angiofuse PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(angiofuse PRIVATE af_angioscopy af_session af_registration af_fluoro af_segmentation af_scene af_render af_render_reference af_geometry af_sim af_io af_vk af_core

@@ -52,6 +52,7 @@ void registerVrCommand(CLI::App& app);
 void registerMprCommand(CLI::App& app);
 void registerEndoscopeCommand(CLI::App& app);
 void registerPickCommand(CLI::App& app);
+void registerFlyCommand(CLI::App& app);
 void registerAnalyzeCommand(CLI::App& app);
 
 }  // namespace af::app

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "golden/cli_runner.h"
 #include "io/image_io.h"
@@ -127,4 +128,42 @@ TEST_CASE("cli: endoscope and pick refuse bad input", "[golden][cli][angioscopy]
                  "--opacity-threshold");
   requireRefused(test::runCli("pick --in " + tube() + " --eye 0 0 0 --dir 0 1 0"), "--opacity-threshold");
   requireRefused(test::runCli("pick --in " + dir + " --eye 0 0 0 --dir 0 1 0 --opacity-threshold 0.5"), "--in");
+}
+
+TEST_CASE("cli: fly rides a centreline down the tube and writes its frames only when done", "[golden][cli][angioscopy]") {
+  const std::string dir = test::makeTempDir("golden-fly");
+  // Two segments along the tube's axis meeting at a node (the centrelines file of analyze).
+  std::ofstream(dir + "/lines.json") << R"({"format": "angiofuse-centrelines", "version": 1,
+    "nodes": [{"id": 0, "kind": "end", "point_mm": [-16, 0, 0]}, {"id": 1, "kind": "branch", "point_mm": [0, 0, 0]},
+              {"id": 2, "kind": "end", "point_mm": [16, 0, 0]}],
+    "segments": [{"id": 0, "from_node": 1, "to_node": 0, "points_mm": [[0, 0, 0], [-8, 0, 0], [-16, 0, 0]],
+                  "radius_mm": [2.5, 2.5, 2.5]},
+                 {"id": 1, "from_node": 1, "to_node": 2, "points_mm": [[0, 0, 0], [16, 0, 0]], "radius_mm": [2.5, 2.5]}]})";
+  const std::string base = "fly --in " + tube() + " --centrelines " + dir + "/lines.json --width 24 --height 24 ";
+  const auto r = test::runCli(base + "--segments 0 1 --speed-mm-per-s 40 --fps 10 --out " + dir + "/frames");
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  const auto j = r.json();
+  CHECK(j["length_mm"].get<double>() == Approx(32.0));
+  CHECK(j["frames"] == 9);  // 32 mm at 4 mm per frame, both ends included
+  CHECK(fs::exists(dir + "/frames/frame_00000.png"));
+  CHECK(fs::exists(dir + "/frames/frame_00008.png"));
+  CHECK_FALSE(fs::exists(dir + "/frames/frame_00009.png"));
+  // Down the lumen every frame sees the open far end dark and the wall lit around it.
+  const Image mid = io::readImage(dir + "/frames/frame_00004.png").value();
+  CHECK(grey(mid, 12, 12) < grey(mid, 1, 12));
+  // Backwards from the far end.
+  const auto back = test::runCli(base + "--segments 1 --speed-mm-per-s -16 --fps 4 --out " + dir + "/back");
+  REQUIRE(back.exitCode == 0);
+  CHECK(back.json()["frames"] == 5);
+  // Refusals leave no frames.
+  requireRefused(test::runCli(base + "--out " + dir + "/frames"), "not an empty folder");
+  requireRefused(test::runCli(base + "--segments 7 --out " + dir + "/f2"), "segment 7", dir + "/f2");
+  requireRefused(test::runCli(base + "--speed-mm-per-s 0 --out " + dir + "/f3"), "speed", dir + "/f3");
+  requireRefused(test::runCli("fly --in " + tube() + " --centrelines " + dir + "/missing.json --out " + dir + "/f4"),
+                 "missing.json", dir + "/f4");
+  std::ofstream(dir + "/bad.json") << R"({"format": "angiofuse-centrelines", "version": 1, "nodes": [], "segments": [{}]})";
+  requireRefused(test::runCli("fly --in " + tube() + " --centrelines " + dir + "/bad.json --out " + dir + "/f5"),
+                 "bad.json", dir + "/f5");
+  for (const auto& entry : fs::directory_iterator(dir)) CHECK(entry.path().filename().string().find("partial") == std::string::npos);
 }

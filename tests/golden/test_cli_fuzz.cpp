@@ -64,6 +64,9 @@ std::vector<Seed> seeds() {
                      "--width", "24", "--height", "24"}, 4},
       {"pick", {"--in", "{in:angio}", "--eye", "0", "0", "0", "--dir", "0", "1", "0", "--opacity-threshold", "0.3",
                 "--ruler-dir", "0", "-1", "0"}, 4},
+      {"fly", {"--in", "{in:angio}", "--centrelines", "{in:centrelines}", "--out", "{out}/fly", "--width", "16",
+               "--height", "16", "--max-frames", "3"}, 2},
+      {"analyze", {"--in", "{in:angio}", "--out", "{out}/report.json", "--centrelines", "{out}/lines.json"}, 2},
       {"fluoro", {"--carm", "{in:pose}", "--out", "{out}/fl", "--frames", "1", "--size", "small"}, 1},
   };
 }
@@ -96,6 +99,10 @@ const Fixture& fixture() {
     std::ofstream(x.dir + "/tf.json") << R"([{"value": 0, "rgb": [0, 0, 0], "extinction_per_mm": 0},
       {"value": 300, "rgb": [1, 0.5, 0.4], "extinction_per_mm": 1.5}])";
     x.inputs["tf"] = x.dir + "/tf.json";
+    const auto lines = test::runCli("analyze --in " + x.inputs["angio"] + " --out " + x.dir + "/report.json --centrelines " +
+                                    x.dir + "/lines.json");
+    REQUIRE(lines.exitCode == 0);
+    x.inputs["centrelines"] = x.dir + "/lines.json";
     for (const auto& [name, path] : x.inputs) REQUIRE(fs::exists(path));
     const std::string fifo = x.dir + "/fifo", loop = x.dir + "/loop", empty = x.dir + "/empty.json",
                       noise = x.dir + "/noise.bin", toDir = x.dir + "/link_to_dir";
