@@ -28,8 +28,8 @@ namespace {
 constexpr const char* kEndoscopeHelp = R"(Renders the endoscopic view of VOLUME from --eye along --dir (DESIGN.md, "Cameras") by
 perspective DVR, ray cast (default) or texture sliced, into an 8-bit RGB PNG. With no --tf the
 volume's angioscopy preset makes the bright lumen transparent and the wall opaque. Adaptive
-sampling (on unless --no-adaptive) spaces samples in proportion to the distance beyond
---adaptive-near-mm, each sample's opacity corrected for its own thickness. --stereo sbs|anaglyph
+sampling (--sampling adaptive; the default for slicing) spaces samples in proportion to the
+distance beyond --adaptive-near-mm, each sample's opacity corrected for its own thickness. --stereo sbs|anaglyph
 renders two off-axis eyes --eye-separation-mm apart converging at --convergence-mm. --frames N
 renders N frames while the eye advances 0.2 mm per frame along --dir and reports p50_ms and
 p95_ms; with --interactive they are zoom-rendered (reduced resolution enlarged bicubically on the
@@ -41,13 +41,13 @@ Prints {"out", "width", "height", "eye_mm", "dir", "tf", "step_mm", "adaptive", 
 "gpu_ms", "samples_taken", "device", ...}.)";
 
 struct EndoscopeArgs {
-  std::string in, out, device, tf, method = "raycast", stereo;
+  std::string in, out, device, tf, method = "raycast", stereo, sampling = "auto";
   EndoscopeCameraArgs camera;
   std::vector<double> stepMm, hqRegion;
   double adaptiveNearMm = 10.0, adaptiveMaxStepFactor = 4.0, depthShading = 0.5, eyeSeparationMm = 1.0,
          convergenceMm = 15.0, targetFps = 30.0, hqStepFactor = 0.25;
   int frames = 1;
-  bool noAdaptive = false, shading = false, interactive = false, reference = false;
+  bool shading = false, interactive = false, reference = false;
 };
 
 constexpr double kAdvanceMmPerFrame = 0.2;
@@ -64,7 +64,8 @@ render::VolumeRenderSettings makeSettings(const EndoscopeArgs& a, const Volume& 
   render::VolumeRenderSettings s = angioscopy::angioscopySettings(volume, tf);
   if (!a.stepMm.empty()) s.stepMm = a.stepMm[0];
   s.method = a.method == "slicing" ? render::RenderMethod::Slicing : render::RenderMethod::RayCast;
-  s.adaptive.enabled = !a.noAdaptive;
+  // auto: what bench_angioscopy measured fastest at equal error inside a vessel.
+  s.adaptive.enabled = a.sampling == "adaptive" || (a.sampling == "auto" && s.method == render::RenderMethod::Slicing);
   s.adaptive.fullResolutionMm = a.adaptiveNearMm;
   s.adaptive.maxStepMm = a.adaptiveMaxStepFactor * s.stepMm;
   s.shading = a.shading;
@@ -280,7 +281,10 @@ void registerEndoscopeCommand(CLI::App& app) {
   cmd->add_option("--step-mm", a->stepMm, "sample spacing near the eye, mm (default: half the smallest voxel spacing)")
       ->expected(1)
       ->check(CLI::Range(0.001, 100.0));
-  cmd->add_flag("--no-adaptive", a->noAdaptive, "uniform sampling instead of adaptive");
+  cmd->add_option("--sampling", a->sampling,
+                  "uniform | adaptive (spacing growing with the distance) | auto (default: uniform for raycast, adaptive "
+                  "for slicing, the faster at equal error)")
+      ->check(CLI::IsMember({"auto", "uniform", "adaptive"}));
   cmd->add_option("--adaptive-near-mm", a->adaptiveNearMm, "adaptive: full resolution up to this distance, mm (default 10)")
       ->check(CLI::Range(0.01, 1e5));
   cmd->add_option("--adaptive-max-step", a->adaptiveMaxStepFactor, "adaptive: the largest spacing, in steps (default 4)")

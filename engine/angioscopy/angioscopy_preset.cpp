@@ -17,7 +17,10 @@ render::VolumeRenderSettings angioscopySettings(const Volume& volume, const rend
   s.gradientOpacity = preset.gradientOpacity;
   const Vec3 sp = volume.spacingMm();
   s.stepMm = std::clamp(0.5 * std::min({sp.x, sp.y, sp.z}), 1e-3, 100.0);
-  s.adaptive.enabled = true;
+  // Adaptive sampling pays for texture slicing (2.7x faster at equal error inside a vessel of
+  // avm_angio) but not for ray casting there, whose rays end at the wall within 10 mm
+  // (bench_angioscopy): it is off here, and the callers turn it on for slicing.
+  s.adaptive.enabled = false;
   s.adaptive.fullResolutionMm = 10.0;
   s.adaptive.maxStepMm = 4.0 * s.stepMm;
   s.depthShading = 0.5;

@@ -20,7 +20,8 @@ Status validateZoomPolicy(const ZoomPolicy& p) {
 
 void ZoomController::update(double frameMs) {
   if (!(frameMs > 0.0) || !std::isfinite(frameMs)) return;
-  const double estimate = scale_ * std::sqrt(policy_.targetFrameMs / frameMs);
+  // Aim 10 % under the target, so the typical frame meets it rather than straddling it.
+  const double estimate = scale_ * std::sqrt(0.9 * policy_.targetFrameMs / frameMs);
   const double next = std::exp((1.0 - policy_.smoothing) * std::log(scale_) + policy_.smoothing * std::log(estimate));
   scale_ = std::clamp(next, policy_.minScale, 1.0);
 }

@@ -3,7 +3,8 @@
 //    enlarged on the GPU (render/volume/target_ops.h, bicubic) into the full one; when it stops,
 //    the full-resolution frame is rendered. The reduction adapts to hold a target frame time:
 //    the work is about proportional to the pixel count, so the next scale is
-//    scale sqrt(target / measured), smoothed and kept in [minScale, 1].
+//    scale sqrt(0.9 target / measured) (aiming 10 % under the target), smoothed and kept in
+//    [minScale, 1].
 //  - The high-quality region (the seed's ray-casting viewing filter): a fine-step, full-quality
 //    ray cast of a screen rectangle, rendered into a target of the rectangle's size through the
 //    camera's ray grid resampled to it (geometry/camera.h), and copied over the frame.

@@ -41,23 +41,46 @@ void latticeRange(float t0, float t1, float h, out int kFirst, out int kLast) {
   kLast = int(floor(t1 / h));
 }
 
-// The adaptive lattice of render/volume/ray_lattice.h, L = (h, a, hMax, opacity correction):
-// spacing h up to a mm from the eye, h t / a beyond, at most hMax. latticeIndex is u(t),
+// The adaptive lattice of render/volume/ray_lattice.h from its uniform (h, a, hMax, opacity
+// correction): spacing h up to a mm from the eye, h t / a beyond, at most hMax. The derived
+// constants are computed once per ray (makeLattice), not per sample. latticeIndex is u(t),
 // latticePosition its inverse t_k, latticeThickness the length sample k stands for.
-float latticeIndex(float t, vec4 L) {
-  const float ua = L.y / L.x, b = L.y * L.z / L.x;
-  if (t <= L.y) return t / L.x;
-  if (t <= b) return ua + ua * log(t / L.y);
-  return ua + ua * log(b / L.y) + (t - b) / L.z;
+struct Lattice {
+  float h, a, hMax, ua, b, ub, ratio;  // ratio: t_k+1 / t_k in the geometric stretch
+  bool correction;
+};
+Lattice makeLattice(vec4 L) {
+  Lattice l;
+  l.h = L.x;
+  l.a = L.y;
+  l.hMax = L.z;
+  l.correction = L.w > 0.5;
+  l.ua = L.y / L.x;
+  l.b = L.y * L.z / L.x;
+  l.ub = l.ua + l.ua * log(L.z / L.x);
+  l.ratio = exp(L.x / L.y);
+  return l;
 }
-float latticePosition(int k, vec4 L) {
-  const float ua = L.y / L.x, b = L.y * L.z / L.x, ub = ua + ua * log(b / L.y), uk = float(k);
-  if (uk <= ua) return uk * L.x;
-  if (uk <= ub) return L.y * exp((uk - ua) / ua);
-  return b + (uk - ub) * L.z;
+float latticeIndex(float t, Lattice l) {
+  if (t <= l.a) return t / l.h;
+  if (t <= l.b) return l.ua + l.ua * log(t / l.a);
+  return l.ub + (t - l.b) / l.hMax;
 }
-float latticeThickness(int k, vec4 L) {
-  return L.w > 0.5 ? latticePosition(k + 1, L) - latticePosition(k, L) : L.x;
+float latticePosition(int k, Lattice l) {
+  const float uk = float(k);
+  if (uk <= l.ua) return uk * l.h;
+  if (uk <= l.ub) return l.a * exp((uk - l.ua) / l.ua);
+  return l.b + (uk - l.ub) * l.hMax;
+}
+// From t_k itself: in the geometric stretch t_k+1 = t_k exp(h / a); across the joins the closed
+// form.
+float latticeThickness(int k, float tk, Lattice l) {
+  if (!l.correction) return l.h;
+  const float uk = float(k);
+  if (uk + 1.0 <= l.ua) return l.h;
+  if (uk >= l.ua && uk + 1.0 <= l.ub) return tk * (l.ratio - 1.0);
+  if (uk >= l.ub) return l.hMax;
+  return latticePosition(k + 1, l) - tk;
 }
 
 #endif

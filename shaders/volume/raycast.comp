@@ -60,11 +60,11 @@ bool brickIsSkippable(Brick br, float current, bool cvpPending) {
 // Sample k's distance from the first sample kFirst (at tFirst), and the first sample at or past
 // tFirst + fromFirst: on the uniform lattice in relative form, so float error does not grow with
 // the distance of the ray's origin (an orthographic camera starts far behind the volume).
-float offsetOf(int k, int kFirst, float tFirst) {
-  return kAdaptive == 1 ? latticePosition(k, u.lattice) - tFirst : float(k - kFirst) * u.dims.w;
+float offsetOf(int k, int kFirst, float tFirst, Lattice l) {
+  return kAdaptive == 1 ? latticePosition(k, l) - tFirst : float(k - kFirst) * u.dims.w;
 }
-int firstSampleFrom(float fromFirst, int kFirst, float tFirst) {
-  return kAdaptive == 1 ? int(ceil(latticeIndex(tFirst + fromFirst, u.lattice))) : kFirst + int(ceil(fromFirst / u.dims.w));
+int firstSampleFrom(float fromFirst, int kFirst, float tFirst, Lattice l) {
+  return kAdaptive == 1 ? int(ceil(latticeIndex(tFirst + fromFirst, l))) : kFirst + int(ceil(fromFirst / u.dims.w));
 }
 
 void main() {
@@ -82,10 +82,11 @@ void main() {
     clipToGrid(voxelOrigin, voxelDir, dims, t0, t1);
     for (int i = 0; i < u.counts.x; ++i) clipToHalfSpace(origin, dir, u.clipPlanes[i], t0, t1);
     int kFirst = 0, kLast = -1;
+    const Lattice lat = makeLattice(u.lattice);
     if (t0 <= t1) {
       if (kAdaptive == 1) {
-        kFirst = int(ceil(latticeIndex(t0, u.lattice)));
-        kLast = int(floor(latticeIndex(t1, u.lattice)));
+        kFirst = int(ceil(latticeIndex(t0, lat)));
+        kLast = int(floor(latticeIndex(t1, lat)));
       } else {
         latticeRange(t0, t1, h, kFirst, kLast);
       }
@@ -98,7 +99,7 @@ void main() {
     bool haveFront = false, frontInvisible = false, hit = false;
     vec3 hitRgb = vec3(0.0);
     // Positions relative to the first sample (offsetOf).
-    const float tFirst = kAdaptive == 1 ? latticePosition(kFirst, u.lattice) : float(kFirst) * h;
+    const float tFirst = kAdaptive == 1 ? latticePosition(kFirst, lat) : float(kFirst) * h;
     const vec3 voxelFirst = voxelOrigin + tFirst * voxelDir;
     int k = kFirst;
     int hitK = -1;  // iso: the first sample at or above the iso value
@@ -109,13 +110,13 @@ void main() {
     // lanes that jump wait for lanes that sample. The grid is read once per brick entered.
     while (k <= kLast) {
       if (kSkipping == 1 && k > brickLast) {
-        const vec3 voxelK = voxelFirst + offsetOf(k, kFirst, tFirst) * voxelDir;
+        const vec3 voxelK = voxelFirst + offsetOf(k, kFirst, tFirst, lat) * voxelDir;
         const ivec3 b = brickOf(voxelK, u.bricks.xyz);
         const Brick br = bricks[brickIndex(b, u.bricks.xyz)];
         const float exitFromFirst = brickExit(voxelFirst, voxelDir, b, 0);
         // The last lattice sample before the brick's exit (at least k: float rounding may put
         // sample k itself on the far side of the boundary).
-        brickLast = clamp(firstSampleFrom(exitFromFirst, kFirst, tFirst) - 1, k, kLast);
+        brickLast = clamp(firstSampleFrom(exitFromFirst, kFirst, tFirst, lat) - 1, k, kLast);
         sampleInvisible = false;
         if (brickIsSkippable(br, kMode == kModeCvp ? cvp.best : scalar, cvp.candidate > -3.0e38)) {
           // A hidden brick with a distance d > 1 sits in a cube of hidden bricks of radius
@@ -123,7 +124,7 @@ void main() {
           const bool hidden = br.visible < 0.5 && (kMode == kModeDvr || kMode == kModeIso || kMode == kModeXraySum);
           const int radius = hidden ? max(int(br.distance) - 1, 0) : 0;
           const float jumpFromFirst = radius > 0 ? brickExit(voxelFirst, voxelDir, b, radius) : exitFromFirst;
-          const int kNext = clamp(firstSampleFrom(jumpFromFirst, kFirst, tFirst), k + 1, kLast + 1);
+          const int kNext = clamp(firstSampleFrom(jumpFromFirst, kFirst, tFirst, lat), k + 1, kLast + 1);
           if (kClassification == kClassPreintegrated && kMode == kModeDvr) {
             // A segment may be dropped only when both its ends lie in hidden bricks: the ray
             // runs through adjacent bricks whose ranges (margins included) overlap, so the
@@ -135,7 +136,7 @@ void main() {
               // The front sample is needed only if the ray enters a visible brick next: when
               // the brick at kNext is hidden too, that segment is dropped as well.
               const bool nextHidden = kNext <= kLast &&
-                  bricks[brickIndex(brickOf(voxelFirst + offsetOf(kNext, kFirst, tFirst) * voxelDir, u.bricks.xyz),
+                  bricks[brickIndex(brickOf(voxelFirst + offsetOf(kNext, kFirst, tFirst, lat) * voxelDir, u.bricks.xyz),
                                     u.bricks.xyz)].visible < 0.5;
               haveFront = false;
               if (nextHidden) {
@@ -159,10 +160,10 @@ void main() {
           }
         }
       }
-      const float dt = offsetOf(k, kFirst, tFirst);  // from the first sample: see above
+      const float dt = offsetOf(k, kFirst, tFirst, lat);  // from the first sample: see above
       const float t = tFirst + dt;
       const vec3 voxel = voxelFirst + dt * voxelDir;
-      const float hk = kAdaptive == 1 ? latticeThickness(k, u.lattice) : h;  // this sample's thickness
+      const float hk = kAdaptive == 1 ? latticeThickness(k, t, lat) : h;  // this sample's thickness
       taken += 1u;
       bool done = false;
       if (kMode == kModeDvr && kClassification == kClassPre) {
@@ -216,10 +217,10 @@ void main() {
     if (kMode == kModeIso && hitK >= 0) {
       // The crossing: bisection of [t_k-1, t_k], then the secant through the bracket's ends.
       // After a skipped brick the previous sample was not taken: evaluate it.
-      const float dt = offsetOf(hitK, kFirst, tFirst);
+      const float dt = offsetOf(hitK, kFirst, tFirst, lat);
       float hitFromFirst = dt;
       if (hitK > kFirst) {
-        float lo = offsetOf(hitK - 1, kFirst, tFirst), hi = dt, vHi = fieldAt(voxelFirst + dt * voxelDir, invDims);
+        float lo = offsetOf(hitK - 1, kFirst, tFirst, lat), hi = dt, vHi = fieldAt(voxelFirst + dt * voxelDir, invDims);
         float vLo = previous > -3.0e38 ? previous : fieldAt(voxelFirst + lo * voxelDir, invDims);
         for (int i = 0; i < int(u.surface.w); ++i) {
           const float mid = 0.5 * (lo + hi);

@@ -49,8 +49,9 @@ void main() {
   const float depth = dot(ray, u.forward.xyz);
   float h = u.forward.w;
   if (u.lattice.y > 0.0) {
-    const int k = int(round(latticeIndex(depth, u.lattice)));
-    h = latticeThickness(k, u.lattice);
+    const Lattice lat = makeLattice(u.lattice);
+    const int k = int(round(latticeIndex(depth, lat)));
+    h = latticeThickness(k, latticePosition(k, lat), lat);
   }
   const float ds = ortho ? h : h * length(ray) / depth;
   const float front = (fieldAt(worldPosition, invDims) - u.valueMap.z) * u.valueMap.w;

@@ -54,7 +54,7 @@ TEST_CASE("cli: endoscope renders the lumen transparent and the wall opaque", "[
   REQUIRE(r.exitCode == 0);
   const auto j = r.json();
   CHECK(j["tf"] == "angioscopy");
-  CHECK(j["adaptive"] == true);
+  CHECK(j["adaptive"] == false);  // ray casting: uniform by default (bench_angioscopy)
   CHECK(j["width"] == 48);
   CHECK(j["samples_taken"].get<double>() > 0);
   const Image image = io::readImage(dir + "/view.png").value();
@@ -95,6 +95,10 @@ TEST_CASE("cli: endoscope stereo, frames with zoom rendering, the high-quality r
   const auto sliced = endoscope("--width 24 --height 24 --method slicing --out " + dir + "/sl.png");
   REQUIRE(sliced.exitCode == 0);
   CHECK(sliced.json()["method"] == "slicing");
+  CHECK(sliced.json()["adaptive"] == true);  // slicing: adaptive by default
+  const auto adaptive = endoscope("--width 24 --height 24 --sampling adaptive --out " + dir + "/ad.png");
+  REQUIRE(adaptive.exitCode == 0);
+  CHECK(adaptive.json()["adaptive"] == true);
 }
 
 TEST_CASE("cli: pick finds the wall, a ruler measures the lumen, a ray down the lumen misses", "[golden][cli][angioscopy]") {

@@ -1,6 +1,7 @@
 // Benchmark: the endoscopic view (virtual angioscopy, issue 16) inside a vessel, run time against
 // error. From one eye, W x H, the angioscopy preset of the volume: the full-resolution still frame
-// (uniform and adaptive sampling, ray casting and slicing, shaded), zoom rendering at fixed
+// (uniform and adaptive sampling, ray casting and slicing, shaded), zoom rendering (of the
+// defaults: uniform ray casting) at fixed
 // scales, and zoom rendering under its controller at --target-fps while the eye advances 0.2 mm
 // per frame (p50/p95 and the scale it settles at). Each first frame is scored against the CPU
 // reference in double at a fine uniform step from the same eye (PSNR in dB on 8-bit RGB).
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
   std::vector<double> eye, dir, up{0.0, 1.0, 0.0};
   double fovDeg = 80.0, referenceStepFactor = 0.25, targetFps = 30.0;
   int width = 512, height = 512, frames = 20;
+  std::string only;
   app.add_option("--in", in)->required();
   app.add_option("--out", out)->required();
   app.add_option("--eye", eye)->expected(3)->required();
@@ -47,6 +49,7 @@ int main(int argc, char** argv) {
   app.add_option("--target-fps", targetFps)->check(CLI::Range(1.0, 500.0));
   app.add_option("--reference-step-factor", referenceStepFactor, "reference step as a fraction of the default step")
       ->check(CLI::Range(0.01, 1.0));
+  app.add_option("--only", only, "run only the rows whose label contains this text");
   CLI11_PARSE(app, argc, argv);
   std::filesystem::create_directories(out);
   auto volume = io::readVolume(in);
@@ -81,8 +84,10 @@ int main(int argc, char** argv) {
   (void)io::writePng(bench::rgbOf(reference), out + "/reference.png", {0.0, 1.0}, 8);
   render::VolumeRenderSettings shadedRefSettings = refSettings;
   shadedRefSettings.shading = true;
+  const bool wantShaded = only.empty() || std::string("still_shaded").find(only) != std::string::npos;
   const Image shadedReference =
-      render::reference::referenceVolumeRender(*volume, camera, shadedRefSettings, width, height).value();
+      wantShaded ? render::reference::referenceVolumeRender(*volume, camera, shadedRefSettings, width, height).value()
+                 : Image();
 
   auto ctx = vk::Context::create({});
   if (!ctx.ok()) {
@@ -101,24 +106,26 @@ int main(int argc, char** argv) {
     double scale;  // 0: the controller
   };
   std::vector<Row> rows;
+  // base: the angioscopy defaults (uniform ray casting); adaptive: the same on the adaptive lattice.
   render::VolumeRenderSettings uniform = base;
-  uniform.adaptive.enabled = false;
+  render::VolumeRenderSettings adaptive = base;
+  adaptive.adaptive.enabled = true;
   render::VolumeRenderSettings shaded = base;
   shaded.shading = true;
-  render::VolumeRenderSettings slicing = base;
+  render::VolumeRenderSettings slicing = adaptive;
   slicing.method = render::RenderMethod::Slicing;
   render::VolumeRenderSettings slicingUniform = uniform;
   slicingUniform.method = render::RenderMethod::Slicing;
   rows.push_back({"still_uniform", uniform, 1.0});
-  rows.push_back({"still_adaptive", base, 1.0});
+  rows.push_back({"still_adaptive", adaptive, 1.0});
   // The adaptive lattice's knobs: full resolution to A mm, spacing at most F steps.
   for (const auto& [nearMm, factor] : std::vector<std::pair<double, double>>{{5.0, 2.0}, {5.0, 4.0}, {20.0, 4.0}, {10.0, 8.0}}) {
-    render::VolumeRenderSettings a = base;
+    render::VolumeRenderSettings a = adaptive;
     a.adaptive.fullResolutionMm = nearMm;
     a.adaptive.maxStepMm = factor * base.stepMm;
     rows.push_back({"still_adaptive_a" + std::to_string(int(nearMm)) + "_x" + std::to_string(int(factor)), a, 1.0});
   }
-  rows.push_back({"still_adaptive_shaded", shaded, 1.0});
+  rows.push_back({"still_shaded", shaded, 1.0});
   rows.push_back({"still_slicing_uniform", slicingUniform, 1.0});
   rows.push_back({"still_slicing_adaptive", slicing, 1.0});
   for (double sc : {0.5, 0.35, 0.25}) rows.push_back({"zoom_" + std::to_string(int(sc * 100)), base, sc});
@@ -127,6 +134,7 @@ int main(int argc, char** argv) {
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
   const Vec3 advance = 0.2 * glm::normalize(params.direction);
   for (const Row& row : rows) {
+    if (!only.empty() && row.label.find(only) == std::string::npos) continue;
     // Warm-up: pipelines and classification for these settings.
     (void)view->renderAtScale(camera, row.settings, row.scale > 0.0 ? row.scale : 1.0, false).value();
     std::vector<double> ms, scales;

@@ -14,7 +14,7 @@ TEST_CASE("the zoom controller holds the target frame time", "[angioscopy][zoom]
   ZoomController zoom(policy);
   const double fullMs = 120.0;  // a full-resolution frame
   for (int i = 0; i < 40; ++i) zoom.update(fullMs * zoom.scale() * zoom.scale());
-  CHECK(fullMs * zoom.scale() * zoom.scale() == Approx(33.0).epsilon(0.01));
+  CHECK(fullMs * zoom.scale() * zoom.scale() == Approx(0.9 * 33.0).epsilon(0.01));  // 10 % under the target
   // A frame far too slow for the smallest scale: it stays at the smallest.
   for (int i = 0; i < 40; ++i) zoom.update(1e4);
   CHECK(zoom.scale() == policy.minScale);
