@@ -42,12 +42,16 @@ Result<std::unique_ptr<InteractiveView>> InteractiveView::create(const vk::Conte
   }
 }
 
-Status InteractiveView::resize(int width, int height) { return full_.resize(retired_, width, height); }
+Status InteractiveView::resize(int width, int height) {
+  releaseRetired();
+  return full_.resize(retired_, width, height);
+}
 
 Result<ViewFrame> InteractiveView::renderAtScale(const geometry::Camera& camera, const render::VolumeRenderSettings& s,
                                                  double scale, bool readBack) {
   if (!(scale > 0.0 && scale <= 1.0)) return makeError(ErrorCode::InvalidArgument, "zoom scale must be in (0, 1]");
   const auto start = std::chrono::steady_clock::now();
+  releaseRetired();
   ViewFrame out;
   const int w = std::max(8, int(std::lround(full_.width() * scale)));
   const int h = std::max(8, int(std::lround(full_.height() * scale)));
@@ -94,6 +98,7 @@ Result<ViewFrame> InteractiveView::renderHighQualityRegion(const geometry::Camer
   if (fine.method != render::RenderMethod::RayCast)
     return makeError(ErrorCode::InvalidArgument, "the high-quality region is ray cast");
   const auto start = std::chrono::steady_clock::now();
+  releaseRetired();
   if (!region_) {
     AF_ASSIGN(render::RenderTarget t, render::RenderTarget::create(*ctx_, r.width, r.height));
     region_.emplace(std::move(t));

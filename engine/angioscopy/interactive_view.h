@@ -73,6 +73,7 @@ class InteractiveView {
 
   render::RenderTarget& frame() { return full_; }
   const ZoomController& zoom() const { return zoom_; }
+  size_t retiredTargets() const { return retired_.retiredCount(); }  // for tests
 
  private:
   InteractiveView(const vk::Context& ctx, render::VolumeRenderer& renderer, render::RenderTarget full,
@@ -82,7 +83,11 @@ class InteractiveView {
   render::RenderTarget full_;
   std::optional<render::RenderTarget> reduced_, region_;
   std::unique_ptr<render::TargetOps> ops_;
-  vk::FrameContext retired_;  // keeps replaced targets until their last use has run
+  // Holds replaced targets. Nothing is ever submitted through it: the renderer and the target
+  // operations wait for their own fences before they return, so a replaced target's last use
+  // has run by the next frame, whose start releases it (releaseRetired).
+  vk::FrameContext retired_;
+  void releaseRetired() { retired_.wait(); }
   ZoomController zoom_;
 };
 

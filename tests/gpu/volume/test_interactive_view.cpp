@@ -64,6 +64,10 @@ TEST_CASE("zoom rendering enlarges like its double reference and stays near the 
     // Zoom rendering's price: the detail the reduced grid cannot hold (measured 0.01-0.02 mean).
     CHECK(vsFull.mean < 0.04);
   }
+  // The controller changes the reduced size from frame to frame: the replaced targets are
+  // released, not kept for the life of the view (at most the last one's image and readback).
+  for (int f = 0; f < 12; ++f) REQUIRE(view->renderAtScale(*camera, s, f % 2 ? 0.5 : 0.4, false).ok());
+  CHECK(view->retiredTargets() <= 2);
 }
 
 TEST_CASE("the high-quality region is the fine render inside its rectangle and nothing outside", "[volume][zoom]") {
