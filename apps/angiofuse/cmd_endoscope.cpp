@@ -15,6 +15,7 @@
 #include "apps/angiofuse/endoscope_options.h"
 #include "apps/angiofuse/json_output.h"
 #include "apps/session/frame_helpers.h"
+#include "core/image_resample.h"
 #include "core/timing.h"
 #include "io/image_io.h"
 #include "io/volume_reader.h"
@@ -51,14 +52,6 @@ struct EndoscopeArgs {
 };
 
 constexpr double kAdvanceMmPerFrame = 0.2;
-
-Image toRgb(const Image& rgba) {
-  Image rgb(rgba.width, rgba.height, 3);
-  for (int y = 0; y < rgba.height; ++y)
-    for (int x = 0; x < rgba.width; ++x)
-      for (int c = 0; c < 3; ++c) rgb.at(x, y, c) = rgba.at(x, y, c);
-  return rgb;
-}
 
 render::VolumeRenderSettings makeSettings(const EndoscopeArgs& a, const Volume& volume, const render::TransferPreset& tf) {
   render::VolumeRenderSettings s = angioscopy::angioscopySettings(volume, tf);
@@ -111,7 +104,7 @@ void runReference(const EndoscopeArgs& a, const Volume& volume, const render::Vo
     if (!image.ok()) throw CommandError("endoscope: --reference: " + image.error().message);
     images.push_back(std::move(image).value());
   }
-  check(io::writePng(toRgb(compose(a, images)), a.out, {0.0, 1.0}, 8));
+  check(io::writePng(firstChannels(compose(a, images), 3), a.out, {0.0, 1.0}, 8));
   nlohmann::ordered_json r;
   r["out"] = a.out;
   r["method"] = "reference";
@@ -174,6 +167,18 @@ void runEndoscope(const EndoscopeArgs& a) {
   std::vector<double> frameMs, scales;
   double stillMs = 0.0, firstGpuMs = 0.0, hqMs = 0.0;
   uint64_t firstSamples = 0;
+  // One eye's frame; a kept frame is read back, with the high-quality region over it if asked.
+  auto renderEye = [&](size_t e, const geometry::PinholeCamera& camera, bool moving, bool keep) {
+    auto frame = views[e]->renderFrame(camera, s, moving, keep && !hq);
+    if (!frame.ok()) throw CommandError("endoscope: rendering '" + a.in + "': " + frame.error().message);
+    if (keep && hq) {
+      auto region = views[e]->renderHighQualityRegion(camera, fine, *hq, true);
+      if (!region.ok()) throw CommandError("endoscope: --hq-region: " + region.error().message);
+      hqMs += region->totalMs;
+      frame->rgba = std::move(region->rgba);
+    }
+    return std::move(frame).value();
+  };
   for (int f = 0; f < a.frames; ++f) {
     geometry::PinholeParams p = start;
     p.eyeMm = start.eyeMm + double(f) * advance;
@@ -182,20 +187,13 @@ void runEndoscope(const EndoscopeArgs& a) {
     const bool keep = f == 0 && !a.interactive;
     std::vector<Image> images;
     for (size_t e = 0; e < eyeCount; ++e) {
-      auto frame = views[e]->renderFrame(eyes.cameras[e], s, a.interactive, keep && !hq);
-      if (!frame.ok()) throw CommandError("endoscope: rendering '" + a.in + "': " + frame.error().message);
-      if (keep && hq) {
-        auto region = views[e]->renderHighQualityRegion(eyes.cameras[e], fine, *hq, true);
-        if (!region.ok()) throw CommandError("endoscope: --hq-region: " + region.error().message);
-        hqMs += region->totalMs;
-        frame->rgba = std::move(region->rgba);
-      }
+      angioscopy::ViewFrame frame = renderEye(e, eyes.cameras[e], a.interactive, keep);
       if (f == 0) {
-        firstGpuMs += frame->stats.gpuMs;
-        firstSamples += frame->stats.samplesTaken;
+        firstGpuMs += frame.stats.gpuMs;
+        firstSamples += frame.stats.samplesTaken;
       }
-      scales.push_back(frame->scale);
-      if (keep) images.push_back(std::move(frame->rgba));
+      scales.push_back(frame.scale);
+      if (keep) images.push_back(std::move(frame.rgba));
     }
     frameMs.push_back(millisecondsSince(started));
     if (keep) written = std::move(images);
@@ -205,20 +203,10 @@ void runEndoscope(const EndoscopeArgs& a) {
     p.eyeMm = start.eyeMm + double(a.frames - 1) * advance;
     Eyes eyes = eyesAt(a, p);
     const auto started = std::chrono::steady_clock::now();
-    for (size_t e = 0; e < eyeCount; ++e) {
-      auto frame = views[e]->renderFrame(eyes.cameras[e], s, false, !hq);
-      if (!frame.ok()) throw CommandError("endoscope: rendering '" + a.in + "': " + frame.error().message);
-      if (hq) {
-        auto region = views[e]->renderHighQualityRegion(eyes.cameras[e], fine, *hq, true);
-        if (!region.ok()) throw CommandError("endoscope: --hq-region: " + region.error().message);
-        hqMs += region->totalMs;
-        frame->rgba = std::move(region->rgba);
-      }
-      written.push_back(std::move(frame->rgba));
-    }
+    for (size_t e = 0; e < eyeCount; ++e) written.push_back(renderEye(e, eyes.cameras[e], false, true).rgba);
     stillMs = millisecondsSince(started);
   }
-  check(io::writePng(toRgb(compose(a, written)), a.out, {0.0, 1.0}, 8));
+  check(io::writePng(firstChannels(compose(a, written), 3), a.out, {0.0, 1.0}, 8));
 
   nlohmann::ordered_json r;
   r["out"] = a.out;

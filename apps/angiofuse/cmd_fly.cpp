@@ -18,6 +18,7 @@
 #include "apps/angiofuse/endoscope_options.h"
 #include "apps/angiofuse/json_output.h"
 #include "apps/session/frame_helpers.h"
+#include "core/image_resample.h"
 #include "core/timing.h"
 #include "io/image_io.h"
 #include "io/volume_reader.h"
@@ -62,18 +63,19 @@ std::vector<Vec3> pathOf(const analysis::CentrelineGraph& g, const std::vector<i
     }
     if (chosen.empty()) throw CommandError("fly: --centrelines '" + file + "' holds no segment");
   }
+  for (const int id : chosen)
+    if (id < 0 || size_t(id) >= g.segments.size())
+      throw CommandError("fly: --segments: segment " + std::to_string(id) + " is not in '" + file + "' (it has " +
+                         std::to_string(g.segments.size()) + ")");
   std::vector<Vec3> path;
   int endNode = -1;
   for (size_t k = 0; k < chosen.size(); ++k) {
     const int id = chosen[k];
-    if (id < 0 || size_t(id) >= g.segments.size())
-      throw CommandError("fly: --segments: segment " + std::to_string(id) + " is not in '" + file + "' (it has " +
-                         std::to_string(g.segments.size()) + ")");
     const auto& s = g.segments[size_t(id)];
     std::vector<Vec3> pts = s.pointsMm;
     int from = s.fromNode, to = s.toNode;
     if (k == 0 && chosen.size() > 1) {  // orient the first so that it ends where the second starts
-      const auto& next = g.segments[size_t(std::max(0, std::min(chosen[1], int(g.segments.size()) - 1)))];
+      const auto& next = g.segments[size_t(chosen[1])];
       if (from == next.fromNode || from == next.toNode) {
         std::reverse(pts.begin(), pts.end());
         std::swap(from, to);
@@ -145,13 +147,9 @@ void runFly(const FlyArgs& a) {
       auto frame = view->renderFrame(camera, s, a.interactive, true);
       if (!frame.ok()) throw CommandError("fly: rendering frame " + std::to_string(f) + ": " + frame.error().message);
       ms.push_back(millisecondsSince(started));
-      Image rgb(frame->rgba.width, frame->rgba.height, 3);
-      for (int y = 0; y < rgb.height; ++y)
-        for (int x = 0; x < rgb.width; ++x)
-          for (int c = 0; c < 3; ++c) rgb.at(x, y, c) = frame->rgba.at(x, y, c);
       char name[32];
       std::snprintf(name, sizeof name, "frame_%05d.png", f);
-      check(io::writePng(rgb, (staging / name).string(), {0.0, 1.0}, 8));
+      check(io::writePng(firstChannels(frame->rgba, 3), (staging / name).string(), {0.0, 1.0}, 8));
     }
     if (fs::exists(target, ec)) fs::remove(target, ec);  // the empty folder
     fs::rename(staging, target, ec);

@@ -49,6 +49,15 @@ Image luminance(const Image& image) {
   return grey;
 }
 
+Image firstChannels(const Image& image, int channels) {
+  channels = std::min(channels, image.channels);
+  Image out(image.width, image.height, channels);
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x)
+      for (int c = 0; c < channels; ++c) out.at(x, y, c) = image.at(x, y, c);
+  return out;
+}
+
 ImageDifference compareImages(const Image& a, const Image& b) {
   ImageDifference d;
   const size_t n = std::min(a.pixels.size(), b.pixels.size());

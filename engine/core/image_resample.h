@@ -13,6 +13,8 @@ Image upsampleBilinear(const Image& image, int width, int height);
 
 // One-channel luma (Rec. 601 weights) of a colour image; a one-channel image is returned as is.
 Image luminance(const Image& image);
+// The first `channels` channels of every pixel (an RGBA render's RGB); at most image.channels.
+Image firstChannels(const Image& image, int channels);
 
 struct ImageDifference {
   double meanAbs = 0.0, rms = 0.0, maxAbs = 0.0;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/image.h"
+#include "core/image_resample.h"
 
 namespace af::bench {
 
@@ -32,13 +33,7 @@ inline Score score(const Image& rgba, const Image& reference) {
   return s;
 }
 
-inline Image rgbOf(const Image& rgba) {
-  Image rgb(rgba.width, rgba.height, 3);
-  for (int y = 0; y < rgba.height; ++y)
-    for (int x = 0; x < rgba.width; ++x)
-      for (int c = 0; c < 3; ++c) rgb.at(x, y, c) = rgba.at(x, y, c);
-  return rgb;
-}
+inline Image rgbOf(const Image& rgba) { return firstChannels(rgba, 3); }
 
 inline double percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
