@@ -64,7 +64,7 @@ include(cmake/EmbedPresets.cmake)
 # Modules, in dependency order: core <- io, vk <- geometry, sim, registration, segmentation
 # <- render <- fluoro, scene, angioscopy <- apps; segmentation <- analysis <- apps; platform (GLFW
 # window) <- the viewer only.
-foreach(module core io vk platform geometry sim registration segmentation analysis render fluoro scene angioscopy)
+foreach(module core io vk platform geometry sim registration segmentation analysis render fluoro scene angioscopy motion)
   add_subdirectory(engine/${module})
 endforeach()
 add_subdirectory(apps)

@@ -13,6 +13,7 @@ add_executable(angiofuse
   angiofuse/cmd_vr.cpp
   angiofuse/cmd_mpr.cpp
   angiofuse/cmd_analyze.cpp
+  angiofuse/cmd_motion_check.cpp
   angiofuse/view_options.cpp
   angiofuse/endoscope_options.cpp
   angiofuse/cmd_endoscope.cpp
@@ -20,7 +21,7 @@ add_executable(angiofuse
   angiofuse/cmd_fly.cpp
 )
 target_include_directories(angiofuse PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(angiofuse PRIVATE af_angioscopy af_session af_registration af_fluoro af_segmentation af_scene af_render af_render_reference af_geometry af_sim af_io af_vk af_core
+target_link_libraries(angiofuse PRIVATE af_angioscopy af_motion af_session af_registration af_fluoro af_segmentation af_scene af_render af_render_reference af_geometry af_sim af_io af_vk af_core
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_link_libraries(angiofuse PRIVATE af_analysis)
 

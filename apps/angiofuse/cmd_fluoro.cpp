@@ -12,6 +12,7 @@
 #include "fluoro/fluoro_simulator.h"
 #include "geometry/carm_pose_json.h"
 #include "io/frame_files.h"
+#include "io/transform_json.h"
 #include "sim/phantom.h"
 #include "vk/context.h"
 
@@ -26,10 +27,12 @@ mm/s along the phantom's vessel route (--target avm: trunk to the AVM feeder, an
 the sac), Poisson quantum noise at --dose unattenuated quanta per pixel, and the log display
 transform (bright = less attenuation). --sweep-primary-deg A turns the C-arm by A degrees over
 the run. Frames are deterministic per --seed. --out DIR writes DIR/frame_00000.png ... (16 bit),
---out FILE.avi an 8-bit MJPG video. Prints {"frames", "fps", "per_frame_ms": {...}, ...}.)";
+--out FILE.avi an 8-bit MJPG video. --patient-motion T.json moves the patient (phantom and wire)
+rigidly by the file's matrix: a point at X is now at M X (to test `angiofuse motion-check`).
+Prints {"frames", "fps", "per_frame_ms": {...}, ...}.)";
 
 struct FluoroArgs {
-  std::string carm, out, calibration, size = "small", target = "avm", device;
+  std::string carm, out, calibration, size = "small", target = "avm", device, patientMotion;
   int frames = 30, seed = 1;
   double fps = 15.0, dose = 5000.0, sweepPrimaryDeg = 0.0, stepMm = 1.0, wireSpeedMmPerS = 15.0;
   double wireStartFraction = 0.5;
@@ -55,11 +58,19 @@ void runFluoro(const FluoroArgs& a) {
   sim::PhantomOptions phantomOptions;
   phantomOptions.kind = sim::PhantomKind::Ct;
   phantomOptions.size = a.size == "seed" ? 256 : 128;
+  Mat4 patientMotion(1.0);
+  if (!a.patientMotion.empty()) {
+    auto m = io::readTransformFile(a.patientMotion);
+    if (!m.ok()) throw CommandError("fluoro: --patient-motion: " + m.error().message);
+    patientMotion = *m;
+  }
   const sim::Phantom ct = unwrap(sim::generatePhantom(phantomOptions));
   const double phantomMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   // The vessels live in the fixed (3DRA) world; the CT's world is that world moved by movingFromFixed.
-  const fluoro::GuidewirePath path =
-      fluoro::transformPath(unwrap(fluoro::guidewirePathTo(ct.anatomy.vessels, *target)), ct.movingFromFixed);
+  const fluoro::MovedPatient patient = fluoro::movePatient(
+      ct.volume, fluoro::transformPath(unwrap(fluoro::guidewirePathTo(ct.anatomy.vessels, *target)), ct.movingFromFixed),
+      patientMotion);
+  const fluoro::GuidewirePath& path = patient.path;
 
   fluoro::FluoroSimulatorOptions o;
   o.frameCount = a.frames;
@@ -79,7 +90,7 @@ void runFluoro(const FluoroArgs& a) {
   if (!ctx.ok()) throw CommandError("fluoro: " + ctx.error().message);
   const fluoro::PoseAtFrame poses = a.sweepPrimaryDeg != 0.0 ? fluoro::primarySweep(setup.pose, a.sweepPrimaryDeg, a.frames)
                                                              : fluoro::fixedPose(setup.pose);
-  auto sim = fluoro::FluoroSimulator::create(**ctx, ct.volume, path, poses, setup.calibration, o);
+  auto sim = fluoro::FluoroSimulator::create(**ctx, patient.volume, path, poses, setup.calibration, o);
   if (!sim.ok()) throw CommandError("fluoro: " + sim.error().message);
   auto writer = io::createFrameWriter(a.out, (*sim)->width(), (*sim)->height(), a.fps);
   if (!writer.ok()) throw CommandError("fluoro: --out: " + writer.error().message);
@@ -120,6 +131,7 @@ void runFluoro(const FluoroArgs& a) {
   if (!setup.calibrationPath.empty()) result["calibration_file"] = setup.calibrationPath;
   result["device"] = (*ctx)->deviceName();
   result["pose"] = geometry::carmPoseToJson(setup.pose);
+  if (!a.patientMotion.empty()) result["patient_motion"] = a.patientMotion;
   printResult(nlohmann::json(result));
 }
 
@@ -144,6 +156,7 @@ void registerFluoroCommand(CLI::App& app) {
   cmd->add_option("--wire-speed", a->wireSpeedMmPerS, "tip advance, mm/s (default 15)");
   cmd->add_option("--wire-start", a->wireStartFraction, "inserted fraction of the route at frame 0 (default 0.5)");
   cmd->add_option("--calibration", a->calibration, "calibration table (default: the pose file's, else ideal)");
+  cmd->add_option("--patient-motion", a->patientMotion, "T.json: the patient moved rigidly, X -> M X");
   cmd->add_option("--device", a->device, "Vulkan device name substring or index");
   cmd->callback([a]() { runFluoro(*a); });
 }

@@ -54,5 +54,6 @@ void registerEndoscopeCommand(CLI::App& app);
 void registerPickCommand(CLI::App& app);
 void registerFlyCommand(CLI::App& app);
 void registerAnalyzeCommand(CLI::App& app);
+void registerMotionCheckCommand(CLI::App& app);
 
 }  // namespace af::app

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   af::app::registerPickCommand(app);
   af::app::registerFlyCommand(app);
   af::app::registerAnalyzeCommand(app);
+  af::app::registerMotionCheckCommand(app);
   if (argc > 1 && argv[1][0] != '-') {
     // CLI11 would only say "a subcommand is required": name the word it did not know.
     bool known = false;

@@ -9,6 +9,12 @@
 
 namespace af::fluoro {
 
+MovedPatient movePatient(const Volume& volume, const GuidewirePath& path, const Mat4& motion) {
+  MovedPatient moved{volume, transformPath(path, motion)};
+  moved.volume.setWorldFromVoxel(motion * volume.worldFromVoxel());
+  return moved;
+}
+
 namespace {
 
 double wrapDeg(double a) {

@@ -35,6 +35,15 @@ PoseAtFrame fixedPose(const geometry::CarmPose& pose);
 // [-180, 180]), everything else fixed: a rotational run or a repositioning of the C-arm.
 PoseAtFrame primarySweep(const geometry::CarmPose& start, double sweepDeg, int frameCount);
 
+// The patient after a rigid motion (a point at X is now at motion * X): the volume re-placed
+// and the wire's path moved with the vessels, for simulating frames of a patient who moved after
+// the registration (motion/motion_check.h is tested on them).
+struct MovedPatient {
+  Volume volume;
+  GuidewirePath path;
+};
+MovedPatient movePatient(const Volume& volume, const GuidewirePath& path, const Mat4& motion);
+
 struct FluoroSimulatorOptions {
   int frameCount = 30;
   double framesPerSecond = 15.0;  // pulsed fluoroscopy runs at 7.5, 15 or 30

@@ -52,3 +52,7 @@ endif()
 # whether every incorrect result is flagged (tools/bench/elastix_trust.sh: elastix, same starts).
 add_executable(bench_trust bench_trust.cpp)
 target_link_libraries(bench_trust PRIVATE af_registration af_sim af_io af_vk af_core nlohmann_json::nlohmann_json)
+
+# The patient-motion check and its 2-D/3-D correction on simulated moved-phantom fluoroscopy.
+add_executable(bench_motion bench_motion.cpp)
+target_link_libraries(bench_motion PRIVATE af_motion af_fluoro af_sim af_io af_vk af_core nlohmann_json::nlohmann_json af_warnings)

@@ -1,0 +1,3 @@
+add_executable(test_motion test_rigid_motion.cpp test_image_gradients.cpp)
+target_link_libraries(test_motion PRIVATE af_test_main af_motion af_warnings)
+af_add_catch_test(motion test_motion)
