@@ -1,5 +1,5 @@
 add_executable(test_golden cli_runner.cpp test_cli.cpp test_cli_volume.cpp test_cli_angioscopy.cpp
-  test_cli_analyze.cpp test_cli_trust.cpp)
+  test_cli_analyze.cpp test_cli_trust.cpp test_cli_motion.cpp)
 target_include_directories(test_golden PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(test_golden PRIVATE af_test_main af_io nlohmann_json::nlohmann_json)
 target_compile_definitions(test_golden PRIVATE AF_CLI_PATH="$<TARGET_FILE:angiofuse>"

@@ -68,6 +68,7 @@ std::vector<Seed> seeds() {
                "--height", "16", "--max-frames", "3"}, 2},
       {"analyze", {"--in", "{in:angio}", "--out", "{out}/report.json", "--centrelines", "{out}/lines.json"}, 2},
       {"fluoro", {"--carm", "{in:pose}", "--out", "{out}/fl", "--frames", "1", "--size", "small"}, 1},
+      {"motion-check", {"--volume", "{in:ct}", "--carm", "{in:pose}", "--frame", "{in:frame}", "--check-size", "32"}, 2},
   };
 }
 
