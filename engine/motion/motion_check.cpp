@@ -97,47 +97,85 @@ double MotionChecker::targetErrorMm(const Mat4& a, const Mat4& b) const {
   return points_.empty() ? 0.0 : sum / double(points_.size());
 }
 
-Result<MotionCheckResult> MotionChecker::check(const std::vector<MotionView>& views) const {
+Result<MotionCheckJob> MotionChecker::startCheck(const std::vector<MotionView>& views) const {
   const auto t0 = std::chrono::steady_clock::now();
-  const int drrsBefore = model_->drrCount();
-  AF_ASSIGN(const std::vector<AnalysedView> analysed, analyse(views, options_.checkSizePx));
-  const MotionFrame world = worldFrame(centreMm_);
-  std::vector<LinearizedView> linearized;
-  for (const AnalysedView& a : analysed) {
-    AF_ASSIGN(LinearizedView lin, model_->linearize(a, Mat4(1.0), options_.smoothingPx, true));
-    linearized.push_back(std::move(lin));
+  MotionCheckJob job;
+  job.checker_ = this;
+  job.drrsAtStart_ = model_->drrCount();
+  AF_ASSIGN(job.analysed_, analyse(views, options_.checkSizePx));
+  for (const AnalysedView& a : job.analysed_) {
+    job.motions_.push_back(DrrModel::linearizationMotions(a, Mat4(1.0), true));
+    job.images_.emplace_back();
   }
-  MotionCheckResult r;
+  job.result_.milliseconds = since(t0);
+  return job;
+}
+
+int MotionCheckJob::stepsLeft() const {
+  if (done_) return 0;
+  int left = 1;  // the solve
+  for (size_t v = view_; v < motions_.size(); ++v) left += int(motions_[v].size() - images_[v].size());
+  return left;
+}
+
+Status MotionCheckJob::step() {
+  if (done_) return {};
+  const auto t0 = std::chrono::steady_clock::now();
+  while (view_ < motions_.size() && images_[view_].size() == motions_[view_].size()) ++view_;
+  if (view_ < motions_.size()) {
+    const std::vector<Mat4>& motions = motions_[view_];
+    AF_ASSIGN(Image image, checker_->model_->modelImage(analysed_[view_], motions[images_[view_].size()],
+                                                         checker_->options_.smoothingPx));
+    images_[view_].push_back(std::move(image));
+  } else {
+    AF_TRY(finish());
+  }
+  result_.milliseconds += since(t0);
+  return {};
+}
+
+Status MotionCheckJob::finish() {
+  const MotionCheckOptions& options = checker_->options_;
+  const MotionFrame world = worldFrame(checker_->centreMm_);
+  std::vector<LinearizedView> linearized;
+  for (size_t v = 0; v < analysed_.size(); ++v) linearized.push_back(DrrModel::assemble(analysed_[v], images_[v], true));
+  MotionCheckResult& r = result_;
   std::vector<StackedView> stacked;
   r.similarity = 1.0;
-  for (size_t v = 0; v < analysed.size(); ++v) {
-    stacked.push_back({&linearized[v], viewFromWorldParameters(analysed[v].axes, world)});
+  for (size_t v = 0; v < analysed_.size(); ++v) {
+    stacked.push_back({&linearized[v], viewFromWorldParameters(analysed_[v].axes, world)});
     ViewCheck vc;
-    vc.similarity = gradientCorrelation(analysed[v].frame, linearized[v].model, analysed[v].mask);
+    vc.similarity = gradientCorrelation(analysed_[v].frame, linearized[v].model, analysed_[v].mask);
     r.similarity = std::min(r.similarity, vc.similarity);
     r.views.push_back(vc);
   }
   auto step = solveMotionStep(stacked);
-  if (r.similarity < options_.minSimilarity || !step.ok()) {
+  if (r.similarity < options.minSimilarity || !step.ok()) {
     r.conclusive = false;
     r.moved = true;  // nothing shows that the overlay still fits
     r.verdict = "inconclusive: " + (step.ok() ? "the frame hardly resembles the DRR at its pose (gradient "
                                                 "correlation " + std::to_string(r.similarity) + ", below " +
-                                                std::to_string(options_.minSimilarity) + ")"
+                                                std::to_string(options.minSimilarity) + ")"
                                               : step.error().message);
   } else {
     r.patientMotion = motionFromParameters(step->update, world);
-    for (size_t v = 0; v < analysed.size(); ++v) {
+    for (size_t v = 0; v < analysed_.size(); ++v) {
       r.views[v].contrast = step->contrast[v];
-      r.views[v].displacementMm = projectionErrorMm(analysed[v].geometry, r.patientMotion, Mat4(1.0));
+      r.views[v].displacementMm = checker_->projectionErrorMm(analysed_[v].geometry, r.patientMotion, Mat4(1.0));
       r.displacementMm = std::max(r.displacementMm, r.views[v].displacementMm);
     }
-    r.moved = r.displacementMm >= options_.movedThresholdMm;
+    r.moved = r.displacementMm >= options.movedThresholdMm;
     r.verdict = r.moved ? "moved" : "still";
   }
-  r.drrs = model_->drrCount() - drrsBefore;
-  r.milliseconds = since(t0);
-  return r;
+  r.drrs = checker_->model_->drrCount() - drrsAtStart_;
+  done_ = true;
+  return {};
+}
+
+Result<MotionCheckResult> MotionChecker::check(const std::vector<MotionView>& views) const {
+  AF_ASSIGN(MotionCheckJob job, startCheck(views));
+  while (!job.done()) AF_TRY(job.step());
+  return job.result();
 }
 
 Result<MotionEstimate> MotionChecker::estimate(const std::vector<MotionView>& views,

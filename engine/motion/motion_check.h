@@ -49,7 +49,7 @@ struct MotionCheckResult {
   std::vector<ViewCheck> views;
   Mat4 patientMotion{1.0};        // the detected motion (first order)
   int drrs = 0;
-  double milliseconds = 0.0;
+  double milliseconds = 0.0;       // busy time (the steps of a job, not the gaps between them)
 };
 
 struct MotionEstimateOptions {
@@ -79,11 +79,40 @@ struct MotionEstimate {
   double milliseconds = 0.0;
 };
 
+class MotionChecker;
+
+// A check spread over several calls, one DRR per step(), so that a session can run it in the
+// time left between live frames without delaying any (MotionChecker::check runs one to the end).
+class MotionCheckJob {
+ public:
+  bool done() const { return done_; }
+  // Renders the next DRR or, once all are there, solves and fills result().
+  Status step();
+  const MotionCheckResult& result() const { return result_; }  // once done()
+  int stepsLeft() const;
+
+ private:
+  friend class MotionChecker;
+  MotionCheckJob() = default;
+  Status finish();
+
+  const MotionChecker* checker_ = nullptr;
+  std::vector<AnalysedView> analysed_;
+  std::vector<std::vector<Mat4>> motions_;   // per view: the DRRs its linearisation needs
+  std::vector<std::vector<Image>> images_;
+  size_t view_ = 0;
+  bool done_ = false;
+  int drrsAtStart_ = 0;
+  MotionCheckResult result_;
+};
+
 class MotionChecker {
  public:
   static Result<std::unique_ptr<MotionChecker>> create(const vk::Context& ctx, const Volume& volume,
                                                        const MotionCheckOptions& options);
   Result<MotionCheckResult> check(const std::vector<MotionView>& views) const;
+  // The same check, to be stepped; the views are analysed (reduced) here.
+  Result<MotionCheckJob> startCheck(const std::vector<MotionView>& views) const;
   Result<MotionEstimate> estimate(const std::vector<MotionView>& views, const MotionEstimateOptions& options) const;
 
   // Gradient correlation of each view's frame with the DRR of the volume moved by patientMotion,
@@ -98,6 +127,7 @@ class MotionChecker {
   const std::vector<Vec3>& targetPoints() const { return points_; }
 
  private:
+  friend class MotionCheckJob;
   MotionChecker() = default;
   Result<std::vector<AnalysedView>> analyse(const std::vector<MotionView>& views, int sizePx) const;
 

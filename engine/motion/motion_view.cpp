@@ -93,26 +93,31 @@ Result<Gradients> DrrModel::modelAt(const AnalysedView& view, const Mat4& patien
   return centralGradients(model);
 }
 
-Result<LinearizedView> DrrModel::linearize(const AnalysedView& view, const Mat4& patientMotion, double smoothingPx,
-                                           bool analyticInPlane, const Image* model) const {
+std::vector<Mat4> DrrModel::linearizationMotions(const AnalysedView& view, const Mat4& patientMotion,
+                                                bool analyticInPlane) {
+  std::vector<Mat4> motions{patientMotion};
+  for (int k = 0; k < 6; ++k) {
+    if (analyticInPlane && k >= 2) continue;
+    MotionParameters p{};
+    p[size_t(k)] = k < 3 ? kRotationStepDeg : kTranslationStepMm;
+    motions.push_back(motionFromParameters(p, view.axes) * patientMotion);
+  }
+  return motions;
+}
+
+LinearizedView DrrModel::assemble(const AnalysedView& view, const std::vector<Image>& images, bool analyticInPlane) {
   LinearizedView out;
   out.view = &view;
-  Image base;
-  if (model) {
-    base = *model;
-  } else {
-    AF_ASSIGN(base, modelImage(view, patientMotion, smoothingPx));
-  }
+  const Image& base = images.front();
   out.model = centralGradients(base);
   const size_t n = base.pixels.size();
+  size_t next = 1;
   for (int k = 0; k < 6; ++k) {
-    const bool analytic = analyticInPlane && k >= 2;
     std::vector<double> column(n, 0.0);
-    if (!analytic) {
-      MotionParameters p{};
-      p[size_t(k)] = k < 3 ? kRotationStepDeg : kTranslationStepMm;
-      AF_ASSIGN(const Image moved, modelImage(view, motionFromParameters(p, view.axes) * patientMotion, smoothingPx));
-      for (size_t i = 0; i < n; ++i) column[i] = (double(moved.pixels[i]) - base.pixels[i]) / p[size_t(k)];
+    if (!(analyticInPlane && k >= 2)) {
+      const Image& moved = images[next++];
+      const double step = k < 3 ? kRotationStepDeg : kTranslationStepMm;
+      for (size_t i = 0; i < n; ++i) column[i] = (double(moved.pixels[i]) - base.pixels[i]) / step;
     } else {
       // Image-plane motion of the point on each pixel's ray at the isocentre's depth, by a
       // central difference of project() (calibration included), applied to the model's gradient.
@@ -135,6 +140,21 @@ Result<LinearizedView> DrrModel::linearize(const AnalysedView& view, const Mat4&
     out.columns[size_t(k)] = centralGradients(imageFrom(out.model, column));
   }
   return out;
+}
+
+Result<LinearizedView> DrrModel::linearize(const AnalysedView& view, const Mat4& patientMotion, double smoothingPx,
+                                           bool analyticInPlane, const Image* model) const {
+  const std::vector<Mat4> motions = linearizationMotions(view, patientMotion, analyticInPlane);
+  std::vector<Image> images;
+  for (size_t i = 0; i < motions.size(); ++i) {
+    if (i == 0 && model) {
+      images.push_back(*model);
+      continue;
+    }
+    AF_ASSIGN(Image image, modelImage(view, motions[i], smoothingPx));
+    images.push_back(std::move(image));
+  }
+  return assemble(view, images, analyticInPlane);
 }
 
 }  // namespace af::motion

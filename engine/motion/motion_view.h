@@ -68,6 +68,13 @@ class DrrModel {
   Result<LinearizedView> linearize(const AnalysedView& view, const Mat4& patientMotion, double smoothingPx,
                                    bool analyticInPlane, const Image* model = nullptr) const;
 
+  // linearize() in two parts, so that its DRRs can be spread over several calls (a check run
+  // between live frames): the motions whose model images it needs (the base first), and the
+  // linearisation assembled from modelImage() at each of them, in that order.
+  static std::vector<Mat4> linearizationMotions(const AnalysedView& view, const Mat4& patientMotion,
+                                                bool analyticInPlane);
+  static LinearizedView assemble(const AnalysedView& view, const std::vector<Image>& images, bool analyticInPlane);
+
   int drrCount() const { return drrCount_; }
 
  private:

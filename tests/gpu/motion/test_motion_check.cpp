@@ -225,3 +225,29 @@ TEST_CASE("motion check: frames that do not fit are refused or called inconclusi
   CHECK_FALSE(none->conclusive);
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
+
+TEST_CASE("motion check: a stepped check does one DRR per step and ends where check() does") {
+  AF_REQUIRE_GPU();
+  const auto c = checker();
+  const Mat4 truth = motionAbout(scene().centre, {0.0, 0.0, 1.0}, {1.0, 0.0, 0.5});
+  const std::vector<motion::MotionView> views{frameOf(pose(0.0), truth, 21), frameOf(pose(90.0), truth, 22)};
+  auto job = c->startCheck(views);
+  REQUIRE(job.ok());
+  CHECK(job->stepsLeft() == 2 * 3 + 1);  // three DRRs a view, then the solve
+  int steps = 0;
+  while (!job->done()) {
+    const int left = job->stepsLeft();
+    REQUIRE(job->step().ok());
+    CHECK(job->stepsLeft() == left - 1);
+    ++steps;
+  }
+  CHECK(steps == 7);
+  CHECK(job->step().ok());  // a finished job stays finished
+  const auto direct = c->check(views);
+  REQUIRE(direct.ok());
+  CHECK(job->result().moved == direct->moved);
+  CHECK(job->result().drrs == direct->drrs);
+  CHECK(job->result().displacementMm == Approx(direct->displacementMm).margin(1e-9));
+  CHECK(job->result().similarity == Approx(direct->similarity).margin(1e-12));
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}
