@@ -30,6 +30,9 @@ add_library(af_session STATIC session/phantom_session.cpp session/frame_helpers.
 target_include_directories(af_session PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(af_session PUBLIC af_fluoro af_segmentation af_registration af_render af_sim af_vk af_core
   nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE af_warnings)
+# The patient-motion check on a schedule (trace tool, viewer).
+target_sources(af_session PRIVATE session/motion_schedule.cpp)
+target_link_libraries(af_session PUBLIC af_motion)
 
 add_executable(angiofuse-trace trace/main.cpp trace/trace_report.cpp trace/soak.cpp)
 target_include_directories(angiofuse-trace PRIVATE ${PROJECT_SOURCE_DIR})

@@ -10,6 +10,7 @@
 #include "core/perspective_projection.h"
 #include "fluoro/fluoro_simulator.h"
 #include "gpu/gpu_fixture.h"
+#include "apps/session/motion_schedule.h"
 #include "motion/motion_check.h"
 #include "render/drr_geometry.h"
 #include "sim/phantom.h"
@@ -249,5 +250,44 @@ TEST_CASE("motion check: a stepped check does one DRR per step and ends where ch
   CHECK(job->result().drrs == direct->drrs);
   CHECK(job->result().displacementMm == Approx(direct->displacementMm).margin(1e-9));
   CHECK(job->result().similarity == Approx(direct->similarity).margin(1e-12));
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}
+
+TEST_CASE("motion check on a schedule: due every period, stepped only where the frame period has room") {
+  AF_REQUIRE_GPU();
+  auto schedule = app::MotionSchedule::create(test::gpu(), scene().ct.volume, 1.0, {});
+  REQUIRE(schedule.ok());
+  app::MotionSchedule& s = **schedule;
+  const motion::MotionView still = frameOf(pose(0.0), Mat4(1.0), 31);
+  CHECK_FALSE(s.verdict().known);
+  REQUIRE(s.offer(still.frame, still.pose, 0.0).ok());
+  CHECK(s.checksStarted() == 1);
+  // No room, no work: a budget below one step's expected cost runs nothing.
+  CHECK(s.runIdle(0.0).value() == 0.0);
+  CHECK(s.runIdle(0.5 * s.stepEstimateMs()).value() == 0.0);
+  // A frame later the check is still running: no second one starts.
+  REQUIRE(s.offer(still.frame, still.pose, 1.0 / 30.0).ok());
+  CHECK(s.checksStarted() == 1);
+  int frames = 1;
+  while (!s.verdict().known && frames < 100) {
+    REQUIRE(s.runIdle(40.0).ok());
+    REQUIRE(s.offer(still.frame, still.pose, frames / 30.0).ok());
+    ++frames;
+  }
+  INFO("frames until the verdict: " << frames << ", step estimate " << s.stepEstimateMs() << " ms");
+  REQUIRE(s.verdict().known);
+  CHECK(s.verdict().text == "still");
+  CHECK_FALSE(s.verdict().moved);
+  CHECK(s.checksFinished() == 1);
+  CHECK(s.checkLatencyS().back() > 0.0);
+  // The next check starts one period after the first frame it checked.
+  REQUIRE(s.offer(still.frame, still.pose, 0.99).ok());
+  CHECK(s.checksStarted() == 1);
+  const motion::MotionView moved = frameOf(pose(0.0), motionAbout(scene().centre, {0, 0, 0}, {2.0, 0, 0}), 32);
+  REQUIRE(s.offer(moved.frame, moved.pose, 1.0).ok());
+  CHECK(s.checksStarted() == 2);
+  REQUIRE(s.runIdle(1e9).ok());
+  CHECK(s.verdict().moved);
+  CHECK(s.verdict().atSeconds == 1.0);
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
