@@ -7,6 +7,7 @@ add_library(af_motion STATIC
   rigid_motion.cpp
   motion_view.cpp
   motion_solver.cpp
+  shift_search.cpp
   motion_check.cpp
 )
 target_include_directories(af_motion PUBLIC ${PROJECT_SOURCE_DIR}/engine)

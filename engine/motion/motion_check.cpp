@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "motion/shift_search.h"
 #include "registration/target_error.h"
 
 namespace af::motion {
@@ -207,6 +208,22 @@ Result<MotionEstimate> MotionChecker::estimate(const std::vector<MotionView>& vi
         atStart.push_back(std::move(g));
       }
       meanSimilarity(atStart, &e.similarityBefore);
+    }
+    if (level == 0 && o.shiftSearch) {
+      std::vector<Gradients> models;
+      double radiusPx = 1.0;
+      for (const AnalysedView& a : analysed) {
+        AF_ASSIGN(Gradients g, model_->modelAt(a, motion, options_.smoothingPx));
+        models.push_back(std::move(g));
+        radiusPx = std::max(radiusPx, o.captureMm / std::min(a.geometry.isocenterMmPerPx().x, a.geometry.isocenterMmPerPx().y));
+      }
+      const ShiftSearch search = searchTranslation(analysed, models, int(std::ceil(radiusPx)));
+      double gain = 0.0;
+      for (size_t v = 0; v < analysed.size(); ++v) gain += search.similarityAtShift[v] - search.similarityAtZero[v];
+      if (gain > 1e-4 * double(analysed.size())) {
+        motion = glm::translate(Mat4(1.0), search.translationMm) * motion;
+        e.startShiftMm = glm::length(search.translationMm);
+      }
     }
     const int iterations = finest && o.levelSizesPx.size() > 1 ? o.maxIterationsFinest : o.maxIterationsPerLevel;
     std::vector<Image> accepted;  // the model images at `motion`, when the last step computed them

@@ -64,6 +64,9 @@ struct MotionEstimateOptions {
   bool analyticInPlane = false;
   double captureMm = 25.0, captureDeg = 15.0;
   double minSimilarity = 0.5;              // after the correction, for "confirmed"
+  // Start from the in-plane translation an image-shift search finds on the coarsest level
+  // (shift_search.h), up to captureMm.
+  bool shiftSearch = true;
 };
 
 struct MotionEstimate {
@@ -76,6 +79,7 @@ struct MotionEstimate {
   std::vector<std::string> weakDirections;  // world axes the views hardly constrain
   int iterations = 0, drrs = 0;
   bool converged = false;
+  double startShiftMm = 0.0;      // the shift search's translation (0: it found none better)
   double milliseconds = 0.0;
 };
 

@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   uint64_t seed = 7;
   bool estimate = true;
   std::string motionFile;  // one case: this T.json as the patient's motion
+  motion::MotionEstimateOptions eo;
   for (int i = 1; i < argc; ++i) {
     auto next = [&]() { return i + 1 < argc ? argv[++i] : "0"; };
     if (!std::strcmp(argv[i], "--cases")) cases = std::atoi(next());
@@ -61,6 +62,14 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--size")) size = std::atoi(next());
     else if (!std::strcmp(argv[i], "--check-size")) checkSize = std::atoi(next());
     else if (!std::strcmp(argv[i], "--no-estimate")) estimate = false;
+    else if (!std::strcmp(argv[i], "--levels")) {
+      eo.levelSizesPx.clear();
+      for (std::string list = next(); !list.empty();) {
+        const size_t comma = list.find(',');
+        eo.levelSizesPx.push_back(std::atoi(list.substr(0, comma).c_str()));
+        list = comma == std::string::npos ? "" : list.substr(comma + 1);
+      }
+    }
     else if (!std::strcmp(argv[i], "--motion-file")) motionFile = next(), cases = 1, still = 0;
     else {
       std::fprintf(stderr, "bench_motion: unknown argument %s\n", argv[i]);
@@ -117,7 +126,9 @@ int main(int argc, char** argv) {
     const auto check = must(checker->check({views[0]}), "check");
     const auto checkBoth = must(checker->check(views), "check, two views");
     const double truePdMm = checker->projectionErrorMm(apGeometry, truth, Mat4(1.0));
-    nlohmann::json row = {{"translation_mm", t}, {"rotation_deg", r}, {"true_projection_shift_mm", truePdMm},
+    nlohmann::json truthRows = nlohmann::json::array();
+    for (int i = 0; i < 4; ++i) truthRows.push_back({truth[0][i], truth[1][i], truth[2][i], truth[3][i]});
+    nlohmann::json row = {{"translation_mm", t}, {"rotation_deg", r}, {"patient_motion", truthRows}, {"true_projection_shift_mm", truePdMm},
                           {"true_3d_shift_mm", checker->targetErrorMm(truth, Mat4(1.0))},
                           {"check", {{"moved", check.moved}, {"verdict", check.verdict}, {"similarity", check.similarity},
                                      {"displacement_mm", check.displacementMm}, {"ms", check.milliseconds}, {"drrs", check.drrs}}},
@@ -130,9 +141,9 @@ int main(int argc, char** argv) {
     }
     if (estimate && !isStill) {
       row["similarity_at_truth_256"] = must(checker->similarityAt(views, truth, 256), "similarity");
-      const auto one = must(checker->estimate({views[0]}, {}), "estimate");
+      const auto one = must(checker->estimate({views[0]}, eo), "estimate");
       row["similarity_after_256"] = {one.similarityAfter[0]};
-      const auto two = must(checker->estimate(views, {}), "estimate, two views");
+      const auto two = must(checker->estimate(views, eo), "estimate, two views");
       row["estimate_one_view"] = {{"projection_error_mm", checker->projectionErrorMm(apGeometry, truth, one.patientMotion)},
                                   {"error_3d_mm", checker->targetErrorMm(truth, one.patientMotion)},
                                   {"verdict", one.verdict}, {"confidence", one.confidence}, {"ms", one.milliseconds},
@@ -145,7 +156,7 @@ int main(int argc, char** argv) {
     rows.push_back(row);
     std::fprintf(stderr, "%s\n", row.dump().c_str());
   }
-  nlohmann::json out = {{"device", ctx->deviceName()}, {"phantom_size", size}, {"frame_px", 512}, {"check_size_px", checkSize},
+  nlohmann::json out = {{"device", ctx->deviceName()}, {"phantom_size", size}, {"frame_px", 512}, {"check_size_px", checkSize}, {"levels_px", eo.levelSizesPx},
                         {"cases", rows},
                         {"detected_of_1mm_or_1deg", {detected, large}},
                         {"detected_of_visible_1mm", {detectedVisible, visible}},
