@@ -113,6 +113,8 @@ TEST_CASE("cli: motion-check refuses what does not go together, and says when it
   REQUIRE(io::writePng(colour, f.dir + "/colour.png", {0.0, 1.0}).ok());
   requireFailure(test::runCli("motion-check --volume " + f.dir + "/ct.nii.gz --carm " + f.dir + "/ap.json --frame " + f.dir +
                               "/colour.png"), "grey");
+  std::ofstream(f.dir + "/scaled.json") << R"({"moving_from_fixed": [[1.1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]})";
+  requireFailure(test::runCli(f.check("ap", "still") + " --registration " + f.dir + "/scaled.json"), "rigid");
   requireFailure(test::runCli(f.check("ap", "still") + " --threshold-mm 0"), "threshold");
   requireFailure(test::runCli(f.check("ap", "still") + " --attenuation foo"), "hu or mu");
   requireFailure(test::runCli("motion-check --volume " + f.dir + "/missing.nii.gz --carm " + f.dir + "/ap.json --frame " +
