@@ -7,26 +7,17 @@
 #include <filesystem>
 #include <fstream>
 
-#include "golden/cli_runner.h"
+#include "golden/cli_checks.h"
 #include "io/image_io.h"
 #include "io/transform_json.h"
 #include "support/test_paths.h"
 
 using namespace af;
+using test::requireExit;
+using test::requireFailure;
 namespace fs = std::filesystem;
 
 namespace {
-
-void requireExit(const test::CliResult& r, int code) {
-  INFO("stdout: " << r.out << "\nstderr: " << r.err);
-  REQUIRE(r.exitCode == code);
-}
-void requireFailure(const test::CliResult& r, const std::string& fragment) {
-  INFO("stdout: " << r.out << "\nstderr: " << r.err);
-  CHECK(r.exitCode != 0);
-  CHECK(r.exitCode < 128);
-  CHECK(r.err.find(fragment) != std::string::npos);
-}
 
 // The C-arm poses, the CT phantom and frames of it, still and after a rigid motion: 2 degrees
 // about the head's long axis and 1.5 mm to the right.

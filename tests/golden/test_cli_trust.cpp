@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "golden/cli_runner.h"
+#include "golden/cli_checks.h"
 #include "io/image_io.h"
 #include "io/itk_transform.h"
 #include "io/nifti_writer.h"
@@ -16,19 +16,11 @@
 #include "support/test_paths.h"
 
 using namespace af;
+using test::requireExit;
+using test::requireFailure;
 namespace fs = std::filesystem;
 
 namespace {
-void requireExit(const test::CliResult& r, int code) {
-  INFO("stdout: " << r.out << "\nstderr: " << r.err);
-  REQUIRE(r.exitCode == code);
-}
-void requireFailure(const test::CliResult& r, const std::string& fragment) {
-  INFO("stdout: " << r.out << "\nstderr: " << r.err);
-  CHECK(r.exitCode != 0);
-  CHECK(r.exitCode < 128);
-  CHECK(r.err.find(fragment) != std::string::npos);
-}
 // Stripes along x, value 500 (1 + cos(2 pi (x - shiftMm) / 12 mm)), on an n^3 grid of 2 mm voxels
 // centred on the origin: nothing varies along y or z, and the pattern repeats every 12 mm.
 Volume stripes(int n, double shiftMm) {
