@@ -8,6 +8,7 @@ add_library(af_motion STATIC
   motion_view.cpp
   motion_solver.cpp
   shift_search.cpp
+  motion_estimate.cpp
   motion_check.cpp
 )
 target_include_directories(af_motion PUBLIC ${PROJECT_SOURCE_DIR}/engine)

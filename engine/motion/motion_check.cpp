@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 
-#include "motion/shift_search.h"
 #include "registration/target_error.h"
 
 namespace af::motion {
@@ -12,22 +11,8 @@ namespace af::motion {
 namespace {
 
 constexpr int kTargetPointsPerAxis = 8;
-constexpr int kHalvings = 3;
-constexpr int kExtensions = 2;  // a step may grow to 2x and 4x
-// A parameter whose standard error is this many times the best of its kind is reported weak.
-constexpr double kWeakRatio = 8.0;
-const char* const kParameterNames[6] = {"rotation about x (right-left)", "rotation about y (posterior-anterior)",
-                                        "rotation about z (inferior-superior)", "translation along x (right-left)",
-                                        "translation along y (posterior-anterior)",
-                                        "translation along z (inferior-superior)"};
-
 double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-MotionParameters scaled(MotionParameters p, double s) {
-  for (double& v : p) v *= s;
-  return p;
 }
 
 }  // namespace
@@ -177,161 +162,6 @@ Result<MotionCheckResult> MotionChecker::check(const std::vector<MotionView>& vi
   AF_ASSIGN(MotionCheckJob job, startCheck(views));
   while (!job.done()) AF_TRY(job.step());
   return job.result();
-}
-
-Result<MotionEstimate> MotionChecker::estimate(const std::vector<MotionView>& views,
-                                               const MotionEstimateOptions& o) const {
-  if (o.levelSizesPx.empty() || o.maxIterationsPerLevel < 1 || o.maxIterationsFinest < 1)
-    return makeError(ErrorCode::InvalidArgument, "the estimate needs at least one level and one iteration");
-  const auto t0 = std::chrono::steady_clock::now();
-  const int drrsBefore = model_->drrCount();
-  const MotionFrame world = worldFrame(centreMm_);
-  MotionEstimate e;
-  Mat4 motion(1.0);
-  MotionStep last;
-  for (size_t level = 0; level < o.levelSizesPx.size(); ++level) {
-    AF_ASSIGN(const std::vector<AnalysedView> analysed, analyse(views, o.levelSizesPx[level]));
-    const bool finest = level + 1 == o.levelSizesPx.size();
-    auto meanSimilarity = [&](const std::vector<Gradients>& models, std::vector<double>* each) {
-      double sum = 0.0;
-      for (size_t v = 0; v < analysed.size(); ++v) {
-        const double s = gradientCorrelation(analysed[v].frame, models[v], analysed[v].mask);
-        if (each) each->push_back(s);
-        sum += s;
-      }
-      return sum / double(analysed.size());
-    };
-    if (finest) {
-      std::vector<Gradients> atStart;
-      for (const AnalysedView& a : analysed) {
-        AF_ASSIGN(Gradients g, model_->modelAt(a, Mat4(1.0), options_.smoothingPx));
-        atStart.push_back(std::move(g));
-      }
-      meanSimilarity(atStart, &e.similarityBefore);
-    }
-    if (level == 0 && o.shiftSearch) {
-      std::vector<Gradients> models;
-      double radiusPx = 1.0;
-      for (const AnalysedView& a : analysed) {
-        AF_ASSIGN(Gradients g, model_->modelAt(a, motion, options_.smoothingPx));
-        models.push_back(std::move(g));
-        radiusPx = std::max(radiusPx, o.captureMm / std::min(a.geometry.isocenterMmPerPx().x, a.geometry.isocenterMmPerPx().y));
-      }
-      const ShiftSearch search = searchTranslation(analysed, models, int(std::ceil(radiusPx)));
-      double gain = 0.0;
-      for (size_t v = 0; v < analysed.size(); ++v) gain += search.similarityAtShift[v] - search.similarityAtZero[v];
-      if (gain > 1e-4 * double(analysed.size())) {
-        motion = glm::translate(Mat4(1.0), search.translationMm) * motion;
-        e.startShiftMm = glm::length(search.translationMm);
-      }
-    }
-    const int iterations = finest && o.levelSizesPx.size() > 1 ? o.maxIterationsFinest : o.maxIterationsPerLevel;
-    std::vector<Image> accepted;  // the model images at `motion`, when the last step computed them
-    for (int it = 0; it < iterations; ++it) {
-      std::vector<LinearizedView> linearized;
-      std::vector<StackedView> stacked;
-      for (size_t v = 0; v < analysed.size(); ++v) {
-        AF_ASSIGN(LinearizedView lin, model_->linearize(analysed[v], motion, options_.smoothingPx,
-                                                        o.analyticInPlane,
-                                                        accepted.empty() ? nullptr : &accepted[v]));
-        linearized.push_back(std::move(lin));
-      }
-      accepted.clear();
-      std::vector<Gradients> current;
-      for (size_t v = 0; v < analysed.size(); ++v) {
-        stacked.push_back({&linearized[v], viewFromWorldParameters(analysed[v].axes, world)});
-        current.push_back(linearized[v].model);
-      }
-      auto step = solveMotionStep(stacked);
-      if (!step.ok()) {
-        e.verdict = "no correction: " + step.error().message;
-        e.patientMotion = motion;
-        e.movingFromFixed = glm::inverse(motion);
-        e.drrs = model_->drrCount() - drrsBefore;
-        e.milliseconds = since(t0);
-        return e;
-      }
-      last = *step;
-      ++e.iterations;
-      // Accept the step if it lowers the robust cost the step minimises; else halve it (a few
-      // times). A level ends when no step helps, when the relative gain is below the tolerance,
-      // or when the step is below the tolerance.
-      std::vector<const AnalysedView*> viewPointers;
-      for (const AnalysedView& a : analysed) viewPointers.push_back(&a);
-      const double cost = alignmentCost(viewPointers, current, step->residualScale);
-      // The cost of a trial motion, keeping its model images for the next linearisation.
-      const auto tryMotion = [&](const Mat4& trial, std::vector<Image>& images) -> Result<double> {
-        std::vector<Gradients> models;
-        images.clear();
-        for (const AnalysedView& a : analysed) {
-          AF_ASSIGN(Image image, model_->modelImage(a, trial, options_.smoothingPx));
-          models.push_back(centralGradients(image));
-          images.push_back(std::move(image));
-        }
-        return alignmentCost(viewPointers, models, step->residualScale);
-      };
-      // Backtracking, and extension: along a direction the views barely constrain the Gauss-
-      // Newton step falls short (the linearised cost is too curved there), so a step that helps
-      // is doubled while that helps more.
-      MotionParameters update = step->update;
-      double gain = -1.0, best = cost;
-      std::vector<Image> images;
-      for (int h = 0; h <= kHalvings && gain < 0.0; ++h, update = scaled(update, 0.5)) {
-        const Mat4 trial = motionFromParameters(update, world) * motion;
-        AF_ASSIGN(const double after, tryMotion(trial, images));
-        if (after <= cost) motion = trial, best = after, gain = (cost - after) / std::max(cost, 1e-300), accepted = images;
-        if (gain >= 0.0 && h == 0) {
-          const Mat4 base = motion;
-          for (int x = 1; x <= kExtensions; ++x) {
-            const Mat4 longer = motionFromParameters(scaled(update, double(1 << x) - 1.0), world) * base;
-            AF_ASSIGN(const double further, tryMotion(longer, images));
-            if (!(further < best)) break;
-            motion = longer, best = further, gain = (cost - further) / std::max(cost, 1e-300), accepted = images;
-          }
-        }
-      }
-      // The step's size where it matters: how far it moves the projection at the isocentre.
-      double stepMm = 0.0;
-      for (const AnalysedView& a : analysed)
-        stepMm = std::max(stepMm, projectionErrorMm(a.geometry, motionFromParameters(step->update, world), Mat4(1.0)));
-      if (gain < o.costTolerance || stepMm < o.toleranceMm) {
-        if (finest) e.converged = true;
-        break;
-      }
-    }
-  }
-  AF_ASSIGN(const std::vector<AnalysedView> finestViews, analyse(views, o.levelSizesPx.back()));
-  double minAfter = 1.0;
-  for (const AnalysedView& a : finestViews) {
-    AF_ASSIGN(Gradients g, model_->modelAt(a, motion, options_.smoothingPx));
-    e.similarityAfter.push_back(gradientCorrelation(a.frame, g, a.mask));
-    minAfter = std::min(minAfter, e.similarityAfter.back());
-  }
-  e.patientMotion = motion;
-  e.movingFromFixed = glm::inverse(motion);
-  e.standardError = last.standardError;
-  for (int kind = 0; kind < 2; ++kind) {
-    double best = INFINITY;
-    for (int j = 3 * kind; j < 3 * kind + 3; ++j) best = std::min(best, last.standardError[size_t(j)]);
-    for (int j = 3 * kind; j < 3 * kind + 3; ++j)
-      if (last.standardError[size_t(j)] > kWeakRatio * best) e.weakDirections.push_back(kParameterNames[j]);
-  }
-  const bool inCapture = translationMm(motion) <= o.captureMm && rotationDeg(motion) <= o.captureDeg;
-  e.confidence = std::clamp((minAfter - o.minSimilarity) / (1.0 - o.minSimilarity), 0.0, 1.0) *
-                 (e.converged ? 1.0 : 0.5) * (inCapture ? 1.0 : 0.0);
-  if (!inCapture)
-    e.verdict = "the correction leaves the capture range (" + std::to_string(translationMm(motion)) + " mm, " +
-                std::to_string(rotationDeg(motion)) + " deg)";
-  else if (!e.converged)
-    e.verdict = "not converged after " + std::to_string(e.iterations) + " iterations";
-  else if (minAfter < o.minSimilarity)
-    e.verdict = "the corrected DRR still differs from the frame (gradient correlation " + std::to_string(minAfter) +
-                ", below " + std::to_string(o.minSimilarity) + ")";
-  else
-    e.verdict = "confirmed";
-  e.drrs = model_->drrCount() - drrsBefore;
-  e.milliseconds = since(t0);
-  return e;
 }
 
 }  // namespace af::motion
