@@ -37,6 +37,29 @@ find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc videoio)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(glfw3 REQUIRED)  # the viewer's window (engine/platform only)
+# The viewer's panels: Debian's libimgui-dev (pkg-config "imgui"); its GLFW and Vulkan backends
+# are sources in the package's examples, compiled by engine/platform.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IMGUI IMPORTED_TARGET imgui)
+if(NOT IMGUI_FOUND)
+  message(FATAL_ERROR "Dear ImGui not found (pkg-config imgui): install libimgui-dev (tools/install-deps.sh)")
+endif()
+set(AF_IMGUI_BACKENDS_DIR /usr/share/doc/libimgui-dev/examples/backends CACHE PATH
+    "folder holding Dear ImGui's imgui_impl_glfw.cpp and imgui_impl_vulkan.cpp")
+foreach(backend imgui_impl_glfw.cpp imgui_impl_vulkan.cpp)
+  if(NOT EXISTS ${AF_IMGUI_BACKENDS_DIR}/${backend})
+    if(EXISTS ${AF_IMGUI_BACKENDS_DIR}/${backend}.gz)
+      message(FATAL_ERROR "${AF_IMGUI_BACKENDS_DIR}/${backend} is gzipped; set AF_IMGUI_BACKENDS_DIR to a folder "
+                          "holding it uncompressed")
+    endif()
+    message(FATAL_ERROR "Dear ImGui's backend ${backend} is not in ${AF_IMGUI_BACKENDS_DIR} (libimgui-dev ships it "
+                        "there; set AF_IMGUI_BACKENDS_DIR)")
+  endif()
+endforeach()
+find_path(AF_IMGUI_BACKEND_INCLUDE_DIR imgui_impl_vulkan.h PATH_SUFFIXES imgui/backends)
+if(NOT AF_IMGUI_BACKEND_INCLUDE_DIR)
+  message(FATAL_ERROR "Dear ImGui's backend headers (imgui/backends/imgui_impl_vulkan.h) not found: install libimgui-dev")
+endif()
 
 add_library(af_warnings INTERFACE)
 target_compile_options(af_warnings INTERFACE -Wall -Wextra -Wno-missing-field-initializers)

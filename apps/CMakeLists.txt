@@ -35,11 +35,15 @@ target_include_directories(angiofuse-trace PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(angiofuse-trace PRIVATE af_session af_scene af_io af_vk CLI11::CLI11 opencv_core opencv_imgproc
   opencv_imgcodecs af_warnings)
 
-# The interactive viewer: the phantom session in a GLFW window (engine/platform), the fused view
-# presented through a swapchain; --frames N runs N frames and prints a JSON summary.
-add_executable(angiofuse-viewer viewer/main.cpp viewer/viewer_session.cpp)
+# The interactive viewer: the fused C-arm view, volume rendering, MPR and angioscopy of the
+# phantom session or a scene in a GLFW window (engine/platform) with Dear ImGui panels, composed
+# on the GPU into the swapchain; --frames N runs N frames and prints a JSON summary.
+add_executable(angiofuse-viewer viewer/main.cpp viewer/viewer_loop.cpp viewer/viewer_summary.cpp
+  viewer/viewer_session.cpp viewer/fused_source.cpp viewer/volume_views.cpp viewer/angioscopy_view.cpp
+  viewer/view_layout.cpp viewer/frame_composer.cpp viewer/view_overlay.cpp viewer/panels.cpp viewer/tf_editor.cpp)
 target_include_directories(angiofuse-viewer PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(angiofuse-viewer PRIVATE af_session af_scene af_platform af_vk CLI11::CLI11 af_warnings)
+target_link_libraries(angiofuse-viewer PRIVATE af_session af_angioscopy af_scene af_render af_io af_platform af_vk
+  CLI11::CLI11 nlohmann_json::nlohmann_json af_warnings)
 
 # Checks every program applies to every option value (empty, NaN, infinity): apps/cli.
 add_library(af_cli STATIC cli/cli_values.cpp)

@@ -8,6 +8,10 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-tools spirv-tools
   libglm-dev libglfw3-dev libopencv-dev catch2 zlib1g-dev libpng-dev
   libnifti2-dev libgdcm-dev libgdcm-tools nlohmann-json3-dev libcli11-dev
+  # The viewer's panels: Dear ImGui from Debian (a well-kept packaged library rather than a copy
+  # in the repository); its GLFW and Vulkan backends ship as sources in the package's examples
+  # and are compiled from there (engine/platform/CMakeLists.txt). Required: the viewer needs it.
+  libimgui-dev
 )
 # A virtual display for the viewer's window tests. Wanted, not required: without it those tests
 # say "SKIPPED" and everything else runs, so a machine whose apt cannot fetch it still builds.

@@ -3,39 +3,75 @@
 #include <algorithm>
 #include <cmath>
 
-#include "apps/session/frame_helpers.h"
-#include "scene/scene.h"
+#include "core/image_resample.h"
 
 namespace af::app {
 
-ViewerSession::ViewerSession(PhantomSession& session, render::FusionRenderer& full, render::FusionRenderer& reduced,
-                             int movingFactor, std::vector<Image> fluoroFrames, double fluoroFps)
-    : s_(session), full_(full), reduced_(reduced), movingFactor_(movingFactor), fluoroFrames_(std::move(fluoroFrames)),
-      fluoroFps_(fluoroFps), blend_(scene::Scene::defaultBlend()), pose_(session.pose), slab_(session.slab) {
-  rgba_.assign(size_t(full.width()) * full.height() * 4, 0);
+Result<std::unique_ptr<ViewerSession>> ViewerSession::create(const vk::Context& ctx, const FusedInputs& inputs,
+                                                             int movingFactor) {
+  std::unique_ptr<ViewerSession> s(new ViewerSession(ctx, inputs, movingFactor));
+  AF_TRY(s->rebuildRenderers());
+  return s;
 }
 
-void ViewerSession::keep(const render::FusionFrame& frame) {
-  const Image* shown = &frame.rgb;
-  Image marked;
-  if (s_.registrationUnconfirmed) {  // the fused view marks an unconfirmed registration
-    marked = frame.rgb;
-    markUnconfirmedRegistration(marked);
-    shown = &marked;
-  }
-  const float* p = shown->pixels.data();
-  for (size_t i = 0, n = rgba_.size() / 4; i < n; ++i, p += 3) {
-    for (int c = 0; c < 3; ++c) rgba_[i * 4 + c] = uint8_t(std::lround(std::clamp(p[c], 0.0f, 1.0f) * 255.0f));
-    rgba_[i * 4 + 3] = 255;
-  }
+Status ViewerSession::rebuildRenderers() {
+  // A layer switched on or off changes which pipelines the renderers hold: new renderers
+  // (each waited for its own last frame, so nothing still uses the old ones).
+  AF_ASSIGN(full_, makeFusedRenderer(*ctx_, in_, 1, layers_.mesh, layers_.slab));
+  AF_ASSIGN(reduced_, makeFusedRenderer(*ctx_, in_, movingFactor_, layers_.mesh, layers_.slab));
+  if (in_.softTissue && layers_.slab)
+    for (render::FusionRenderer* r : {full_.get(), reduced_.get()}) AF_TRY(r->updateSoftTissue(slab_, in_.softTissue->transferFunction));
+  last_ = nullptr;
+  first_ = true;
+  return {};
+}
+
+void ViewerSession::setPose(const geometry::CarmPose& pose) {
+  pose_ = pose;
+  changed_ = true;
+}
+
+Status ViewerSession::setSlab(const render::Slab& slab) {
+  slab_ = slab;
+  changed_ = true;
+  if (!in_.softTissue || !layers_.slab) return {};
+  for (render::FusionRenderer* r : {full_.get(), reduced_.get()}) AF_TRY(r->updateSoftTissue(slab_, in_.softTissue->transferFunction));
+  return {};
+}
+
+Status ViewerSession::setLayers(const FusedLayers& layers) {
+  const bool rebuild = layers.mesh != layers_.mesh || layers.slab != layers_.slab;
+  layers_ = layers;
+  changed_ = true;
+  return rebuild ? rebuildRenderers() : Status{};
+}
+
+FluoroBlendSettings ViewerSession::blend() const {
+  FluoroBlendSettings b = in_.blend;
+  if (!layers_.fluoro)
+    for (RegionBlend& r : b.regions) r.fluoroWeight = 0.0;  // the fluoroscopy layer off: the 3-D layers alone
+  return b;
+}
+
+Result<geometry::CarmGeometry> ViewerSession::geometryAt(int factor) const {
+  geometry::CarmPose p = pose_;
+  p.detectorWidthPx /= factor;
+  p.detectorHeightPx /= factor;
+  p.pixelPitchMm *= double(factor);  // the same field of view in fewer pixels
+  return geometry::computeCarmGeometry(p, in_.calibration);
+}
+
+ShownImage ViewerSession::shown() const {
+  if (!last_) return {};
+  return {&last_->outputImage(), last_->width(), last_->height()};
 }
 
 Result<std::string> ViewerSession::step(const platform::InputEvents& input, double seconds) {
   if (input.togglePause) paused_ = !paused_;
-  bool moved = false;
+  bool moved = std::exchange(changed_, false);
   if (input.resetView) {
-    pose_ = s_.pose;
-    slab_ = s_.slab;
+    pose_ = in_.pose;
+    if (in_.softTissue) AF_TRY(setSlab(in_.softTissue->slab));
     moved = true;
   }
   if (input.dragX != 0.0 || input.dragY != 0.0) {
@@ -44,32 +80,37 @@ Result<std::string> ViewerSession::step(const platform::InputEvents& input, doub
     pose_.secondaryDeg = std::clamp(pose_.secondaryDeg - 0.25 * input.dragY, -89.0, 89.0);
     moved = true;
   }
-  if (input.scroll != 0.0) {
-    slab_.centerMm += glm::normalize(slab_.normal) * (2.0 * input.scroll);  // 2 mm per wheel step
-    for (render::FusionRenderer* r : {&full_, &reduced_}) AF_TRY(r->updateSoftTissue(slab_, s_.transferFunction));
+  if (input.scroll != 0.0 && in_.softTissue) {
+    render::Slab s = slab_;
+    s.centerMm += glm::normalize(s.normal) * (2.0 * input.scroll);  // 2 mm per wheel step
+    AF_TRY(setSlab(s));
+    changed_ = false;
     moved = true;
   }
-  const int64_t fluoroIndex = paused_ ? std::max<int64_t>(lastFluoroIndex_, 0) : int64_t(std::floor(seconds * fluoroFps_));
+  const int64_t fluoroIndex = paused_ ? std::max<int64_t>(lastFluoroIndex_, 0) : int64_t(std::floor(seconds * in_.fluoroFps));
   const bool newFluoro = fluoroIndex != lastFluoroIndex_;
   lastFluoroIndex_ = fluoroIndex;
-  const Image& fluoro = fluoroFrames_[size_t(fluoroIndex) % fluoroFrames_.size()];
+  const Image& fluoro = in_.fluoroFrames[size_t(fluoroIndex) % in_.fluoroFrames.size()];
+  const FluoroBlendSettings b = blend();
 
   if (moved || (input.dragging && wasMoving_)) {
-    AF_ASSIGN(render::FusionFrame f, renderReduced(reduced_, pose_, movingFactor_, fluoro, blend_,
-                                                   full_.width(), full_.height()));
-    keep(f);
+    const Image small = downsampleBox(fluoro, movingFactor_);
+    AF_ASSIGN(const geometry::CarmGeometry g, geometryAt(movingFactor_));
+    AF_TRY(reduced_->render(g, &small, b, true, true));
+    last_ = reduced_.get();
     wasMoving_ = true;
     return std::string("moving");
   }
+  AF_ASSIGN(const geometry::CarmGeometry g, geometryAt(1));
   if (wasMoving_ || first_) {  // the motion ended: one full-quality frame
-    AF_ASSIGN(render::FusionFrame f, full_.render(geometryFor(pose_, 1), &fluoro, blend_, true, first_));
-    keep(f);
+    AF_TRY(full_->render(g, &fluoro, b, true, first_));
+    last_ = full_.get();
     wasMoving_ = first_ = false;
     return std::string("still");
   }
   if (!newFluoro) return std::string();
-  AF_ASSIGN(render::FusionFrame f, full_.render(geometryFor(pose_, 1), &fluoro, blend_, false));
-  keep(f);
+  AF_TRY(full_->render(g, &fluoro, b, false));
+  last_ = full_.get();
   return std::string("fluoro_only");
 }
 

@@ -1,46 +1,69 @@
-// What the viewer shows from frame to frame: input moves the C-arm (drag) and the slab (wheel);
-// while something moves, frames come from the reduced-resolution renderer with the preview
-// mesh; when the motion stops, one full-quality frame; otherwise a new fluoroscopy frame is
-// blended over the cached layers whenever the simulated stream has one (at its frame rate).
+// The fused C-arm view from frame to frame: input moves the C-arm (drag, or the panel's angles
+// and SID) and the slab (wheel, or the panel); while something moves, frames come from the
+// reduced-resolution renderer with the preview mesh; when the motion stops, one full-quality
+// frame; otherwise a new fluoroscopy frame is blended over the cached layers whenever the
+// stream has one (at its frame rate). Frames stay on the GPU: shown() is the output image of
+// the renderer that drew the last one, which the frame composer blits to the window.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
-#include <vector>
 
-#include "apps/session/phantom_session.h"
+#include "apps/viewer/fused_source.h"
 #include "platform/window.h"
 #include "render/fusion_renderer.h"
 
 namespace af::app {
 
+struct FusedLayers {
+  bool mesh = true, slab = true, fluoro = true;
+};
+
+struct ShownImage {
+  const vk::Image* image = nullptr;  // TRANSFER_SRC_OPTIMAL, RGBA8
+  int width = 0, height = 0;
+};
+
 class ViewerSession {
  public:
-  ViewerSession(PhantomSession& session, render::FusionRenderer& full, render::FusionRenderer& reduced, int movingFactor,
-                std::vector<Image> fluoroFrames, double fluoroFps);
+  static Result<std::unique_ptr<ViewerSession>> create(const vk::Context& ctx, const FusedInputs& inputs, int movingFactor);
 
   // One iteration at session time `seconds`. Returns the category of the frame it rendered
   // ("moving", "still", "fluoro_only") or "" when nothing changed (the last image stays).
   Result<std::string> step(const platform::InputEvents& input, double seconds);
-  // The last rendered frame, RGBA8, width x height of the full renderer.
-  const std::vector<uint8_t>& rgba() const { return rgba_; }
+  ShownImage shown() const;
+  bool registrationUnconfirmed() const { return in_.registrationUnconfirmed; }
+  bool hasSlab() const { return in_.softTissue.has_value(); }
+
+  // The panels' controls; each setter makes the next step() a moving frame.
   const geometry::CarmPose& pose() const { return pose_; }
+  void setPose(const geometry::CarmPose& pose);
+  const render::Slab& slab() const { return slab_; }
+  Status setSlab(const render::Slab& slab);
+  const FusedLayers& layers() const { return layers_; }
+  Status setLayers(const FusedLayers& layers);
+  bool paused() const { return paused_; }
 
  private:
-  void keep(const render::FusionFrame& frame);
+  ViewerSession(const vk::Context& ctx, const FusedInputs& inputs, int movingFactor)
+      : ctx_(&ctx), in_(inputs), movingFactor_(movingFactor), pose_(inputs.pose) {
+    if (inputs.softTissue) slab_ = inputs.softTissue->slab;
+  }
+  Status rebuildRenderers();
+  Result<geometry::CarmGeometry> geometryAt(int factor) const;
+  FluoroBlendSettings blend() const;
 
-  PhantomSession& s_;
-  render::FusionRenderer& full_;
-  render::FusionRenderer& reduced_;
+  const vk::Context* ctx_;
+  const FusedInputs& in_;
   int movingFactor_;
-  std::vector<Image> fluoroFrames_;
-  double fluoroFps_;
-  FluoroBlendSettings blend_;
+  std::unique_ptr<render::FusionRenderer> full_, reduced_;
+  const render::FusionRenderer* last_ = nullptr;
   geometry::CarmPose pose_;
   render::Slab slab_;
-  bool wasMoving_ = false, paused_ = false, first_ = true;
+  FusedLayers layers_;
+  bool wasMoving_ = false, paused_ = false, first_ = true, changed_ = false;
   int64_t lastFluoroIndex_ = -1;
-  std::vector<uint8_t> rgba_;
 };
 
 }  // namespace af::app

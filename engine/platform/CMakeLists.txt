@@ -1,4 +1,12 @@
 # GLFW window, surface and input for the viewer: the only module that includes GLFW.
-add_library(af_platform STATIC window.cpp)
+# Dear ImGui's GLFW and Vulkan backends are compiled from the libimgui-dev package's sources
+# (found by the top-level CMakeLists.txt), not copied into the repository.
+add_library(af_imgui_backends STATIC ${AF_IMGUI_BACKENDS_DIR}/imgui_impl_glfw.cpp
+  ${AF_IMGUI_BACKENDS_DIR}/imgui_impl_vulkan.cpp)
+target_include_directories(af_imgui_backends PUBLIC ${AF_IMGUI_BACKEND_INCLUDE_DIR})
+target_compile_options(af_imgui_backends PRIVATE -w)  # upstream code: its warnings are not ours
+target_link_libraries(af_imgui_backends PUBLIC PkgConfig::IMGUI Vulkan::Vulkan PRIVATE glfw)
+
+add_library(af_platform STATIC window.cpp imgui_layer.cpp)
 target_include_directories(af_platform PUBLIC ${PROJECT_SOURCE_DIR}/engine)
-target_link_libraries(af_platform PUBLIC af_core Vulkan::Vulkan PRIVATE glfw af_warnings)
+target_link_libraries(af_platform PUBLIC af_core af_vk Vulkan::Vulkan PkgConfig::IMGUI PRIVATE af_imgui_backends glfw af_warnings)

@@ -41,6 +41,8 @@ class Window {
   bool shouldClose() const;
   InputEvents poll();
   void setTitle(const std::string& title);
+  // For the overlay glue of this module (platform/imgui_layer.h), which installs its callbacks.
+  GLFWwindow* handle() const { return window_; }
 
  private:
   Window() = default;

@@ -142,13 +142,15 @@ Result<FusionFrame> FusionRenderer::render(const geometry::CarmGeometry& geometr
     m.recordBlend(cmd);
     vkCmdEndRenderPass(cmd);
     m.queries.write(cmd, kTsBlend, VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT);
-    VkBufferImageCopy region{};
-    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    region.imageExtent = {m.targets.width, m.targets.height, 1};
-    vkCmdCopyImageToBuffer(cmd, m.targets.output.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, m.readback.handle(), 1,
-                           &region);
-    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
-                      VK_ACCESS_2_HOST_READ_BIT);
+    if (m.readBack) {
+      VkBufferImageCopy region{};
+      region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      region.imageExtent = {m.targets.width, m.targets.height, 1};
+      vkCmdCopyImageToBuffer(cmd, m.targets.output.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, m.readback.handle(),
+                             1, &region);
+      vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                        VK_ACCESS_2_HOST_READ_BIT);
+    }
     m.queries.write(cmd, kTsCopy, VK_PIPELINE_STAGE_2_COPY_BIT);
     m.commands.submitAndWait();
     m.readback.invalidate();
@@ -164,6 +166,9 @@ Result<FusionFrame> FusionRenderer::render(const geometry::CarmGeometry& geometr
   m.haveLayer = true;
   m.stateValid = true;
   FusionFrame frame;
+  timings.cpuTotalMs = millisecondsSince(t0);
+  frame.timings = timings;
+  if (!m.readBack) return frame;
   frame.rgb = Image(int(m.targets.width), int(m.targets.height), 3);
   const uint8_t* px = m.readback.as<uint8_t>();
   float* out = frame.rgb.pixels.data();

@@ -37,6 +37,7 @@ struct FusionRenderer::Impl {
   std::optional<SoftTissueGpu> soft;
   bool haveLayer = false;     // a layer image from an earlier frame is stored
   bool stateValid = false;    // the temporal filter has a history
+  bool readBack = true;       // copy each frame to the host (off: it stays in targets.output)
   VkFrontFace meshFrontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;  // of this frame's C-arm geometry
 
   size_t pixelCount() const { return size_t(targets.width) * targets.height; }

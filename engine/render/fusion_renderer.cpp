@@ -48,6 +48,8 @@ FusionRenderer::FusionRenderer(std::unique_ptr<Impl> impl) : impl_(std::move(imp
 FusionRenderer::~FusionRenderer() = default;
 int FusionRenderer::width() const { return int(impl_->targets.width); }
 int FusionRenderer::height() const { return int(impl_->targets.height); }
+void FusionRenderer::setReadBack(bool readBack) { impl_->readBack = readBack; }
+const vk::Image& FusionRenderer::outputImage() const { return impl_->targets.output; }
 bool FusionRenderer::meshBackFacesCulled() const { return impl_->mesh && impl_->mesh->closedOutward; }
 
 Status FusionRenderer::setMesh(const Mesh* mesh, const std::array<double, 3>& rgb, double ambient) {

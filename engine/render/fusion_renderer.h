@@ -23,6 +23,7 @@
 
 namespace af::vk {
 class Context;
+class Image;
 }
 
 namespace af::render {
@@ -48,7 +49,7 @@ struct FusionTimings {
 };
 
 struct FusionFrame {
-  Image rgb;  // 3 channels, [0, 1], detector pixel grid
+  Image rgb;  // 3 channels, [0, 1], detector pixel grid (empty when the renderer does not read back)
   FusionTimings timings;
 };
 
@@ -79,6 +80,13 @@ class FusionRenderer {
 
   int width() const;
   int height() const;
+
+  // readBack false: frames stay on the GPU in outputImage() (a window blits it to its
+  // swapchain); FusionFrame::rgb is then empty. On by default.
+  void setReadBack(bool readBack);
+  // The last frame's RGBA8 image, in TRANSFER_SRC_OPTIMAL after render() (which waits for its
+  // frame), ready to be copied or blitted; later frames overwrite it.
+  const vk::Image& outputImage() const;
 
  private:
   struct Impl;

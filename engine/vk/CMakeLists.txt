@@ -5,6 +5,7 @@ add_library(af_vk STATIC
   image.cpp
   commands.cpp
   descriptors.cpp
+  descriptor_pool.cpp
   pipeline_object.cpp
   kernel.cpp
   frame_context.cpp

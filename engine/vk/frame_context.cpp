@@ -44,7 +44,7 @@ VkCommandBuffer FrameContext::begin() {
   return cmd_;
 }
 
-void FrameContext::submit() {
+void FrameContext::submit(const VkSemaphoreSubmitInfo* wait, const VkSemaphoreSubmitInfo* signal) {
   VK_CHECK(vkEndCommandBuffer(cmd_));
   recording_ = false;
   VkCommandBufferSubmitInfo cmdInfo{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
@@ -52,6 +52,10 @@ void FrameContext::submit() {
   VkSubmitInfo2 submitInfo{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
   submitInfo.commandBufferInfoCount = 1;
   submitInfo.pCommandBufferInfos = &cmdInfo;
+  submitInfo.waitSemaphoreInfoCount = wait ? 1 : 0;
+  submitInfo.pWaitSemaphoreInfos = wait;
+  submitInfo.signalSemaphoreInfoCount = signal ? 1 : 0;
+  submitInfo.pSignalSemaphoreInfos = signal;
   VK_CHECK(vkQueueSubmit2(ctx_->queue(), 1, &submitInfo, fence_));
   pending_ = true;
 }

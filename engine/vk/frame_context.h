@@ -27,8 +27,9 @@ class FrameContext {
 
   // Waits for the previous submission (if any), destroys what it retired, starts recording.
   VkCommandBuffer begin();
-  // Ends recording and submits with the frame's fence; returns without waiting.
-  void submit();
+  // Ends recording and submits with the frame's fence; returns without waiting. A swapchain
+  // frame also waits for its image's acquisition and signals its present semaphore.
+  void submit(const VkSemaphoreSubmitInfo* wait = nullptr, const VkSemaphoreSubmitInfo* signal = nullptr);
   // Waits for the submission and destroys what was retired before it. No-op when idle.
   void wait();
   bool pending() const { return pending_; }

@@ -1,7 +1,6 @@
 #include "vk/swapchain.h"
 
 #include <algorithm>
-#include <cstring>
 
 #include "vk/commands.h"
 #include "vk/context.h"
@@ -18,21 +17,20 @@ Result<std::unique_ptr<Swapchain>> Swapchain::create(const Context& ctx, VkSurfa
   try {
     VkSemaphoreCreateInfo semaphoreInfo{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
     VK_CHECK(vkCreateSemaphore(ctx.device(), &semaphoreInfo, nullptr, &s->acquired_));
-    VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-    VK_CHECK(vkCreateFence(ctx.device(), &fenceInfo, nullptr, &s->fence_));
-    VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    alloc.commandPool = ctx.commandPool();
-    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    alloc.commandBufferCount = 1;
-    VK_CHECK(vkAllocateCommandBuffers(ctx.device(), &alloc, &s->cmd_));
     s->build(width, height);
   } catch (const VulkanError& e) {
     return makeError(ErrorCode::DeviceLost, std::string("creating the swapchain failed: ") + e.what());
   }
   if (s->format_ == VK_FORMAT_UNDEFINED)
-    return makeError(ErrorCode::DeviceUnavailable, "the window offers no 8-bit RGBA or BGRA format to copy into");
+    return makeError(ErrorCode::DeviceUnavailable,
+                     "the window offers no 8-bit RGBA or BGRA format to render, copy into and read back");
   return s;
 }
+
+namespace {
+constexpr VkImageUsageFlags kUsage =
+    VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+}  // namespace
 
 void Swapchain::build(uint32_t width, uint32_t height) {
   VkDevice device = ctx_->device();
@@ -44,29 +42,31 @@ void Swapchain::build(uint32_t width, uint32_t height) {
   VK_CHECK(vkGetPhysicalDeviceSurfaceFormatsKHR(ctx_->physicalDevice(), surface_, &n, formats.data()));
   format_ = VK_FORMAT_UNDEFINED;
   VkColorSpaceKHR colorSpace = VK_COLOR_SPACE_SRGB_NONLINEAR_KHR;
+  // UNORM, not SRGB: the renderers' 8-bit output is already display-encoded, and blits and the
+  // overlay must store it unchanged.
   for (const VkSurfaceFormatKHR& f : formats)
     if (f.format == VK_FORMAT_B8G8R8A8_UNORM || f.format == VK_FORMAT_R8G8B8A8_UNORM) {
       format_ = f.format;
       colorSpace = f.colorSpace;
       break;
     }
-  if (format_ == VK_FORMAT_UNDEFINED || !(caps.supportedUsageFlags & VK_IMAGE_USAGE_TRANSFER_DST_BIT)) {
+  if (format_ == VK_FORMAT_UNDEFINED || (caps.supportedUsageFlags & kUsage) != kUsage) {
     format_ = VK_FORMAT_UNDEFINED;
     return;
   }
-  bgr_ = format_ == VK_FORMAT_B8G8R8A8_UNORM;
   extent_ = caps.currentExtent.width != UINT32_MAX
                 ? caps.currentExtent
                 : VkExtent2D{std::clamp(width, caps.minImageExtent.width, caps.maxImageExtent.width),
                              std::clamp(height, caps.minImageExtent.height, caps.maxImageExtent.height)};
   VkSwapchainCreateInfoKHR info{VK_STRUCTURE_TYPE_SWAPCHAIN_CREATE_INFO_KHR};
   info.surface = surface_;
+  minImageCount_ = std::max(2u, caps.minImageCount);
   info.minImageCount = caps.maxImageCount == 0 ? caps.minImageCount + 1 : std::min(caps.minImageCount + 1, caps.maxImageCount);
   info.imageFormat = format_;
   info.imageColorSpace = colorSpace;
   info.imageExtent = extent_;
   info.imageArrayLayers = 1;
-  info.imageUsage = VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  info.imageUsage = kUsage;
   info.imageSharingMode = VK_SHARING_MODE_EXCLUSIVE;
   info.preTransform = caps.currentTransform;
   info.compositeAlpha = VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR;
@@ -80,114 +80,80 @@ void Swapchain::build(uint32_t width, uint32_t height) {
   VK_CHECK(vkGetSwapchainImagesKHR(device, swapchain_, &n, nullptr));
   images_.resize(n);
   VK_CHECK(vkGetSwapchainImagesKHR(device, swapchain_, &n, images_.data()));
+  views_.assign(n, VK_NULL_HANDLE);
+  for (uint32_t i = 0; i < n; ++i) {
+    VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    view.image = images_[i];
+    view.viewType = VK_IMAGE_VIEW_TYPE_2D;
+    view.format = format_;
+    view.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    VK_CHECK(vkCreateImageView(device, &view, nullptr, &views_[i]));
+  }
   VkSemaphoreCreateInfo semaphoreInfo{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
   presentReady_.assign(n, VK_NULL_HANDLE);
   for (VkSemaphore& s : presentReady_) VK_CHECK(vkCreateSemaphore(device, &semaphoreInfo, nullptr, &s));
-  const size_t bytes = size_t(extent_.width) * extent_.height * 4;
-  if (staging_.size() < bytes) staging_ = Buffer(*ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload);
   rebuild_ = false;
+  ++generation_;
 }
 
 void Swapchain::destroySwapchain() {
   VkDevice device = ctx_->device();
   for (VkSemaphore s : presentReady_) vkDestroySemaphore(device, s, nullptr);
   presentReady_.clear();
+  for (VkImageView v : views_) vkDestroyImageView(device, v, nullptr);
+  views_.clear();
   images_.clear();
   if (swapchain_) vkDestroySwapchainKHR(device, swapchain_, nullptr);
   swapchain_ = VK_NULL_HANDLE;
 }
 
 Swapchain::~Swapchain() {
-  VkDevice device = ctx_->device();
-  if (submitted_) vkWaitForFences(device, 1, &fence_, VK_TRUE, UINT64_MAX);
-  vkQueueWaitIdle(ctx_->queue());  // the last present may still read an image
+  // The last present may still read an image; presentation has no fence to wait on.
+  vkQueueWaitIdle(ctx_->queue());
   destroySwapchain();
-  if (cmd_) vkFreeCommandBuffers(device, ctx_->commandPool(), 1, &cmd_);
-  if (fence_) vkDestroyFence(device, fence_, nullptr);
-  if (acquired_) vkDestroySemaphore(device, acquired_, nullptr);
+  if (acquired_) vkDestroySemaphore(ctx_->device(), acquired_, nullptr);
 }
 
-Status Swapchain::present(const uint8_t* rgba, uint32_t width, uint32_t height) {
+Result<std::optional<SwapchainImage>> Swapchain::acquire() {
   VkDevice device = ctx_->device();
   try {
-    if (submitted_) {
-      VK_CHECK(vkWaitForFences(device, 1, &fence_, VK_TRUE, UINT64_MAX));
-      submitted_ = false;
-    }
     if (rebuild_) {
+      // Presentation has no fence: the old images may still be read by a queued present.
       VK_CHECK(vkQueueWaitIdle(ctx_->queue()));
-      build(width, height);
+      build(extent_.width, extent_.height);
       if (format_ == VK_FORMAT_UNDEFINED) return makeError(ErrorCode::DeviceUnavailable, "the window lost its usable formats");
     }
     uint32_t index = 0;
-    const VkResult acquire = vkAcquireNextImageKHR(device, swapchain_, UINT64_MAX, acquired_, VK_NULL_HANDLE, &index);
-    if (acquire == VK_ERROR_OUT_OF_DATE_KHR) {
+    const VkResult r = vkAcquireNextImageKHR(device, swapchain_, UINT64_MAX, acquired_, VK_NULL_HANDLE, &index);
+    if (r == VK_ERROR_OUT_OF_DATE_KHR) {
       rebuild_ = true;  // nothing was acquired: try again next frame
-      return {};
+      return std::optional<SwapchainImage>();
     }
-    if (acquire != VK_SUCCESS && acquire != VK_SUBOPTIMAL_KHR) throw VulkanError(acquire, "vkAcquireNextImageKHR", __FILE__, __LINE__);
-    if (acquire == VK_SUBOPTIMAL_KHR) rebuild_ = true;
+    if (r != VK_SUCCESS && r != VK_SUBOPTIMAL_KHR) throw VulkanError(r, "vkAcquireNextImageKHR", __FILE__, __LINE__);
+    if (r == VK_SUBOPTIMAL_KHR) rebuild_ = true;
+    return std::optional<SwapchainImage>(SwapchainImage{index, images_[index], views_[index]});
+  } catch (const VulkanError& e) {
+    return makeError(ErrorCode::DeviceLost, std::string("acquiring a swapchain image failed: ") + e.what());
+  }
+}
 
-    // Stage the part of the frame that fits, in the swapchain's channel order.
-    const uint32_t w = std::min(width, extent_.width), h = std::min(height, extent_.height);
-    uint8_t* dst = static_cast<uint8_t*>(staging_.mapped());
-    std::memset(dst, 0, size_t(extent_.width) * extent_.height * 4);
-    for (uint32_t y = 0; y < h; ++y) {
-      const uint8_t* src = rgba + size_t(y) * width * 4;
-      uint8_t* row = dst + size_t(y) * extent_.width * 4;
-      if (!bgr_) {
-        std::memcpy(row, src, size_t(w) * 4);
-      } else {
-        for (uint32_t x = 0; x < w; ++x) {
-          row[4 * x] = src[4 * x + 2];
-          row[4 * x + 1] = src[4 * x + 1];
-          row[4 * x + 2] = src[4 * x];
-          row[4 * x + 3] = 255;
-        }
-      }
-    }
-    VK_CHECK(vkResetFences(device, 1, &fence_));
-    VK_CHECK(vkResetCommandBuffer(cmd_, 0));
-    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    VK_CHECK(vkBeginCommandBuffer(cmd_, &begin));
-    imageBarrier(cmd_, images_[index], VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                 VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE,
-                 VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
-    VkBufferImageCopy region{};
-    region.bufferRowLength = extent_.width;
-    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    region.imageExtent = {extent_.width, extent_.height, 1};
-    vkCmdCopyBufferToImage(cmd_, staging_.handle(), images_[index], VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
-    imageBarrier(cmd_, images_[index], VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                 VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                 VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE);
-    VK_CHECK(vkEndCommandBuffer(cmd_));
-
+Status Swapchain::present(FrameContext& frame, const SwapchainImage& image) {
+  try {
     VkSemaphoreSubmitInfo wait{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
     wait.semaphore = acquired_;
-    wait.stageMask = VK_PIPELINE_STAGE_2_COPY_BIT;  // the copy waits for the image
+    // Every write to the image (blits, the overlay pass) waits for its acquisition.
+    wait.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
     VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
-    signal.semaphore = presentReady_[index];
-    signal.stageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-    VkCommandBufferSubmitInfo cmdInfo{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
-    cmdInfo.commandBuffer = cmd_;
-    VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
-    submit.waitSemaphoreInfoCount = 1;
-    submit.pWaitSemaphoreInfos = &wait;
-    submit.commandBufferInfoCount = 1;
-    submit.pCommandBufferInfos = &cmdInfo;
-    submit.signalSemaphoreInfoCount = 1;
-    submit.pSignalSemaphoreInfos = &signal;
-    VK_CHECK(vkQueueSubmit2(ctx_->queue(), 1, &submit, fence_));
-    submitted_ = true;
+    signal.semaphore = presentReady_[image.index];
+    signal.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    frame.submit(&wait, &signal);
 
     VkPresentInfoKHR presentInfo{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
     presentInfo.waitSemaphoreCount = 1;
-    presentInfo.pWaitSemaphores = &presentReady_[index];
+    presentInfo.pWaitSemaphores = &presentReady_[image.index];
     presentInfo.swapchainCount = 1;
     presentInfo.pSwapchains = &swapchain_;
-    presentInfo.pImageIndices = &index;
+    presentInfo.pImageIndices = &image.index;
     const VkResult presented = vkQueuePresentKHR(ctx_->queue(), &presentInfo);
     if (presented == VK_ERROR_OUT_OF_DATE_KHR || presented == VK_SUBOPTIMAL_KHR) rebuild_ = true;
     else if (presented != VK_SUCCESS) throw VulkanError(presented, "vkQueuePresentKHR", __FILE__, __LINE__);

@@ -240,7 +240,7 @@ bool haveXvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0
 std::string underXvfb() {
   const std::string authFile = test::makeTempDir("xvfb") + "/Xauthority";
   std::ofstream{authFile};
-  return "xvfb-run -a -f " + authFile + " -s '-screen 0 640x480x24' " + test::viewerPath();
+  return "xvfb-run -a -f " + authFile + " -s '-screen 0 1024x768x24' " + test::viewerPath();
 }
 }  // namespace
 

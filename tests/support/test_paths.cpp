@@ -35,6 +35,15 @@ bool sharedDataRequiredButMissing() {
   return true;
 }
 
+bool requiredProgramMissing() {
+  const char* program = std::getenv("AF_REQUIRE_PROGRAM");
+  if (!program || !*program) return false;
+  if (std::system(("command -v '" + std::string(program) + "' >/dev/null 2>&1").c_str()) == 0) return false;
+  std::fprintf(stderr, "\n*** SKIPPED: %s is not installed (tools/install-deps.sh installs it); the tests that need it "
+                       "did not run ***\n\n", program);
+  return true;
+}
+
 namespace {
 // The folders makeTempDir made, removed when the test program exits (AF_KEEP_TEST_DIRS=1 keeps
 // them for a look after a failure). A forked child leaves with _exit and removes nothing.

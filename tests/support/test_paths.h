@@ -15,6 +15,9 @@ std::string sharedDataFile(const std::string& name);
 // shared-data test (AF_REQUIRE_SHARED_DATA=1) and the folder is missing; main() then exits 77,
 // which ctest reports as skipped.
 bool sharedDataRequiredButMissing();
+// The same for a program a binary's tests need (AF_REQUIRE_PROGRAM=xvfb-run, the viewer's window
+// tests): missing from PATH, main() exits 77.
+bool requiredProgramMissing();
 constexpr int kSkipExitCode = 77;
 // A fresh temporary directory for one test's outputs, removed when the test program exits
 // (set AF_KEEP_TEST_DIRS=1 to keep it).

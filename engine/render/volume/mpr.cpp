@@ -99,14 +99,14 @@ Vec2 mprPixelOf(const MprView& v, const Vec3& p) {
   return {0.5 * (v.width - 1) + glm::dot(d, r) / v.pixelMm, 0.5 * (v.height - 1) - glm::dot(d, u) / v.pixelMm};
 }
 
-Result<MprImage> renderMpr(VolumeRenderer& renderer, const Volume& volume, const MprView& v, double missValue) {
+Result<MprRenderSetup> mprRenderSetup(const Volume& volume, const MprView& v, double missValue) {
   AF_TRY(validateMprView(v));
   const bool thick = v.thicknessMm > 0.0;
   const double h = thick ? v.stepMm : 1.0;
-  const geometry::OrthographicParams o = cameraParamsOf(v, kStepsBehind * h);
-  AF_ASSIGN(const geometry::OrthographicCamera camera, geometry::OrthographicCamera::create(o));
-
-  VolumeRenderSettings s;
+  AF_ASSIGN(const geometry::OrthographicCamera camera, geometry::OrthographicCamera::create(cameraParamsOf(v, kStepsBehind * h)));
+  MprRenderSetup out;
+  out.camera = std::make_unique<geometry::OrthographicCamera>(camera);
+  VolumeRenderSettings& s = out.settings;
   s.interpolation = v.interpolation;
   s.stepMm = h;
   s.missValue = missValue;
@@ -124,14 +124,19 @@ Result<MprImage> renderMpr(VolumeRenderer& renderer, const Volume& volume, const
   s.mode = !thick || v.slab == ProjectionMode::Mean ? CompositeMode::XrayAverage
            : v.slab == ProjectionMode::Maximum      ? CompositeMode::Mip
                                                     : CompositeMode::MinIp;
-  AF_ASSIGN(VolumeFrame frame, renderer.renderImage(camera, s, v.width, v.height));
+  return out;
+}
+
+Result<MprImage> renderMpr(VolumeRenderer& renderer, const Volume& volume, const MprView& v, double missValue) {
+  AF_ASSIGN(MprRenderSetup setup, mprRenderSetup(volume, v, missValue));
+  AF_ASSIGN(VolumeFrame frame, renderer.renderImage(*setup.camera, setup.settings, v.width, v.height));
 
   MprImage out;
   out.values = Image(v.width, v.height, 1);
   for (int y = 0; y < v.height; ++y)
     for (int x = 0; x < v.width; ++x) out.values.at(x, y) = frame.rgba.at(x, y, 3);
-  const geometry::RayGrid g = camera.rayGrid();
-  out.originMm = g.origin00 + o.backMm * n;
+  const geometry::RayGrid g = setup.camera->rayGrid();
+  out.originMm = g.origin00 + (kStepsBehind * setup.settings.stepMm) * setup.camera->forward();
   out.duMm = g.originDi;
   out.dvMm = g.originDj;
   out.cursorPx = mprPixelOf(v, v.cursorMm);

@@ -12,11 +12,13 @@
 // with r = normalize(normal x up), u = r x normal (geometry/camera.h, the orthographic camera).
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "core/image.h"
 #include "core/parallel_projection.h"
 #include "core/volume.h"
+#include "geometry/camera.h"
 #include "render/volume/volume_renderer.h"
 
 namespace af::render {
@@ -58,6 +60,16 @@ struct MprImage {
 
 // world point -> (i, j) on the view's pixel grid (the component across the plane is dropped).
 Vec2 mprPixelOf(const MprView& view, const Vec3& worldMm);
+
+// The orthographic camera and the ray-caster settings that render the view: the physical value
+// in the alpha channel, and in rgb the grey of the window [settings.windowLow, windowHigh] (the
+// volume's range unless the caller changes it). renderMpr renders them and reads the value
+// back; the viewer renders them into a target that stays on the GPU.
+struct MprRenderSetup {
+  std::unique_ptr<geometry::OrthographicCamera> camera;
+  VolumeRenderSettings settings;
+};
+Result<MprRenderSetup> mprRenderSetup(const Volume& volume, const MprView& view, double missValue = 0.0);
 
 Result<MprImage> renderMpr(VolumeRenderer& renderer, const Volume& volume, const MprView& view, double missValue = 0.0);
 

@@ -1,0 +1,78 @@
+// The angioscopy view: the endoscopic camera of the viewer's volume (angioscopy/
+// interactive_view.h: zoom rendering while the camera moves, the full-resolution frame when it
+// stops) on the camera physics of angioscopy/camera_physics.h, so the camera slows near walls
+// and never enters them. The wheel pushes it forward (or back), a drag turns it; the panel's
+// thrust pushes it continuously. Two clicks in the view (ruler mode) pick two wall points
+// (angioscopy/picking.h) and make a ruler in mm. The camera starts at the scene's endoscope
+// pose when it gives one, else in the lumen of the brightest (largest contrast-filled) vessel,
+// looking along its longest free direction.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "angioscopy/camera_physics.h"
+#include "angioscopy/interactive_view.h"
+#include "angioscopy/opacity_field.h"
+#include "angioscopy/picking.h"
+#include "angioscopy/ruler.h"
+#include "platform/window.h"
+#include "render/volume/tf_presets.h"
+
+namespace af::app {
+
+struct AngioscopyControls {
+  double fovDeg = 60.0;
+  double nearMm = 0.1;
+  double thrust = 0.0;           // continuous forward force (mm/s^2 on a unit mass)
+  double targetFps = 30.0;       // zoom rendering's goal while moving
+  bool zoomRendering = true;
+  angioscopy::PickSettings pick;  // rulers
+};
+
+class AngioscopyView {
+ public:
+  // start: the scene's endoscope pose, or nullopt for the automatic start.
+  static Result<std::unique_ptr<AngioscopyView>> create(const vk::Context& ctx, const Volume& volume,
+                                                        const std::optional<geometry::PinholeParams>& start);
+
+  // Steps the camera physics by dt and renders when the camera moved, the size changed or the
+  // motion just stopped; true when a frame was rendered (moving reports zoom rendering).
+  Result<bool> render(const platform::InputEvents& input, double dtSeconds, int width, int height, bool& moving);
+  const render::RenderTarget* target() const { return view_ ? &view_->frame() : nullptr; }
+
+  AngioscopyControls& controls() { return controls_; }
+  Status applyControls();  // after the panel changed the zoom policy
+  const angioscopy::CameraState& state() const { return physics_->state(); }
+  geometry::PinholeParams cameraParams() const;  // at the current target size
+  double lastScale() const { return lastScale_; }
+  Status resetPose();
+
+  // Ruler mode: a pixel of the view (its target grid). The second point of a pair makes a ruler.
+  Status addRulerPoint(const Vec2& pixel);
+  const std::vector<angioscopy::Ruler>& rulers() const { return rulers_; }
+  const std::optional<Vec2>& pendingPoint() const { return pending_; }
+  void clearRulers() { rulers_.clear(), pending_.reset(); }
+  // Where a world point lies in the view (pixel centres of the target grid); nullopt behind the eye.
+  std::optional<Vec2> project(const Vec3& worldMm) const;
+
+ private:
+  AngioscopyView() = default;
+  const vk::Context* ctx_ = nullptr;
+  const Volume* volume_ = nullptr;
+  render::TransferPreset preset_;
+  render::VolumeRenderSettings settings_;
+  std::unique_ptr<angioscopy::OpacityField> field_;
+  std::optional<angioscopy::CameraPhysics> physics_;
+  angioscopy::CameraState start_;
+  std::unique_ptr<render::VolumeRenderer> renderer_;
+  std::unique_ptr<angioscopy::InteractiveView> view_;
+  AngioscopyControls controls_;
+  std::vector<angioscopy::Ruler> rulers_;
+  std::optional<Vec2> pending_;
+  bool dirty_ = true, wasMoving_ = false;
+  double lastScale_ = 1.0;
+};
+
+}  // namespace af::app

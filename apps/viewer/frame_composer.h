@@ -1,0 +1,58 @@
+// FrameComposer: the viewer's final pass, on the GPU. Each frame acquires a swapchain image,
+// clears it, blits every view's offscreen image (a fusion renderer's RGBA8 output or a volume
+// render target's RGBA32F) into its cell (format conversion and any scaling in the blit, linear
+// filtering when the sizes differ), draws the panels over it (platform/imgui_layer.h) and
+// presents it. No frame goes through the CPU; the only readback is the optional screenshot of
+// the finished image (--screenshot), copied out of the swapchain image before it is presented.
+// One frame in flight (vk::FrameContext): the renderers wait for their own frames, so the
+// next frame's rendering may only start once this frame's blits have read their images
+// (waitForPreviousFrame, before any view renders).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "apps/viewer/view_layout.h"
+#include "core/image.h"
+#include "platform/imgui_layer.h"
+#include "vk/buffer.h"
+#include "vk/frame_context.h"
+#include "vk/image.h"
+#include "vk/swapchain.h"
+
+namespace af::app {
+
+struct ViewBlit {
+  VkImage image = VK_NULL_HANDLE;
+  // The layout the image is in and stays in (a GENERAL one is read in TRANSFER_SRC_OPTIMAL).
+  VkImageLayout layout = VK_IMAGE_LAYOUT_GENERAL;
+  VkFormat format = VK_FORMAT_UNDEFINED;
+  int width = 0, height = 0;
+  Rect cell;
+};
+
+class FrameComposer {
+ public:
+  FrameComposer(const vk::Context& ctx, vk::Swapchain& swapchain, platform::ImGuiLayer& overlay);
+  ~FrameComposer() { frame_.wait(); }
+
+  void waitForPreviousFrame() { frame_.wait(); }
+  // Composes and presents one frame (the panels were built since ImGuiLayer::newFrame). With
+  // screenshot true, the finished image is also copied out: screenshot() then returns it (RGB)
+  // once this frame has completed. False when the swapchain was out of date (no frame shown).
+  Result<bool> present(const std::vector<ViewBlit>& views, bool screenshot);
+  Result<Image> screenshot();
+
+ private:
+  void recordBlit(VkCommandBuffer cmd, const ViewBlit& v, VkImage target) const;
+
+  const vk::Context* ctx_;
+  vk::Swapchain* swapchain_;
+  platform::ImGuiLayer* overlay_;
+  vk::FrameContext frame_;
+  vk::Buffer readback_;
+  bool screenshotPending_ = false;
+};
+
+}  // namespace af::app

@@ -1,0 +1,254 @@
+#include "apps/viewer/viewer_loop.h"
+
+#include <imgui.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <thread>
+#include <unistd.h>
+
+#include "apps/viewer/angioscopy_view.h"
+#include "apps/viewer/frame_composer.h"
+#include "apps/viewer/fused_source.h"
+#include "apps/viewer/panels.h"
+#include "apps/viewer/view_overlay.h"
+#include "apps/viewer/viewer_session.h"
+#include "apps/viewer/viewer_summary.h"
+#include "apps/viewer/volume_views.h"
+#include "core/timing.h"
+#include "io/image_io.h"
+#include "platform/imgui_layer.h"
+#include "platform/window.h"
+#include "vk/context.h"
+#include "vk/swapchain.h"
+
+namespace af::app {
+
+namespace {
+
+template <typename T>
+T valueOrThrow(Result<T> r) {
+  if (!r.ok()) throw std::runtime_error(r.error().message);
+  return std::move(r).value();
+}
+void throwIfError(const Status& s) {
+  if (!s.ok()) throw std::runtime_error(s.error().message);
+}
+
+// The scripted input of --frames runs: a 10-frame drag, a pause, two wheel steps.
+platform::InputEvents scripted(int frame, int total) {
+  platform::InputEvents e;
+  const int start = total / 3;
+  if (frame >= start && frame < start + 10) e.dragX = 8.0, e.dragging = true;
+  if (frame == start + 20 || frame == start + 21) e.scroll = 1.0;
+  return e;
+}
+
+// Writes the PNG beside its final name and renames it, so a reader never sees half a file.
+void writeScreenshot(const Image& rgb, const std::string& path) {
+  const std::filesystem::path final(path);
+  const std::filesystem::path partial =
+      final.parent_path() / ("." + final.stem().string() + ".partial-" + std::to_string(::getpid()) + ".png");
+  throwIfError(io::writePng(rgb, partial.string(), {0.0, 1.0}, 8));
+  std::error_code ec;
+  std::filesystem::rename(partial, final, ec);
+  if (ec) {
+    std::filesystem::remove(partial, ec);
+    throw std::runtime_error("--screenshot: cannot write '" + path + "'");
+  }
+}
+
+struct Views {
+  std::unique_ptr<ViewerSession> fused;
+  std::unique_ptr<VolumeViews> volumes;
+  std::unique_ptr<AngioscopyView> angioscopy;
+  std::string volumesMissing, angioscopyMissing;  // why a view is not available
+};
+
+Views makeViews(const vk::Context& ctx, const ViewerSource& source, ViewMode mode) {
+  Views v;
+  v.fused = valueOrThrow(ViewerSession::create(ctx, source.fused(), 2));
+  auto volumes = VolumeViews::create(ctx, source.volume());
+  if (volumes.ok()) v.volumes = std::move(volumes).value();
+  else v.volumesMissing = volumes.error().message;
+  if (source.volume().volume) {
+    std::optional<geometry::PinholeParams> start;
+    const auto& view = source.volume().view;
+    if (view && view->camera == scene::ViewCamera::Endoscope) start = view->endoscope;
+    auto angio = AngioscopyView::create(ctx, *source.volume().volume, start);
+    if (angio.ok()) v.angioscopy = std::move(angio).value();
+    else v.angioscopyMissing = angio.error().message;
+  } else {
+    v.angioscopyMissing = v.volumesMissing;
+  }
+  if (!v.volumesMissing.empty()) std::fprintf(stderr, "angiofuse-viewer: no volume views: %s\n", v.volumesMissing.c_str());
+  if (!v.angioscopyMissing.empty())
+    std::fprintf(stderr, "angiofuse-viewer: no angioscopy view: %s\n", v.angioscopyMissing.c_str());
+  // A view asked for by name must exist; the grid shows what there is.
+  if ((mode == ViewMode::Volume || mode == ViewMode::Mpr) && !v.volumes)
+    throw std::runtime_error(std::string("--view ") + viewModeName(mode) + ": " + v.volumesMissing);
+  if (mode == ViewMode::Angioscopy && !v.angioscopy) throw std::runtime_error("--view angioscopy: " + v.angioscopyMissing);
+  return v;
+}
+
+ViewBlit blitOf(const render::RenderTarget* t, const Rect& cell) {
+  if (!t) return {};
+  return {t->image().handle(), VK_IMAGE_LAYOUT_GENERAL, render::kRenderTargetFormat, t->width(), t->height(), cell};
+}
+
+}  // namespace
+
+int runViewer(const ViewerArgs& a) {
+  const ViewMode startMode = valueOrThrow(viewModeFromName(a.view));
+  // A bad scene is refused before any window opens.
+  std::unique_ptr<ViewerSource> sceneSource;
+  if (!a.scene.empty()) sceneSource = valueOrThrow(ViewerSource::fromScene(a.scene));
+  const int windowWidth = a.width + kPanelWidthPx, windowHeight = std::max(a.height, kMinWindowHeightPx);
+  auto window = valueOrThrow(platform::Window::create("angiofuse", windowWidth, windowHeight));
+  vk::ContextOptions co;
+  co.validation = a.validation;
+  co.instanceExtensions = platform::Window::requiredInstanceExtensions();
+  co.deviceExtensions = {VK_KHR_SWAPCHAIN_EXTENSION_NAME};
+  auto ctx = valueOrThrow(vk::Context::create(co));
+  const VkSurfaceKHR surface = valueOrThrow(window->createSurface(ctx->instance()));
+  struct SurfaceRelease {  // the surface goes before the instance, whatever ends runViewer()
+    platform::Window& w;
+    ~SurfaceRelease() { w.destroySurface(); }
+  } surfaceRelease{*window};
+  auto swapchain = valueOrThrow(vk::Swapchain::create(*ctx, surface, uint32_t(windowWidth), uint32_t(windowHeight)));
+  auto overlay = valueOrThrow(platform::ImGuiLayer::create(*window, *ctx, *swapchain));
+  FrameComposer composer(*ctx, *swapchain, *overlay);  // after the overlay: it goes first, waiting for its frame
+
+  std::unique_ptr<ViewerSource> source =
+      sceneSource ? std::move(sceneSource) : valueOrThrow(ViewerSource::phantom(*ctx, a.size, a.width, a.height, a.fps));
+  Views views = makeViews(*ctx, *source, startMode);
+
+  PanelState panel;
+  panel.mode = startMode;
+  PanelTargets targets{views.fused.get(), views.volumes.get(), views.angioscopy.get(), nullptr, source->describe(),
+                       ctx->deviceName()};
+  FrameTimings timings;
+  targets.timings = &timings;
+  ViewerStats stats;
+  int rendered = 0;
+  const auto start = std::chrono::steady_clock::now();
+  auto lastFrame = start;
+  bool armed = false;
+  int dragView = -1;  // the view a drag started in keeps it until the button is released
+  while (!window->shouldClose() && (a.frames == 0 || rendered < a.frames)) {
+    composer.waitForPreviousFrame();
+    const auto frameStart = std::chrono::steady_clock::now();
+    const double dt = a.frames > 0 ? 1.0 / 30.0 : std::chrono::duration<double>(frameStart - lastFrame).count();
+    lastFrame = frameStart;
+    platform::InputEvents raw = window->poll();
+    overlay->newFrame();
+    drawPanels(panel, targets, float(a.width), float(windowHeight));
+    const std::vector<ViewCell> cells = layoutViews(panel.mode, a.width, a.height);
+
+    // Input goes to one view: the scripted input to the fused view (or the single view shown),
+    // the pointer's to the view the drag started in (none while a panel has the pointer).
+    const ImGuiIO& io = ImGui::GetIO();
+    int target = -1;
+    platform::InputEvents input = raw;
+    if (a.frames > 0) {
+      input = a.still ? platform::InputEvents{} : scripted(rendered, a.frames);
+      target = 0;
+    } else if (!overlay->wantsMouse()) {
+      if (!raw.dragging) dragView = -1;
+      for (size_t i = 0; i < cells.size(); ++i)
+        if (cells[i].rect.contains(io.MousePos.x, io.MousePos.y) && (dragView < 0 || dragView == int(i))) target = int(i);
+      if (raw.dragging && dragView < 0) dragView = target;
+    }
+    auto inputFor = [&](size_t i) {
+      platform::InputEvents e;
+      e.resetView = raw.resetView;
+      e.togglePause = raw.togglePause;
+      if (int(i) == target) {
+        e.dragX = input.dragX, e.dragY = input.dragY, e.scroll = input.scroll, e.dragging = input.dragging;
+        if (a.frames > 0) e.resetView = input.resetView, e.togglePause = input.togglePause;
+      }
+      return e;
+    };
+    if (a.frames == 0 && panel.rulerMode && views.angioscopy && !overlay->wantsMouse() && ImGui::IsMouseClicked(0))
+      for (const ViewCell& c : cells)
+        if (c.kind == ViewKind::Angioscopy && c.rect.contains(io.MousePos.x, io.MousePos.y)) {
+          const Status s = views.angioscopy->addRulerPoint(Vec2(io.MousePos.x - c.rect.x - 0.5, io.MousePos.y - c.rect.y - 0.5));
+          if (!s.ok()) panel.message = s.error().message;
+        }
+
+    // --frames runs take every iteration as a new fluoroscopy frame (session time in the middle
+    // of frame `rendered`, so that rounding cannot repeat a frame index).
+    const double seconds = a.frames > 0 ? (double(rendered) + 0.5) / source->fused().fluoroFps : millisecondsSince(start) / 1000.0;
+    std::vector<ViewBlit> blits;
+    bool anyRendered = false;
+    for (size_t i = 0; i < cells.size(); ++i) {
+      const ViewCell& c = cells[i];
+      platform::InputEvents e = inputFor(i);
+      if (panel.rulerMode && c.kind == ViewKind::Angioscopy) e.dragX = e.dragY = 0.0;  // clicks pick instead
+      const auto t0 = std::chrono::steady_clock::now();
+      std::string category;
+      bool drew = false;
+      if (c.kind == ViewKind::Fused) {
+        category = valueOrThrow(views.fused->step(e, seconds));
+        drew = !category.empty();
+        const ShownImage shown = views.fused->shown();
+        if (shown.image)
+          blits.push_back({shown.image->handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, shown.image->desc().format,
+                           shown.width, shown.height, c.rect});
+      } else if (c.kind == ViewKind::Volume && views.volumes) {
+        drew = valueOrThrow(views.volumes->renderVolume(e, c.rect.width, c.rect.height));
+        blits.push_back(blitOf(views.volumes->vrTarget(), c.rect));
+      } else if (c.kind == ViewKind::Mpr && views.volumes) {
+        drew = valueOrThrow(views.volumes->renderMpr(e, c.rect.width, c.rect.height));
+        blits.push_back(blitOf(views.volumes->mprTarget(), c.rect));
+      } else if (c.kind == ViewKind::Angioscopy && views.angioscopy) {
+        bool moving = false;
+        drew = valueOrThrow(views.angioscopy->render(e, dt, c.rect.width, c.rect.height, moving));
+        if (drew) category = moving ? "moving" : "still";
+        blits.push_back(blitOf(views.angioscopy->target(), c.rect));
+      }
+      if (drew) {
+        const double ms = millisecondsSince(t0);
+        timings.add(viewName(c.kind), ms);
+        stats.addView(viewName(c.kind), category, ms);
+        anyRendered = true;
+      }
+    }
+    if (a.frames > 0 && !a.still && rendered == a.frames - 2 && views.angioscopy && panel.mode == ViewMode::Angioscopy) {
+      // The scripted ruler: two picks across the middle row of the view.
+      const Rect r = cells[0].rect;
+      throwIfError(views.angioscopy->addRulerPoint(Vec2(0.25 * r.width, 0.5 * r.height)));
+      throwIfError(views.angioscopy->addRulerPoint(Vec2(0.75 * r.width, 0.5 * r.height)));
+    }
+    drawViewOverlay(cells, {panel.mode == ViewMode::Grid, views.fused->registrationUnconfirmed(), views.volumes.get(),
+                            views.angioscopy.get()});
+    const bool finalFrame = a.frames > 0 && rendered + 1 == a.frames;
+    const auto t1 = std::chrono::steady_clock::now();
+    const bool shown = valueOrThrow(composer.present(blits, finalFrame && !a.screenshot.empty()));
+    const double composeMs = millisecondsSince(t1);
+    timings.add("compose + present", composeMs);
+    if (!shown) continue;
+    stats.addFrame(composeMs, millisecondsSince(frameStart));
+    ++rendered;
+    if (!armed) {  // after the first frame, as the trace tool arms it after its warm-up
+      a.fault.arm();
+      armed = true;
+    }
+    if (a.frames == 0 && !anyRendered) std::this_thread::sleep_for(std::chrono::milliseconds(4));  // nothing new
+  }
+  if (!a.screenshot.empty()) writeScreenshot(valueOrThrow(composer.screenshot()), a.screenshot);
+  composer.waitForPreviousFrame();
+  const auto counts = ctx->validationCounts();
+  if (counts.errors + counts.warnings > 0)
+    throw std::runtime_error("the validation layer reported " + std::to_string(counts.errors) + " errors and " +
+                             std::to_string(counts.warnings) + " warnings");
+  SummaryInputs si{a, panel.mode, layoutViews(panel.mode, a.width, a.height), windowWidth, windowHeight, ctx->deviceName(),
+                   views.fused.get(), views.volumes.get(), views.angioscopy.get()};
+  std::printf("%s\n", viewerSummary(stats, si).dump(2).c_str());
+  return 0;
+}
+
+}  // namespace af::app

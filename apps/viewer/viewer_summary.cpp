@@ -1,0 +1,84 @@
+#include "apps/viewer/viewer_summary.h"
+
+#include "apps/session/frame_helpers.h"
+
+namespace af::app {
+
+namespace {
+nlohmann::json vec(const Vec3& v) { return {v.x, v.y, v.z}; }
+nlohmann::json timesOf(const std::vector<double>& ms) {
+  const Percentiles p = percentiles(ms);
+  return {{"frames", ms.size()}, {"p50_ms", p.p50}, {"p95_ms", p.p95}};
+}
+}  // namespace
+
+void ViewerStats::addView(const std::string& view, const std::string& category, double ms) {
+  viewMs_[view].push_back(ms);
+  if (!category.empty()) categoryMs_[view][category].push_back(ms);
+}
+
+void ViewerStats::addFrame(double composeMs, double frameMs) {
+  composeMs_.push_back(composeMs);
+  frameMs_.push_back(frameMs);
+}
+
+nlohmann::json statsJson(const ViewerStats& s) {
+  nlohmann::json views = nlohmann::json::object();
+  for (const auto& [view, ms] : s.viewMs_) {
+    views[view] = timesOf(ms);
+    if (auto c = s.categoryMs_.find(view); c != s.categoryMs_.end())
+      for (const auto& [category, cms] : c->second) views[view][category] = timesOf(cms);
+  }
+  nlohmann::json j = {{"views", views},
+                      {"present_p50_ms", percentiles(s.composeMs_).p50},
+                      {"present_p95_ms", percentiles(s.composeMs_).p95},
+                      {"frame_p50_ms", percentiles(s.frameMs_).p50},
+                      {"frame_p95_ms", percentiles(s.frameMs_).p95}};
+  if (auto f = s.categoryMs_.find("fused"); f != s.categoryMs_.end())
+    for (const auto& [category, ms] : f->second) j[category] = timesOf(ms);
+  return j;
+}
+
+nlohmann::json viewerSummary(const ViewerStats& stats, const SummaryInputs& in) {
+  nlohmann::json j = statsJson(stats);
+  j["frames"] = int(stats.frameCount());
+  j["width"] = in.args.width;
+  j["height"] = in.args.height;
+  j["window"] = {in.windowWidth, in.windowHeight};
+  j["view"] = viewModeName(in.mode);
+  j["device"] = in.device;
+  j["validation"] = in.args.validation;
+  if (!in.args.screenshot.empty()) j["screenshot"] = in.args.screenshot;
+  nlohmann::json cells = nlohmann::json::array();
+  for (const ViewCell& c : in.cells)
+    cells.push_back({{"view", viewName(c.kind)}, {"x", c.rect.x}, {"y", c.rect.y}, {"width", c.rect.width}, {"height", c.rect.height}});
+  j["cells"] = cells;
+  if (in.fused) {
+    const geometry::CarmPose& p = in.fused->pose();
+    j["fused"]["primary_deg"] = p.primaryDeg;
+    j["fused"]["secondary_deg"] = p.secondaryDeg;
+    j["fused"]["registration_unconfirmed"] = in.fused->registrationUnconfirmed();
+  }
+  if (in.volumes) {
+    const VrState& v = in.volumes->vr();
+    j["volume"] = {{"azimuth_deg", v.orbit.azimuthDeg}, {"elevation_deg", v.orbit.elevationDeg}, {"fov_deg", v.orbit.fovDeg},
+                   {"mode", v.spec.mode}, {"tf", v.resolved.tfName}};
+    const render::MprView& m = in.volumes->mprView();
+    j["mpr"] = {{"plane", render::mprOrientationName(in.volumes->mpr().orientation)}, {"cursor_mm", vec(m.cursorMm)},
+                {"pixel_mm", m.pixelMm}, {"width", m.width}, {"height", m.height},
+                {"window", {in.volumes->mpr().windowLow, in.volumes->mpr().windowHigh}},
+                {"thickness_mm", m.thicknessMm}};
+  }
+  if (in.angioscopy) {
+    const geometry::PinholeParams p = in.angioscopy->cameraParams();
+    nlohmann::json rulers = nlohmann::json::array();
+    for (const angioscopy::Ruler& r : in.angioscopy->rulers())
+      rulers.push_back({{"length_mm", r.lengthMm()}, {"a_mm", vec(r.end(0).pick.pointMm)}, {"b_mm", vec(r.end(1).pick.pointMm)}});
+    j["angioscopy"] = {{"eye_mm", vec(p.eyeMm)}, {"dir", vec(p.direction)}, {"up", vec(p.up)}, {"fov_deg", p.fovDeg},
+                       {"near_mm", p.nearMm}, {"width", p.width}, {"height", p.height}, {"zoom_scale", in.angioscopy->lastScale()},
+                       {"rulers", rulers}};
+  }
+  return j;
+}
+
+}  // namespace af::app

@@ -1,0 +1,47 @@
+// The JSON summary of a --frames run: frame counts and times per view (the fused view's
+// categories "moving", "still", "fluoro_only" also at the top level, as the trace tool reports
+// them), the time to compose and present, where each view lies in the window, and each view's
+// camera and settings at the end, so a test can render the same view with the headless
+// commands and compare.
+#pragma once
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "apps/viewer/angioscopy_view.h"
+#include "apps/viewer/view_layout.h"
+#include "apps/viewer/viewer_loop.h"
+#include "apps/viewer/viewer_session.h"
+#include "apps/viewer/volume_views.h"
+
+namespace af::app {
+
+class ViewerStats {
+ public:
+  void addView(const std::string& view, const std::string& category, double ms);
+  void addFrame(double composeMs, double frameMs);
+  size_t frameCount() const { return frameMs_.size(); }
+  friend nlohmann::json statsJson(const ViewerStats& s);
+
+ private:
+  std::map<std::string, std::vector<double>> viewMs_;
+  std::map<std::string, std::map<std::string, std::vector<double>>> categoryMs_;  // view -> category
+  std::vector<double> composeMs_, frameMs_;
+};
+
+struct SummaryInputs {
+  const ViewerArgs& args;
+  ViewMode mode;
+  std::vector<ViewCell> cells;
+  int windowWidth, windowHeight;
+  std::string device;
+  const ViewerSession* fused;
+  const VolumeViews* volumes;
+  const AngioscopyView* angioscopy;
+};
+
+nlohmann::json viewerSummary(const ViewerStats& stats, const SummaryInputs& in);
+
+}  // namespace af::app
