@@ -13,6 +13,7 @@ constexpr VkClearColorValue kBackground{{0.08f, 0.08f, 0.09f, 1.0f}};
 FrameComposer::FrameComposer(const vk::Context& ctx, vk::Swapchain& swapchain, platform::ImGuiLayer& overlay)
     : ctx_(&ctx), swapchain_(&swapchain), overlay_(&overlay), frame_(ctx) {}
 
+
 void FrameComposer::recordBlit(VkCommandBuffer cmd, const ViewBlit& v, VkImage target) const {
   if (!v.image || v.cell.width <= 0 || v.cell.height <= 0) return;
   VkImageBlit region{};

@@ -35,7 +35,6 @@ struct ViewBlit {
 class FrameComposer {
  public:
   FrameComposer(const vk::Context& ctx, vk::Swapchain& swapchain, platform::ImGuiLayer& overlay);
-  ~FrameComposer() { frame_.wait(); }
 
   void waitForPreviousFrame() { frame_.wait(); }
   // Composes and presents one frame (the panels were built since ImGuiLayer::newFrame). With
@@ -50,8 +49,8 @@ class FrameComposer {
   const vk::Context* ctx_;
   vk::Swapchain* swapchain_;
   platform::ImGuiLayer* overlay_;
-  vk::FrameContext frame_;
-  vk::Buffer readback_;
+  vk::Buffer readback_;     // before frame_: destroyed after the frame that copies into it was waited for
+  vk::FrameContext frame_;  // its destructor waits for the last frame
   bool screenshotPending_ = false;
 };
 

@@ -118,13 +118,15 @@ int runViewer(const ViewerArgs& a) {
     platform::Window& w;
     ~SurfaceRelease() { w.destroySurface(); }
   } surfaceRelease{*window};
-  auto swapchain = valueOrThrow(vk::Swapchain::create(*ctx, surface, uint32_t(windowWidth), uint32_t(windowHeight)));
-  auto overlay = valueOrThrow(platform::ImGuiLayer::create(*window, *ctx, *swapchain));
-  FrameComposer composer(*ctx, *swapchain, *overlay);  // after the overlay: it goes first, waiting for its frame
-
   std::unique_ptr<ViewerSource> source =
       sceneSource ? std::move(sceneSource) : valueOrThrow(ViewerSource::phantom(*ctx, a.size, a.width, a.height, a.fps));
   Views views = makeViews(*ctx, *source, startMode);
+  // Declared after the views and their images, so that whatever ends runViewer(), the composer
+  // goes first and its destructor waits for the last frame that blitted them (also when a
+  // failed wait left that frame pending), then the panels, then the swapchain.
+  auto swapchain = valueOrThrow(vk::Swapchain::create(*ctx, surface, uint32_t(windowWidth), uint32_t(windowHeight)));
+  auto overlay = valueOrThrow(platform::ImGuiLayer::create(*window, *ctx, *swapchain));
+  FrameComposer composer(*ctx, *swapchain, *overlay);
 
   PanelState panel;
   panel.mode = startMode;
