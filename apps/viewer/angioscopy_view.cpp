@@ -140,6 +140,7 @@ Result<bool> AngioscopyView::render(const platform::InputEvents& in, double dt, 
     AF_TRY(view_->resize(width, height));
     dirty_ = true;
   }
+  if (in.resetView) AF_TRY(resetPose());
   angioscopy::CameraInput input;
   input.forceLocal.z = controls_.thrust + kWheelForce * in.scroll;
   input.torqueLocal = {-kDragTorque * in.dragY, -kDragTorque * in.dragX, 0.0};

@@ -1,11 +1,12 @@
 // The angioscopy view: the endoscopic camera of the viewer's volume (angioscopy/
 // interactive_view.h: zoom rendering while the camera moves, the full-resolution frame when it
 // stops) on the camera physics of angioscopy/camera_physics.h, so the camera slows near walls
-// and never enters them. The wheel pushes it forward (or back), a drag turns it; the panel's
-// thrust pushes it continuously. Two clicks in the view (ruler mode) pick two wall points
-// (angioscopy/picking.h) and make a ruler in mm. The camera starts at the scene's endoscope
-// pose when it gives one, else in the lumen of the brightest (largest contrast-filled) vessel,
-// looking along its longest free direction.
+// and never enters them. The wheel pushes it forward (or back), a drag turns it, R returns it to
+// its start; the panel's thrust pushes it continuously. Two clicks in the view (ruler mode) pick
+// two wall points (angioscopy/picking.h) and make a ruler in mm. The camera starts at the
+// scene's endoscope pose when it gives one, else inside the lumens under the angioscopy preset:
+// among the points at least half as deep in a lumen as the deepest, the one with the longest
+// free view (along an axis or a diagonal) down a vessel, looking along it.
 #pragma once
 
 #include <memory>

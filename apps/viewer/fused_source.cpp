@@ -50,15 +50,7 @@ Result<std::unique_ptr<ViewerSource>> ViewerSource::fromScene(const std::string&
     f.meshAmbient = scene.mesh->ambient;
   }
   if (scene.softTissue && r.softTissue) {
-    render::SoftTissueLayer layer;
-    layer.volume = &*r.softTissue;
-    layer.movingFromFixed = scene.softTissue->movingFromFixed;
-    layer.transferFunction = scene.softTissue->transferFunction;
-    layer.slab = scene.softTissue->slab;
-    layer.samplesPerVoxel = scene.softTissue->samplesPerVoxel;
-    layer.cullTransparentSlices = scene.softTissue->cullTransparentSlices;
-    layer.preintegrated = scene.softTissue->preintegrated;
-    f.softTissue = layer;
+    f.softTissue = scene::softTissueLayerOf(*scene.softTissue, *r.softTissue);
     f.registrationUnconfirmed = scene.softTissue->registrationUnconfirmed();
   }
   f.pose = scene.carm;

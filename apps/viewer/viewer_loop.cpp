@@ -146,6 +146,7 @@ int runViewer(const ViewerArgs& a) {
     const double dt = a.frames > 0 ? 1.0 / 30.0 : std::chrono::duration<double>(frameStart - lastFrame).count();
     lastFrame = frameStart;
     platform::InputEvents raw = window->poll();
+    if (overlay->wantsKeyboard()) raw.resetView = raw.togglePause = false;  // the keys are typed into a panel
     overlay->newFrame();
     drawPanels(panel, targets, float(a.width), float(windowHeight));
     const std::vector<ViewCell> cells = layoutViews(panel.mode, a.width, a.height);

@@ -45,6 +45,7 @@ Result<std::unique_ptr<VolumeViews>> VolumeViews::create(const vk::Context& ctx,
     }
   }
   render::fitOrbitToVolume(*in.volume, v->vr_.orbit, v->vr_.orbitCentreGiven);
+  v->startOrbit_ = v->vr_.orbit;
   auto resolved = render::resolveRenderSpec(v->vr_.spec, *in.volume);
   if (!resolved.ok()) return resolved.error().withContext("volume view of " + in.name);
   v->vr_.resolved = std::move(resolved).value();
@@ -83,6 +84,7 @@ Status VolumeViews::ensureTarget(std::optional<render::RenderTarget>& target, in
 
 Result<bool> VolumeViews::renderVolume(const platform::InputEvents& in, int width, int height) {
   AF_TRY(ensureTarget(vrTarget_, width, height, vrDirty_));
+  if (in.resetView) vr_.orbit = startOrbit_, vrDirty_ = true;
   if (in.dragX != 0.0 || in.dragY != 0.0) {  // half a degree per pixel
     vr_.orbit.azimuthDeg = std::remainder(vr_.orbit.azimuthDeg - 0.5 * in.dragX, 360.0);
     vr_.orbit.elevationDeg = std::clamp(vr_.orbit.elevationDeg + 0.5 * in.dragY, -89.0, 89.0);
@@ -108,6 +110,7 @@ Result<bool> VolumeViews::renderVolume(const platform::InputEvents& in, int widt
 
 Result<bool> VolumeViews::renderMpr(const platform::InputEvents& in, int width, int height) {
   AF_TRY(ensureTarget(mprTarget_, width, height, mprDirty_));
+  if (in.resetView) mpr_.cursorMm = volume_->centerWorld(), mprDirty_ = true;
   const bool oblique = mpr_.orientation == render::MprOrientation::Oblique;
   // The plane through the cursor, its pixels fitting the volume's bounding sphere into the cell.
   Vec3 lo, hi;

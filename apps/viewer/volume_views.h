@@ -6,6 +6,7 @@
 //  - MPR: one plane (axial, coronal, sagittal or oblique) through a cursor in world mm that the
 //    planes share (drag moves the cursor in the plane, the wheel along its normal), thin or a
 //    thick slab, shown through a window; the pixel size fits the volume into the cell.
+// R (InputEvents::resetView) returns the orbit and the cursor to their starts.
 #pragma once
 
 #include <memory>
@@ -77,6 +78,7 @@ class VolumeViews {
   std::vector<float> histogram_;
   ValueRange range_;
   VrState vr_;
+  geometry::OrbitParams startOrbit_;  // R returns here
   MprState mpr_;
   render::MprView mprView_;
   std::optional<render::RenderTarget> vrTarget_, mprTarget_;

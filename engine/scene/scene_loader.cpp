@@ -84,6 +84,18 @@ Result<SceneResources> loadSceneResources(const Scene& scene) {
   return r;
 }
 
+render::SoftTissueLayer softTissueLayerOf(const SoftTissueLayer& s, const Volume& volume) {
+  render::SoftTissueLayer layer;
+  layer.volume = &volume;
+  layer.movingFromFixed = s.movingFromFixed;
+  layer.transferFunction = s.transferFunction;
+  layer.slab = s.slab;
+  layer.samplesPerVoxel = s.samplesPerVoxel;
+  layer.cullTransparentSlices = s.cullTransparentSlices;
+  layer.preintegrated = s.preintegrated;
+  return layer;
+}
+
 Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(const vk::Context& ctx, const Scene& scene,
                                                              const SceneResources& resources) {
   auto sr = std::unique_ptr<SceneRenderer>(new SceneRenderer());
@@ -94,14 +106,7 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(const vk::Context& 
     if (Status s = sr->fusion_->setMesh(&*resources.mesh, scene.mesh->rgb, scene.mesh->ambient); !s.ok())
       return s.error().withContext("vessel mesh '" + scene.mesh->file + "'");
   if (scene.softTissue && resources.softTissue) {
-    render::SoftTissueLayer layer;
-    layer.volume = &*resources.softTissue;
-    layer.movingFromFixed = scene.softTissue->movingFromFixed;
-    layer.transferFunction = scene.softTissue->transferFunction;
-    layer.slab = scene.softTissue->slab;
-    layer.samplesPerVoxel = scene.softTissue->samplesPerVoxel;
-    layer.cullTransparentSlices = scene.softTissue->cullTransparentSlices;
-    layer.preintegrated = scene.softTissue->preintegrated;
+    const render::SoftTissueLayer layer = softTissueLayerOf(*scene.softTissue, *resources.softTissue);
     if (Status s = sr->fusion_->setSoftTissue(&layer); !s.ok())
       return s.error().withContext("soft-tissue volume '" + scene.softTissue->file + "'");
   }

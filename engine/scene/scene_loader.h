@@ -31,6 +31,8 @@ struct SceneResources {
 };
 
 Result<SceneResources> loadSceneResources(const Scene& scene);
+// The fusion renderer's soft-tissue layer of the scene's, on its loaded volume.
+render::SoftTissueLayer softTissueLayerOf(const SoftTissueLayer& layer, const Volume& volume);
 
 // The scene's volume view, ready to render with render::VolumeRenderer: its volume, its camera
 // (the C-arm pose with the scene's calibration, the orbit about the volume, or the endoscope) and

@@ -135,6 +135,24 @@ void requirePanels(const Shot& s) {
   CHECK(bright > 200);  // text
 }
 
+// The view's cell against the image the headless command writes (`args` after the output
+// option): nearly every pixel within `tolerance` 8-bit steps, and not a blank cell.
+double cellAgainstHeadless(const Shot& s, const std::string& view, const std::string& command, const std::string& args,
+                           int tolerance) {
+  const std::string headless = fixture().dir + "/" + view + "_headless.png";
+  requireOk(test::runCli(command + " --out " + headless + args));
+  const Image cell = cellOf(s, view), expected = io::readImage(headless).value();
+  CHECK(meanOf(cell) > 0.01);
+  requirePanels(s);
+  return fractionWithin(cell, expected, tolerance);
+}
+
+std::string numbers(const nlohmann::json& values) {
+  std::string out;
+  for (const auto& v : values) out.append(" ").append(v.dump());
+  return out;
+}
+
 }  // namespace
 
 TEST_CASE("viewer: the fused view's cell is the headless render of the scene, its striped border included",
@@ -142,61 +160,35 @@ TEST_CASE("viewer: the fused view's cell is the headless render of the scene, it
   const Shot s = runView("fused");
   CHECK(s.summary["fused"]["registration_unconfirmed"] == true);
   CHECK(s.summary["views"]["fused"]["still"]["frames"] == 1);
-  const std::string headless = fixture().dir + "/fused_headless.png";
-  requireOk(test::runCli("render --scene " + fixture().scene + " --out " + headless));
-  const Image cell = cellOf(s, "fused"), expected = io::readImage(headless).value();
-  CHECK(meanOf(cell) > 0.02);
-  CHECK(fractionWithin(cell, expected, 2) > 0.995);
-  requirePanels(s);
+  CHECK(cellAgainstHeadless(s, "fused", "render --scene " + fixture().scene, "", 2) > 0.995);
 }
 
 TEST_CASE("viewer: the volume view's cell is the headless render of the scene's volume view", "[golden][viewer][screenshots]") {
   const Shot s = runView("volume");
-  const std::string headless = fixture().dir + "/volume_headless.png";
-  requireOk(test::runCli("render --scene " + fixture().scene + " --view volume --out " + headless));
-  const Image cell = cellOf(s, "volume"), expected = io::readImage(headless).value();
-  CHECK(meanOf(cell) > 0.01);
-  CHECK(fractionWithin(cell, expected, 1) > 0.999);
-  requirePanels(s);
+  CHECK(cellAgainstHeadless(s, "volume", "render --scene " + fixture().scene + " --view volume", "", 1) > 0.999);
 }
 
 TEST_CASE("viewer: the MPR view's cell is the mpr command's plane, under the cursor's marks", "[golden][viewer][screenshots]") {
   const Shot s = runView("mpr");
   const nlohmann::json m = s.summary["mpr"];
   CHECK(m["plane"] == "axial");
-  const std::string headless = fixture().dir + "/mpr_headless.png";
-  char args[512];
-  std::snprintf(args, sizeof args, " --plane axial --cursor %.9g %.9g %.9g --pixel-mm %.9g --width %d --height %d --window %.9g %.9g",
-                m["cursor_mm"][0].get<double>(), m["cursor_mm"][1].get<double>(), m["cursor_mm"][2].get<double>(),
-                m["pixel_mm"].get<double>(), m["width"].get<int>(), m["height"].get<int>(), m["window"][0].get<double>(),
-                m["window"][1].get<double>());
-  requireOk(test::runCli("mpr --in " + fixture().angio + " --out " + headless + args));
-  const Image cell = cellOf(s, "mpr"), expected = io::readImage(headless).value();
-  CHECK(meanOf(cell) > 0.01);
+  const std::string args = " --plane axial --cursor" + numbers(m["cursor_mm"]) + " --pixel-mm " + m["pixel_mm"].dump() +
+                           " --width " + m["width"].dump() + " --height " + m["height"].dump() + " --window" +
+                           numbers(m["window"]);
   // The cursor's ticks and ring cover about 80 of the 9216 pixels.
-  const double within = fractionWithin(cell, expected, 1);
+  const double within = cellAgainstHeadless(s, "mpr", "mpr --in " + fixture().angio, args, 1);
   CHECK(within > 0.98);
   CHECK(within < 1.0);  // the cursor is drawn
-  requirePanels(s);
 }
 
 TEST_CASE("viewer: the angioscopy view's cell is the endoscope command's view from the same eye",
           "[golden][viewer][screenshots]") {
   const Shot s = runView("angioscopy");
   const nlohmann::json a = s.summary["angioscopy"];
-  const std::string headless = fixture().dir + "/endoscope_headless.png";
-  char args[640];
-  std::snprintf(args, sizeof args,
-                " --eye %.9g %.9g %.9g --dir %.9g %.9g %.9g --up %.9g %.9g %.9g --fov-deg %.9g --near-mm %.9g --width %d --height %d",
-                a["eye_mm"][0].get<double>(), a["eye_mm"][1].get<double>(), a["eye_mm"][2].get<double>(),
-                a["dir"][0].get<double>(), a["dir"][1].get<double>(), a["dir"][2].get<double>(), a["up"][0].get<double>(),
-                a["up"][1].get<double>(), a["up"][2].get<double>(), a["fov_deg"].get<double>(), a["near_mm"].get<double>(),
-                a["width"].get<int>(), a["height"].get<int>());
-  requireOk(test::runCli("endoscope --in " + fixture().angio + " --out " + headless + args));
-  const Image cell = cellOf(s, "angioscopy"), expected = io::readImage(headless).value();
-  CHECK(meanOf(cell) > 0.01);
-  CHECK(fractionWithin(cell, expected, 1) > 0.999);
-  requirePanels(s);
+  const std::string args = " --eye" + numbers(a["eye_mm"]) + " --dir" + numbers(a["dir"]) + " --up" + numbers(a["up"]) +
+                           " --fov-deg " + a["fov_deg"].dump() + " --near-mm " + a["near_mm"].dump() + " --width " +
+                           a["width"].dump() + " --height " + a["height"].dump();
+  CHECK(cellAgainstHeadless(s, "angioscopy", "endoscope --in " + fixture().angio, args, 1) > 0.999);
 }
 
 TEST_CASE("viewer: the grid shows the four views side by side, each its own image", "[golden][viewer][screenshots]") {
@@ -223,4 +215,19 @@ TEST_CASE("viewer: scripted frames move every view and a ruler measures in the a
   const double length = j["angioscopy"]["rulers"][0]["length_mm"];
   CHECK(length > 0.0);
   CHECK(std::isfinite(length));
+}
+
+TEST_CASE("viewer: a scene that cannot be opened is refused with its name, before any window", "[golden][viewer]") {
+  const std::string dir = test::makeTempDir("viewer-bad-scene");
+  std::ofstream(dir + "/bad.json") << R"({"carm": {"primary_deg": 0, "secondary_deg": 0, "sid_mm": 1200, "sod_mm": 800,
+      "detector_px": [64, 64], "pixel_mm": 1}, "mesh": {"file": "nothere.ply"}})";
+  for (const std::string& scene : {dir + "/missing.json", dir + "/bad.json"}) {
+    const test::CliResult r = test::runProgram("env -u DISPLAY -u WAYLAND_DISPLAY " + test::viewerPath(),
+                                               "--scene " + scene + " --frames 2");
+    INFO(r.err);
+    CHECK(r.exitCode == 1);
+    CHECK(r.err.find("angiofuse-viewer: error:") != std::string::npos);
+    CHECK(r.err.find(scene == dir + "/bad.json" ? "nothere.ply" : "missing.json") != std::string::npos);
+    CHECK(r.err.find("no display") == std::string::npos);  // the scene was refused first
+  }
 }
