@@ -202,7 +202,9 @@ int runViewer(const ViewerArgs& a) {
           blits.push_back({shown.image->handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, shown.image->desc().format,
                            shown.width, shown.height, c.rect});
       } else if (c.kind == ViewKind::Volume && views.volumes) {
-        drew = valueOrThrow(views.volumes->renderVolume(e, c.rect.width, c.rect.height));
+        bool moving = false;
+        drew = valueOrThrow(views.volumes->renderVolume(e, c.rect.width, c.rect.height, moving));
+        if (drew) category = moving ? "moving" : "still";
         blits.push_back(blitOf(views.volumes->vrTarget(), c.rect));
       } else if (c.kind == ViewKind::Mpr && views.volumes) {
         drew = valueOrThrow(views.volumes->renderMpr(e, c.rect.width, c.rect.height));

@@ -82,19 +82,29 @@ Status VolumeViews::ensureTarget(std::optional<render::RenderTarget>& target, in
   return {};
 }
 
-Result<bool> VolumeViews::renderVolume(const platform::InputEvents& in, int width, int height) {
-  AF_TRY(ensureTarget(vrTarget_, width, height, vrDirty_));
+Result<bool> VolumeViews::renderVolume(const platform::InputEvents& in, int width, int height, bool& moving) {
+  if (!vrView_) {
+    angioscopy::ZoomPolicy policy;
+    policy.targetFrameMs = 1000.0 / 15.0;
+    AF_ASSIGN(vrView_, angioscopy::InteractiveView::create(*ctx_, *renderer_, width, height, policy));
+    vrDirty_ = true;
+  } else if (vrView_->width() != width || vrView_->height() != height) {
+    AF_TRY(vrView_->resize(width, height));
+    vrDirty_ = true;
+  }
   if (in.resetView) vr_.orbit = startOrbit_, vrDirty_ = true;
+  moving = false;
   if (in.dragX != 0.0 || in.dragY != 0.0) {  // half a degree per pixel
     vr_.orbit.azimuthDeg = std::remainder(vr_.orbit.azimuthDeg - 0.5 * in.dragX, 360.0);
     vr_.orbit.elevationDeg = std::clamp(vr_.orbit.elevationDeg + 0.5 * in.dragY, -89.0, 89.0);
-    vrDirty_ = true;
+    moving = true;
   }
   if (in.scroll != 0.0) {  // the wheel zooms: the field of view narrows away from the user
     vr_.orbit.fovDeg = std::clamp(vr_.orbit.fovDeg * std::pow(0.9, in.scroll), 2.0, 120.0);
-    vrDirty_ = true;
+    moving = true;
   }
-  if (!vrDirty_) return false;
+  // Render while moving, once at full resolution when the motion stops, and on changes.
+  if (!moving && !vrWasMoving_ && !vrDirty_) return false;
   geometry::OrbitParams p = vr_.orbit;
   p.width = width;
   p.height = height;
@@ -102,9 +112,10 @@ Result<bool> VolumeViews::renderVolume(const platform::InputEvents& in, int widt
   render::VolumeRenderSettings s = vr_.resolved.settings;
   if (vr_.editedTf) s.transferFunction = *vr_.editedTf;
   if (s.depthShading > 0.0) render::setDepthRangeFromVolume(*volume_, *camera, s);
-  AF_ASSIGN(render::VolumeFrame f, renderer_->render(*camera, s, *vrTarget_, false));
+  AF_ASSIGN(angioscopy::ViewFrame f, vrView_->renderFrame(*camera, s, moving, false));
   vrGpuMs_ = f.stats.gpuMs;
   vrDirty_ = false;
+  vrWasMoving_ = moving;
   return true;
 }
 

@@ -2,7 +2,9 @@
 // same renderer the vr and mpr commands drive): each renders into a render target of its cell's
 // size that stays on the GPU, only when its camera, settings or size changed.
 //  - Volume rendering: the orbit camera about the volume (drag turns it, the wheel zooms), any
-//    mode of render/volume/render_spec.h, and a transfer function the panel may edit.
+//    mode of render/volume/render_spec.h, and a transfer function the panel may edit. While the
+//    camera moves, zoom rendering (angioscopy/interactive_view.h: a reduced frame enlarged on the
+//    GPU, its size adapting to hold 15 fps); when it stops, the full-resolution frame.
 //  - MPR: one plane (axial, coronal, sagittal or oblique) through a cursor in world mm that the
 //    planes share (drag moves the cursor in the plane, the wheel along its normal), thin or a
 //    thick slab, shown through a window; the pixel size fits the volume into the cell.
@@ -14,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "angioscopy/interactive_view.h"
 #include "apps/viewer/fused_source.h"
 #include "platform/window.h"
 #include "render/volume/mpr.h"
@@ -61,9 +64,9 @@ class VolumeViews {
   const render::MprView& mprView() const { return mprView_; }
 
   // Render when something changed (or the cell's size did); true when a frame was rendered.
-  Result<bool> renderVolume(const platform::InputEvents& input, int width, int height);
+  Result<bool> renderVolume(const platform::InputEvents& input, int width, int height, bool& moving);
   Result<bool> renderMpr(const platform::InputEvents& input, int width, int height);
-  const render::RenderTarget* vrTarget() const { return vrTarget_ ? &*vrTarget_ : nullptr; }
+  const render::RenderTarget* vrTarget() const { return vrView_ ? &vrView_->frame() : nullptr; }
   const render::RenderTarget* mprTarget() const { return mprTarget_ ? &*mprTarget_ : nullptr; }
   double lastVrGpuMs() const { return vrGpuMs_; }
   double lastMprGpuMs() const { return mprGpuMs_; }
@@ -81,9 +84,10 @@ class VolumeViews {
   geometry::OrbitParams startOrbit_;  // R returns here
   MprState mpr_;
   render::MprView mprView_;
-  std::optional<render::RenderTarget> vrTarget_, mprTarget_;
+  std::unique_ptr<angioscopy::InteractiveView> vrView_;
+  std::optional<render::RenderTarget> mprTarget_;
   vk::FrameContext retired_;  // replaced targets, kept until the next frame (the renderer waits for its own)
-  bool vrDirty_ = true, mprDirty_ = true;
+  bool vrDirty_ = true, mprDirty_ = true, vrWasMoving_ = false;
   double vrGpuMs_ = 0.0, mprGpuMs_ = 0.0;
 };
 
