@@ -174,6 +174,20 @@ Status AngioscopyView::addRulerPoint(const Vec2& pixel) {
   return {};
 }
 
+std::optional<std::pair<size_t, int>> AngioscopyView::rulerEndAt(const Vec2& pixel, double radiusPx) const {
+  for (size_t r = 0; r < rulers_.size(); ++r)
+    for (int end = 0; end < 2; ++end)
+      if (const auto p = project(rulers_[r].end(end).pick.pointMm); p && glm::length(*p - pixel) <= radiusPx)
+        return std::make_pair(r, end);
+  return std::nullopt;
+}
+
+Status AngioscopyView::dragRulerEnd(size_t ruler, int end, const Vec2& pixel) {
+  if (ruler >= rulers_.size()) return makeError(ErrorCode::InvalidArgument, "no ruler " + std::to_string(ruler + 1));
+  AF_ASSIGN(const geometry::PinholeCamera camera, geometry::PinholeCamera::create(cameraParams()));
+  return rulers_[ruler].dragToPixel(*field_, end, camera, pixel);
+}
+
 std::optional<Vec2> AngioscopyView::project(const Vec3& p) const {
   auto camera = geometry::PinholeCamera::create(cameraParams());
   if (!camera.ok()) return std::nullopt;

@@ -3,7 +3,8 @@
 // stops) on the camera physics of angioscopy/camera_physics.h, so the camera slows near walls
 // and never enters them. The wheel pushes it forward (or back), a drag turns it, R returns it to
 // its start; the panel's thrust pushes it continuously. Two clicks in the view (ruler mode) pick
-// two wall points (angioscopy/picking.h) and make a ruler in mm. The camera starts at the
+// two wall points (angioscopy/picking.h) and make a ruler in mm; dragging an end re-picks it along the ray under
+// the pointer, so it follows the vessel wall. The camera starts at the
 // scene's endoscope pose when it gives one, else inside the lumens under the angioscopy preset:
 // among the points at least half as deep in a lumen as the deepest, the one with the longest
 // free view (along an axis or a diagonal) down a vessel, looking along it.
@@ -53,6 +54,11 @@ class AngioscopyView {
   // Ruler mode: a pixel of the view (its target grid). The second point of a pair makes a ruler.
   Status addRulerPoint(const Vec2& pixel);
   const std::vector<angioscopy::Ruler>& rulers() const { return rulers_; }
+  // The ruler end within radiusPx of a pixel (ruler index, end 0 or 1), if any.
+  std::optional<std::pair<size_t, int>> rulerEndAt(const Vec2& pixel, double radiusPx) const;
+  // Drags a ruler end to a pixel: it is re-picked along that pixel's ray, so it follows the wall
+  // (it stays where it was, and the error says so, when that ray hits no wall).
+  Status dragRulerEnd(size_t ruler, int end, const Vec2& pixel);
   const std::optional<Vec2>& pendingPoint() const { return pending_; }
   void clearRulers() { rulers_.clear(), pending_.reset(); }
   // Where a world point lies in the view (pixel centres of the target grid); nullopt behind the eye.

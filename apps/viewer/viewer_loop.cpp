@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 #include <unistd.h>
@@ -140,6 +141,7 @@ int runViewer(const ViewerArgs& a) {
   auto lastFrame = start;
   bool armed = false;
   int dragView = -1;  // the view a drag started in keeps it until the button is released
+  int dragRuler = -1, dragEnd = 0;  // the ruler end being dragged (-1: none)
   while (!window->shouldClose() && (a.frames == 0 || rendered < a.frames)) {
     composer.waitForPreviousFrame();
     const auto frameStart = std::chrono::steady_clock::now();
@@ -175,12 +177,23 @@ int runViewer(const ViewerArgs& a) {
       }
       return e;
     };
-    if (a.frames == 0 && panel.rulerMode && views.angioscopy && !overlay->wantsMouse() && ImGui::IsMouseClicked(0))
-      for (const ViewCell& c : cells)
-        if (c.kind == ViewKind::Angioscopy && c.rect.contains(io.MousePos.x, io.MousePos.y)) {
-          const Status s = views.angioscopy->addRulerPoint(Vec2(io.MousePos.x - c.rect.x - 0.5, io.MousePos.y - c.rect.y - 0.5));
-          if (!s.ok()) panel.message = s.error().message;
+    // Ruler mode: a click picks a point (two make a ruler) or grabs a ruler end, a drag moves it.
+    if (!ImGui::IsMouseDown(0)) dragRuler = -1;
+    if (a.frames == 0 && panel.rulerMode && views.angioscopy && !overlay->wantsMouse())
+      for (const ViewCell& c : cells) {
+        if (c.kind != ViewKind::Angioscopy || !c.rect.contains(io.MousePos.x, io.MousePos.y)) continue;
+        const Vec2 pixel(io.MousePos.x - c.rect.x - 0.5, io.MousePos.y - c.rect.y - 0.5);
+        Status s;
+        if (ImGui::IsMouseClicked(0)) {
+          const auto grabbed = views.angioscopy->rulerEndAt(pixel, 6.0);
+          dragRuler = grabbed ? int(grabbed->first) : -1;
+          dragEnd = grabbed ? grabbed->second : 0;
+          if (!grabbed) s = views.angioscopy->addRulerPoint(pixel);
+        } else if (dragRuler >= 0 && (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f)) {
+          s = views.angioscopy->dragRulerEnd(size_t(dragRuler), dragEnd, pixel);
         }
+        if (!s.ok()) panel.message = s.error().message;
+      }
 
     // --frames runs take every iteration as a new fluoroscopy frame (session time in the middle
     // of frame `rendered`, so that rounding cannot repeat a frame index).
@@ -222,11 +235,16 @@ int runViewer(const ViewerArgs& a) {
         anyRendered = true;
       }
     }
-    if (a.frames > 0 && !a.still && rendered == a.frames - 2 && views.angioscopy && panel.mode == ViewMode::Angioscopy) {
-      // The scripted ruler: two picks across the middle row of the view.
+    if (a.frames > 1 && !a.still && views.angioscopy && panel.mode == ViewMode::Angioscopy) {
+      // The scripted ruler: two picks across the middle row of the view, then its second end
+      // dragged to another pixel.
       const Rect r = cells[0].rect;
-      throwIfError(views.angioscopy->addRulerPoint(Vec2(0.25 * r.width, 0.5 * r.height)));
-      throwIfError(views.angioscopy->addRulerPoint(Vec2(0.75 * r.width, 0.5 * r.height)));
+      if (rendered == a.frames - 2) {
+        throwIfError(views.angioscopy->addRulerPoint(Vec2(0.25 * r.width, 0.5 * r.height)));
+        throwIfError(views.angioscopy->addRulerPoint(Vec2(0.75 * r.width, 0.5 * r.height)));
+      } else if (rendered == a.frames - 1) {
+        throwIfError(views.angioscopy->dragRulerEnd(0, 1, Vec2(0.7 * r.width, 0.6 * r.height)));
+      }
     }
     drawViewOverlay(cells, {panel.mode == ViewMode::Grid, views.fused->registrationUnconfirmed(), views.volumes.get(),
                             views.angioscopy.get()});

@@ -73,7 +73,11 @@ nlohmann::json viewerSummary(const ViewerStats& stats, const SummaryInputs& in) 
     const geometry::PinholeParams p = in.angioscopy->cameraParams();
     nlohmann::json rulers = nlohmann::json::array();
     for (const angioscopy::Ruler& r : in.angioscopy->rulers())
-      rulers.push_back({{"length_mm", r.lengthMm()}, {"a_mm", vec(r.end(0).pick.pointMm)}, {"b_mm", vec(r.end(1).pick.pointMm)}});
+      rulers.push_back({{"length_mm", r.lengthMm()},
+                        {"ends", {{{"point_mm", vec(r.end(0).pick.pointMm)}, {"ray_origin_mm", vec(r.end(0).rayOriginMm)},
+                                   {"ray_dir", vec(r.end(0).rayDirection)}},
+                                  {{"point_mm", vec(r.end(1).pick.pointMm)}, {"ray_origin_mm", vec(r.end(1).rayOriginMm)},
+                                   {"ray_dir", vec(r.end(1).rayDirection)}}}}});
     j["angioscopy"] = {{"eye_mm", vec(p.eyeMm)}, {"dir", vec(p.direction)}, {"up", vec(p.up)}, {"fov_deg", p.fovDeg},
                        {"near_mm", p.nearMm}, {"width", p.width}, {"height", p.height}, {"zoom_scale", in.angioscopy->lastScale()},
                        {"rulers", rulers}};

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/image.h"
+#include "core/math.h"
 #include "golden/cli_runner.h"
 #include "io/image_io.h"
 #include "support/test_paths.h"
@@ -205,16 +206,31 @@ TEST_CASE("viewer: the grid shows the four views side by side, each its own imag
   requirePanels(s);
 }
 
-TEST_CASE("viewer: scripted frames move every view and a ruler measures in the angioscopy view", "[golden][viewer][screenshots]") {
+TEST_CASE("viewer: scripted angioscopy frames move the camera, and a dragged ruler's ends lie where pick finds the wall",
+          "[golden][viewer][screenshots]") {
   const test::CliResult r = test::runProgram(underXvfb(), "--scene " + fixture().scene +
                                                               " --view angioscopy --frames 40 --width 96 --height 96 --validation");
   requireOk(r);
   const nlohmann::json j = r.json();
   CHECK(j["views"]["angioscopy"]["moving"]["frames"].get<int>() > 0);
   REQUIRE(j["angioscopy"]["rulers"].size() == 1);
-  const double length = j["angioscopy"]["rulers"][0]["length_mm"];
-  CHECK(length > 0.0);
-  CHECK(std::isfinite(length));
+  const nlohmann::json ruler = j["angioscopy"]["rulers"][0];
+  // Each end (the second one dragged after the ruler was made) is the pick along its ray.
+  std::vector<Vec3> picked;
+  for (const auto& end : ruler["ends"]) {
+    const test::CliResult p = test::runCli("pick --in " + fixture().angio + " --opacity-threshold 0.5 --eye" +
+                                           numbers(end["ray_origin_mm"]) + " --dir" + numbers(end["ray_dir"]));
+    requireOk(p);
+    const nlohmann::json pj = p.json();
+    REQUIRE(pj["hit"] == true);
+    const Vec3 a(pj["point_mm"][0].get<double>(), pj["point_mm"][1].get<double>(), pj["point_mm"][2].get<double>());
+    const Vec3 b(end["point_mm"][0].get<double>(), end["point_mm"][1].get<double>(), end["point_mm"][2].get<double>());
+    INFO("pick " << pj.dump() << "\nruler end " << end.dump());
+    CHECK(glm::length(a - b) < 0.5);  // the sample lattices start 0.1 mm apart (the camera's near plane)
+    picked.push_back(a);
+  }
+  CHECK(std::abs(ruler["length_mm"].get<double>() - glm::length(picked[1] - picked[0])) < 1.0);
+  CHECK(ruler["length_mm"].get<double>() > 0.5);
 }
 
 TEST_CASE("viewer: a scene that cannot be opened is refused with its name, before any window", "[golden][viewer]") {
