@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "analysis/vessel_analysis.h"
 #include "angioscopy/angioscopy_preset.h"
 
 namespace af::app {
@@ -145,7 +146,15 @@ Result<bool> AngioscopyView::render(const platform::InputEvents& in, double dt, 
   input.forceLocal.z = controls_.thrust + kWheelForce * in.scroll;
   input.torqueLocal = {-kDragTorque * in.dragY, -kDragTorque * in.dragX, 0.0};
   const Vec3 before = physics_->state().positionMm;
-  physics_->step(input, std::clamp(dt, 0.0, 0.1));
+  if (flying_) {
+    const double s0 = fly_->position();
+    const angioscopy::CameraPose pose = fly_->advance(controls_.flySpeedMmPerS, std::clamp(dt, 0.0, 0.1));
+    // The centreline runs through the lumen; a pose the camera may not take (a narrowing
+    // below the camera's probe) or the path's end stops the flight.
+    if (!physics_->teleport(pose.positionMm, pose.forward, pose.up).ok() || fly_->position() == s0) flying_ = false;
+  } else {
+    physics_->step(input, std::clamp(dt, 0.0, 0.1));
+  }
   const angioscopy::CameraState& st = physics_->state();
   const bool inMotion = glm::length(st.velocityMmPerS) > kStillSpeedMmPerS ||
                         glm::length(st.angularVelocityLocal) > kStillTurnRadPerS || st.positionMm != before ||
@@ -159,6 +168,31 @@ Result<bool> AngioscopyView::render(const platform::InputEvents& in, double dt, 
   wasMoving_ = inMotion;
   dirty_ = false;
   return true;
+}
+
+Status AngioscopyView::startFlyThrough() {
+  if (!centrelines_) {
+    AF_ASSIGN(analysis::VesselAnalysis a, analysis::analyzeVessels(*volume_));
+    centrelines_ = std::move(a.graph);
+  }
+  const Vec3 eye = physics_->state().positionMm;
+  const analysis::CentrelineSegment* nearest = nullptr;
+  double best = 1e300, arcAtBest = 0.0;
+  for (const analysis::CentrelineSegment& seg : centrelines_->segments) {
+    double arc = 0.0;
+    for (size_t i = 0; i < seg.pointsMm.size(); ++i) {
+      if (i > 0) arc += glm::length(seg.pointsMm[i] - seg.pointsMm[i - 1]);
+      if (const double d = glm::length(seg.pointsMm[i] - eye); d < best) best = d, nearest = &seg, arcAtBest = arc;
+    }
+  }
+  if (!nearest) return makeError(ErrorCode::InvalidArgument, "the vessel analysis found no centreline to fly along");
+  AF_ASSIGN(angioscopy::FlyThrough fly, angioscopy::FlyThrough::create(nearest->pointsMm, physics_->state().up));
+  fly_.emplace(std::move(fly));
+  fly_->seek(arcAtBest);
+  flyStartMm_ = fly_->position();
+  flying_ = true;
+  dirty_ = true;
+  return {};
 }
 
 Status AngioscopyView::addRulerPoint(const Vec2& pixel) {

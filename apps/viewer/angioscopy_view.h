@@ -2,7 +2,8 @@
 // interactive_view.h: zoom rendering while the camera moves, the full-resolution frame when it
 // stops) on the camera physics of angioscopy/camera_physics.h, so the camera slows near walls
 // and never enters them. The wheel pushes it forward (or back), a drag turns it, R returns it to
-// its start; the panel's thrust pushes it continuously. Two clicks in the view (ruler mode) pick
+// its start; the panel's thrust pushes it continuously, or it flies along the nearest vessel
+// centreline at a speed the panel sets. Two clicks in the view (ruler mode) pick
 // two wall points (angioscopy/picking.h) and make a ruler in mm; dragging an end re-picks it along the ray under
 // the pointer, so it follows the vessel wall. The camera starts at the
 // scene's endoscope pose when it gives one, else inside the lumens under the angioscopy preset:
@@ -14,7 +15,9 @@
 #include <optional>
 #include <vector>
 
+#include "analysis/centreline_graph.h"
 #include "angioscopy/camera_physics.h"
+#include "angioscopy/fly_through.h"
 #include "angioscopy/interactive_view.h"
 #include "angioscopy/opacity_field.h"
 #include "angioscopy/picking.h"
@@ -29,6 +32,7 @@ struct AngioscopyControls {
   double nearMm = 0.1;
   double thrust = 0.0;           // continuous forward force (mm/s^2 on a unit mass)
   double targetFps = 30.0;       // zoom rendering's goal while moving
+  double flySpeedMmPerS = 10.0;  // along the centreline (negative: backwards)
   bool zoomRendering = true;
   angioscopy::PickSettings pick;  // rulers
 };
@@ -50,6 +54,13 @@ class AngioscopyView {
   geometry::PinholeParams cameraParams() const;  // at the current target size
   double lastScale() const { return lastScale_; }
   Status resetPose();
+  // The fly-through: the camera rides the centreline segment nearest the eye (the vessel
+  // analysis' centrelines, computed at the first start) at controls().flySpeedMmPerS, from the
+  // point nearest the eye; it stops at a wall-free pose's end or when a pose is not free.
+  Status startFlyThrough();
+  void stopFlyThrough() { flying_ = false; }
+  bool flying() const { return flying_; }
+  double flownMm() const { return fly_ ? std::abs(fly_->position() - flyStartMm_) : 0.0; }
 
   // Ruler mode: a pixel of the view (its target grid). The second point of a pair makes a ruler.
   Status addRulerPoint(const Vec2& pixel);
@@ -77,6 +88,10 @@ class AngioscopyView {
   std::unique_ptr<angioscopy::InteractiveView> view_;
   AngioscopyControls controls_;
   std::vector<angioscopy::Ruler> rulers_;
+  std::optional<analysis::CentrelineGraph> centrelines_;
+  std::optional<angioscopy::FlyThrough> fly_;
+  bool flying_ = false;
+  double flyStartMm_ = 0.0;
   std::optional<Vec2> pending_;
   bool dirty_ = true, wasMoving_ = false;
   double lastScale_ = 1.0;

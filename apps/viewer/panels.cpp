@@ -166,6 +166,10 @@ void angioscopyPanel(PanelState& st, AngioscopyView& a) {
   float thresholds[2] = {float(c.pick.opacityThreshold), float(c.pick.sampleOpacityThreshold)};
   if (ImGui::SliderFloat2("pick / sample opacity", thresholds, 0.01f, 0.99f, "%.2f"))
     c.pick.opacityThreshold = thresholds[0], c.pick.sampleOpacityThreshold = std::min(thresholds[1], 0.98f);
+  float speed = float(c.flySpeedMmPerS);
+  if (ImGui::SliderFloat("fly speed", &speed, -40.0f, 40.0f, "%.0f mm/s")) c.flySpeedMmPerS = speed;
+  if (!a.flying() && ImGui::Button("fly along the nearest centreline")) report(st, a.startFlyThrough());
+  if (a.flying() && ImGui::Button("stop flying")) a.stopFlyThrough();
   if (ImGui::Button("reset camera")) report(st, a.resetPose());
   ImGui::SameLine();
   ImGui::Checkbox("ruler mode (click twice)", &st.rulerMode);

@@ -236,9 +236,10 @@ int runViewer(const ViewerArgs& a) {
       }
     }
     if (a.frames > 1 && !a.still && views.angioscopy && panel.mode == ViewMode::Angioscopy) {
-      // The scripted ruler: two picks across the middle row of the view, then its second end
-      // dragged to another pixel.
+      // Scripted: a fly-through along the nearest centreline from the middle of the run, then a
+      // ruler (two picks across the middle row of the view) and its second end dragged.
       const Rect r = cells[0].rect;
+      if (rendered == a.frames / 2) throwIfError(views.angioscopy->startFlyThrough());  // and fly to the end
       if (rendered == a.frames - 2) {
         throwIfError(views.angioscopy->addRulerPoint(Vec2(0.25 * r.width, 0.5 * r.height)));
         throwIfError(views.angioscopy->addRulerPoint(Vec2(0.75 * r.width, 0.5 * r.height)));

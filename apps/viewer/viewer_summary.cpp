@@ -80,6 +80,7 @@ nlohmann::json viewerSummary(const ViewerStats& stats, const SummaryInputs& in) 
                                    {"ray_dir", vec(r.end(1).rayDirection)}}}}});
     j["angioscopy"] = {{"eye_mm", vec(p.eyeMm)}, {"dir", vec(p.direction)}, {"up", vec(p.up)}, {"fov_deg", p.fovDeg},
                        {"near_mm", p.nearMm}, {"width", p.width}, {"height", p.height}, {"zoom_scale", in.angioscopy->lastScale()},
+                       {"flying", in.angioscopy->flying()}, {"flown_mm", in.angioscopy->flownMm()},
                        {"rulers", rulers}};
   }
   return j;

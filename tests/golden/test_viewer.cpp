@@ -206,13 +206,14 @@ TEST_CASE("viewer: the grid shows the four views side by side, each its own imag
   requirePanels(s);
 }
 
-TEST_CASE("viewer: scripted angioscopy frames move the camera, and a dragged ruler's ends lie where pick finds the wall",
+TEST_CASE("viewer: scripted angioscopy frames move and fly the camera, and a dragged ruler's ends lie where pick finds the wall",
           "[golden][viewer][screenshots]") {
   const test::CliResult r = test::runProgram(underXvfb(), "--scene " + fixture().scene +
                                                               " --view angioscopy --frames 40 --width 96 --height 96 --validation");
   requireOk(r);
   const nlohmann::json j = r.json();
   CHECK(j["views"]["angioscopy"]["moving"]["frames"].get<int>() > 0);
+  CHECK(j["angioscopy"]["flown_mm"].get<double>() > 0.5);  // along the nearest centreline from mid-run
   REQUIRE(j["angioscopy"]["rulers"].size() == 1);
   const nlohmann::json ruler = j["angioscopy"]["rulers"][0];
   // Each end (the second one dragged after the ruler was made) is the pick along its ray.
