@@ -162,10 +162,11 @@ int runViewer(const ViewerArgs& a) {
       input = a.still ? platform::InputEvents{} : scripted(rendered, a.frames);
       target = 0;
     } else if (!overlay->wantsMouse()) {
-      if (!raw.dragging) dragView = -1;
+      if (!raw.dragging || dragView >= int(cells.size())) dragView = -1;
       for (size_t i = 0; i < cells.size(); ++i)
-        if (cells[i].rect.contains(io.MousePos.x, io.MousePos.y) && (dragView < 0 || dragView == int(i))) target = int(i);
-      if (raw.dragging && dragView < 0) dragView = target;
+        if (cells[i].rect.contains(io.MousePos.x, io.MousePos.y)) target = int(i);
+      if (dragView >= 0) target = dragView;  // even when the pointer has left its cell
+      else if (raw.dragging) dragView = target;
     }
     auto inputFor = [&](size_t i) {
       platform::InputEvents e;
@@ -260,6 +261,12 @@ int runViewer(const ViewerArgs& a) {
     if (!armed) {  // after the first frame, as the trace tool arms it after its warm-up
       a.fault.arm();
       armed = true;
+    }
+    if (rendered % 30 == 0) {
+      char title[160];
+      std::snprintf(title, sizeof title, "angiofuse  %s  LAO/RAO %.1f  CRA/CAU %.1f", viewModeName(panel.mode),
+                    views.fused->pose().primaryDeg, views.fused->pose().secondaryDeg);
+      window->setTitle(title);
     }
     if (a.frames == 0 && !anyRendered) std::this_thread::sleep_for(std::chrono::milliseconds(4));  // nothing new
   }
