@@ -18,7 +18,7 @@ PipelineObject& PipelineObject::operator=(PipelineObject&& o) noexcept {
 }
 
 void PipelineObject::adoptCreated(VkResult result, const char* call) {
-  result = applyInjectedFault(result);
+  result = applyInjectedShaderBuildFault(applyInjectedFault(result));
   if (result >= 0) return;
   if (pipeline_) vkDestroyPipeline(device_, pipeline_, nullptr);
   pipeline_ = VK_NULL_HANDLE;

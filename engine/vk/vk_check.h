@@ -28,6 +28,17 @@ VkResult applyInjectedFault(VkResult real);
 // (VK_CHECK then skips the real call, so an injected failure creates nothing, as a real one
 // would not; wrapping an already-made call would leak the object it created), else VK_SUCCESS.
 VkResult takeInjectedFault();
+// The same countdown for the calling thread only, checked before the process-wide one: a
+// background rebuild (apps/session) is failed on purpose whatever the frame thread calls meanwhile.
+void injectFaultOnThisThreadAfter(int callsFromNow, VkResult result);
+// Shader build failures: the N-th pipeline creation on the calling thread from now fails as a
+// pipeline whose shaders do not compile does (VK_ERROR_INVALID_SHADER_NV); 0 disarms.
+void injectShaderBuildFaultOnThisThreadAfter(int pipelinesFromNow);
+VkResult applyInjectedShaderBuildFault(VkResult real);
+// The VkResult whose name an error message carries (a VulkanError's text, kept by the Result
+// errors that wrap it), VK_SUCCESS when it names none: how a caller tells a lost device from
+// exhausted memory or a failed shader build after the error became a Result.
+VkResult resultNamedIn(const std::string& message);
 
 }  // namespace af::vk
 
