@@ -25,12 +25,16 @@ target_link_libraries(angiofuse PRIVATE af_angioscopy af_session af_registration
 target_link_libraries(angiofuse PRIVATE af_analysis)
 
 # The phantom session shared by the demo, the trace tool and the viewer, and their frame helpers.
-add_library(af_session STATIC session/phantom_session.cpp session/frame_helpers.cpp)
+# The live session (live_session.h): fused view, live-only fallbacks and background recovery.
+add_library(af_session STATIC session/phantom_session.cpp session/frame_helpers.cpp
+  session/live_state.cpp session/cpu_fluoro_path.cpp session/status_banner.cpp session/layer_source.cpp
+  session/gpu_stack.cpp session/rebuild_worker.cpp session/live_session.cpp session/live_faults.cpp)
 target_include_directories(af_session PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(af_session PUBLIC af_fluoro af_segmentation af_registration af_render af_sim af_vk af_core
+target_link_libraries(af_session PUBLIC af_fluoro af_segmentation af_registration af_render af_sim af_io af_vk af_core
   nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE af_warnings)
 
-add_executable(angiofuse-trace trace/main.cpp trace/trace_report.cpp trace/soak.cpp)
+add_executable(angiofuse-trace trace/main.cpp trace/trace_report.cpp trace/soak.cpp
+  trace/live_run.cpp trace/live_report.cpp)
 target_include_directories(angiofuse-trace PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(angiofuse-trace PRIVATE af_session af_scene af_io af_vk CLI11::CLI11 opencv_core opencv_imgproc
   opencv_imgcodecs af_warnings)

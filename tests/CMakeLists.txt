@@ -23,7 +23,7 @@ function(af_add_shared_data_test name exe)
 endfunction()
 
 add_subdirectory(unit/core)
-foreach(module io sim geometry segmentation analysis fluoro registration scene stress render angioscopy)
+foreach(module io sim geometry segmentation analysis fluoro registration scene stress render angioscopy session)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${module}/CMakeLists.txt)
     add_subdirectory(unit/${module})
   endif()

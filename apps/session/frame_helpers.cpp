@@ -12,15 +12,22 @@
 
 namespace af::app {
 
-Result<std::unique_ptr<render::FusionRenderer>> makeSessionRenderer(const vk::Context& ctx, const PhantomSession& s,
-                                                                    int width, int height, int factor,
-                                                                    double movingSamplesPerVoxel) {
+Result<std::unique_ptr<render::FusionRenderer>> makeLayerRenderer(const vk::Context& ctx, const Mesh& mesh,
+                                                                  const Mesh& previewMesh, render::SoftTissueLayer layer,
+                                                                  int width, int height, int factor,
+                                                                  double movingSamplesPerVoxel) {
   AF_ASSIGN(auto r, render::FusionRenderer::create(ctx, width / factor, height / factor));
-  AF_TRY(r->setMesh(factor == 1 ? &s.vessels.mesh : &s.previewMesh));
-  render::SoftTissueLayer layer = s.softTissueLayer();
+  AF_TRY(r->setMesh(factor == 1 ? &mesh : &previewMesh));
   if (factor != 1) layer.samplesPerVoxel = movingSamplesPerVoxel;
   AF_TRY(r->setSoftTissue(&layer));
   return r;
+}
+
+Result<std::unique_ptr<render::FusionRenderer>> makeSessionRenderer(const vk::Context& ctx, const PhantomSession& s,
+                                                                    int width, int height, int factor,
+                                                                    double movingSamplesPerVoxel) {
+  return makeLayerRenderer(ctx, s.vessels.mesh, s.previewMesh, s.softTissueLayer(), width, height, factor,
+                           movingSamplesPerVoxel);
 }
 
 Result<std::vector<Image>> simulateFluoroFrames(PhantomSession& s, int count) {
@@ -32,15 +39,24 @@ Result<std::vector<Image>> simulateFluoroFrames(PhantomSession& s, int count) {
   return frames;
 }
 
-void FaultInjectionOptions::addTo(CLI::App& app, const std::string& fromWhen) {
+void FaultInjectionOptions::addTo(CLI::App& app, const std::string& fromWhen, bool liveKinds) {
   app.add_option("--inject-fault-after", after, "testing: fail the N-th Vulkan call " + fromWhen)
       ->check(CLI::Range(1, 1000000));
-  app.add_option("--inject-fault", kind, "testing: the injected failure")
-      ->check(CLI::IsMember({"device_lost", "out_of_device_memory", "out_of_host_memory"}));
+  std::vector<std::string> names = {"device_lost", "out_of_device_memory", "out_of_host_memory"};
+  if (!liveKinds) {
+    app.add_option("--inject-fault", kinds, "testing: the injected failure")->check(CLI::IsMember(names))->expected(1);
+    return;
+  }
+  for (const char* layer : {"shader_build", "mesh_load", "volume_load"}) names.push_back(layer);
+  app.add_option("--inject-fault", kinds,
+                 "testing: the failures injected into the running session, one after the other (comma-separated)")
+      ->check(CLI::IsMember(names))
+      ->delimiter(',');
 }
 
 void FaultInjectionOptions::arm() const {
-  if (after <= 0) return;
+  if (after <= 0 || kinds.empty()) return;
+  const std::string& kind = kinds.front();
   const VkResult result = kind == "device_lost"            ? VK_ERROR_DEVICE_LOST
                           : kind == "out_of_device_memory" ? VK_ERROR_OUT_OF_DEVICE_MEMORY
                                                            : VK_ERROR_OUT_OF_HOST_MEMORY;

@@ -21,8 +21,13 @@ namespace af::app {
 
 struct PhantomSession;
 
-// A renderer for the session at 1/factor of the detector: the full mesh and the slab at its own
-// sampling for factor 1, else the preview mesh and movingSamplesPerVoxel (preview quality).
+// A renderer with both layers at 1/factor of the detector: `mesh` and the layer's own sampling
+// for factor 1, else `previewMesh` and movingSamplesPerVoxel (preview quality).
+Result<std::unique_ptr<render::FusionRenderer>> makeLayerRenderer(const vk::Context& ctx, const Mesh& mesh,
+                                                                  const Mesh& previewMesh, render::SoftTissueLayer layer,
+                                                                  int width, int height, int factor,
+                                                                  double movingSamplesPerVoxel);
+// The same for the phantom session (its vessel mesh, preview mesh and slab layer).
 Result<std::unique_ptr<render::FusionRenderer>> makeSessionRenderer(const vk::Context& ctx, const PhantomSession& s,
                                                                     int width, int height, int factor,
                                                                     double movingSamplesPerVoxel);
@@ -30,11 +35,13 @@ Result<std::unique_ptr<render::FusionRenderer>> makeSessionRenderer(const vk::Co
 Result<std::vector<Image>> simulateFluoroFrames(PhantomSession& s, int count);
 
 // --inject-fault-after N / --inject-fault KIND (testing): arm() makes the N-th Vulkan call from
-// then on fail with KIND.
+// then on fail with KIND (the first of the list). With liveKinds (the trace tool's live run,
+// apps/session/live_faults.h) the option takes a comma-separated list of every kind a running
+// session survives, layer failures included.
 struct FaultInjectionOptions {
   int after = 0;
-  std::string kind = "device_lost";
-  void addTo(CLI::App& app, const std::string& fromWhen);
+  std::vector<std::string> kinds{"device_lost"};
+  void addTo(CLI::App& app, const std::string& fromWhen, bool liveKinds = false);
   void arm() const;
 };
 

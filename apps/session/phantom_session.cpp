@@ -11,9 +11,6 @@
 
 namespace af::app {
 
-namespace {
-}  // namespace
-
 Mat4 sessionMovingFromFixed() {
   return rigidFromRotationVector(glm::normalize(Vec3(0.3, 1.0, 0.2)) * degToRad(6.0), {8.0, -5.0, 4.0});
 }
@@ -25,6 +22,20 @@ render::SoftTissueLayer PhantomSession::softTissueLayer() const {
   layer.transferFunction = transferFunction;
   layer.slab = slab;
   return layer;
+}
+
+std::shared_ptr<SessionLayers> PhantomSession::liveLayers(bool withData) const {
+  auto layers = std::make_shared<SessionLayers>();
+  if (withData) {
+    layers->mesh = vessels.mesh;
+    layers->previewMesh = previewMesh;
+    layers->volume = ct.volume;
+  }
+  const render::SoftTissueLayer layer = softTissueLayer();
+  layers->movingFromFixed = layer.movingFromFixed;
+  layers->transferFunction = layer.transferFunction;
+  layers->samplesPerVoxel = layer.samplesPerVoxel;
+  return layers;
 }
 
 Result<std::unique_ptr<PhantomSession>> buildPhantomSession(const vk::Context& ctx, const PhantomSessionOptions& o) {

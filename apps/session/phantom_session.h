@@ -7,6 +7,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "apps/session/layer_source.h"
 #include "core/mesh.h"
 #include "fluoro/fluoro_simulator.h"
 #include "geometry/carm_pose.h"
@@ -50,6 +51,9 @@ struct PhantomSession {
   nlohmann::json timingsMs = nlohmann::json::object();
 
   render::SoftTissueLayer softTissueLayer() const;
+  // A copy of the 3-D layers for a live session (MemoryLayerSource), or, with withData false,
+  // only their settings (registration, transfer function, sampling) for a FileLayerSource.
+  std::shared_ptr<SessionLayers> liveLayers(bool withData = true) const;
 };
 
 // The CT placement of the session: 6 degrees about an oblique axis and (8, -5, 4) mm.

@@ -13,6 +13,7 @@
 #include "core/timing.h"
 #include "apps/cli/cli_values.h"
 #include "apps/session/phantom_session.h"
+#include "apps/trace/live_run.h"
 #include "apps/trace/soak.h"
 #include "apps/session/frame_helpers.h"
 #include "apps/trace/trace_report.h"
@@ -40,7 +41,11 @@ struct TraceArgs {
   double movingSamplesPerVoxel = 1.0;  // slab slices per voxel while moving
   double soakMinutes = 0.0;            // > 0: run the soak script (soak.h) instead of the trace
   bool soakPaced = false;              // the soak's frames start at their session time
-  app::FaultInjectionOptions fault;    // armed after the warm-up (testing)
+  app::FaultInjectionOptions fault;    // injected into the live run (testing)
+  bool live = false;                   // the live run (live_run.h) instead of the trace
+  int faultFrame = 30, recoveryFaults = 0;
+  bool faultGiven = false;
+  bool validation = false;             // the live run's devices with the Khronos validation layer
 };
 
 // The frame as the fused view shows it: marked when the registration is not confirmed.
@@ -58,6 +63,30 @@ void fill(trace::FrameRecord& r, const render::FusionFrame& f) {
   r.blendMs = t.blendMs;
   r.copyMs = t.copyMs;
   r.slices = t.slicesDrawn;
+}
+
+int runLive(const TraceArgs& a, app::PhantomSession& s, const std::vector<Image>& fluoroFrames) {
+  trace::LiveRunOptions o;
+  o.out = a.out;
+  o.width = a.width;
+  o.height = a.height;
+  o.fps = a.fps;
+  o.movingFactor = a.movingFactor;
+  o.movingSamplesPerVoxel = a.movingSamplesPerVoxel;
+  o.firstFaultFrame = a.faultFrame;
+  o.framesPerFault = a.framesPerPhase;
+  o.vulkanCallsAfter = a.fault.after > 0 ? a.fault.after : 1;
+  o.recoveryFaults = a.recoveryFaults;
+  o.validation = a.validation;
+  if (a.faultGiven) {
+    for (const std::string& name : a.fault.kinds) {
+      auto f = app::injectedFaultNamed(name);
+      if (!f.ok()) throw std::runtime_error(f.error().message);
+      o.faults.push_back(f.value());
+      o.faultNames.push_back(name);
+    }
+  }
+  return trace::runLive(o, s, fluoroFrames, scene::Scene::defaultBlend());
 }
 
 int run(const TraceArgs& a) {
@@ -78,6 +107,7 @@ int run(const TraceArgs& a) {
   auto frames = app::simulateFluoroFrames(s, so.fluoroFrames);
   if (!frames.ok()) throw std::runtime_error(frames.error().message);
   const std::vector<Image> fluoroFrames = std::move(frames).value();
+  if (a.live) return runLive(a, s, fluoroFrames);
 
   auto makeRenderer = [&](int factor) {
     // Preview quality while moving: the reduced frame also takes fewer slices per voxel.
@@ -100,8 +130,6 @@ int run(const TraceArgs& a) {
   unwrapFrame(full->render(still, &fluoroFrames[0], blend, true));
   unwrapFrame(renderReduced(*reduced, pose, a.movingFactor, fluoroFrames[0], blend, a.width, a.height));
 
-  // Faults are armed after the warm-up, so they hit the session's frames (the soak's or the trace's).
-  a.fault.arm();
   if (a.soakMinutes > 0.0) {
     trace::SoakOptions so;
     so.minutes = a.soakMinutes;
@@ -262,10 +290,22 @@ int main(int argc, char** argv) {
                "start each soak frame at its session time, as the fluoroscopy feed does (30 minutes take 30 "
                "minutes); default: back to back")
       ->needs("--soak-minutes");
-  a.fault.addTo(app, "after the warm-up");
+  app.add_flag("--live", a.live,
+                             "run the live session (paced at --fps, the fused view with live-only fallbacks and "
+                             "recovery; live.json) instead of the trace; --frames is the frames per injected fault");
+  a.fault.addTo(app, "of the live frame thread at each fault (default 1)", true);
+  app.add_option("--inject-fault-frame", a.faultFrame, "testing: live frames before the first injected fault")
+      ->check(CLI::Range(1, 1000000));
+  app.add_flag("--validation", a.validation, "live run: every device with the Khronos validation layer");
+  app.add_option("--recovery-faults", a.recoveryFaults,
+                 "testing: rebuild attempts after each injected fault that fail as well (the back-off)")
+      ->check(CLI::Range(0, 10));
   af::app::refuseEmptyAndNonFiniteValues(app);
   try {
     app.parse(argc, argv);
+    a.faultGiven = app.count("--inject-fault") > 0;
+    a.live = a.live || a.faultGiven || app.count("--inject-fault-after") > 0;
+    if (a.live && a.soakMinutes > 0.0) throw CLI::ValidationError("--live / --inject-fault", "exclude --soak-minutes");
     return run(a);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);

@@ -158,19 +158,89 @@ TEST_CASE("cli: info reads every file of ../shared/data", "[golden][shared-data]
   }
 }
 
-TEST_CASE("trace: an injected Vulkan fault mid-session is reported and leaves no trace.json", "[golden][trace][faults]") {
-  for (const std::string fault : {"device_lost", "out_of_device_memory", "out_of_host_memory"}) {
-    const std::string dir = test::makeTempDir("trace-fault-" + fault);
-    const test::CliResult r = test::runProgram(test::tracePath(), "--out " + dir + " --size small --width 64 --height 64 --frames 3 "
-                                               "--inject-fault-after 25 --inject-fault " + fault);
-    INFO(fault << ": " << r.err);
-    CHECK(r.exitCode == 1);
-    CHECK(r.err.find("angiofuse-trace: error: fusion frame failed") != std::string::npos);
-    CHECK(r.err.find(fault == "device_lost" ? "VK_ERROR_DEVICE_LOST"
-                                            : (fault == "out_of_device_memory" ? "VK_ERROR_OUT_OF_DEVICE_MEMORY"
-                                                                               : "VK_ERROR_OUT_OF_HOST_MEMORY")) != std::string::npos);
-    CHECK_FALSE(fs::exists(dir + "/trace.json"));
+namespace {
+// The banner's strip on a saved frame: its top row is mostly `rgb` (8-bit).
+bool topRowIs(const std::string& png, std::array<int, 3> rgb) {
+  auto image = io::readImage(png);
+  if (!image.ok() || image.value().channels < 3) return false;
+  const Image& im = image.value();
+  int match = 0;
+  for (int x = 0; x < im.width; ++x) {
+    bool same = true;
+    for (int c = 0; c < 3; ++c) same = same && std::abs(std::lround(im.at(x, 0, c) * 255.0) - rgb[size_t(c)]) <= 1;
+    match += same;
   }
+  return match > im.width / 2;
+}
+}  // namespace
+
+TEST_CASE("trace: the live run keeps delivering frames through every injected fault and brings the layers back",
+          "[golden][trace][faults]") {
+  const std::string dir = test::makeTempDir("trace-live-faults");
+  const std::vector<std::string> kinds = {"device_lost", "out_of_device_memory", "out_of_host_memory",
+                                          "shader_build", "mesh_load", "volume_load"};
+  std::string list;
+  for (const std::string& k : kinds) list += (list.empty() ? "" : ",") + k;
+  // 64 x 64 at 30 fps: 30 fused frames, then each fault with 45 frames (1.5 s) to recover; every
+  // fault's first rebuild attempt fails too (the back-off), and the validation layer watches.
+  const test::CliResult r = test::runProgram(test::tracePath(), "--out " + dir + " --size small --width 64 --height 64 --fps 30 "
+                                             "--frames 45 --inject-fault " + list + " --recovery-faults 1 --validation");
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);  // 0: every frame delivered, every fault recovered, the layers back
+  CHECK(r.err.find("validation error") == std::string::npos);
+  CHECK(r.err.find("validation warning") == std::string::npos);
+  const nlohmann::json j = r.json();
+  REQUIRE(j.is_object());
+  CHECK(j["frames"].get<int>() >= 30 + 45 * 6);
+  CHECK(j["every_frame_delivered"] == true);
+  CHECK(j["layers_back"] == true);
+  // The layers are really there: the fused check frame is not the live-only one.
+  CHECK(j["check_frame"]["fused_vs_live_only_mean_abs"].get<double>() > 0.01);
+  CHECK(j["check_frame"]["after_vs_before_max_abs"].get<double>() <= 2.0 / 255.0);
+  REQUIRE(j["faults"].size() == kinds.size());
+  for (size_t k = 0; k < kinds.size(); ++k) {
+    const nlohmann::json& f = j["faults"][k];
+    INFO(kinds[k] << ": " << f.dump());
+    CHECK(f["kind"] == kinds[k]);
+    CHECK(f["degraded"] == true);
+    CHECK(f["recovered"] == true);
+    // The failure is reported under its own kind, and the retry failed once before it worked.
+    REQUIRE(f["failures_reported"].size() >= 2);
+    CHECK(f["failures_reported"][0]["kind"] == kinds[k]);
+    CHECK(f["failures_reported"][1]["during_recovery"] == true);
+    CHECK(f["rebuild_attempts"].get<int>() >= 2);
+    // Degraded at the very frame of a Vulkan fault (that frame came from the fallback path), at
+    // the next frame for a layer reload; and the recovery never held the frames up: the live
+    // frames kept coming while it ran (back-off 50 ms, then a rebuild on the other thread).
+    CHECK(f["time_to_degraded_ms"].get<double>() <= 2 * 1000.0 / 30.0);
+    CHECK(f["time_to_recovery_ms"].get<double>() > 0.0);
+    // Frames were delivered while a rebuild was running: it did not hold them up.
+    CHECK(f["frames_by_state"].value("recovering", 0) >= 1);
+    const nlohmann::json& paths = f["frames_by_path"];
+    const int liveOnly = paths.value("gpu_fluoro_only", 0) + paths.value("cpu_fluoro_only", 0);
+    CHECK(liveOnly >= 2);
+    // A lost device leaves only the CPU; the others keep the device's live-only renderer.
+    CHECK(paths.value(kinds[k] == "device_lost" ? "cpu_fluoro_only" : "gpu_fluoro_only", 0) >= 1);
+    const std::string stem = dir + "/live_" + std::to_string(k) + "_" + kinds[k];
+    CHECK(topRowIs(stem + "_degraded.png", kinds[k] == "device_lost" ? std::array<int, 3>{255, 38, 26}
+                                                                     : std::array<int, 3>{255, 178, 0}));
+    CHECK_FALSE(topRowIs(stem + "_recovered.png", {255, 178, 0}));
+  }
+  CHECK(j["faults"][4]["failures_reported"][0]["message"].get<std::string>().find("vessels.ply") != std::string::npos);
+  CHECK(j["faults"][5]["failures_reported"][0]["message"].get<std::string>().find("ct.nii") != std::string::npos);
+  CHECK(j["faults"][3]["failures_reported"][0]["message"].get<std::string>().find("VK_ERROR_INVALID_SHADER_NV") !=
+        std::string::npos);
+  // The fallback frames are made within the frame budget.
+  for (const char* path : {"gpu_fluoro_only", "cpu_fluoro_only"})
+    CHECK(j["render_ms_by_path"][path]["p50_ms"].get<double>() < 1000.0 / 30.0);
+  // No gap between delivered frames over two frame periods (66.7 ms), or, where this shared VM
+  // stalled the process (the no-Vulkan control stream of as many frames measures it), no more
+  // such gaps than the control's plus one. A rebuild on the frame thread would add one long gap
+  // per fault (a device with validation takes hundreds of ms to build here).
+  INFO("max gap " << j["max_gap_ms"] << " ms, gaps over the limit " << j["gaps_over_limit"] << ", control " << j["control"]);
+  CHECK(j["gap_limit_ms"].get<double>() == Approx(2000.0 / 30.0));
+  CHECK(j["gap_criterion_met"] == true);
+  CHECK(fs::exists(dir + "/live.csv"));
 }
 
 TEST_CASE("trace: a short soak judges every frame after the warm-up cycle and reports memory", "[golden][trace]") {

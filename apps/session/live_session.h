@@ -1,0 +1,108 @@
+// The live session: the one object a program showing the fused view calls once per live
+// fluoroscopy frame (deliver). It owns the GPU stack (Vulkan context and renderers), the CPU
+// fallback and the rebuild thread, and guarantees a frame for every call whatever fails:
+//
+//   fused view          -> the 3-D layers fail (mesh or volume load, shader build, memory)
+//   GPU live-only view  -> the device fails (lost, or the live-only renderer fails as well)
+//   CPU live-only view  (core/fluoro_reference processing, no device at all)
+//
+// A failed frame is redone at once on the next path down, inside the same call, so the caller
+// never sees a missing frame. Recovery (a new device, renderers, layers) runs on the rebuild
+// thread with exponential back-off (live_state.h) and is swapped in between two frames. Every
+// frame says what it shows and why (LiveStatus), and every frame that is not the fused view
+// carries the status banner (status_banner.h); an unconfirmed registration keeps its stripe.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "apps/session/cpu_fluoro_path.h"
+#include "apps/session/gpu_stack.h"
+#include "apps/session/layer_source.h"
+#include "apps/session/live_state.h"
+
+namespace af::app {
+
+class RebuildWorker;
+
+struct LiveSessionOptions {
+  int width = 512, height = 512;  // detector pixels of every frame
+  int movingFactor = 2;           // resolution divisor of moving frames
+  double movingSamplesPerVoxel = 1.0;
+  FluoroBlendSettings blend;
+  vk::ContextOptions context;     // every rebuilt device uses these
+  bool registrationUnconfirmed = false;
+  RetryPolicy retry;
+  RebuildHook rebuildHook;        // testing: arms injected faults inside rebuilds (rebuild thread)
+};
+
+// One live frame's input: the C-arm pose and slab now, the frame from the fluoroscopy feed,
+// and whether something is moving (moving frames use the reduced renderer and preview mesh).
+struct LiveInput {
+  geometry::CarmPose pose;
+  render::Slab slab;
+  const Image* fluoro = nullptr;
+  bool moving = false;
+};
+
+struct LiveStatus {
+  LiveState state = LiveState::Degraded;
+  LivePath path = LivePath::CpuFluoroOnly;
+  LiveFailure failure = LiveFailure::None;  // the latest failure while not Full
+  std::string text;                         // the banner's words ("" in the fused view)
+  int attempt = 0;                          // rebuild attempts since the layers were last shown
+};
+
+struct LiveFrame {
+  Image rgb;  // 3 channels, width x height, banner and registration stripe drawn in
+  LiveStatus status;
+};
+
+class LiveSession {
+ public:
+  // Starts the first build at once; frames delivered before it is ready are CPU live-only frames.
+  LiveSession(LiveSessionOptions options, std::unique_ptr<LayerSource> layers, const LiveInput& start);
+  ~LiveSession();
+  LiveSession(const LiveSession&) = delete;
+  LiveSession& operator=(const LiveSession&) = delete;
+
+  // The frame for this input: always one, on the best path available now.
+  LiveFrame deliver(const LiveInput& input);
+  // The layer data changed (a new mesh, volume or registration): the current layers stop being
+  // shown at once and are loaded and built again in the background.
+  void reloadLayers(const LiveInput& current);
+  // Between frames: adopts a finished rebuild and starts a due one (deliver does this too).
+  void poll(const LiveInput& current);
+  // Polls until the fused view is back or the time is up (start-up and tests; not per frame).
+  bool waitUntilFull(const LiveInput& current, double timeoutMs);
+  // Testing: the fused frame for `input` with the filter restarted and the layers re-rendered,
+  // without banner, on the current stack (an error when the layers are not shown).
+  Result<Image> renderCheckFrame(const LiveInput& input);
+
+  LiveStatus status() const;
+  const std::vector<LiveFailureRecord>& failures() const { return machine_.failures(); }
+  int rebuildsStarted() const { return rebuildsStarted_; }
+  const std::string& deviceName() const { return deviceName_; }
+
+ private:
+  StackRequest requestFor(const LiveInput& input) const;
+  void adopt(StackBuild build);
+  void onStackFailure(const std::string& message, bool deviceUsable);
+  bool renderFused(const LiveInput& input, Image& rgb);
+  bool renderGpuFluoroOnly(const LiveInput& input, Image& rgb);
+  std::string statusText(LivePath path) const;
+
+  LiveSessionOptions options_;
+  LiveStateMachine machine_;
+  std::unique_ptr<GpuStack> stack_;
+  CpuFluoroPath cpu_;
+  LivePath lastPath_ = LivePath::CpuFluoroOnly;
+  bool resetFilter_ = true;     // the next frame restarts the temporal filter (a path change)
+  bool freshLayers_ = true;     // the next rebuild loads the layers again
+  bool reloadAfterBuild_ = false;  // a reload came while a build of the old layers ran
+  int rebuildsStarted_ = 0;
+  std::string deviceName_;
+  std::unique_ptr<RebuildWorker> worker_;  // last: its thread stops before the stack goes
+};
+
+}  // namespace af::app

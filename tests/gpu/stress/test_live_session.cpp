@@ -1,0 +1,173 @@
+// The live session through injected failures: every call delivers a frame, the failure is
+// reported and drawn on the frame, recovery runs beside the frames (they keep coming while it
+// runs), and the fused view after recovery is the one before the failure. Also: the CPU
+// live-only frames are the GPU live-only frames (the viewer cannot tell which path it got).
+#include <catch2/catch.hpp>
+
+#include <thread>
+
+#include "apps/session/cpu_fluoro_path.h"
+#include "apps/session/live_session.h"
+#include "apps/session/status_banner.h"
+#include "core/image_resample.h"
+#include "gpu/fusion_scene.h"
+#include "gpu_fixture.h"
+#include "vk/vk_check.h"
+
+using namespace af;
+using namespace af::app;
+
+namespace {
+
+constexpr int kPx = 48;
+
+geometry::CarmPose pose() {
+  geometry::CarmPose p;
+  p.primaryDeg = 20;
+  p.secondaryDeg = 10;
+  p.detectorWidthPx = p.detectorHeightPx = kPx;
+  p.pixelPitchMm = {144.0 / kPx, 144.0 / kPx};
+  return p;
+}
+
+FluoroBlendSettings blend() {
+  FluoroBlendSettings b;
+  b.regions[0] = {1.0, 0.8, true};
+  b.regions[1] = {0.7, 0.5, true};
+  b.regions[2] = {0.8, 0.4, false};
+  return b;
+}
+
+std::unique_ptr<LiveSession> makeSession(const Image& first, RebuildHook hook = {}) {
+  auto layers = std::make_shared<SessionLayers>();
+  layers->mesh = layers->previewMesh = test::sphereMesh({0, 0, 20}, 10, 8, 16);
+  layers->volume = test::tissueBall({0, 0, 0}, 4.0);
+  LiveSessionOptions o;
+  o.width = o.height = kPx;
+  o.blend = blend();
+  o.context.validation = true;
+  o.retry = {20.0, 2.0, 200.0};
+  o.rebuildHook = std::move(hook);
+  const LiveInput in{pose(), render::Slab{{0, 0, 0}, {0, 1, 0}, 30.0}, &first, false};
+  return std::make_unique<LiveSession>(o, std::make_unique<MemoryLayerSource>(layers), in);
+}
+
+struct Recovery {
+  int framesWhileDown = 0;
+  LiveFrame firstDown;
+  bool recovered = false;
+};
+
+// Delivers frames every 10 ms until the fused view is back (or 30 s pass).
+Recovery deliverUntilFused(LiveSession& s, const std::vector<Image>& frames, LiveInput in) {
+  Recovery r;
+  for (int n = 0; n < 3000; ++n) {
+    in.fluoro = &frames[size_t(n) % frames.size()];
+    LiveFrame f = s.deliver(in);
+    REQUIRE(f.rgb.width == kPx);
+    if (f.status.path == LivePath::Fused) {
+      r.recovered = true;
+      return r;
+    }
+    if (r.framesWhileDown++ == 0) r.firstDown = std::move(f);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return r;
+}
+
+bool bannerOf(const Image& rgb, const BannerColour& c) {
+  int strip = 0;
+  for (int x = 0; x < rgb.width; ++x) strip += rgb.at(x, 0, 0) == c[0] && rgb.at(x, 0, 1) == c[1];
+  return strip > rgb.width / 2;
+}
+
+}  // namespace
+
+TEST_CASE("live session: a fault in a fused frame still delivers that frame, recovers in the background and "
+          "brings the same layers back", "[gpu][stress][faults][live]") {
+  AF_REQUIRE_GPU();
+  std::vector<Image> frames;
+  for (int f = 0; f < 4; ++f) frames.push_back(test::testFluoroFrame(kPx, kPx, f));
+  struct Case {
+    VkResult fault;
+    LiveFailure kind;
+    LivePath fallback;
+  };
+  for (const Case c : {Case{VK_ERROR_DEVICE_LOST, LiveFailure::DeviceLost, LivePath::CpuFluoroOnly},
+                       Case{VK_ERROR_OUT_OF_DEVICE_MEMORY, LiveFailure::OutOfDeviceMemory, LivePath::GpuFluoroOnly},
+                       Case{VK_ERROR_OUT_OF_HOST_MEMORY, LiveFailure::OutOfHostMemory, LivePath::GpuFluoroOnly}}) {
+    INFO(vk::resultName(c.fault));
+    auto s = makeSession(frames[0]);
+    LiveInput in{pose(), render::Slab{{0, 0, 0}, {0, 1, 0}, 30.0}, &frames[0], false};
+    REQUIRE(s->waitUntilFull(in, 60000));
+    const Image before = s->renderCheckFrame(in).value();
+    for (int n = 0; n < 3; ++n) REQUIRE(s->deliver(in).status.path == LivePath::Fused);
+    const int rebuilds = s->rebuildsStarted();
+
+    vk::injectFaultOnThisThreadAfter(1, c.fault);  // the next Vulkan call of this thread
+    const LiveFrame hit = s->deliver(in);
+    CHECK(hit.status.path == c.fallback);
+    CHECK(hit.status.state == LiveState::Degraded);
+    CHECK(hit.status.failure == c.kind);
+    CHECK(hit.status.text.find(c.kind == LiveFailure::DeviceLost ? "DEVICE LOST" : "OUT OF") != std::string::npos);
+    CHECK(bannerOf(hit.rgb, c.fallback == LivePath::CpuFluoroOnly ? kBannerRed : kBannerAmber));
+    REQUIRE(!s->failures().empty());
+    CHECK(s->failures().back().message.find(vk::resultName(c.fault)) != std::string::npos);
+
+    const Recovery r = deliverUntilFused(*s, frames, in);
+    REQUIRE(r.recovered);
+    // The rebuild ran beside the frames: they kept coming while it did (20 ms back-off + a build).
+    CHECK(r.framesWhileDown >= 2);
+    CHECK(s->rebuildsStarted() == rebuilds + 1);
+    in.fluoro = &frames[0];
+    const Image after = s->renderCheckFrame(in).value();
+    CHECK(compareImages(after, before).maxAbs <= 2.0 / 255.0);
+  }
+  vk::injectFaultOnThisThreadAfter(0, VK_SUCCESS);
+}
+
+TEST_CASE("live session: failing rebuilds back off, keep trying and end in the fused view", "[gpu][stress][faults][live]") {
+  AF_REQUIRE_GPU();
+  std::vector<Image> frames{test::testFluoroFrame(kPx, kPx, 0), test::testFluoroFrame(kPx, kPx, 1)};
+  std::atomic<int> failuresLeft{0};
+  auto s = makeSession(frames[0], [&](int, RebuildStage stage) {
+    if (stage == RebuildStage::Device && failuresLeft.fetch_sub(1) > 0) vk::injectFaultOnThisThreadAfter(1, VK_ERROR_DEVICE_LOST);
+  });
+  LiveInput in{pose(), render::Slab{{0, 0, 0}, {0, 1, 0}, 30.0}, &frames[0], false};
+  REQUIRE(s->waitUntilFull(in, 60000));
+  failuresLeft = 3;
+  vk::injectFaultOnThisThreadAfter(1, VK_ERROR_DEVICE_LOST);
+  const Recovery r = deliverUntilFused(*s, frames, in);
+  REQUIRE(r.recovered);
+  CHECK(r.firstDown.status.path == LivePath::CpuFluoroOnly);
+  // The running stack's failure, then three failed rebuilds 20, 40 and 80 ms apart at least.
+  const auto& f = s->failures();
+  REQUIRE(f.size() == 4);
+  CHECK_FALSE(f[0].duringRecovery);
+  for (size_t i = 1; i < 4; ++i) {
+    CHECK(f[i].duringRecovery);
+    CHECK(f[i].kind == LiveFailure::DeviceLost);
+    CHECK(f[i].message.find("creating the Vulkan device failed") != std::string::npos);
+  }
+  const auto gap = [&](size_t i) { return std::chrono::duration<double, std::milli>(f[i + 1].at - f[i].at).count(); };
+  CHECK(gap(1) >= 40.0);
+  CHECK(gap(2) >= 80.0);
+  CHECK(s->rebuildsStarted() == 1 + 4);
+}
+
+TEST_CASE("live session: the CPU live-only frames equal the GPU live-only frames", "[gpu][live]") {
+  AF_REQUIRE_GPU();
+  auto renderer = render::FusionRenderer::create(test::gpu(), kPx, kPx).value();
+  const geometry::CarmGeometry g = geometry::computeCarmGeometry(pose()).value();
+  CpuFluoroPath cpu;
+  const FluoroBlendSettings b = blend();
+  for (int f = 0; f < 4; ++f) {
+    const Image frame = test::testFluoroFrame(kPx, kPx, f);
+    const Image gpu = renderer->render(g, &frame, b, false, f == 0).value().rgb;
+    const Image onCpu = cpu.render(frame, b);
+    INFO("frame " << f);
+    // The GPU frame is read back in 8 bits: half a step of rounding, and float against double.
+    CHECK(compareImages(gpu, onCpu).maxAbs <= 1.0 / 255.0);
+  }
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}

@@ -1,0 +1,3 @@
+add_executable(test_session test_live_state.cpp)
+target_link_libraries(test_session PRIVATE af_test_main af_session)
+af_add_catch_test(session test_session)
