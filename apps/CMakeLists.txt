@@ -33,7 +33,7 @@ target_include_directories(af_session PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(af_session PUBLIC af_fluoro af_segmentation af_registration af_render af_sim af_io af_vk af_core
   nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE af_warnings)
 
-add_executable(angiofuse-trace trace/main.cpp trace/trace_report.cpp trace/soak.cpp
+add_executable(angiofuse-trace trace/main.cpp trace/trace_report.cpp trace/soak.cpp trace/soak_control.cpp
   trace/live_run.cpp trace/live_report.cpp)
 target_include_directories(angiofuse-trace PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(angiofuse-trace PRIVATE af_session af_scene af_io af_vk CLI11::CLI11 opencv_core opencv_imgproc

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "apps/session/frame_helpers.h"
+#include "apps/trace/soak_control.h"
 #include "apps/trace/trace_report.h"
 #include "core/log.h"
 #include "core/steal_time.h"
@@ -22,6 +23,9 @@ using app::renderReduced;
 using app::residentMiB;
 
 namespace {
+
+// The frame-time criterion's allowance over the control's share (issue 17: one point).
+constexpr double kAllowedExcessOverControl = 0.01;
 
 enum class Step { CarmMoving, SlabMoving, Still, FluoroOnly };
 
@@ -143,16 +147,28 @@ int runSoak(const SoakOptions& o, app::PhantomSession& s, const std::vector<Imag
   const double wallSeconds = millisecondsSince(soakStart) / 1000.0;
   const double stealEnd = machineStealSeconds();
 
-  // Judge the frames after the warm-up, per category.
+  // Judge the frames after the warm-up, per category, against the no-Vulkan control run right
+  // after the soak, paced alike: a category may have at most one percentage point more of its
+  // frames over 3x its median than the control has over 3x its own.
   std::map<std::string, std::vector<const FrameRecord*>> judged;
+  size_t judgedCount = 0;
   for (const FrameRecord& rec : records)
-    if (rec.index >= warmUp) judged[rec.category].push_back(&rec);
+    if (rec.index >= warmUp) judged[rec.category].push_back(&rec), ++judgedCount;
+  const int controlFrames = int(std::min<size_t>(judgedCount, 10000));
+  logInfo("soak: control run, " + std::to_string(controlFrames) + " frames");
+  const ControlRun control = runSoakControl(controlFrames, o.paced ? o.fps : 0.0);
   nlohmann::json categories = nlohmann::json::object();
-  bool framesOk = true;
+  bool noSlowFrame = true, framesOk = true;
   for (const auto& [category, frames] : judged) {
     long slow = 0;
-    categories[category] = judge(frames, slow);
-    framesOk = framesOk && slow == 0;
+    nlohmann::json c = judge(frames, slow);
+    const double excess = double(slow) / double(frames.size()) - control.fractionOver3x();
+    c["fraction_over_3x_median"] = double(slow) / double(frames.size());
+    c["excess_over_control_points"] = 100.0 * excess;
+    c["within_control_plus_1_point"] = excess <= kAllowedExcessOverControl;
+    categories[category] = c;
+    noSlowFrame = noSlowFrame && slow == 0;
+    framesOk = framesOk && excess <= kAllowedExcessOverControl;
   }
   const double rssStart = rss.front().second, rssEnd = rss.back().second;
   double rssMax = 0.0;
@@ -176,7 +192,10 @@ int runSoak(const SoakOptions& o, app::PhantomSession& s, const std::vector<Imag
                                          {"growth_fraction", growth}, {"peak_growth_fraction", peakGrowth},
                                          {"per_cycle", rssSeries}}},
                             {"memory_flat", memoryOk},
-                            {"no_frame_over_3x_median", framesOk},
+                            {"no_frame_over_3x_median", noSlowFrame},
+                            {"control", control.json()},
+                            {"frame_time_criterion", "share over 3x median <= control's + 1 point, per category"},
+                            {"frames_within_control", framesOk},
                             {"width", o.width},
                             {"height", o.height}};
   const std::string dir = o.out + "/";

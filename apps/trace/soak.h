@@ -1,5 +1,7 @@
 // The soak (issue 7): a long scripted session replayed as fast as the renderer goes, checking
-// that memory stays flat and that no frame is much slower than its category's median.
+// that memory stays flat and that frames much slower than their category's median are no more
+// common than in a no-Vulkan control run right after it (issue 17: a shared VM stretches frames
+// of any workload; soak_control.h).
 //
 // Script, in session time at the fluoroscopy rate, repeated every 20 s: the C-arm sweeps for
 // 2 s (primary angle, a triangle wave of +-15 degrees about the start pose), one full-quality
@@ -38,8 +40,9 @@ struct SoakRenderers {
   render::FusionRenderer* reduced = nullptr;
 };
 
-// Returns 0 when memory grew at most 1% and no judged frame took more than 3x its category's
-// median, 3 when the session ran but a criterion failed; throws on a frame or output error.
+// Returns 0 when memory grew at most 1% and, in every category, the share of judged frames over
+// 3x the category's median exceeds the control's share over 3x its median by at most one
+// percentage point; 3 when the session ran but a criterion failed; throws on a frame or output error.
 int runSoak(const SoakOptions& o, app::PhantomSession& s, const std::vector<Image>& fluoroFrames,
             const SoakRenderers& r, const FluoroBlendSettings& blend);
 

@@ -262,8 +262,21 @@ TEST_CASE("trace: a short soak judges every frame after the warm-up cycle and re
   CHECK(judged == 300);
   CHECK(j["rss_mib"]["after_warm_up"].get<double>() > 0.0);
   CHECK(j["memory_flat"].is_boolean());
+  // The frame-time criterion against the no-Vulkan control run in the same process (one point).
+  REQUIRE(j["control"].is_object());
+  CHECK(j["control"]["frames"] == 300);  // as many as were judged (at most 10,000)
+  CHECK(j["control"]["p50_ms"].get<double>() > 0.0);
+  bool within = true;
+  for (const char* category : {"fluoro_only", "moving", "still"}) {
+    const nlohmann::json& c = j["categories"][category];
+    const double excess = c["fraction_over_3x_median"].get<double>() - j["control"]["fraction_over_3x_median"].get<double>();
+    CHECK(c["excess_over_control_points"].get<double>() == Approx(100.0 * excess).margin(1e-9));
+    CHECK(c["within_control_plus_1_point"] == (excess <= 0.01));
+    within = within && excess <= 0.01;
+  }
+  CHECK(j["frames_within_control"] == within);
   // The exit status is the verdict: 0 exactly when both criteria hold.
-  CHECK((r.exitCode == 0) == (j["memory_flat"].get<bool>() && j["no_frame_over_3x_median"].get<bool>()));
+  CHECK((r.exitCode == 0) == (j["memory_flat"].get<bool>() && within));
   CHECK(fs::exists(dir + "/soak.csv"));
   CHECK(fs::exists(dir + "/soak.json"));
   CHECK(j["paced"] == false);

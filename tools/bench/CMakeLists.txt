@@ -22,7 +22,8 @@ target_link_libraries(bench_drr PRIVATE af_render af_geometry af_sim af_io af_vk
 
 # The soak's control workload: how often this machine alone stretches a frame past 3x its median.
 add_executable(bench_soak_control soak_control.cpp)
-target_link_libraries(bench_soak_control PRIVATE af_core CLI11::CLI11 af_warnings)
+target_include_directories(bench_soak_control PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(bench_soak_control PRIVATE af_core CLI11::CLI11 nlohmann_json::nlohmann_json af_warnings)
 
 # The volume renderer's run time against error for every method and setting, scored against the
 # CPU reference in double; tools/bench/vtk_volume_render.py measures VTK on the same view.

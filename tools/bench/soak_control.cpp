@@ -1,5 +1,5 @@
-// Control for the soak's frame-time criterion (docs/RELIABILITY.md): fixed arithmetic split over
-// two threads per "frame", timed like a frame, with no Vulkan, allocation or I/O. Whatever share
+// Control for the soak's frame-time criterion (docs/RELIABILITY.md): the soak's control frame
+// (apps/trace/soak_control.h: fixed arithmetic split over two threads per "frame"), timed like a frame, with no Vulkan, allocation or I/O. Whatever share
 // of its frames exceeds 3x the median is what this machine's scheduling does to any workload.
 // Each frame is timed twice: wall clock, and the process's CPU time (which on this VM's kernel
 // leaves out the steal time the hypervisor reports, see core/timing.h). Frames exceeding 3x the
@@ -23,16 +23,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include "apps/trace/soak_control.h"
 #include "core/steal_time.h"
 #include "core/timing.h"
 
 namespace {
-
-double work(int iterations, double seed) {
-  double x = seed;
-  for (int i = 0; i < iterations; ++i) x = std::sin(x) * 1.0000001 + 0.5;
-  return x;
-}
 
 struct Stats {
   double p50 = 0, p99 = 0, max = 0;
@@ -61,7 +56,7 @@ long pageFaults() {
 
 int main(int argc, char** argv) {
   CLI::App app{"bench_soak_control: how often this machine alone stretches a frame past 3x its median"};
-  int frameCount = 20000, perThread = 260000;
+  int frameCount = 20000, perThread = af::trace::kControlIterations;
   double fps = 0;
   app.add_option("--frames", frameCount, "frames to time")->check(CLI::Range(10, 10000000));
   app.add_option("--iterations", perThread, "arithmetic iterations per thread and frame (260000: about 4.4 ms here)")
@@ -88,11 +83,7 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const double c0 = af::processCpuMilliseconds();
     const long faults0 = pageFaults();
-    double a = 0.0;
-    std::thread helper([&] { a = work(perThread, f); });
-    const double b = work(perThread, f + 1);
-    helper.join();
-    sink += a + b;
+    sink += af::trace::controlFrame(perThread, f);
     cpuMs.push_back(af::processCpuMilliseconds() - c0);
     wallMs.push_back(af::millisecondsSince(t0));
     faults.push_back(pageFaults() - faults0);
