@@ -54,6 +54,7 @@ std::unique_ptr<LiveSession> makeSession(const Image& first, RebuildHook hook = 
 
 struct Recovery {
   int framesWhileDown = 0;
+  int framesRecovering = 0;  // delivered while a rebuild ran
   LiveFrame firstDown;
   bool recovered = false;
 };
@@ -69,6 +70,7 @@ Recovery deliverUntilFused(LiveSession& s, const std::vector<Image>& frames, Liv
       r.recovered = true;
       return r;
     }
+    r.framesRecovering += f.status.state == LiveState::Recovering;
     if (r.framesWhileDown++ == 0) r.firstDown = std::move(f);
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -116,8 +118,9 @@ TEST_CASE("live session: a fault in a fused frame still delivers that frame, rec
 
     const Recovery r = deliverUntilFused(*s, frames, in);
     REQUIRE(r.recovered);
-    // The rebuild ran beside the frames: they kept coming while it did (20 ms back-off + a build).
+    // The rebuild ran beside the frames: they kept coming while it did.
     CHECK(r.framesWhileDown >= 2);
+    CHECK(r.framesRecovering >= 1);
     CHECK(s->rebuildsStarted() == rebuilds + 1);
     in.fluoro = &frames[0];
     const Image after = s->renderCheckFrame(in).value();
