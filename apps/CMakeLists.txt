@@ -28,7 +28,8 @@ target_link_libraries(angiofuse PRIVATE af_analysis)
 # The live session (live_session.h): fused view, live-only fallbacks and background recovery.
 add_library(af_session STATIC session/phantom_session.cpp session/frame_helpers.cpp
   session/live_state.cpp session/cpu_fluoro_path.cpp session/status_banner.cpp session/layer_source.cpp
-  session/gpu_stack.cpp session/rebuild_worker.cpp session/live_session.cpp session/live_faults.cpp)
+  session/gpu_stack.cpp session/rebuild_worker.cpp session/live_session.cpp session/live_faults.cpp
+  session/thread_priority.cpp)
 target_include_directories(af_session PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(af_session PUBLIC af_fluoro af_segmentation af_registration af_render af_sim af_io af_vk af_core
   nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE af_warnings)

@@ -1,6 +1,7 @@
 #include "apps/session/gpu_stack.h"
 
 #include "apps/session/frame_helpers.h"
+#include "apps/session/thread_priority.h"
 #include "vk/vk_check.h"
 
 namespace af::app {
@@ -37,6 +38,7 @@ StackBuild buildGpuStack(const StackRequest& rq, LayerSource& source, std::share
                          std::shared_ptr<const SessionLayers>& loaded, const RebuildHook& hook) {
   if (hook) hook(rq.attempt, RebuildStage::Device);
   auto stack = std::make_unique<GpuStack>();
+  const std::vector<int> threadsBefore = processThreadIds();
   auto ctx = vk::Context::create(rq.context);
   if (!ctx.ok()) return failedVulkan(nullptr, "creating the Vulkan device failed", ctx.error().message);
   stack->ctx = std::move(ctx).value();
@@ -49,6 +51,7 @@ StackBuild buildGpuStack(const StackRequest& rq, LayerSource& source, std::share
       return failedVulkan(nullptr, "the fluoroscopy-only renderer", f.error().message);
     stack->fluoroOnly = std::move(r).value();
   }
+  stack->driverThreads = threadsStartedBetween(threadsBefore, processThreadIds());
 
   if (hook) hook(rq.attempt, RebuildStage::Layers);
   if (!cached) {

@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "apps/session/layer_source.h"
 #include "apps/session/live_state.h"
@@ -27,6 +28,8 @@ struct GpuStack {
   // re-renders the layers.
   Mat4 layerClipFromWorld{0.0};
   render::Slab layerSlab;
+  // Threads the driver started while this stack was built (thread_priority.h).
+  std::vector<int> driverThreads;
 
   bool hasLayers() const { return full && reduced; }
   void dropLayers();

@@ -1,5 +1,7 @@
 #include "apps/session/live_session.h"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <cctype>
 #include <stdexcept>
@@ -9,6 +11,8 @@
 #include "apps/session/frame_helpers.h"
 #include "apps/session/rebuild_worker.h"
 #include "apps/session/status_banner.h"
+#include "apps/session/thread_priority.h"
+#include "core/log.h"
 
 namespace af::app {
 
@@ -32,6 +36,12 @@ LiveSession::LiveSession(LiveSessionOptions options, std::unique_ptr<LayerSource
 }
 
 LiveSession::~LiveSession() = default;
+
+void LiveSession::keepFrameMemoryMapped() {
+  // 32 MiB is the largest threshold glibc accepts on 64-bit (it refuses more and keeps 128 KiB).
+  if (mallopt(M_MMAP_THRESHOLD, 32 << 20) != 1 || mallopt(M_TRIM_THRESHOLD, 512 << 20) != 1)
+    logWarn("live session: could not keep large allocations in mapped memory (mallopt refused)");
+}
 
 StackRequest LiveSession::requestFor(const LiveInput& in) const {
   StackRequest rq;
@@ -69,6 +79,12 @@ void LiveSession::adopt(StackBuild build) {
   worker_->destroyLater(std::move(stack_));
   stack_ = std::move(build.stack);
   deviceName_ = stack_->ctx->deviceName();
+  // The live frames run on this device's driver threads now: the frame thread's priority.
+  if (!matchThisThreadPriority(stack_->driverThreads) && !priorityWarned_) {
+    priorityWarned_ = true;
+    logWarn("live session: the rebuilt device's driver threads keep the rebuild's lower CPU priority "
+            "(raising it needs CAP_SYS_NICE)");
+  }
   resetFilter_ = true;
   if (std::exchange(reloadAfterBuild_, false)) {
     // Built from the layers before a reload: their device serves live frames, the new layers follow.
@@ -128,6 +144,11 @@ bool LiveSession::renderFused(const LiveInput& in, Image& rgb) {
   return true;
 }
 
+bool LiveSession::gpuLiveOnlyPreferred() const {
+  if (options_.liveOnly != LiveOnlyPath::Auto) return options_.liveOnly == LiveOnlyPath::Gpu;
+  return stack_ && !stack_->ctx->isCpuDevice();
+}
+
 bool LiveSession::renderGpuFluoroOnly(const LiveInput& in, Image& rgb) {
   if (!stack_ || !stack_->fluoroOnly) return false;
   auto f = stack_->fluoroOnly->render(geometryFor(in.pose, 1), in.fluoro, options_.blend, false, resetFilter_);
@@ -149,7 +170,7 @@ LiveFrame LiveSession::deliver(const LiveInput& in) {
   if (!renderFused(in, out.rgb)) {
     path = LivePath::GpuFluoroOnly;
     if (lastPath_ != path) resetFilter_ = true;
-    if (!renderGpuFluoroOnly(in, out.rgb)) {
+    if (!gpuLiveOnlyPreferred() || !renderGpuFluoroOnly(in, out.rgb)) {
       path = LivePath::CpuFluoroOnly;
       if (lastPath_ != path) cpu_.reset();
       out.rgb = cpu_.render(*in.fluoro, options_.blend);

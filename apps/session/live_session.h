@@ -25,6 +25,13 @@ namespace af::app {
 
 class RebuildWorker;
 
+// Which path draws the live-only view while the device is usable. On a CPU device (lavapipe)
+// the GPU live-only renderer is the same cores doing the same filter through the driver's
+// thread hand-offs and a render pass: at 512 x 512 here it took 8-14 ms a frame (p95 29 ms)
+// against 1.6 ms (p95 2.8 ms) for the CPU path (docs/RELIABILITY.md), so Auto takes the CPU
+// path there and the GPU renderer on a real GPU.
+enum class LiveOnlyPath { Auto, Gpu, Cpu };
+
 struct LiveSessionOptions {
   int width = 512, height = 512;  // detector pixels of every frame
   int movingFactor = 2;           // resolution divisor of moving frames
@@ -32,6 +39,7 @@ struct LiveSessionOptions {
   FluoroBlendSettings blend;
   vk::ContextOptions context;     // every rebuilt device uses these
   bool registrationUnconfirmed = false;
+  LiveOnlyPath liveOnly = LiveOnlyPath::Auto;
   RetryPolicy retry;
   RebuildHook rebuildHook;        // testing: arms injected faults inside rebuilds (rebuild thread)
 };
@@ -63,6 +71,14 @@ class LiveSession {
   // Starts the first build at once; frames delivered before it is ready are CPU live-only frames.
   LiveSession(LiveSessionOptions options, std::unique_ptr<LayerSource> layers, const LiveInput& start);
   ~LiveSession();
+  // Once per process, before the first frame (a program showing live frames calls it): large
+  // allocations (the per-frame 1-3 MB images) stay in memory glibc already mapped instead of
+  // being mapped and unmapped each frame, whose fresh pages fault under the address-space lock
+  // that the rebuild thread holds while it maps a driver, LLVM code or a volume. Measured at
+  // 512 x 512 here: live-only frames of up to 74 ms at the start of a rebuild without it, at
+  // most 25 ms with it (docs/RELIABILITY.md).
+  static void keepFrameMemoryMapped();
+
   LiveSession(const LiveSession&) = delete;
   LiveSession& operator=(const LiveSession&) = delete;
 
@@ -90,6 +106,7 @@ class LiveSession {
   void onStackFailure(const std::string& message, bool deviceUsable);
   bool renderFused(const LiveInput& input, Image& rgb);
   bool renderGpuFluoroOnly(const LiveInput& input, Image& rgb);
+  bool gpuLiveOnlyPreferred() const;
   std::string statusText(LivePath path) const;
 
   LiveSessionOptions options_;
@@ -101,6 +118,7 @@ class LiveSession {
   bool freshLayers_ = true;     // the next rebuild loads the layers again
   bool reloadAfterBuild_ = false;  // a reload came while a build of the old layers ran
   int rebuildsStarted_ = 0;
+  bool priorityWarned_ = false;
   std::string deviceName_;
   std::unique_ptr<RebuildWorker> worker_;  // last: its thread stops before the stack goes
 };

@@ -2,6 +2,8 @@
 
 #include <exception>
 
+#include "apps/session/thread_priority.h"
+
 namespace af::app {
 
 RebuildWorker::RebuildWorker(std::unique_ptr<LayerSource> source, RebuildHook hook)
@@ -47,6 +49,8 @@ void RebuildWorker::destroyLater(std::unique_ptr<GpuStack> stack) {
 }
 
 void RebuildWorker::run() {
+  // Below the frame thread, and so are the driver threads a build starts (thread_priority.h).
+  lowerThisThreadPriority(kRebuildNice);
   std::unique_lock lock(mutex_);
   for (;;) {
     wake_.wait(lock, [&] { return stop_ || request_ || !graveyard_.empty(); });

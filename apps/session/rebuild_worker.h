@@ -17,6 +17,8 @@ namespace af::app {
 
 class RebuildWorker {
  public:
+  static constexpr int kRebuildNice = 10;  // CFS weight about 1/10 of the frame thread's
+
   RebuildWorker(std::unique_ptr<LayerSource> source, RebuildHook hook);
   ~RebuildWorker();  // lets the build in flight finish, destroys what it holds, joins
   RebuildWorker(const RebuildWorker&) = delete;

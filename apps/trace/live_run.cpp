@@ -68,6 +68,7 @@ int runLive(const LiveRunOptions& o, app::PhantomSession& s, const std::vector<I
   lo.blend = blend;
   lo.registrationUnconfirmed = s.registrationUnconfirmed;
   lo.context.validation = o.validation;
+  lo.liveOnly = o.liveOnly;
   lo.rebuildHook = injector.hook();
   app::LiveInput in{s.pose, s.slab, &fluoroFrames[0], false};
   app::LiveSession session(lo, writeLayers(s, o.out + "/layers"), in);

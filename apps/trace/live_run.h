@@ -33,6 +33,7 @@ struct LiveRunOptions {
   int vulkanCallsAfter = 1;
   int recoveryFaults = 0;
   bool validation = false;
+  app::LiveOnlyPath liveOnly = app::LiveOnlyPath::Auto;
 };
 
 // Returns 0 when every frame was delivered, every fault was followed by the fused view again, the

@@ -46,6 +46,7 @@ struct TraceArgs {
   int faultFrame = 30, recoveryFaults = 0;
   bool faultGiven = false;
   bool validation = false;             // the live run's devices with the Khronos validation layer
+  std::string liveOnly = "auto";       // the live run's live-only path while the device works
 };
 
 // The frame as the fused view shows it: marked when the registration is not confirmed.
@@ -66,6 +67,7 @@ void fill(trace::FrameRecord& r, const render::FusionFrame& f) {
 }
 
 int runLive(const TraceArgs& a, app::PhantomSession& s, const std::vector<Image>& fluoroFrames) {
+  app::LiveSession::keepFrameMemoryMapped();
   trace::LiveRunOptions o;
   o.out = a.out;
   o.width = a.width;
@@ -78,6 +80,7 @@ int runLive(const TraceArgs& a, app::PhantomSession& s, const std::vector<Image>
   o.vulkanCallsAfter = a.fault.after > 0 ? a.fault.after : 1;
   o.recoveryFaults = a.recoveryFaults;
   o.validation = a.validation;
+  o.liveOnly = a.liveOnly == "gpu" ? app::LiveOnlyPath::Gpu : a.liveOnly == "cpu" ? app::LiveOnlyPath::Cpu : app::LiveOnlyPath::Auto;
   if (a.faultGiven) {
     for (const std::string& name : a.fault.kinds) {
       auto f = app::injectedFaultNamed(name);
@@ -297,6 +300,10 @@ int main(int argc, char** argv) {
   app.add_option("--inject-fault-frame", a.faultFrame, "testing: live frames before the first injected fault")
       ->check(CLI::Range(1, 1000000));
   app.add_flag("--validation", a.validation, "live run: every device with the Khronos validation layer");
+  app.add_option("--live-only-path", a.liveOnly,
+                 "live run: what draws the live-only view while the device works: gpu (its fluoroscopy-only "
+                 "renderer), cpu, auto (cpu on a CPU device; default)")
+      ->check(CLI::IsMember({"auto", "gpu", "cpu"}));
   app.add_option("--recovery-faults", a.recoveryFaults,
                  "testing: rebuild attempts after each injected fault that fail as well (the back-off)")
       ->check(CLI::Range(0, 10));

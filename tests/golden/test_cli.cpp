@@ -184,7 +184,7 @@ TEST_CASE("trace: the live run keeps delivering frames through every injected fa
   // 64 x 64 at 30 fps: 30 fused frames, then each fault with 45 frames (1.5 s) to recover; every
   // fault's first rebuild attempt fails too (the back-off), and the validation layer watches.
   const test::CliResult r = test::runProgram(test::tracePath(), "--out " + dir + " --size small --width 64 --height 64 --fps 30 "
-                                             "--frames 45 --inject-fault " + list + " --recovery-faults 1 --validation");
+                                             "--frames 45 --inject-fault " + list + " --recovery-faults 1 --validation --live-only-path gpu");
   INFO(r.err);
   REQUIRE(r.exitCode == 0);  // 0: every frame delivered, every fault recovered, the layers back
   CHECK(r.err.find("validation error") == std::string::npos);

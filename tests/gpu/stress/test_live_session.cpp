@@ -47,6 +47,7 @@ std::unique_ptr<LiveSession> makeSession(const Image& first, RebuildHook hook = 
   o.blend = blend();
   o.context.validation = true;
   o.retry = {20.0, 2.0, 200.0};
+  o.liveOnly = LiveOnlyPath::Gpu;  // lavapipe would get the CPU path (Auto); the GPU one is under test
   o.rebuildHook = std::move(hook);
   const LiveInput in{pose(), render::Slab{{0, 0, 0}, {0, 1, 0}, 30.0}, &first, false};
   return std::make_unique<LiveSession>(o, std::make_unique<MemoryLayerSource>(layers), in);
