@@ -67,7 +67,10 @@ void drawStatusBanner(Image& rgb, const std::string& text, const BannerColour& c
   for (int y = 0; y < rows; ++y)
     for (int x = 0; x < rgb.width; ++x)
       for (int c = 0; c < 3; ++c) rgb.at(x, y, c) = colour[size_t(c)];
-  const int scale = std::max(1, (rows - 2) / 5);
+  // As large as the strip allows, but small enough for the whole text to fit across the frame
+  // (what failed comes after "LIVE ONLY"); at scale 1 what does not fit is cut.
+  const int fit = (rgb.width - 2) / std::max<int>(1, 4 * int(text.size()));
+  const int scale = std::max(1, std::min((rows - 2) / 5, fit));
   const int top = (rows - 5 * scale) / 2, advance = 4 * scale;
   int left = scale;
   for (char ch : text) {

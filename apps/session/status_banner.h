@@ -18,8 +18,8 @@ inline constexpr BannerColour kBannerRed{1.0f, 0.15f, 0.1f};   // live frames vi
 
 // Rows the banner covers in an image of this height.
 int statusBannerRows(int height);
-// Draws the strip and as much of the text as fits (upper-cased; characters the font lacks are
-// blanks). Needs 3 channels; other images are left alone.
+// Draws the strip and the text, scaled down to fit the width (at the smallest scale, as much as
+// fits; upper-cased; characters the font lacks are blanks). Needs 3 channels; other images are left alone.
 void drawStatusBanner(Image& rgb, const std::string& text, const BannerColour& colour);
 
 }  // namespace af::app
