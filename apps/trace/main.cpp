@@ -310,9 +310,13 @@ int main(int argc, char** argv) {
   af::app::refuseEmptyAndNonFiniteValues(app);
   try {
     app.parse(argc, argv);
-    a.faultGiven = app.count("--inject-fault") > 0;
-    a.live = a.live || a.faultGiven || app.count("--inject-fault-after") > 0;
+    // --inject-fault-after alone injects the default kind (device_lost), as it always did.
+    a.faultGiven = app.count("--inject-fault") > 0 || app.count("--inject-fault-after") > 0;
+    a.live = a.live || a.faultGiven;
     if (a.live && a.soakMinutes > 0.0) throw CLI::ValidationError("--live / --inject-fault", "exclude --soak-minutes");
+    for (const char* liveOnly : {"--validation", "--live-only-path", "--recovery-faults", "--inject-fault-frame"})
+      if (!a.live && app.count(liveOnly) > 0)
+        throw CLI::ValidationError(liveOnly, "applies to the live run only (--live or --inject-fault)");
     return run(a);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);

@@ -243,6 +243,22 @@ TEST_CASE("trace: the live run keeps delivering frames through every injected fa
   CHECK(fs::exists(dir + "/live.csv"));
 }
 
+TEST_CASE("trace: live-run options without the live run, and the live run with a soak, are refused", "[golden][trace]") {
+  const std::string dir = test::makeTempDir("trace-live-refusals");
+  for (const std::string args : {"--validation", "--live-only-path cpu", "--recovery-faults 1", "--inject-fault-frame 5"}) {
+    const test::CliResult r = test::runProgram(test::tracePath(), "--out " + dir + " " + args);
+    INFO(args << ": " << r.err);
+    CHECK(r.exitCode != 0);
+    CHECK(r.err.find("applies to the live run only") != std::string::npos);
+  }
+  const test::CliResult r = test::runProgram(test::tracePath(), "--out " + dir + " --inject-fault mesh_load --soak-minutes 1");
+  CHECK(r.exitCode != 0);
+  CHECK(r.err.find("exclude --soak-minutes") != std::string::npos);
+  const test::CliResult bad = test::runProgram(test::tracePath(), "--out " + dir + " --inject-fault device_lost,disk_on_fire");
+  CHECK(bad.exitCode != 0);
+  CHECK(bad.err.find("disk_on_fire") != std::string::npos);
+}
+
 TEST_CASE("trace: a short soak judges every frame after the warm-up cycle and reports memory", "[golden][trace]") {
   const std::string dir = test::makeTempDir("trace-soak");
   // 0.5 min at 30 fps: 900 frames, the first 600 (one 20 s script cycle) are the warm-up.
