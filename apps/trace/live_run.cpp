@@ -4,9 +4,11 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <stdexcept>
 #include <thread>
 
+#include "apps/session/motion_schedule.h"
 #include "apps/trace/live_report.h"
 #include "apps/trace/trace_report.h"
 #include "core/image_resample.h"
@@ -25,6 +27,11 @@ double msBetween(Clock::time_point a, Clock::time_point b) { return std::chrono:
 
 void orThrow(const Status& s) {
   if (!s.ok()) throw std::runtime_error(s.error().message);
+}
+template <typename T>
+T orThrow(Result<T> r) {
+  if (!r.ok()) throw std::runtime_error(r.error().message);
+  return std::move(r).value();
 }
 
 // The session's layers as files, and the source that reads them back.
@@ -78,6 +85,19 @@ int runLive(const LiveRunOptions& o, app::PhantomSession& s, const std::vector<I
   app::CpuFluoroPath cpuReference;
   const Image liveOnly = cpuReference.render(fluoroFrames[0], blend);
 
+  // The motion check's own device: a fault of the session's never reaches it, nor one of its the session.
+  std::unique_ptr<vk::Context> checkContext;
+  std::unique_ptr<app::MotionSchedule> motionCheck;
+  if (o.motionCheckPeriodS > 0.0) {
+    vk::ContextOptions co;
+    co.validation = o.validation;
+    checkContext = orThrow(vk::Context::create(co));
+    motionCheck = orThrow(app::MotionSchedule::forSession(*checkContext, s, o.motionCheckPeriodS));
+  }
+  std::string motionCheckError;
+  const double periodMs = 1000.0 / o.fps;
+  constexpr double kFrameMarginMs = 4.0;  // left free before each next frame is due
+
   const int total = o.firstFaultFrame + int(std::max<size_t>(1, o.faults.size())) * o.framesPerFault;
   logInfo("live run: " + std::to_string(total) + " frames at " + std::to_string(o.fps) + " fps, " +
           std::to_string(o.faults.size()) + " faults");
@@ -106,6 +126,18 @@ int runLive(const LiveRunOptions& o, app::PhantomSession& s, const std::vector<I
     const auto t1 = Clock::now();
     records.push_back({n, msBetween(start, due), msBetween(start, t1), msBetween(t0, t1), f.status.state, f.status.path,
                        f.status.failure, f.status.attempt, f.status.text});
+    if (motionCheck && motionCheckError.empty()) {
+      // The check of the frame on screen, in the time left before the next one is due.
+      const double budgetMs = msBetween(Clock::now(), due) + periodMs - kFrameMarginMs;
+      auto work = std::async(std::launch::async, [&]() -> Status {
+        AF_TRY(motionCheck->offer(*in.fluoro, in.pose, n / o.fps));
+        AF_ASSIGN(const double spent, motionCheck->runIdle(budgetMs));
+        (void)spent;
+        return {};
+      });
+      const Status checked = work.get();
+      if (!checked.ok()) motionCheckError = checked.error().message;  // the stream goes on without it
+    }
     if (!events.empty()) {
       const size_t k = events.size() - 1;
       const bool fused = f.status.path == app::LivePath::Fused;
@@ -116,6 +148,17 @@ int runLive(const LiveRunOptions& o, app::PhantomSession& s, const std::vector<I
   }
   nlohmann::json summary = liveReportJson(records, events, session.failures(), start, o.fps);
   summary["faults_requested"] = o.faultNames;
+  if (motionCheck) {
+    const app::MotionVerdict& v = motionCheck->verdict();
+    const app::Percentiles busy = app::percentiles(motionCheck->checkBusyMs());
+    summary["motion_check"] = {{"period_s", o.motionCheckPeriodS}, {"started", motionCheck->checksStarted()},
+                               {"finished", motionCheck->checksFinished()}, {"last_verdict", v.known ? v.text : "none yet"},
+                               {"last_moved", v.moved}, {"last_similarity", v.similarity},
+                               {"last_displacement_mm", v.displacementMm}, {"busy_ms_p50", busy.p50},
+                               {"busy_ms_max", busy.max}, {"step_estimate_ms", motionCheck->stepEstimateMs()},
+                               {"latency_s_max", app::percentiles(motionCheck->checkLatencyS()).max},
+                               {"error", motionCheckError}};
+  }
   summary["faults_injected"] = events.size();
 
   // The layers back: the check frame again, against the one before the stream.

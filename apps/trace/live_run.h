@@ -10,6 +10,11 @@
 // first fluoroscopy frame, filter restarted): the layers are back when the two agree. After the
 // stream, a control stream of as many frames, paced alike, runs the CPU live-only processing
 // alone (no Vulkan, no faults): its gaps are what this machine does to any paced stream.
+//
+// The patient-motion check (apps/session/motion_schedule.h) runs on its schedule beside the
+// stream, on a device of its own and in the time left before each next frame is due (on a
+// helper thread the frame thread waits for, so the faults injected into the frame thread stay
+// the session's); its verdicts go into live.json under "motion_check".
 #pragma once
 
 #include <string>
@@ -34,6 +39,7 @@ struct LiveRunOptions {
   int recoveryFaults = 0;
   bool validation = false;
   app::LiveOnlyPath liveOnly = app::LiveOnlyPath::Auto;
+  double motionCheckPeriodS = 2.0;  // 0: no motion check
 };
 
 // Returns 0 when every frame was delivered, every fault was followed by the fused view again, the

@@ -43,6 +43,7 @@ struct TraceArgs {
   bool soakPaced = false;              // the soak's frames start at their session time
   app::FaultInjectionOptions fault;    // injected into the live run (testing)
   bool live = false;                   // the live run (live_run.h) instead of the trace
+  double motionCheckPeriodS = 2.0;     // the live run's patient-motion check (0: off)
   int faultFrame = 30, recoveryFaults = 0;
   bool faultGiven = false;
   bool validation = false;             // the live run's devices with the Khronos validation layer
@@ -80,6 +81,7 @@ int runLive(const TraceArgs& a, app::PhantomSession& s, const std::vector<Image>
   o.vulkanCallsAfter = a.fault.after > 0 ? a.fault.after : 1;
   o.recoveryFaults = a.recoveryFaults;
   o.validation = a.validation;
+  o.motionCheckPeriodS = a.motionCheckPeriodS;
   o.liveOnly = a.liveOnly == "gpu" ? app::LiveOnlyPath::Gpu : a.liveOnly == "cpu" ? app::LiveOnlyPath::Cpu : app::LiveOnlyPath::Auto;
   if (a.faultGiven) {
     for (const std::string& name : a.fault.kinds) {
@@ -296,6 +298,9 @@ int main(int argc, char** argv) {
   app.add_flag("--live", a.live,
                              "run the live session (paced at --fps, the fused view with live-only fallbacks and "
                              "recovery; live.json) instead of the trace; --frames is the frames per injected fault");
+  app.add_option("--motion-check-period", a.motionCheckPeriodS,
+                 "live run: seconds between patient-motion checks of the frame on screen (0: none; default 2)")
+      ->check(CLI::Range(0.0, 3600.0));
   a.fault.addTo(app, "of the live frame thread at each fault (default 1)", true);
   app.add_option("--inject-fault-frame", a.faultFrame, "testing: live frames before the first injected fault")
       ->check(CLI::Range(1, 1000000));
@@ -314,7 +319,8 @@ int main(int argc, char** argv) {
     a.faultGiven = app.count("--inject-fault") > 0 || app.count("--inject-fault-after") > 0;
     a.live = a.live || a.faultGiven;
     if (a.live && a.soakMinutes > 0.0) throw CLI::ValidationError("--live / --inject-fault", "exclude --soak-minutes");
-    for (const char* liveOnly : {"--validation", "--live-only-path", "--recovery-faults", "--inject-fault-frame"})
+    for (const char* liveOnly : {"--validation", "--live-only-path", "--recovery-faults", "--inject-fault-frame",
+                                 "--motion-check-period"})
       if (!a.live && app.count(liveOnly) > 0)
         throw CLI::ValidationError(liveOnly, "applies to the live run only (--live or --inject-fault)");
     return run(a);

@@ -241,6 +241,12 @@ TEST_CASE("trace: the live run keeps delivering frames through every injected fa
   CHECK(j["gap_limit_ms"].get<double>() == Approx(2000.0 / 30.0));
   CHECK(j["gap_criterion_met"] == true);
   CHECK(fs::exists(dir + "/live.csv"));
+  // The patient-motion check ran on its schedule (every 2 s of the ~10 s stream) beside the
+  // faults, on its own device, and found the phantom patient still.
+  INFO("motion check: " << j["motion_check"].dump());
+  CHECK(j["motion_check"]["error"] == "");
+  CHECK(j["motion_check"]["finished"].get<int>() >= 3);
+  CHECK(j["motion_check"]["last_verdict"] == "still");
 }
 
 TEST_CASE("trace: live-run options without the live run, and the live run with a soak, are refused", "[golden][trace]") {
