@@ -33,6 +33,9 @@ int main(int argc, char** argv) {
   app.add_option("--screenshot", a.screenshot, "with --frames: write the last frame's window to this PNG");
   app.add_option("--fps", a.fps, "the phantom's fluoroscopy frame rate")->check(CLI::IsMember({7.5, 15.0, 30.0}));
   app.add_flag("--validation", a.validation, "Khronos validation layer on; any message fails the run");
+  app.add_option("--motion-check-period", a.motionCheckPeriodS,
+                 "seconds between patient-motion checks of the fused view's frame (0: none; default 2)")
+      ->check(CLI::Range(0.0, 3600.0));
   a.fault.addTo(app, "after the first frame");
   af::app::refuseEmptyAndNonFiniteValues(app);
   try {

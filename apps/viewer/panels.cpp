@@ -56,6 +56,18 @@ void viewsPanel(PanelState& st, const PanelTargets&) {
   }
 }
 
+// The patient-motion check's verdict: red when the patient moved or the check cannot tell.
+void motionLine(const MotionVerdict& v) {
+  if (!v.known) {
+    ImGui::TextDisabled("patient motion: checking...");
+    return;
+  }
+  const ImVec4 colour = v.moved ? ImVec4(1.0f, 0.25f, 0.2f, 1.0f) : ImVec4(0.4f, 0.9f, 0.4f, 1.0f);
+  ImGui::TextColored(colour, "patient motion: %s", v.text.c_str());
+  ImGui::TextDisabled("  shift %.2f mm at the isocentre, similarity %.3f (frame at %.1f s)", v.displacementMm, v.similarity,
+                      v.atSeconds);
+}
+
 void fusedPanel(PanelState& st, ViewerSession& f) {
   FusedLayers layers = f.layers();
   bool changed = ImGui::Checkbox("vessel mesh", &layers.mesh);
@@ -218,7 +230,10 @@ void drawPanels(PanelState& st, const PanelTargets& t, float left, float height)
   ImGui::Begin("angiofuse", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   ImGui::TextWrapped("%s on %s", t.source.c_str(), t.device.c_str());
   if (ImGui::CollapsingHeader("Views", ImGuiTreeNodeFlags_DefaultOpen)) viewsPanel(st, t);
-  if (t.fused && ImGui::CollapsingHeader("Fused C-arm view", ImGuiTreeNodeFlags_DefaultOpen)) fusedPanel(st, *t.fused);
+  if (t.fused && ImGui::CollapsingHeader("Fused C-arm view", ImGuiTreeNodeFlags_DefaultOpen)) {
+    fusedPanel(st, *t.fused);
+    if (t.motion) motionLine(*t.motion);
+  }
   if (t.volumes && ImGui::CollapsingHeader("Volume rendering")) volumePanel(st, *t.volumes);
   if (t.volumes && ImGui::CollapsingHeader("MPR")) mprPanel(st, *t.volumes);
   if (t.angioscopy && ImGui::CollapsingHeader("Angioscopy")) angioscopyPanel(st, *t.angioscopy);

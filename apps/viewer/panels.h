@@ -6,6 +6,8 @@
 // straight to the views' setters; a refused change is shown in the panel (and on stderr).
 #pragma once
 
+#include "apps/session/motion_schedule.h"
+
 #include <deque>
 #include <map>
 #include <string>
@@ -40,6 +42,7 @@ struct PanelTargets {
   AngioscopyView* angioscopy = nullptr;
   const FrameTimings* timings = nullptr;
   std::string source, device;
+  const MotionVerdict* motion = nullptr;  // the patient-motion check's last verdict (null: off)
 };
 
 // Builds the panels in the column at x = left (the window's height tall).

@@ -131,10 +131,16 @@ int runViewer(const ViewerArgs& a) {
 
   PanelState panel;
   panel.mode = startMode;
+  // The patient-motion check of the fused view, in the time each frame period leaves.
+  std::unique_ptr<MotionSchedule> motion;
+  if (a.motionCheckPeriodS > 0.0)
+    if (const std::optional<Volume> registered = views.fused->registeredVolume())
+      motion = valueOrThrow(MotionSchedule::create(*ctx, *registered, a.motionCheckPeriodS, {}));
   PanelTargets targets{views.fused.get(), views.volumes.get(), views.angioscopy.get(), nullptr, source->describe(),
                        ctx->deviceName()};
   FrameTimings timings;
   targets.timings = &timings;
+  if (motion) targets.motion = &motion->verdict();
   ViewerStats stats;
   int rendered = 0;
   const auto start = std::chrono::steady_clock::now();
@@ -257,6 +263,13 @@ int runViewer(const ViewerArgs& a) {
     timings.add("compose + present", composeMs);
     if (!shown) continue;
     stats.addFrame(composeMs, millisecondsSince(frameStart));
+    if (motion && views.fused->currentFluoro()) {
+      const double budgetMs = 1000.0 / source->fused().fluoroFps - millisecondsSince(frameStart) - 4.0;
+      // The pose the frames were taken at (the viewer's fluoroscopy is a recorded or simulated
+      // stream at the source's pose; turning the view's C-arm does not retake it).
+      throwIfError(motion->offer(*views.fused->currentFluoro(), source->fused().pose, seconds));
+      valueOrThrow(motion->runIdle(budgetMs));
+    }
     ++rendered;
     if (!armed) {  // after the first frame, as the trace tool arms it after its warm-up
       a.fault.arm();
@@ -277,7 +290,7 @@ int runViewer(const ViewerArgs& a) {
     throw std::runtime_error("the validation layer reported " + std::to_string(counts.errors) + " errors and " +
                              std::to_string(counts.warnings) + " warnings");
   SummaryInputs si{a, panel.mode, layoutViews(panel.mode, a.width, a.height), windowWidth, windowHeight, ctx->deviceName(),
-                   views.fused.get(), views.volumes.get(), views.angioscopy.get()};
+                   views.fused.get(), views.volumes.get(), views.angioscopy.get(), motion.get()};
   std::printf("%s\n", viewerSummary(stats, si).dump(2).c_str());
   return 0;
 }

@@ -17,6 +17,7 @@ struct ViewerArgs {
   bool still = false;
   double fps = 15.0;
   bool validation = false;
+  double motionCheckPeriodS = 2.0;  // the patient-motion check of the fused view (0: off)
   FaultInjectionOptions fault;  // armed after the first frame (testing)
 };
 

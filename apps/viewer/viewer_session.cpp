@@ -114,4 +114,11 @@ Result<std::string> ViewerSession::step(const platform::InputEvents& input, doub
   return std::string("fluoro_only");
 }
 
+std::optional<Volume> ViewerSession::registeredVolume() const {
+  if (!in_.softTissue || !in_.softTissue->volume) return std::nullopt;
+  Volume v = *in_.softTissue->volume;
+  v.setWorldFromVoxel(glm::inverse(in_.softTissue->movingFromFixed) * v.worldFromVoxel());
+  return v;
+}
+
 }  // namespace af::app

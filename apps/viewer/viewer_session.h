@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "apps/viewer/fused_source.h"
@@ -38,6 +39,13 @@ class ViewerSession {
 
   // The panels' controls; each setter makes the next step() a moving frame.
   const geometry::CarmPose& pose() const { return pose_; }
+  // The fluoroscopy frame on screen (null before the first step).
+  const Image* currentFluoro() const {
+    return lastFluoroIndex_ < 0 ? nullptr : &in_.fluoroFrames[size_t(lastFluoroIndex_) % in_.fluoroFrames.size()];
+  }
+  // The soft-tissue volume placed in the C-arm's world by the registration (the motion check
+  // compares frames with its DRR); empty without a soft-tissue layer.
+  std::optional<Volume> registeredVolume() const;
   void setPose(const geometry::CarmPose& pose);
   const render::Slab& slab() const { return slab_; }
   Status setSlab(const render::Slab& slab);

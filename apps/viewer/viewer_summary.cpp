@@ -59,6 +59,13 @@ nlohmann::json viewerSummary(const ViewerStats& stats, const SummaryInputs& in) 
     j["fused"]["secondary_deg"] = p.secondaryDeg;
     j["fused"]["registration_unconfirmed"] = in.fused->registrationUnconfirmed();
   }
+  if (in.motion) {
+    const MotionVerdict& v = in.motion->verdict();
+    j["motion_check"] = {{"started", in.motion->checksStarted()}, {"finished", in.motion->checksFinished()},
+                         {"verdict", v.known ? v.text : "none yet"}, {"moved", v.moved},
+                         {"similarity", v.similarity}, {"displacement_mm", v.displacementMm},
+                         {"step_estimate_ms", in.motion->stepEstimateMs()}};
+  }
   if (in.volumes) {
     const VrState& v = in.volumes->vr();
     j["volume"] = {{"azimuth_deg", v.orbit.azimuthDeg}, {"elevation_deg", v.orbit.elevationDeg}, {"fov_deg", v.orbit.fovDeg},

@@ -5,6 +5,8 @@
 // commands and compare.
 #pragma once
 
+#include "apps/session/motion_schedule.h"
+
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -40,6 +42,7 @@ struct SummaryInputs {
   const ViewerSession* fused;
   const VolumeViews* volumes;
   const AngioscopyView* angioscopy;
+  const MotionSchedule* motion;  // null: no motion check
 };
 
 nlohmann::json viewerSummary(const ViewerStats& stats, const SummaryInputs& in);

@@ -248,3 +248,30 @@ TEST_CASE("viewer: a scene that cannot be opened is refused with its name, befor
     CHECK(r.err.find("no display") == std::string::npos);  // the scene was refused first
   }
 }
+
+TEST_CASE("viewer: the fused view checks for patient motion on its schedule and reports the verdict", "[golden][viewer]") {
+  // The phantom session: its frames were taken at its pose and the patient did not move.
+  const test::CliResult still = test::runProgram(underXvfb(), "--view fused --frames 40 --still --width 128 --height 128 "
+                                                              "--motion-check-period 1 --validation");
+  requireOk(still);
+  const nlohmann::json j = still.json();
+  INFO(j["motion_check"].dump());
+  CHECK(j["motion_check"]["finished"].get<int>() >= 1);
+  CHECK(j["motion_check"]["verdict"] == "still");
+  CHECK(j["motion_check"]["displacement_mm"].get<double>() < 0.5);
+  // The test scene has no fluoroscopy layer (black frames): nothing to compare, so it cannot
+  // tell, and says so (moved: the overlay is not confirmed).
+  const test::CliResult dark = test::runProgram(underXvfb(), "--scene " + fixture().scene + " --view fused --frames 30 --still "
+                                                             "--motion-check-period 1");
+  requireOk(dark);
+  const nlohmann::json d = dark.json();
+  INFO(d["motion_check"].dump());
+  CHECK(d["motion_check"]["finished"].get<int>() >= 1);
+  CHECK(d["motion_check"]["verdict"].get<std::string>().rfind("inconclusive", 0) == 0);
+  CHECK(d["motion_check"]["moved"] == true);
+  // Off when asked.
+  const test::CliResult off = test::runProgram(underXvfb(), "--view fused --frames 2 --still --width 128 --height 128 "
+                                                            "--motion-check-period 0");
+  requireOk(off);
+  CHECK_FALSE(off.json().contains("motion_check"));
+}
