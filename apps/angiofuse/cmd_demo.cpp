@@ -10,6 +10,8 @@
 #include "core/timing.h"
 #include "apps/angiofuse/commands.h"
 #include "apps/angiofuse/json_output.h"
+#include "apps/session/frame_helpers.h"
+#include "apps/session/motion_schedule.h"
 #include "apps/session/phantom_session.h"
 #include "core/log.h"
 #include "core/parallel_projection.h"
@@ -136,7 +138,8 @@ void registerDemoCommand(CLI::App& app) {
       // While the C-arm moves the layers follow it and the temporal filter restarts; once it
       // stands, only the fluoroscopy blend runs and the recursive filter accumulates.
       const bool moving = i < so.sweepFrames;
-      const render::FusionFrame fused = unwrap(fusion->render(sim.geometry, &sim.frame.image, blend, moving, moving));
+      render::FusionFrame fused = unwrap(fusion->render(sim.geometry, &sim.frame.image, blend, moving, moving));
+      if (s.registrationUnconfirmed) markUnconfirmedRegistration(fused.rgb);
       const double fuseMs = millisecondsSince(t0);
       char name[64];
       std::snprintf(name, sizeof(name), "fused/frame_%03d.png", i);
@@ -146,6 +149,13 @@ void registerDemoCommand(CLI::App& app) {
         writeRegionMasks(unwrap(fusion->readStencil()), fused.rgb.width, fused.rgb.height, dir);
         geometry::CarmPose pose = s.pose;
         check(geometry::saveCarmPose(dir + "carm_frame_000.json", pose));
+        // Has the (phantom) patient moved since the registration? The check of the first frame.
+        auto motion = unwrap(MotionSchedule::forSession(*ctx, s, 1.0));
+        check(motion->offer(sim.frame.image, pose, 0.0));
+        unwrap(motion->runIdle(1e9));
+        const MotionVerdict& v = motion->verdict();
+        result["motion_check"] = {{"moved", v.moved}, {"verdict", v.text}, {"similarity", v.similarity},
+                                  {"displacement_mm", v.displacementMm}, {"ms", motion->checkBusyMs().back()}};
       }
       frameTimes.push_back({{"frame", i}, {"carm_moving", moving}, {"layers_rendered", fused.timings.layersRendered},
                             {"guidewire_inserted_mm", sim.insertedMm}, {"drr_ms", sim.drrTotalMs}, {"fuse_ms", fuseMs},

@@ -114,6 +114,9 @@ TEST_CASE("cli: the demo runs the whole chain and its fused scene matches the go
   CHECK(d["registration"]["mean_tre_mm"].get<double>() < 0.5);
   CHECK(d["segmentation"]["triangles"].get<int>() > 1000);
   CHECK(d["fused_run"]["frames"] == 4);
+  // The patient-motion check of the first frame through the registration the demo found.
+  CHECK(d["motion_check"]["verdict"] == "still");
+  CHECK(d["motion_check"]["displacement_mm"].get<double>() < 0.5);
   for (const char* f : {"angio.nii.gz", "ct.nii.gz", "vessels.ply", "mip_ap.png", "fused/frame_000.png", "fused/frame_003.png",
                         "region_background.png", "region_vessel.png", "region_slab.png", "timing.json", "scene.json"})
     CHECK(fs::exists(dir + "/" + f));
