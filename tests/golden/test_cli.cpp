@@ -7,11 +7,12 @@
 #include <filesystem>
 #include <fstream>
 
-#include "golden/cli_runner.h"
+#include "golden/cli_checks.h"
 #include "io/image_io.h"
 #include "support/test_paths.h"
 
 using namespace af;
+using test::requireFailure;
 namespace fs = std::filesystem;
 
 namespace {
@@ -19,12 +20,6 @@ void requireOk(const test::CliResult& r) {
   INFO("stderr: " << r.err);
   REQUIRE(r.exitCode == 0);
   REQUIRE(r.json().is_object());
-}
-void requireFailure(const test::CliResult& r, const std::string& fragment) {
-  INFO("stdout: " << r.out << "\nstderr: " << r.err);
-  CHECK(r.exitCode != 0);
-  CHECK(r.exitCode < 128);  // an error exit, not a crash
-  CHECK(r.err.find(fragment) != std::string::npos);
 }
 }  // namespace
 
