@@ -63,6 +63,9 @@ struct MotionEstimateOptions {
   // weakly seen out-of-plane rotations (a 2 degree axial turn was driven the wrong way).
   bool analyticInPlane = false;
   double captureMm = 25.0, captureDeg = 15.0;
+  // Corrections larger than this are reported but not confirmed: beyond it the benchmark found
+  // wrong local optima that look as good as the truth (docs/BENCHMARKS.md, issue 15 part 2).
+  double verifiedMm = 5.0, verifiedDeg = 5.0;
   double minSimilarity = 0.5;              // after the correction, for "confirmed"
   // Start from the in-plane translation an image-shift search finds on the coarsest level
   // (shift_search.h), up to captureMm.

@@ -128,13 +128,17 @@ void judge(MotionEstimate& e, double minAfter, const MotionEstimateOptions& o) {
   }
   const Mat4& m = e.patientMotion;
   const bool inCapture = translationMm(m) <= o.captureMm && rotationDeg(m) <= o.captureDeg;
+  const bool verified = translationMm(m) <= o.verifiedMm && rotationDeg(m) <= o.verifiedDeg;
   e.confidence = std::clamp((minAfter - o.minSimilarity) / (1.0 - o.minSimilarity), 0.0, 1.0) *
-                 (e.converged ? 1.0 : 0.5) * (inCapture ? 1.0 : 0.0);
+                 (e.converged ? 1.0 : 0.5) * (verified ? 1.0 : 0.5) * (inCapture ? 1.0 : 0.0);
   if (!inCapture)
     e.verdict = "the correction leaves the capture range (" + std::to_string(translationMm(m)) + " mm, " +
                 std::to_string(rotationDeg(m)) + " deg)";
   else if (!e.converged)
     e.verdict = "not converged after " + std::to_string(e.iterations) + " iterations";
+  else if (!verified)
+    e.verdict = "beyond the verified range (" + std::to_string(translationMm(m)) + " mm, " + std::to_string(rotationDeg(m)) +
+                " deg; verified up to " + std::to_string(o.verifiedMm) + " mm and " + std::to_string(o.verifiedDeg) + " deg)";
   else if (minAfter < o.minSimilarity)
     e.verdict = "the corrected DRR still differs from the frame (gradient correlation " + std::to_string(minAfter) +
                 ", below " + std::to_string(o.minSimilarity) + ")";

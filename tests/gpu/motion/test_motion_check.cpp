@@ -291,3 +291,16 @@ TEST_CASE("motion check on a schedule: due every period, stepped only where the 
   CHECK(s.verdict().atSeconds == 1.0);
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
+
+TEST_CASE("motion check: a correction beyond the verified range is reported but not confirmed") {
+  AF_REQUIRE_GPU();
+  const auto c = checker();
+  const Mat4 truth = motionAbout(scene().centre, {0, 0, 0}, {7.0, 0, 3.0});
+  const auto e = c->estimate({frameOf(pose(0.0), truth, 41)}, {});
+  REQUIRE(e.ok());
+  INFO(e->verdict << ", " << motion::translationMm(e->patientMotion) << " mm");
+  CHECK(motion::translationMm(e->patientMotion) > 5.0);
+  CHECK(e->verdict.rfind("beyond the verified range", 0) == 0);
+  CHECK(e->confidence <= 0.5);
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}
