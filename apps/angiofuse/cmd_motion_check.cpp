@@ -95,16 +95,15 @@ void runMotionCheck(const MotionCheckArgs& a) {
     if (!r.ok()) throw CommandError("motion-check: --registration: " + r.error().message);
     registration = *r;
   }
-  auto volume = io::readVolume(a.volume);
-  if (!volume.ok()) throw CommandError("motion-check: --volume: " + volume.error().message);
-  // The volume in the C-arm's world: fixed = moving * movingFromFixed^-1 (identity for a 3DRA).
-  volume->setWorldFromVoxel(glm::inverse(registration) * volume->worldFromVoxel());
+  auto read = io::readVolume(a.volume);
+  if (!read.ok()) throw CommandError("motion-check: --volume: " + read.error().message);
+  const Volume volume = motion::inCarmWorld(std::move(read).value(), registration);
 
   vk::ContextOptions contextOptions;
   contextOptions.device = a.device;
   auto ctx = vk::Context::create(contextOptions);
   if (!ctx.ok()) throw CommandError("motion-check: " + ctx.error().message);
-  auto checker = motion::MotionChecker::create(**ctx, *volume, options);
+  auto checker = motion::MotionChecker::create(**ctx, volume, options);
   if (!checker.ok()) throw CommandError("motion-check: " + checker.error().message);
   const motion::MotionCheckResult c = unwrap((*checker)->check(views));
 

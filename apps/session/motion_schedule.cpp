@@ -20,9 +20,7 @@ Result<std::unique_ptr<MotionSchedule>> MotionSchedule::create(const vk::Context
 
 Result<std::unique_ptr<MotionSchedule>> MotionSchedule::forSession(const vk::Context& ctx, const PhantomSession& session,
                                                                    double periodSeconds) {
-  Volume registered = session.ct.volume;
-  registered.setWorldFromVoxel(glm::inverse(session.movingFromFixed) * session.ct.volume.worldFromVoxel());
-  return create(ctx, registered, periodSeconds, {});
+  return create(ctx, motion::inCarmWorld(session.ct.volume, session.movingFromFixed), periodSeconds, {});
 }
 
 Status MotionSchedule::offer(const Image& frame, const geometry::CarmPose& pose, double sessionSeconds) {

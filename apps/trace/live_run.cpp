@@ -131,9 +131,8 @@ int runLive(const LiveRunOptions& o, app::PhantomSession& s, const std::vector<I
       const double budgetMs = msBetween(Clock::now(), due) + periodMs - kFrameMarginMs;
       auto work = std::async(std::launch::async, [&]() -> Status {
         AF_TRY(motionCheck->offer(*in.fluoro, in.pose, n / o.fps));
-        AF_ASSIGN(const double spent, motionCheck->runIdle(budgetMs));
-        (void)spent;
-        return {};
+        const Result<double> spentMs = motionCheck->runIdle(budgetMs);
+        return spentMs.ok() ? Status{} : Status(spentMs.error());
       });
       const Status checked = work.get();
       if (!checked.ok()) motionCheckError = checked.error().message;  // the stream goes on without it

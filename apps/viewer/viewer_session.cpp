@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/image_resample.h"
+#include "motion/motion_check.h"
 
 namespace af::app {
 
@@ -116,9 +117,7 @@ Result<std::string> ViewerSession::step(const platform::InputEvents& input, doub
 
 std::optional<Volume> ViewerSession::registeredVolume() const {
   if (!in_.softTissue || !in_.softTissue->volume) return std::nullopt;
-  Volume v = *in_.softTissue->volume;
-  v.setWorldFromVoxel(glm::inverse(in_.softTissue->movingFromFixed) * v.worldFromVoxel());
-  return v;
+  return motion::inCarmWorld(*in_.softTissue->volume, in_.softTissue->movingFromFixed);
 }
 
 }  // namespace af::app

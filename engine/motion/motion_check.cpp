@@ -17,6 +17,11 @@ double since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
+Volume inCarmWorld(Volume volume, const Mat4& movingFromFixed) {
+  volume.setWorldFromVoxel(glm::inverse(movingFromFixed) * volume.worldFromVoxel());
+  return volume;
+}
+
 Status validateMotionCheckOptions(const MotionCheckOptions& o) {
   if (!(o.checkSizePx >= 16 && o.checkSizePx <= 1024))
     return makeError(ErrorCode::InvalidArgument, "check size must be in [16, 1024] px, got " + std::to_string(o.checkSizePx));

@@ -88,6 +88,12 @@ struct MotionEstimate {
 
 class MotionChecker;
 
+// The volume the check compares frames with, placed in the C-arm's world: a volume registered
+// to that world by movingFromFixed (T.json convention: fixed = the C-arm's, moving = the
+// volume's own) gets worldFromVoxel = movingFromFixed^-1 * worldFromVoxel. Identity for a 3DRA.
+// Takes the volume by value: move it in to place it without a copy.
+Volume inCarmWorld(Volume volume, const Mat4& movingFromFixed);
+
 // A check spread over several calls, one DRR per step(), so that a session can run it in the
 // time left between live frames without delaying any (MotionChecker::check runs one to the end).
 class MotionCheckJob {
