@@ -197,7 +197,13 @@ Result<MotionEstimate> MotionChecker::estimate(const std::vector<MotionView>& vi
       }
     }
     if (finest) {
-      AF_ASSIGN(const std::vector<Gradients> after, level.models(motion));
+      // The last accepted step rendered the model at `motion` already; else render it.
+      std::vector<Gradients> after;
+      if (accepted.size() == analysed.size()) {
+        for (const Image& image : accepted) after.push_back(centralGradients(image));
+      } else {
+        AF_ASSIGN(after, level.models(motion));
+      }
       for (size_t v = 0; v < analysed.size(); ++v)
         e.similarityAfter.push_back(gradientCorrelation(analysed[v].frame, after[v], analysed[v].mask));
     }
