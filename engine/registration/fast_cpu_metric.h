@@ -22,9 +22,11 @@ class FastCpuMetricEvaluator final : public MetricEvaluator {
  private:
   std::shared_ptr<const MetricLevel> level_;
   std::vector<float> moving_;  // physical values, x fastest
-  // Every lattice sample's fixed-voxel position (SampleLattice::fixedPoint, in float), computed
+  // Every sampled point's fixed-voxel position (SampleLattice::fixedPoint, in float), computed
   // once per level: the hashes and clamps in double cost more than the resampling itself.
+  // Only the sampled points (MetricLevel::sampledPoints on a masked level), with their fixed bins.
   std::vector<std::array<float, 3>> points_;
+  std::vector<uint8_t> bins_;
   int threads_ = 1;
 };
 

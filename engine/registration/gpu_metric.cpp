@@ -47,7 +47,9 @@ Result<std::unique_ptr<GpuMetricEvaluator>> GpuMetricEvaluator::create(const vk:
     return makeError(ErrorCode::InvalidArgument, "too many samples for the joint-histogram kernel");
   AF_ASSIGN(e->texture_, vk::uploadVolume(ctx, L.moving));
   const size_t cells = size_t(bins) * size_t(bins);
-  const int64_t count = L.lattice.count();
+  // A masked level walks only its listed points (MetricLevel::sampledPoints).
+  const bool compacted = L.masked;
+  const int64_t count = compacted ? int64_t(L.sampledPoints.size()) : L.lattice.count();
   const int64_t groups = std::clamp<int64_t>(count / kMinSamplesPerGroup, 1, kMaxGroups);
   e->samplesPerGroup_ = uint32_t((count + groups - 1) / groups);
   e->groups_ = uint32_t((count + e->samplesPerGroup_ - 1) / e->samplesPerGroup_);
@@ -56,8 +58,8 @@ Result<std::unique_ptr<GpuMetricEvaluator>> GpuMetricEvaluator::create(const vk:
     e->kernel_ = vk::Kernel(
         ctx, vk::describeKernel("joint_histogram", k_joint_histogram_comp_spv,
                                 {vk::BindingType::CombinedImageSampler, vk::BindingType::StorageBuffer,
-                                 vk::BindingType::StorageBuffer},
-                                sizeof(gpu::RegistrationHistogramPush), {uint32_t(bins)}));
+                                 vk::BindingType::StorageBuffer, vk::BindingType::StorageBuffer},
+                                sizeof(gpu::RegistrationHistogramPush), {uint32_t(bins), compacted ? 1u : 0u}));
     e->sampler_ = vk::Sampler::clampToEdge(ctx, VK_FILTER_LINEAR);
     // Bytes packed little-endian into uints, padded to a whole word.
     const size_t binBytes = (L.fixedBins.size() + 3) / 4 * 4;
@@ -65,6 +67,12 @@ Result<std::unique_ptr<GpuMetricEvaluator>> GpuMetricEvaluator::create(const vk:
     std::memset(e->fixedBins_.mapped(), 0, binBytes);
     std::memcpy(e->fixedBins_.mapped(), L.fixedBins.data(), L.fixedBins.size());
     e->fixedBins_.flush();
+    const size_t pointBytes = std::max<size_t>(4, L.sampledPoints.size() * 4);
+    e->sampledPoints_ = vk::Buffer(ctx, pointBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Upload);
+    std::memset(e->sampledPoints_.mapped(), 0, pointBytes);
+    if (compacted) std::memcpy(e->sampledPoints_.mapped(), L.sampledPoints.data(), L.sampledPoints.size() * 4);
+    e->sampledPoints_.flush();
+    e->totalSamples_ = uint32_t(count);
     e->histogram_ = vk::Buffer(ctx, size_t(e->groups_) * e->slabWords_ * 4,
                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                vk::MemoryUse::Readback);
@@ -123,7 +131,7 @@ Result<JointHistogram> GpuMetricEvaluator::histogram(const Mat4& movingFromFixed
   push.binScale = float(texture_.valueScale * k);
   push.binOffset = float((texture_.valueOffset - L.spec.movingRange.min) * k);
   push.samplesPerGroup = samplesPerGroup_;
-  push.totalSamples = uint32_t(lat.count());
+  push.totalSamples = totalSamples_;
   push.weightOne = L.spec.weightOne;
   push.slabWords = slabWords_;
 
@@ -141,7 +149,8 @@ Result<JointHistogram> GpuMetricEvaluator::histogram(const Mat4& movingFromFixed
     queries_.write(once.cmd(), 0, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
     kernel_.dispatch(once.cmd(),
                      {vk::DescriptorRef::sampledImage(texture_.image.view(), sampler_.handle()),
-                      vk::DescriptorRef::storageBuffer(fixedBins_), vk::DescriptorRef::storageBuffer(histogram_)},
+                      vk::DescriptorRef::storageBuffer(fixedBins_), vk::DescriptorRef::storageBuffer(histogram_),
+                      vk::DescriptorRef::storageBuffer(sampledPoints_)},
                      &push, groups_);
     queries_.write(once.cmd(), 1, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
     vk::memoryBarrier(once.cmd(), VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,

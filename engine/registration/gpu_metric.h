@@ -1,6 +1,7 @@
 // The compute-shader joint histogram (shaders/registration/joint_histogram.comp): the level's
 // moving volume is uploaded once as a 3-D texture (R16_UNORM / R32_SFLOAT, linear filtering,
-// clamp to edge), the fixed bins once as a packed byte buffer; an evaluation pushes the
+// clamp to edge), the fixed bins once as a packed byte buffer (and a masked level's list of
+// sampled points); an evaluation pushes the
 // transform, clears the histogram, dispatches, waits on a fence and reads 4 * bins^2 bytes.
 #pragma once
 
@@ -47,9 +48,10 @@ class GpuMetricEvaluator final : public MetricEvaluator {
   vk::Sampler sampler_;
   vk::Kernel kernel_;
   vk::Buffer fixedBins_;
+  vk::Buffer sampledPoints_;  // MetricLevel::sampledPoints on a masked level, else one unused word
   vk::Buffer histogram_;
   vk::TimestampQueries queries_;
-  uint32_t groups_ = 1, samplesPerGroup_ = 1, slabWords_ = 0;
+  uint32_t groups_ = 1, samplesPerGroup_ = 1, slabWords_ = 0, totalSamples_ = 0;
   GpuEvaluationTiming timing_;
 };
 

@@ -89,6 +89,8 @@ Result<std::shared_ptr<const MetricLevel>> makeMetricLevel(Volume fixed, Volume 
     }
     level->masked = true;
   }
+  if (level->lattice.count() >= (int64_t(1) << 32))
+    return makeError(ErrorCode::InvalidArgument, "too many lattice points for 32-bit sample indices");
   spec.weightOne = weightOneForSamples(level->lattice.count());
   if (spec.weightOne == 0)
     return makeError(ErrorCode::InvalidArgument, "too many samples per evaluation for the histogram counts");
@@ -104,6 +106,7 @@ Result<std::shared_ptr<const MetricLevel>> makeMetricLevel(Volume fixed, Volume 
           bin = kMaskedOutBin;
           continue;
         }
+        if (fixedMask) level->sampledPoints.push_back(uint32_t((k * l.dims.y + j) * l.dims.x + i));
         const auto p = l.fixedPoint(i, j, k);
         bin = uint8_t(fixedBinOf(sampleTrilinear(fixed, Vec3(p[0], p[1], p[2])), spec.fixedRange, spec.bins));
         level->fixedBinTotals[bin]++;

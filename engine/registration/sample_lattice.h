@@ -58,6 +58,12 @@ struct MetricLevel {
   HistogramSpec spec;
   std::vector<uint8_t> fixedBins;  // one per lattice point, x fastest (kMaskedOutBin: not sampled)
   int64_t sampleCount = 0;         // lattice points that are sampled (all of them without a mask)
+  // Masked levels: the lattice index (x fastest) of each sampled point, ascending, so that the
+  // evaluators walk only the sampled points. A mostly empty volume's lattice holds several times
+  // more points than it samples (the masked stroke T2 of the trust benchmark: 830,584 points, 111,460
+  // sampled), and walking the rest made the device kernel 2.5x slower than on the compact list
+  // (docs/BENCHMARKS.md, issue 15). Empty without a mask (every point is sampled).
+  std::vector<uint32_t> sampledPoints;
   // Sampled points per fixed bin: with the histogram's inside counts this gives how many samples
   // of each fixed bin fell outside the moving grid (metricOverAllSamples).
   std::vector<uint64_t> fixedBinTotals;

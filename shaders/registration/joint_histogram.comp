@@ -26,11 +26,16 @@
 
 layout(local_size_x = AF_REGISTRATION_GROUP_SIZE) in;
 layout(constant_id = 0) const uint kBins = 64;
+// A masked level (sample_lattice.h, MetricLevel::sampledPoints): the samples are the lattice
+// points listed in SampledPoints, not the whole lattice, and p.totalSamples counts the list.
+layout(constant_id = 1) const bool kCompacted = false;
 
 layout(binding = 0) uniform sampler3D movingTex;
 layout(binding = 1, std430) readonly buffer FixedBins { uint fixedBins[]; };
 // Per workgroup: [outside, 0, 0, 0, (count, w1sum low, w1sum high) per cell].
 layout(binding = 2, std430) buffer Slabs { uint slabs[]; };
+// Lattice index (x fastest) of each sample, ascending; one unused word when not compacted.
+layout(binding = 3, std430) readonly buffer SampledPoints { uint sampledPoints[]; };
 layout(push_constant) uniform Push { RegistrationHistogramPush p; };
 
 shared uint localCount[kBins * kBins];
@@ -40,6 +45,41 @@ const uint kCells = kBins * kBins;
 const uint kPerInvocation = AF_REGISTRATION_SAMPLES_PER_INVOCATION;
 const uint kRun = AF_REGISTRATION_SAMPLES_PER_INVOCATION * AF_REGISTRATION_GROUP_SIZE;
 const uint kFlush = AF_REGISTRATION_FLUSH_SAMPLES;
+
+// Adds lattice point ijk (lattice index `index`, x fastest) to the shared histogram. cellTc is the
+// moving texture coordinate of the point's cell corner (voxel ijk * stride).
+void sampleAt(vec3 cellTc, ivec3 ijk, uint index, inout uint outsideHere) {
+  const vec3 r0 = p.textureFromFixedVoxelRow0.xyz, r1 = p.textureFromFixedVoxelRow1.xyz,
+             r2 = p.textureFromFixedVoxelRow2.xyz;
+  const ivec3 fixedMax = ivec3(p.fixedMaxX, p.fixedMaxY, p.fixedMaxZ);
+  const int s = p.strideVoxels;
+  const uint us = uint(s);
+  // Jittered voxel inside the cell and its sub-voxel offset, clamped to the grid (the same rule
+  // as SampleLattice::fixedPoint).
+  const ivec3 v0 = ijk * s;
+  ivec3 voxel = v0;
+  if (s > 1) {
+    const uint h = registrationJitterHash(index ^ p.jitterSeed);
+    voxel = min(v0 + ivec3(h % us, (h / us) % us, (h / (us * us)) % us), fixedMax);
+  }
+  const vec3 point = clamp(vec3(voxel) + registrationSubvoxelOffset(index ^ p.jitterSeed), vec3(0.0), vec3(fixedMax));
+  const vec3 jitter = point - vec3(v0);
+  const vec3 tc = cellTc + (jitter.x * vec3(r0.x, r1.x, r2.x) + jitter.y * vec3(r0.y, r1.y, r2.y) +
+                           jitter.z * vec3(r0.z, r1.z, r2.z));
+  // A fixed bin >= kBins marks a point outside the fixed mask (sample_lattice.h): skipped.
+  const uint fixedBin = (fixedBins[index >> 2u] >> ((index & 3u) * 8u)) & 0xffu;
+  const bool inside = all(greaterThanEqual(tc, vec3(0.0))) && all(lessThanEqual(tc, vec3(1.0)));
+  if (fixedBin >= kBins) {
+  } else if (inside) {
+    const float t = clamp(textureLod(movingTex, tc, 0.0).r * p.binScale + p.binOffset, 0.0, float(kBins - 1u));
+    const uint b0 = min(uint(t), kBins - 2u);
+    const uint w1 = uint((t - float(b0)) * float(p.weightOne) + 0.5);
+    atomicAdd(localCount[fixedBin * kBins + b0], 1u);
+    atomicAdd(localUpper[fixedBin * kBins + b0], w1);
+  } else {
+    ++outsideHere;
+  }
+}
 
 void main() {
   const uint lid = gl_LocalInvocationID.x;
@@ -54,10 +94,7 @@ void main() {
              r2 = p.textureFromFixedVoxelRow2.xyz;
   const vec3 offset = vec3(p.textureFromFixedVoxelRow0.w, p.textureFromFixedVoxelRow1.w, p.textureFromFixedVoxelRow2.w);
   const vec3 stepX = vec3(r0.x, r1.x, r2.x);  // texture step per fixed voxel along x
-  const ivec3 fixedMax = ivec3(p.fixedMaxX, p.fixedMaxY, p.fixedMaxZ);
   const int s = p.strideVoxels;
-  const uint us = uint(s);
-  const float maxBin = float(kBins - 1u);
   const uint groupFirst = gl_WorkGroupID.x * p.samplesPerGroup;
   const uint groupEnd = min(groupFirst + p.samplesPerGroup, p.totalSamples);
   uint outsideHere = 0u;
@@ -65,41 +102,26 @@ void main() {
   for (uint flush = groupFirst; flush < groupEnd; flush += kFlush) {
     const uint flushEnd = min(flush + kFlush, groupEnd);
     for (uint batch = flush; batch < flushEnd; batch += kRun) {
-      // This invocation's run of consecutive lattice samples (x fastest).
+      // This invocation's run of consecutive samples (x fastest).
       uint linear = batch + lid * kPerInvocation;
       const uint runEnd = min(linear + kPerInvocation, groupEnd);
+      if (kCompacted) {
+        for (; linear < runEnd; ++linear) {
+          const uint index = sampledPoints[linear];
+          const uint rowIndex = index / uint(p.latticeX);
+          const ivec3 ijk = ivec3(index % uint(p.latticeX), rowIndex % uint(p.latticeY), rowIndex / uint(p.latticeY));
+          const vec3 cellTc = offset + float(ijk.x * s) * stepX + float(ijk.y * s) * vec3(r0.y, r1.y, r2.y) +
+                              float(ijk.z * s) * vec3(r0.z, r1.z, r2.z);
+          sampleAt(cellTc, ijk, index, outsideHere);
+        }
+        continue;
+      }
       int i = int(linear % uint(p.latticeX));
       uint rowIndex = linear / uint(p.latticeX);
       int j = int(rowIndex % uint(p.latticeY)), k = int(rowIndex / uint(p.latticeY));
       vec3 rowBase = offset + float(j * s) * vec3(r0.y, r1.y, r2.y) + float(k * s) * vec3(r0.z, r1.z, r2.z);
       for (; linear < runEnd; ++linear) {
-        vec3 tc = rowBase + float(i * s) * stepX;
-        {
-          // Jittered voxel inside the cell and its sub-voxel offset, clamped to the grid (the same
-          // rule as SampleLattice::fixedPoint).
-          const ivec3 v0 = ivec3(i, j, k) * s;
-          ivec3 voxel = v0;
-          if (s > 1) {
-            const uint h = registrationJitterHash(linear ^ p.jitterSeed);
-            voxel = min(v0 + ivec3(h % us, (h / us) % us, (h / (us * us)) % us), fixedMax);
-          }
-          const vec3 point = clamp(vec3(voxel) + registrationSubvoxelOffset(linear ^ p.jitterSeed), vec3(0.0), vec3(fixedMax));
-          const vec3 jitter = point - vec3(v0);
-          tc += jitter.x * stepX + jitter.y * vec3(r0.y, r1.y, r2.y) + jitter.z * vec3(r0.z, r1.z, r2.z);
-        }
-        // A fixed bin >= kBins marks a point outside the fixed mask (sample_lattice.h): skipped.
-        const uint fixedBin = (fixedBins[linear >> 2u] >> ((linear & 3u) * 8u)) & 0xffu;
-        const bool inside = all(greaterThanEqual(tc, vec3(0.0))) && all(lessThanEqual(tc, vec3(1.0)));
-        if (fixedBin >= kBins) {
-        } else if (inside) {
-          const float t = clamp(textureLod(movingTex, tc, 0.0).r * p.binScale + p.binOffset, 0.0, maxBin);
-          const uint b0 = min(uint(t), kBins - 2u);
-          const uint w1 = uint((t - float(b0)) * float(p.weightOne) + 0.5);
-          atomicAdd(localCount[fixedBin * kBins + b0], 1u);
-          atomicAdd(localUpper[fixedBin * kBins + b0], w1);
-        } else {
-          ++outsideHere;
-        }
+        sampleAt(rowBase + float(i * s) * stepX, ivec3(i, j, k), linear, outsideHere);
         if (++i == p.latticeX) {
           i = 0;
           if (++j == p.latticeY) {

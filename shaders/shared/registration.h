@@ -26,8 +26,8 @@ struct RegistrationHistogramPush {
   uint jitterSeed;
   float binScale;     // moving bin coordinate t = textureSample * binScale + binOffset
   float binOffset;
-  uint samplesPerGroup;  // contiguous lattice samples (x fastest) handled by one workgroup
-  uint totalSamples;     // latticeX * latticeY * latticeZ
+  uint samplesPerGroup;  // contiguous samples (x fastest) handled by one workgroup
+  uint totalSamples;     // latticeX * latticeY * latticeZ, or the listed points when compacted
   uint weightOne;        // fixed-point weight of one sample (a power of two, <= 65536)
   uint slabWords;        // uints per workgroup slab in the output buffer
   uint pad0;

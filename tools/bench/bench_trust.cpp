@@ -187,6 +187,12 @@ int main(int argc, char** argv) {
                   {"runner_up_gap", e.runnerUpGap}, {"runner_up_mm", e.runnerUpDistanceMm},
                   {"overlap", e.overlapFraction}, {"shared", e.sharedInformation}, {"converged", e.converged},
                   {"beyond", e.beyondSearch}, {"evaluations", r->evaluations}});
+      json levels = json::array();
+      for (const LevelReport& l : r->levels)
+        levels.push_back({{"level", l.level}, {"backend", l.backend}, {"samples", l.samples},
+                          {"evaluations", l.evaluations}, {"seconds", l.seconds}});
+      row["levels"] = levels;
+      row["search_poses"] = r->searchPoses;
     } else {
       row["error"] = r.error().message;
     }

@@ -88,6 +88,51 @@ TEST_CASE("GPU mutual information equals the double CPU reference to 1e-5 relati
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
 
+// A masked level walks only its listed points (MetricLevel::sampledPoints): the same bound
+// against the reference, with a mask that leaves most of the lattice out and samples outside
+// the moving grid at the shifted pose.
+TEST_CASE("GPU histograms of a masked level equal the double CPU reference", "[gpu][registration][mask]") {
+  AF_REQUIRE_GPU();
+  const Mat4 truth = test::knownRigid(8.0, 10.0);
+  const sim::Phantom& fixed = test::cachedPhantom(sim::PhantomKind::Angio, 64, Mat4(1.0));
+  const sim::Phantom& moving = test::cachedPhantom(sim::PhantomKind::Ct, 64, truth);
+  Volume mask = Volume::create(fixed.volume.dims(), VoxelType::UInt8, fixed.volume.worldFromVoxel()).value();
+  const Dims3 d = mask.dims();
+  for (int64_t k = 0; k < d.z; ++k)
+    for (int64_t j = 0; j < d.y; ++j)
+      for (int64_t i = 0; i < d.x; ++i) {
+        const double r2 = (i - 40.0) * (i - 40.0) + (j - 28.0) * (j - 28.0) + (k - 32.0) * (k - 32.0);
+        if (r2 <= 12.0 * 12.0 || (i * 7 + j * 13 + k * 29) % 101 == 0) mask.setStored(mask.index(i, j, k), 1.0);
+      }
+  for (int64_t maxSamples : {int64_t(0), int64_t(3000)}) {
+    auto made = makeMetricLevel(fixed.volume, moving.volume, specFor(fixed.volume, moving.volume, 64), maxSamples, 7, &mask);
+    REQUIRE(made.ok());
+    auto l = *made;
+    CAPTURE(maxSamples, l->lattice.strideVoxels, l->sampleCount, l->lattice.count());
+    CHECK(l->sampleCount < l->lattice.count() / 4);
+    CpuMetricEvaluator cpu(l);
+    auto gpu = gpuEvaluator(l);
+    for (const Mat4& t : {truth, Mat4(1.0), glm::translate(truth, Vec3(60.0, 0.0, 0.0))}) {
+      auto hc = cpu.histogram(t);
+      auto hg = gpu->histogram(t);
+      REQUIRE(hc.ok());
+      REQUIRE(hg.ok());
+      CHECK(hg->samples == hc->samples);
+      CHECK(std::abs(hg->outside - hc->outside) <= 2);
+      CHECK(hg->totalWeight() == uint64_t(hg->inside()) * hg->weightOne);
+      const double distance = histogramDistanceSamples(*hg, *hc);
+      CAPTURE(distance, hc->inside(), hc->outside);
+      CHECK(distance <= 1e-3 * double(hc->inside()) + 4.0);
+      auto vc = metricOverAllSamples(*hc, l->fixedBinTotals, MetricKind::MutualInformation, 0.1);
+      auto vg = metricOverAllSamples(*hg, l->fixedBinTotals, MetricKind::MutualInformation, 0.1);
+      REQUIRE(vc.ok());
+      REQUIRE(vg.ok());
+      CHECK(std::abs(vg->value - vc->value) <= 1e-5 * std::abs(vc->value) + 1e-9);
+    }
+  }
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}
+
 TEST_CASE("GPU joint histograms are bit-identical over 10 runs", "[gpu][registration]") {
   AF_REQUIRE_GPU();
   const Mat4 truth = test::knownRigid(8.0, 10.0);

@@ -37,6 +37,21 @@ std::shared_ptr<const MetricLevel> level(const Volume& fixed, const Volume& movi
 }
 
 const Mat4 kTruth = rigidFromRotationVector(Vec3(0.05, -0.08, 0.1), Vec3(4.0, -6.0, 3.0));
+
+// A sampling mask on v's grid: the ball of `radiusVoxels` about (cx, cy, cz), a few scattered
+// voxels elsewhere (so the listed points are not one contiguous block).
+Volume ballMask(const Volume& v, double cx, double cy, double cz, double radiusVoxels) {
+  Volume m = Volume::create(v.dims(), VoxelType::UInt8, v.worldFromVoxel()).value();
+  const Dims3& d = v.dims();
+  for (int64_t k = 0; k < d.z; ++k)
+    for (int64_t j = 0; j < d.y; ++j)
+      for (int64_t i = 0; i < d.x; ++i) {
+        const double r2 = (i - cx) * (i - cx) + (j - cy) * (j - cy) + (k - cz) * (k - cz);
+        const bool scattered = (i * 7 + j * 13 + k * 29) % 97 == 0;
+        if (r2 <= radiusVoxels * radiusVoxels || scattered) m.setStored(m.index(i, j, k), 1.0);
+      }
+  return m;
+}
 }  // namespace
 
 TEST_CASE("The fast float CPU path equals the double reference to 1e-5 relative", "[registration]") {
@@ -98,4 +113,50 @@ TEST_CASE("MI peaks at the true transform and counts samples outside the moving 
   REQUIRE(h.ok());
   CHECK(h->overlapFraction() > 0.2);
   CHECK(h->overlapFraction() < 0.7);
+}
+
+TEST_CASE("On a masked level the fast path walks only the listed points and equals the double reference",
+          "[registration][mask]") {
+  const Volume& fixed = phantom(sim::PhantomKind::Angio).volume;
+  const Volume& moving = phantom(sim::PhantomKind::Ct, kTruth).volume;
+  const Volume mask = ballMask(fixed, 30.0, 20.0, 24.0, 9.0);
+  for (int64_t maxSamples : {int64_t(0), int64_t(1500)}) {
+    HistogramSpec spec;
+    spec.fixedRange = fixed.valueRange();
+    spec.movingRange = moving.valueRange();
+    auto made = makeMetricLevel(fixed, moving, spec, maxSamples, 3, &mask);
+    REQUIRE(made.ok());
+    const MetricLevel& L = **made;
+    CAPTURE(maxSamples, L.lattice.strideVoxels, L.sampleCount, L.lattice.count());
+    // The list holds exactly the sampled lattice points, ascending, and they are a minority here.
+    REQUIRE(int64_t(L.sampledPoints.size()) == L.sampleCount);
+    CHECK(L.sampleCount < L.lattice.count() / 4);
+    for (size_t n = 0; n < L.sampledPoints.size(); ++n) {
+      CHECK(L.fixedBins[L.sampledPoints[n]] != kMaskedOutBin);
+      if (n > 0) CHECK(L.sampledPoints[n] > L.sampledPoints[n - 1]);
+    }
+    CpuMetricEvaluator reference(*made);
+    FastCpuMetricEvaluator fast(*made, 1), fastThree(*made, 3);
+    for (const Mat4& t : {kTruth, Mat4(1.0), glm::translate(kTruth, Vec3(25.0, 0.0, 0.0))}) {
+      auto a = reference.histogram(t), b = fast.histogram(t), c = fastThree.histogram(t);
+      REQUIRE(a.ok());
+      REQUIRE(b.ok());
+      REQUIRE(c.ok());
+      CHECK(b->counts == c->counts);
+      CHECK(b->outside == c->outside);
+      CHECK(std::abs(a->outside - b->outside) <= 1);
+      CHECK(b->totalWeight() == uint64_t(b->inside()) * b->weightOne);
+      double distance = 0.0;
+      for (size_t cell = 0; cell < a->counts.size(); ++cell)
+        distance += std::abs(double(a->counts[cell]) - double(b->counts[cell]));
+      distance /= double(a->weightOne);
+      CAPTURE(distance, a->inside(), a->outside);
+      CHECK(distance <= 1e-3 * double(a->inside()) + 2.0);
+      auto va = metricOverAllSamples(*a, L.fixedBinTotals, MetricKind::MutualInformation, 0.1);
+      auto vb = metricOverAllSamples(*b, L.fixedBinTotals, MetricKind::MutualInformation, 0.1);
+      REQUIRE(va.ok());
+      REQUIRE(vb.ok());
+      CHECK(std::abs(va->value - vb->value) <= 1e-5 * std::abs(va->value) + 1e-9);
+    }
+  }
 }
