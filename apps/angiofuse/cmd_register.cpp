@@ -97,6 +97,7 @@ void run(const RegisterArgs& a) {
     else if (a.backend == "gpu") throw CommandError("register: " + created.error().message);
     else std::fprintf(stderr, "register: no Vulkan device (%s); using the CPU path\n", created.error().message.c_str());
   }
+  if (a.backend == "gpu") o.metricBackend = registration::RegistrationOptions::MetricBackend::Device;
   auto progress = [](const registration::RegistrationProgress& p) {
     if (p.levelFinished)
       std::fprintf(stderr, "register: level %d of %d done: %s %.6f after %d evaluations\n", p.levelCount - p.level,
@@ -192,7 +193,7 @@ void registerRegisterCommand(CLI::App& app) {
                 "(73 evaluations per step, two or three steps)");
   cmd->add_option("--prealign", a->prealign, "auto (better of start and centre-of-mass alignment), com, none")
       ->check(CLI::IsMember({"auto", "com", "none"}));
-  cmd->add_option("--backend", a->backend, "auto (GPU, else CPU), gpu or cpu")->check(CLI::IsMember({"auto", "gpu", "cpu"}));
+  cmd->add_option("--backend", a->backend, "auto (the device on a GPU; the CPU path without one or on a CPU device such as lavapipe, where it is faster), gpu (the device, whatever its type) or cpu")->check(CLI::IsMember({"auto", "gpu", "cpu"}));
   cmd->add_option("--device", a->device, "Vulkan device name substring or index");
   cmd->callback([a] { run(*a); });
 }

@@ -47,7 +47,11 @@ Result<JointHistogram> FastCpuMetricEvaluator::histogram(const Mat4& movingFromF
   const float* vol = moving_.data();
 
   const int threads = int(std::min<int64_t>(threads_, std::max<int64_t>(1, points / 4096)));
-  std::vector<std::vector<uint64_t>> partial(static_cast<size_t>(threads));
+  // Per-thread histograms live in the evaluator: allocating and freeing them per evaluation
+  // made glibc hand the heap top back and fault the pages in again (a fifth of the time of the
+  // coarse level's 1,400 evaluations of 18,000 samples in a perf profile of the trust benchmark).
+  std::vector<std::vector<uint64_t>>& partial = partial_;
+  partial.resize(size_t(threads));
   std::vector<int64_t> outside(size_t(threads), 0);
   auto work = [&](int t) {
     std::vector<uint64_t>& h = partial[size_t(t)];

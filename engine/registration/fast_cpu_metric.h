@@ -27,6 +27,7 @@ class FastCpuMetricEvaluator final : public MetricEvaluator {
   // Only the sampled points (MetricLevel::sampledPoints on a masked level), with their fixed bins.
   std::vector<std::array<float, 3>> points_;
   std::vector<uint8_t> bins_;
+  std::vector<std::vector<uint64_t>> partial_;  // per-thread histograms, reused by every evaluation
   int threads_ = 1;
 };
 

@@ -15,6 +15,7 @@
 #include "registration/quadratic_polish.h"
 #include "registration/rigid_parameters.h"
 #include "registration/target_error.h"
+#include "vk/context.h"
 
 namespace af::registration {
 
@@ -198,7 +199,10 @@ Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& movi
 
   RegistrationResult result;
   result.metric = o.metric;
-  result.backend = ctx ? "gpu" : "cpu";
+  // The context the metric uses (RegistrationOptions::metricBackend): none on a CPU device in Auto.
+  const vk::Context* metricContext =
+      ctx && (o.metricBackend == RegistrationOptions::MetricBackend::Device || !ctx->isCpuDevice()) ? ctx : nullptr;
+  result.backend = "cpu";
   result.fixedMask = masks.fixedKind;
   result.movingMask = masks.movingKind;
   result.fixedMaskFraction = masks.fixedFraction;
@@ -223,7 +227,7 @@ Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& movi
   std::optional<LevelMetric> finestMetric;  // kept for the checks at the result
   for (int l = levelCount - 1; l >= 0; --l) {
     const auto levelStart = std::chrono::steady_clock::now();
-    AF_ASSIGN(LevelMetric metric, LevelMetric::create(ctx, fixedPyramid[size_t(l)], movingPyramid[size_t(l)], spec, setup,
+    AF_ASSIGN(LevelMetric metric, LevelMetric::create(metricContext, fixedPyramid[size_t(l)], movingPyramid[size_t(l)], spec, setup,
                                                       maskAt(fixedMaskPyramid, l), maskAt(movingMaskPyramid, l)));
     double bestValue = -1e300, bestOverlap = 0.0;
     int levelEvaluations = 0;
@@ -375,6 +379,7 @@ Result<RegistrationResult> registerRigid(const Volume& fixed, const Volume& movi
     rep.stopReason = pr.stopReason;
     rep.polish = polishReport;
     rep.backend = metric.backendName();
+    if (rep.backend == "gpu") result.backend = "gpu";
     rep.seconds = seconds(levelStart);
     result.levels.push_back(rep);
     if (pr.cost >= kNoOverlapCost)

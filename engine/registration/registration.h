@@ -76,6 +76,15 @@ struct RegistrationOptions {
   bool polish = false;
   double polishStepVoxels = 0.025;
   int cpuThreads = 0;                    // CPU backend only; 0: all cores
+  // Where the metric runs when a Vulkan context is given. Auto: on a CPU device (lavapipe) the
+  // fast CPU path for every level, which is the same cores without the driver's dispatch, fence
+  // and thread hand-offs (measured on this VM: as fast at 16.7 M samples, 2-3x faster on the
+  // trust benchmark's levels of 18,000-262,000 samples; docs/BENCHMARKS.md, issue 15); on a GPU
+  // the device for every level of at least 65,536 samples (level_metric.cpp). Device: the
+  // device for those levels whatever its type (what the GPU registration tests use, so that the
+  // kernel stays covered in the whole pipeline). Without a context the CPU path runs.
+  enum class MetricBackend { Auto, Device };
+  MetricBackend metricBackend = MetricBackend::Auto;
   // Sampling masks (0 = not sampled) on the fixed / moving grid, checked by maskForImage; null:
   // the automatic mask when automaticMasks is set (foreground_mask.h), else everywhere.
   const Volume* fixedMask = nullptr;
@@ -140,7 +149,7 @@ struct RegistrationResult {
   int evaluations = 0;
   double seconds = 0.0;
   bool converged = false;  // the finest level met its tolerances (never true for a failed run)
-  std::string backend;     // "gpu" or "cpu" (with a device, levels of few samples still run on the CPU)
+  std::string backend;     // "gpu" when any level ran on the device, else "cpu" (LevelReport::backend per level)
   std::vector<LevelReport> levels;  // in the order run (coarsest first)
   std::string fixedMask, movingMask;      // "file", "automatic" or "none"
   double fixedMaskFraction = 1.0, movingMaskFraction = 1.0;  // of each grid sampled

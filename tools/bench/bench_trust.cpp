@@ -13,7 +13,9 @@
 //   --plain   the registration as it was before issue 15 (no masks, no global search, inside-only MI)
 //   --no-search / --no-all-samples / --no-masks   one of those parts off; --metric mi|nmi
 //   --identity-start   start every run at the identity (the unit tests' set-up), sampling seed per run
-//   --cpu     the CPU path instead of the Vulkan device
+//   --cpu     no Vulkan device at all (the CPU path)
+//   --device-metric  the metric on the Vulkan device even when it is a CPU device (the automatic
+//                choice there is the CPU path; RegistrationOptions::metricBackend)
 //   --write DIR  also writes fixed.nii.gz, moving.nii.gz and, per start, the start as an ITK
 //                transform (start_K.tfm) and the truth's target points (tools/bench/elastix_trust.sh)
 #include <algorithm>
@@ -44,7 +46,7 @@ struct Args {
   int starts = 40, angioSize = 192, mrSize = 128;
   double maxDeg = 20.0, maxMm = 15.0;
   uint32_t seed = 1;
-  bool plain = false, cpu = false, noSearch = false, noAllSamples = false, noMasks = false, identityStart = false;
+  bool plain = false, cpu = false, deviceMetric = false, noSearch = false, noAllSamples = false, noMasks = false, identityStart = false;
   std::string metric = "mi";
 };
 
@@ -83,6 +85,7 @@ int main(int argc, char** argv) {
     else if (k == "--seed") a.seed = uint32_t(std::stoul(next()));
     else if (k == "--plain") a.plain = true;
     else if (k == "--cpu") a.cpu = true;
+    else if (k == "--device-metric") a.deviceMetric = true;
     else if (k == "--no-search") a.noSearch = true;
     else if (k == "--no-all-samples") a.noAllSamples = true;
     else if (k == "--no-masks") a.noMasks = true;
@@ -170,6 +173,7 @@ int main(int argc, char** argv) {
     o.metric = a.metric == "nmi" ? MetricKind::NormalizedMutualInformation : MetricKind::MutualInformation;
     o.samplingSeed = a.identityStart ? uint32_t(1 + s) : 1;
     o.automaticMasks = !(a.plain || a.noMasks);
+    if (a.deviceMetric) o.metricBackend = RegistrationOptions::MetricBackend::Device;
     o.globalSearch = !(a.plain || a.noSearch);
     if (a.plain || a.noAllSamples) o.sampleCounting = RegistrationOptions::SampleCounting::InsideOnly;
     auto r = registerRigid(fixed, moving, o, ctx.get());

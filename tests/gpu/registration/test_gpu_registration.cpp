@@ -1,6 +1,8 @@
 // End-to-end rigid registration on the compute path: phantom pairs with known transforms
 // (CT-like and MR-like moving volumes against the 3DRA-like fixed one), the start-up case of
-// far-apart world origins, a user initial transform, progress and cancellation.
+// far-apart world origins, a user initial transform, progress and cancellation. These run the
+// metric on the device whatever its type (MetricBackend::Device); the last case checks the
+// automatic choice, which on a CPU device (lavapipe) is the fast CPU path.
 #include <catch2/catch.hpp>
 
 #include "gpu/gpu_fixture.h"
@@ -27,6 +29,7 @@ TEST_CASE("CT-like and MR-like phantoms are registered to the 3DRA phantom withi
     for (MetricKind metric : {MetricKind::MutualInformation, MetricKind::NormalizedMutualInformation}) {
       const sim::Phantom& moving = test::cachedPhantom(kind, kSize, truth);
       RegistrationOptions o;
+      o.metricBackend = RegistrationOptions::MetricBackend::Device;  // the kernel, on any device
       o.metric = metric;
       auto r = registerRigid(fixed.volume, moving.volume, o, &test::gpu());
       CAPTURE(sim::phantomKindName(kind), metricKindName(metric));
@@ -51,6 +54,7 @@ TEST_CASE("World origins far apart are recovered by the centre-of-mass pre-align
   const sim::Phantom& fixed = test::cachedPhantom(sim::PhantomKind::Angio, kSize, Mat4(1.0));
   const sim::Phantom& moving = test::cachedPhantom(sim::PhantomKind::Ct, kSize, truth, originMm);
   RegistrationOptions o;
+  o.metricBackend = RegistrationOptions::MetricBackend::Device;  // the kernel, on any device
   auto r = registerRigid(fixed.volume, moving.volume, o, &test::gpu());
   REQUIRE(r.ok());
   CHECK(r->preAlignmentUsed == "centre_of_mass");
@@ -71,6 +75,7 @@ TEST_CASE("A rough initial transform is refined without pre-alignment", "[gpu][r
   const sim::Phantom& fixed = test::cachedPhantom(sim::PhantomKind::Angio, kSize, Mat4(1.0));
   const sim::Phantom& moving = test::cachedPhantom(sim::PhantomKind::Mr, kSize, truth);
   RegistrationOptions o;
+  o.metricBackend = RegistrationOptions::MetricBackend::Device;  // the kernel, on any device
   o.preAlignment = PreAlignment::None;
   o.initialMovingFromFixed = truth * test::knownRigid(-4.0, 6.0);  // a rough manual alignment
   auto r = registerRigid(fixed.volume, moving.volume, o, &test::gpu());
@@ -86,6 +91,7 @@ TEST_CASE("Progress is reported per evaluation and per level, and cancellation s
   const sim::Phantom& fixed = test::cachedPhantom(sim::PhantomKind::Angio, kSize, Mat4(1.0));
   const sim::Phantom& moving = test::cachedPhantom(sim::PhantomKind::Ct, kSize, truth);
   RegistrationOptions o;
+  o.metricBackend = RegistrationOptions::MetricBackend::Device;  // the kernel, on any device
   o.levels = 2;
   int calls = 0, levelsDone = 0, lastEvaluations = 0;
   bool monotonic = true;
@@ -117,6 +123,7 @@ TEST_CASE("A moving volume that does not show the anatomy is refused, not report
   const sim::Phantom& fixed = test::cachedPhantom(sim::PhantomKind::Angio, 64, Mat4(1.0));
   const sim::Phantom& empty = test::cachedPhantom(sim::PhantomKind::Ct, 64, Mat4(1.0), Vec3(900.0, 0.0, 0.0));
   RegistrationOptions o;
+  o.metricBackend = RegistrationOptions::MetricBackend::Device;  // the kernel, on any device
   o.levels = 1;
   o.maxEvaluationsPerLevel = 200;  // the metric is flat there; the budget only bounds the run time
   auto r = registerRigid(fixed.volume, empty.volume, o, &test::gpu());
@@ -136,6 +143,7 @@ TEST_CASE("The symmetric, polished metric registers a volume with itself to the 
   const sim::Phantom& volume = test::cachedPhantom(sim::PhantomKind::Ct, 64, Mat4(1.0));
   const Vec3 c = volume.volume.centerWorld();
   RegistrationOptions o;
+  o.metricBackend = RegistrationOptions::MetricBackend::Device;  // the kernel, on any device
   o.symmetric = true;
   o.polish = true;
   o.preAlignment = PreAlignment::None;
@@ -153,5 +161,39 @@ TEST_CASE("The symmetric, polished metric registers a volume with itself to the 
   CHECK(e.maxMm < 1e-3);
   WARN("GPU symmetric polished self-registration 64^3: max error " << e.maxMm << " mm, " << r->evaluations
                                                                   << " evaluations, " << r->seconds << " s");
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}
+
+TEST_CASE("On a CPU Vulkan device the automatic backend runs the metric on the CPU path, with the device's result",
+          "[gpu][registration]") {
+  AF_REQUIRE_GPU();
+  const Mat4 truth = test::knownRigid(8.0, 10.0);
+  const sim::Phantom& fixed = test::cachedPhantom(sim::PhantomKind::Angio, kSize, Mat4(1.0));
+  const sim::Phantom& moving = test::cachedPhantom(sim::PhantomKind::Ct, kSize, truth);
+  RegistrationOptions automatic;
+  RegistrationOptions device = automatic;
+  device.metricBackend = RegistrationOptions::MetricBackend::Device;
+  auto a = registerRigid(fixed.volume, moving.volume, automatic, &test::gpu());
+  auto d = registerRigid(fixed.volume, moving.volume, device, &test::gpu());
+  REQUIRE(a.ok());
+  REQUIRE(d.ok());
+  const bool cpuDevice = test::gpu().isCpuDevice();
+  CAPTURE(test::gpu().deviceName(), a->seconds, d->seconds);
+  CHECK(a->backend == (cpuDevice ? "cpu" : "gpu"));
+  CHECK(d->backend == "gpu");
+  for (const LevelReport& l : a->levels) {
+    CAPTURE(l.level, l.samples);
+    if (cpuDevice) CHECK(l.backend == "cpu-fast");
+    else CHECK(l.backend == (l.samples >= 65536 ? "gpu" : "cpu-fast"));
+  }
+  // The two paths bin the same samples within float rounding: the same optimum to well under
+  // the 0.5 mm that both must reach.
+  const double treA = meanTre(*a, truth, fixed.volume), treD = meanTre(*d, truth, fixed.volume);
+  const double apart = targetRegistrationError(a->movingFromFixed, d->movingFromFixed, targetPointsInFixed(fixed.volume)).meanMm;
+  CAPTURE(treA, treD, apart);
+  CHECK(treA < 0.5);
+  CHECK(treD < 0.5);
+  CHECK(apart < 0.05);
+  CHECK(a->verdict.confirmed);
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
