@@ -1,6 +1,6 @@
 // A fast CPU path for the joint histogram: the reference's lattice and binning rule, but the
-// moving volume converted once to float and sampled with inline float trilinear interpolation,
-// all cores. It is the fallback when no Vulkan device is present and the "plain C++" yardstick
+// moving volume read as stored (1, 2 or 4 bytes a voxel) with inline float trilinear
+// interpolation and the rescale folded into the binning, all cores. It is the fallback when no Vulkan device is present and the "plain C++" yardstick
 // for the compute path's speed (LAVAPIPE.md: 60 ms for a 256^3 evaluation on 2 threads).
 // Its histogram matches the double reference to within rounding (same argument as the GPU's).
 #pragma once
@@ -21,7 +21,6 @@ class FastCpuMetricEvaluator final : public MetricEvaluator {
 
  private:
   std::shared_ptr<const MetricLevel> level_;
-  std::vector<float> moving_;  // physical values, x fastest
   // Every sampled point's fixed-voxel position (SampleLattice::fixedPoint, in float), computed
   // once per level: the hashes and clamps in double cost more than the resampling itself.
   // Only the sampled points (MetricLevel::sampledPoints on a masked level), with their fixed bins.

@@ -9,6 +9,7 @@
 //   bench_registration --mode write --out DIR   the pair as NIfTI + truth + TRE points (elastix_rigid.sh)
 // Common options: --size N (largest grid dimension, default 256), --kind ct|mr, --trials N,
 // --angle DEG --shift MM (the known transform, default 8 / 10), --seed S.
+//   --metric auto|device (where the metric runs: RegistrationOptions::metricBackend),
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -45,6 +46,8 @@ struct Args {
   int size = 256, trials = 6;
   double angleDeg = 8.0, shiftMm = 10.0;
   uint32_t seed = 1;
+  // --metric auto|device: RegistrationOptions::metricBackend (auto: the CPU path on a CPU device)
+  RegistrationOptions::MetricBackend metricBackend = RegistrationOptions::MetricBackend::Auto;
 };
 
 Mat4 rigid(const Vec3& axis, double angleDeg, const Vec3& direction, double shiftMm) {
@@ -184,6 +187,8 @@ int main(int argc, char** argv) {
     else if (k == "--angle") a.angleDeg = std::atof(v.c_str());
     else if (k == "--shift") a.shiftMm = std::atof(v.c_str());
     else if (k == "--seed") a.seed = uint32_t(std::atoi(v.c_str()));
+    else if (k == "--metric" && (v == "auto" || v == "device"))
+      a.metricBackend = v == "device" ? RegistrationOptions::MetricBackend::Device : RegistrationOptions::MetricBackend::Auto;
     else { std::fprintf(stderr, "unknown option %s\n", k.c_str()); return 2; }
   }
   const sim::PhantomKind kind = a.kind == "mr" ? sim::PhantomKind::Mr : sim::PhantomKind::Ct;
@@ -217,6 +222,7 @@ int main(int argc, char** argv) {
     out["truth_angle_deg"] = a.angleDeg;
     out["truth_shift_mm"] = a.shiftMm;
     RegistrationOptions o;
+    o.metricBackend = a.metricBackend;
     out["result"] = registrationJson(registerRigid(fixed.volume, moving.volume, o, &ctx), truth, points);
   } else if (a.mode == "accuracy") {
     // The pair with a known transform (TRE against the truth) and the fixed volume against
@@ -225,6 +231,7 @@ int main(int argc, char** argv) {
     json rows = json::array();
     for (int combo = 0; combo < 4; ++combo) {
       RegistrationOptions o;
+      o.metricBackend = a.metricBackend;
       o.symmetric = (combo & 1) != 0;
       o.polish = (combo & 2) != 0;
       json j = registrationJson(registerRigid(fixed.volume, moving.volume, o, &ctx), truth, points);
@@ -243,6 +250,7 @@ int main(int argc, char** argv) {
     const sim::Phantom moving = phantom(kind, a.size, truth);
     json rows = json::array();
     auto run = [&](const char* what, RegistrationOptions o) {
+      o.metricBackend = a.metricBackend;
       json j = registrationJson(registerRigid(fixed.volume, moving.volume, o, &ctx), truth, points);
       j["vary"] = what;
       j["samples_per_level"] = o.maxSamplesPerLevel;
@@ -253,16 +261,19 @@ int main(int argc, char** argv) {
     };
     for (int64_t s : {1 << 14, 1 << 15, 1 << 16, 1 << 17, 1 << 18, 1 << 19}) {
       RegistrationOptions o;
+      o.metricBackend = a.metricBackend;
       o.maxSamplesPerLevel = s;
       run("samples", o);
     }
     for (int bins : {16, 32, 48, 64}) {
       RegistrationOptions o;
+      o.metricBackend = a.metricBackend;
       o.bins = bins;
       run("bins", o);
     }
     for (int levels : {1, 2, 3, 4, 5}) {
       RegistrationOptions o;
+      o.metricBackend = a.metricBackend;
       o.levels = levels;
       run("levels", o);
     }
@@ -307,6 +318,7 @@ int main(int argc, char** argv) {
         const Mat4 t2 = glm::translate(Mat4(1.0), movingVolume.centerWorld()) * p *
                         glm::translate(Mat4(1.0), -movingVolume.centerWorld());
         RegistrationOptions o;
+        o.metricBackend = a.metricBackend;
         o.samplingSeed = a.seed + uint32_t(t);
         auto r = registerRigid(fixedVolume, m, o, &ctx);
         const double tre = r.ok() ? targetRegistrationError(r->movingFromFixed, t2, capturePoints).meanMm : 1e9;
