@@ -42,6 +42,18 @@ double histogramDistanceSamples(const JointHistogram& a, const JointHistogram& b
   return d / double(a.weightOne);
 }
 
+// The device histogram against the reference's: the same samples, at most two flipped at the
+// moving grid's faces, whole sample weights, and cells within a small fraction of a sample
+// summed over all samples (the argument below).
+void checkHistogramsAgree(const JointHistogram& gpu, const JointHistogram& reference) {
+  CHECK(gpu.samples == reference.samples);
+  CHECK(std::abs(gpu.outside - reference.outside) <= 2);
+  CHECK(gpu.totalWeight() == uint64_t(gpu.inside()) * gpu.weightOne);
+  const double distance = histogramDistanceSamples(gpu, reference);
+  CAPTURE(distance, reference.inside(), reference.outside);
+  CHECK(distance <= 1e-3 * double(reference.inside()) + 4.0);
+}
+
 }  // namespace
 
 // Why 1e-5 holds: the fixed bins are shared (exact), and the moving intensity is binned with
@@ -68,12 +80,7 @@ TEST_CASE("GPU mutual information equals the double CPU reference to 1e-5 relati
         auto hg = gpu->histogram(t);
         REQUIRE(hc.ok());
         REQUIRE(hg.ok());
-        CHECK(hg->samples == hc->samples);
-        CHECK(std::abs(hg->outside - hc->outside) <= 2);
-        CHECK(hg->totalWeight() == uint64_t(hg->inside()) * hg->weightOne);
-        const double distance = histogramDistanceSamples(*hg, *hc);
-        CAPTURE(distance, hc->inside());
-        CHECK(distance <= 1e-3 * double(hc->inside()) + 4.0);
+        checkHistogramsAgree(*hg, *hc);
         for (MetricKind kind : {MetricKind::MutualInformation, MetricKind::NormalizedMutualInformation}) {
           auto vc = metricFromHistogram(*hc, kind, 0.1);
           auto vg = metricFromHistogram(*hg, kind, 0.1);
@@ -117,12 +124,7 @@ TEST_CASE("GPU histograms of a masked level equal the double CPU reference", "[g
       auto hg = gpu->histogram(t);
       REQUIRE(hc.ok());
       REQUIRE(hg.ok());
-      CHECK(hg->samples == hc->samples);
-      CHECK(std::abs(hg->outside - hc->outside) <= 2);
-      CHECK(hg->totalWeight() == uint64_t(hg->inside()) * hg->weightOne);
-      const double distance = histogramDistanceSamples(*hg, *hc);
-      CAPTURE(distance, hc->inside(), hc->outside);
-      CHECK(distance <= 1e-3 * double(hc->inside()) + 4.0);
+      checkHistogramsAgree(*hg, *hc);
       auto vc = metricOverAllSamples(*hc, l->fixedBinTotals, MetricKind::MutualInformation, 0.1);
       auto vg = metricOverAllSamples(*hg, l->fixedBinTotals, MetricKind::MutualInformation, 0.1);
       REQUIRE(vc.ok());
