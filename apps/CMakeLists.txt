@@ -30,7 +30,7 @@ target_link_libraries(angiofuse PRIVATE af_analysis)
 add_library(af_session STATIC session/phantom_session.cpp session/frame_helpers.cpp
   session/live_state.cpp session/cpu_fluoro_path.cpp session/status_banner.cpp session/layer_source.cpp
   session/gpu_stack.cpp session/rebuild_worker.cpp session/live_session.cpp session/live_faults.cpp
-  session/thread_priority.cpp)
+  session/thread_priority.cpp session/live_report.cpp)
 target_include_directories(af_session PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(af_session PUBLIC af_fluoro af_segmentation af_registration af_render af_sim af_io af_vk af_core
   nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE af_warnings)
@@ -39,7 +39,7 @@ target_sources(af_session PRIVATE session/motion_schedule.cpp)
 target_link_libraries(af_session PUBLIC af_motion)
 
 add_executable(angiofuse-trace trace/main.cpp trace/trace_report.cpp trace/soak.cpp trace/soak_control.cpp
-  trace/live_run.cpp trace/live_report.cpp)
+  trace/live_run.cpp)
 target_include_directories(angiofuse-trace PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(angiofuse-trace PRIVATE af_session af_scene af_io af_vk CLI11::CLI11 opencv_core opencv_imgproc
   opencv_imgcodecs af_warnings)

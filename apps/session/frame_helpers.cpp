@@ -84,20 +84,23 @@ double residentMiB() {
   return -1.0;
 }
 
-geometry::CarmGeometry geometryFor(const geometry::CarmPose& pose, int factor) {
+geometry::CarmGeometry geometryFor(const geometry::CarmPose& pose, int factor,
+                                   const geometry::CalibrationTable* calibration) {
   geometry::CarmPose p = pose;
   p.detectorWidthPx /= factor;
   p.detectorHeightPx /= factor;
   p.pixelPitchMm *= double(factor);
-  auto g = geometry::computeCarmGeometry(p);
+  auto g = geometry::computeCarmGeometry(p, calibration);
   if (!g.ok()) throw std::runtime_error("scripted C-arm pose: " + g.error().message);
   return std::move(g).value();
 }
 
 Result<render::FusionFrame> renderReduced(render::FusionRenderer& reduced, const geometry::CarmPose& pose, int factor,
-                                          const Image& fluoroFull, const FluoroBlendSettings& blend, int width, int height) {
+                                          const Image& fluoroFull, const FluoroBlendSettings& blend, int width, int height,
+                                          const geometry::CalibrationTable* calibration) {
   const Image fluoroSmall = downsampleBox(fluoroFull, factor);
-  AF_ASSIGN(render::FusionFrame frame, reduced.render(geometryFor(pose, factor), &fluoroSmall, blend, true, true));
+  AF_ASSIGN(render::FusionFrame frame,
+            reduced.render(geometryFor(pose, factor, calibration), &fluoroSmall, blend, true, true));
   frame.rgb = upsampleBilinear(frame.rgb, width, height);
   return frame;
 }

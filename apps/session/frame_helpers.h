@@ -55,12 +55,15 @@ Percentiles percentiles(std::vector<double> values);
 // Resident set size in MiB (Linux /proc), for the flat-memory checks; -1 when unreadable.
 double residentMiB();
 
-// The pose's geometry with the detector at 1/factor of its pixels (same field of view).
-geometry::CarmGeometry geometryFor(const geometry::CarmPose& pose, int factor);
+// The pose's geometry with the detector at 1/factor of its pixels (same field of view), through
+// the calibration table when there is one.
+geometry::CarmGeometry geometryFor(const geometry::CarmPose& pose, int factor,
+                                   const geometry::CalibrationTable* calibration = nullptr);
 
 // Renders the moving frame at 1/factor resolution and brings it back to the detector grid.
 Result<render::FusionFrame> renderReduced(render::FusionRenderer& reduced, const geometry::CarmPose& pose, int factor,
-                                          const Image& fluoroFull, const FluoroBlendSettings& blend, int width, int height);
+                                          const Image& fluoroFull, const FluoroBlendSettings& blend, int width, int height,
+                                          const geometry::CalibrationTable* calibration = nullptr);
 
 // The fused view's mark of a registration that is not confirmed (registration/verdict.h): a
 // border of amber and black stripes, min(w, h) / 40 pixels wide (at least 4), drawn over the

@@ -28,6 +28,21 @@ StackBuild failed(std::unique_ptr<GpuStack> stack, LiveFailure kind, std::string
   return {std::move(stack), kind, std::move(message)};
 }
 
+// A renderer of the layers that are there and selected, at 1/factor of the detector: the full
+// mesh and the layer's own sampling for factor 1, else the preview mesh and preview sampling.
+Result<std::unique_ptr<render::FusionRenderer>> makeStackRenderer(const vk::Context& ctx, const SessionLayers& data,
+                                                                  const StackRequest& rq, int factor) {
+  AF_ASSIGN(auto r, render::FusionRenderer::create(ctx, rq.width / factor, rq.height / factor));
+  if (rq.meshShown && data.hasMesh())
+    AF_TRY(r->setMesh(factor == 1 ? &data.mesh : &data.previewMesh, data.meshRgb, data.meshAmbient));
+  if (rq.slabShown && data.hasSlab()) {
+    render::SoftTissueLayer layer = data.softTissue(rq.slab);
+    if (factor != 1) layer.samplesPerVoxel = rq.movingSamplesPerVoxel;
+    AF_TRY(r->setSoftTissue(&layer));
+  }
+  return r;
+}
+
 StackBuild failedVulkan(std::unique_ptr<GpuStack> stack, const std::string& what, const std::string& message) {
   return failed(std::move(stack), failureOfVulkanError(message), what + ": " + message);
 }
@@ -42,7 +57,7 @@ StackBuild buildGpuStack(const StackRequest& rq, LayerSource& source, std::share
   auto ctx = vk::Context::create(rq.context);
   if (!ctx.ok()) return failedVulkan(nullptr, "creating the Vulkan device failed", ctx.error().message);
   stack->ctx = std::move(ctx).value();
-  const geometry::CarmGeometry still = geometryFor(rq.pose, 1);
+  const geometry::CarmGeometry still = geometryFor(rq.pose, 1, rq.calibration);
   {
     auto r = render::FusionRenderer::create(*stack->ctx, rq.width, rq.height);
     if (!r.ok()) return failedVulkan(nullptr, "the fluoroscopy-only renderer", r.error().message);
@@ -62,10 +77,7 @@ StackBuild buildGpuStack(const StackRequest& rq, LayerSource& source, std::share
   }
   stack->layers = cached;
   const SessionLayers& data = *cached;
-  auto make = [&](int factor) {
-    return makeLayerRenderer(*stack->ctx, data.mesh, data.previewMesh, data.softTissue(rq.slab), rq.width, rq.height,
-                             factor, rq.movingSamplesPerVoxel);
-  };
+  auto make = [&](int factor) { return makeStackRenderer(*stack->ctx, data, rq, factor); };
   auto full = make(1);
   if (!full.ok()) return failedVulkan(std::move(stack), "the 3-D layers", full.error().message);
   auto reduced = make(rq.movingFactor);
@@ -76,6 +88,7 @@ StackBuild buildGpuStack(const StackRequest& rq, LayerSource& source, std::share
   stack->reduced = std::move(reduced).value();
   stack->layerClipFromWorld = still.clipFromWorld;
   stack->layerSlab = rq.slab;
+  stack->slabShown = rq.slabShown && data.hasSlab();
   return {std::move(stack), LiveFailure::None, ""};
 }
 

@@ -28,6 +28,7 @@ struct GpuStack {
   // re-renders the layers.
   Mat4 layerClipFromWorld{0.0};
   render::Slab layerSlab;
+  bool slabShown = false;  // the layer renderers hold a slab (updateSoftTissue applies)
   // Threads the driver started while this stack was built (thread_priority.h).
   std::vector<int> driverThreads;
 
@@ -46,6 +47,8 @@ struct StackRequest {
   int movingFactor = 2;
   double movingSamplesPerVoxel = 1.0;
   FluoroBlendSettings blend;
+  const geometry::CalibrationTable* calibration = nullptr;  // outlives the session
+  bool meshShown = true, slabShown = true;  // the layer selection (LiveSession::showLayers)
   geometry::CarmPose pose;  // the layers are rendered once at this pose, so the first frame is cheap
   render::Slab slab;
   Image fluoro;             // the frame they are rendered with (its output is discarded)

@@ -12,14 +12,21 @@ render::SoftTissueLayer SessionLayers::softTissue(const render::Slab& slab) cons
   layer.transferFunction = transferFunction;
   layer.slab = slab;
   layer.samplesPerVoxel = samplesPerVoxel;
+  layer.cullTransparentSlices = cullTransparentSlices;
+  layer.preintegrated = preintegrated;
   return layer;
 }
 
 FileLayerSource::FileLayerSource(Paths paths, const SessionLayers& settings)
-    : paths_(std::move(paths)),
-      movingFromFixed_(settings.movingFromFixed),
-      transferFunction_(settings.transferFunction),
-      samplesPerVoxel_(settings.samplesPerVoxel) {}
+    : paths_(std::move(paths)) {
+  settings_.meshRgb = settings.meshRgb;
+  settings_.meshAmbient = settings.meshAmbient;
+  settings_.movingFromFixed = settings.movingFromFixed;
+  settings_.transferFunction = settings.transferFunction;
+  settings_.samplesPerVoxel = settings.samplesPerVoxel;
+  settings_.cullTransparentSlices = settings.cullTransparentSlices;
+  settings_.preintegrated = settings.preintegrated;
+}
 
 namespace {
 Result<Mesh> readMeshWithNormals(const std::string& path) {
@@ -31,7 +38,7 @@ Result<Mesh> readMeshWithNormals(const std::string& path) {
 }  // namespace
 
 LayerLoad FileLayerSource::load() {
-  auto layers = std::make_shared<SessionLayers>();
+  auto layers = std::make_shared<SessionLayers>(settings_);
   for (auto [path, mesh] : {std::pair{&paths_.mesh, &layers->mesh}, std::pair{&paths_.previewMesh, &layers->previewMesh}}) {
     auto m = readMeshWithNormals(*path);
     if (!m.ok()) return {nullptr, LiveFailure::MeshLoad, "vessel mesh failed to load: " + m.error().message};
@@ -40,9 +47,6 @@ LayerLoad FileLayerSource::load() {
   auto v = io::readVolume(paths_.volume);
   if (!v.ok()) return {nullptr, LiveFailure::VolumeLoad, "slab volume failed to load: " + v.error().message};
   layers->volume = std::move(v).value();
-  layers->movingFromFixed = movingFromFixed_;
-  layers->transferFunction = transferFunction_;
-  layers->samplesPerVoxel = samplesPerVoxel_;
   return {std::move(layers), LiveFailure::None, ""};
 }
 

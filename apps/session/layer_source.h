@@ -4,6 +4,7 @@
 // not a reload), and loads them again only when asked to (LiveSession::reloadLayers).
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 
@@ -14,13 +15,21 @@
 
 namespace af::app {
 
+// An empty mesh means no mesh layer, an empty volume no slab layer (a scene may have either
+// alone); the live session's layer selection (LiveSession::showLayers) may switch either off.
 struct SessionLayers {
   Mesh mesh;         // the vessel mesh of still frames
   Mesh previewMesh;  // the decimated one of moving frames
+  std::array<double, 3> meshRgb{0.85, 0.12, 0.1};
+  double meshAmbient = 0.3;
   Volume volume;     // CT/MR in its own (moving) world
   Mat4 movingFromFixed{1.0};
   render::TransferFunction transferFunction = render::TransferFunction::ctSoftTissuePreset();
   double samplesPerVoxel = 2.0;  // of still frames (moving frames use the session's preview setting)
+  bool cullTransparentSlices = true, preintegrated = false;
+
+  bool hasMesh() const { return !mesh.empty(); }
+  bool hasSlab() const { return volume.voxelCount() > 0; }
 
   // The slab layer at `slab` (the layer's volume points into this object).
   render::SoftTissueLayer softTissue(const render::Slab& slab) const;
@@ -63,9 +72,7 @@ class FileLayerSource : public LayerSource {
 
  private:
   Paths paths_;
-  Mat4 movingFromFixed_;
-  render::TransferFunction transferFunction_;
-  double samplesPerVoxel_;
+  SessionLayers settings_;  // everything but the mesh and volume data
 };
 
 }  // namespace af::app

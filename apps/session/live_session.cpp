@@ -50,7 +50,10 @@ StackRequest LiveSession::requestFor(const LiveInput& in) const {
   rq.height = options_.height;
   rq.movingFactor = options_.movingFactor;
   rq.movingSamplesPerVoxel = options_.movingSamplesPerVoxel;
-  rq.blend = options_.blend;
+  rq.blend = blendOf(in);
+  rq.calibration = options_.calibration;
+  rq.meshShown = meshShown_;
+  rq.slabShown = slabShown_;
   rq.pose = in.pose;
   rq.slab = in.slab;
   rq.fluoro = in.fluoro ? *in.fluoro : Image(options_.width, options_.height);
@@ -87,11 +90,11 @@ void LiveSession::adopt(StackBuild build) {
   }
   resetFilter_ = true;
   if (std::exchange(reloadAfterBuild_, false)) {
-    // Built from the layers before a reload: their device serves live frames, the new layers follow.
+    // Built from the layers (or selection) before a reload: their device serves live frames, the
+    // new layers follow (freshLayers_ still says whether they are read again).
     stack_->dropLayers();
     machine_.onAttemptSucceeded();
     machine_.requestRebuild(now);
-    freshLayers_ = true;
   } else if (stack_->hasLayers()) {
     machine_.onAttemptSucceeded();
   } else {
@@ -118,22 +121,22 @@ bool LiveSession::renderFused(const LiveInput& in, Image& rgb) {
   if (!stack_ || !stack_->hasLayers() || machine_.state() != LiveState::Full) return false;
   Result<render::FusionFrame> f = makeError(ErrorCode::InvalidArgument, "no frame");
   if (in.moving) {
-    f = renderReduced(*stack_->reduced, in.pose, options_.movingFactor, *in.fluoro, options_.blend, options_.width,
-                      options_.height);
+    f = renderReduced(*stack_->reduced, in.pose, options_.movingFactor, *in.fluoro, blendOf(in), options_.width,
+                      options_.height, options_.calibration);
     stack_->layerClipFromWorld = Mat4(0.0);  // the full renderer's cached layer is of another pose now
   } else {
-    const geometry::CarmGeometry g = geometryFor(in.pose, 1);
+    const geometry::CarmGeometry g = geometryFor(in.pose, 1, options_.calibration);
     bool dirty = g.clipFromWorld != stack_->layerClipFromWorld || !sameSlab(in.slab, stack_->layerSlab);
-    if (!sameSlab(in.slab, stack_->layerSlab)) {
+    if (stack_->slabShown && !sameSlab(in.slab, stack_->layerSlab)) {
       for (render::FusionRenderer* r : {stack_->full.get(), stack_->reduced.get()})
         if (auto st = r->updateSoftTissue(in.slab, stack_->layers->transferFunction); !st.ok()) {
           onStackFailure(st.error().message, true);
           return false;
         }
-      stack_->layerSlab = in.slab;
       dirty = true;
     }
-    f = stack_->full->render(g, in.fluoro, options_.blend, dirty, resetFilter_);
+    stack_->layerSlab = in.slab;
+    f = stack_->full->render(g, in.fluoro, blendOf(in), dirty, resetFilter_);
     if (f.ok()) stack_->layerClipFromWorld = g.clipFromWorld;
   }
   if (!f.ok()) {
@@ -151,7 +154,8 @@ bool LiveSession::gpuLiveOnlyPreferred() const {
 
 bool LiveSession::renderGpuFluoroOnly(const LiveInput& in, Image& rgb) {
   if (!stack_ || !stack_->fluoroOnly) return false;
-  auto f = stack_->fluoroOnly->render(geometryFor(in.pose, 1), in.fluoro, options_.blend, false, resetFilter_);
+  auto f = stack_->fluoroOnly->render(geometryFor(in.pose, 1, options_.calibration), in.fluoro, blendOf(in), false,
+                                      resetFilter_);
   if (!f.ok()) {
     onStackFailure(f.error().message, false);
     return false;
@@ -173,7 +177,7 @@ LiveFrame LiveSession::deliver(const LiveInput& in) {
     if (!gpuLiveOnlyPreferred() || !renderGpuFluoroOnly(in, out.rgb)) {
       path = LivePath::CpuFluoroOnly;
       if (lastPath_ != path) cpu_.reset();
-      out.rgb = cpu_.render(*in.fluoro, options_.blend);
+      out.rgb = cpu_.render(*in.fluoro, blendOf(in));
     }
   }
   if (path != LivePath::CpuFluoroOnly) resetFilter_ = false;
@@ -206,8 +210,19 @@ LiveStatus LiveSession::status() const {
 }
 
 void LiveSession::reloadLayers(const LiveInput& current) {
-  if (stack_) stack_->dropLayers();
   freshLayers_ = true;
+  rebuildLayers(current);
+}
+
+void LiveSession::showLayers(bool mesh, bool slab, const LiveInput& current) {
+  if (mesh == meshShown_ && slab == slabShown_) return;
+  meshShown_ = mesh;
+  slabShown_ = slab;
+  rebuildLayers(current);
+}
+
+void LiveSession::rebuildLayers(const LiveInput& current) {
+  if (stack_) stack_->dropLayers();
   if (machine_.state() == LiveState::Recovering) reloadAfterBuild_ = true;
   machine_.requestRebuild(LiveClock::now());
   poll(current);
@@ -227,7 +242,8 @@ Result<Image> LiveSession::renderCheckFrame(const LiveInput& in) {
   if (!stack_ || !stack_->hasLayers() || machine_.state() != LiveState::Full)
     return makeError(ErrorCode::InvalidArgument, "the 3-D layers are not shown (session " +
                                                      std::string(liveStateName(machine_.state())) + ")");
-  AF_ASSIGN(render::FusionFrame f, stack_->full->render(geometryFor(in.pose, 1), in.fluoro, options_.blend, true, true));
+  AF_ASSIGN(render::FusionFrame f, stack_->full->render(geometryFor(in.pose, 1, options_.calibration), in.fluoro,
+                                                        blendOf(in), true, true));
   resetFilter_ = true;
   return std::move(f.rgb);
 }

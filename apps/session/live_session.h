@@ -36,7 +36,8 @@ struct LiveSessionOptions {
   int width = 512, height = 512;  // detector pixels of every frame
   int movingFactor = 2;           // resolution divisor of moving frames
   double movingSamplesPerVoxel = 1.0;
-  FluoroBlendSettings blend;
+  FluoroBlendSettings blend;      // unless a frame brings its own (LiveInput::blend)
+  const geometry::CalibrationTable* calibration = nullptr;  // null: the ideal geometry; outlives the session
   vk::ContextOptions context;     // every rebuilt device uses these
   bool registrationUnconfirmed = false;
   LiveOnlyPath liveOnly = LiveOnlyPath::Auto;
@@ -51,6 +52,7 @@ struct LiveInput {
   render::Slab slab;
   const Image* fluoro = nullptr;
   bool moving = false;
+  const FluoroBlendSettings* blend = nullptr;  // null: the session's (LiveSessionOptions::blend)
 };
 
 struct LiveStatus {
@@ -87,6 +89,9 @@ class LiveSession {
   // The layer data changed (a new mesh, volume or registration): the current layers stop being
   // shown at once and are loaded and built again in the background.
   void reloadLayers(const LiveInput& current);
+  // Which of the loaded layers are drawn (a viewer's layer switches). A change stops the layers
+  // being shown at once and builds them again from the loaded data (no reload) in the background.
+  void showLayers(bool mesh, bool slab, const LiveInput& current);
   // Between frames: adopts a finished rebuild and starts a due one (deliver does this too).
   void poll(const LiveInput& current);
   // Polls until the fused view is back or the time is up (start-up and tests; not per frame).
@@ -104,6 +109,8 @@ class LiveSession {
   StackRequest requestFor(const LiveInput& input) const;
   void adopt(StackBuild build);
   void onStackFailure(const std::string& message, bool deviceUsable);
+  void rebuildLayers(const LiveInput& current);
+  const FluoroBlendSettings& blendOf(const LiveInput& input) const { return input.blend ? *input.blend : options_.blend; }
   bool renderFused(const LiveInput& input, Image& rgb);
   bool renderGpuFluoroOnly(const LiveInput& input, Image& rgb);
   bool gpuLiveOnlyPreferred() const;
@@ -117,6 +124,7 @@ class LiveSession {
   bool resetFilter_ = true;     // the next frame restarts the temporal filter (a path change)
   bool freshLayers_ = true;     // the next rebuild loads the layers again
   bool reloadAfterBuild_ = false;  // a reload came while a build of the old layers ran
+  bool meshShown_ = true, slabShown_ = true;
   int rebuildsStarted_ = 0;
   bool priorityWarned_ = false;
   std::string deviceName_;

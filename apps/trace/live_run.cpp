@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "apps/session/live_report.h"
 #include "apps/session/motion_schedule.h"
-#include "apps/trace/live_report.h"
 #include "apps/trace/trace_report.h"
 #include "core/image_resample.h"
 #include "core/log.h"
@@ -22,6 +22,12 @@ namespace af::trace {
 namespace {
 
 using Clock = app::LiveClock;
+using app::controlStream;
+using app::GapStats;
+using app::LiveFaultEvent;
+using app::LiveRecord;
+using app::liveReportJson;
+using app::writeLiveCsv;
 
 double msBetween(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
 
@@ -42,22 +48,6 @@ std::unique_ptr<app::LayerSource> writeLayers(const app::PhantomSession& s, cons
   orThrow(io::writeMesh(s.previewMesh, paths.previewMesh));
   orThrow(io::writeNifti(s.ct.volume, paths.volume));
   return std::make_unique<app::FileLayerSource>(paths, *s.liveLayers(false));
-}
-
-// The control: the same pacing, the CPU live-only processing of the same frames, nothing else.
-GapStats controlStream(int frames, double fps, const std::vector<Image>& fluoro, const FluoroBlendSettings& blend) {
-  app::CpuFluoroPath cpu;
-  std::vector<double> delivered;
-  double sink = 0.0;  // keeps the frames' processing from being optimised away
-  const auto start = Clock::now();
-  for (int n = 0; n < frames; ++n) {
-    std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(n / fps)));
-    sink += cpu.render(fluoro[size_t(n) % fluoro.size()], blend).pixels[0];
-    delivered.push_back(msBetween(start, Clock::now()));
-  }
-  GapStats g = gapStats(delivered, 2000.0 / fps);
-  if (sink < 0.0) g.maxAtFrame = -2;  // never: frames are in [0, 1]
-  return g;
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// The live run's per-frame records and its report: the gaps between delivered frames, the
+// A live stream's per-frame records and its report (the trace tool's live run, the viewer): the gaps between delivered frames, the
 // frames in each state and path, and per injected fault the time to the degraded view, the
 // time to the fused view again, the rebuild attempts and the failures the session reported.
 #pragma once
@@ -9,16 +9,16 @@
 
 #include "apps/session/live_session.h"
 
-namespace af::trace {
+namespace af::app {
 
 struct LiveRecord {
   int index = 0;
   double dueMs = 0.0;        // when the frame came from the feed (session time)
   double deliveredMs = 0.0;  // when deliver() returned it
   double renderMs = 0.0;     // deliver()'s own duration
-  app::LiveState state = app::LiveState::Full;
-  app::LivePath path = app::LivePath::Fused;
-  app::LiveFailure failure = app::LiveFailure::None;
+  LiveState state = LiveState::Full;
+  LivePath path = LivePath::Fused;
+  LiveFailure failure = LiveFailure::None;
   int attempt = 0;
   std::string text;
 };
@@ -41,8 +41,13 @@ GapStats gapStats(const std::vector<double>& deliveredMs, double limitMs);
 
 // The report of a run (everything but the check frames, which the caller adds).
 nlohmann::json liveReportJson(const std::vector<LiveRecord>& records, const std::vector<LiveFaultEvent>& events,
-                              const std::vector<app::LiveFailureRecord>& failures, app::LiveClock::time_point streamStart,
+                              const std::vector<LiveFailureRecord>& failures, LiveClock::time_point streamStart,
                               double fps);
 Status writeLiveCsv(const std::vector<LiveRecord>& records, const std::string& path);
 
-}  // namespace af::trace
+// The no-Vulkan control: `frames` frames paced at `fps` as the feed delivers them, each only the
+// CPU live-only processing of the next of `fluoro`; its gaps are what this machine does to any
+// paced stream (the gap criterion: no more gaps over two periods than the control's plus one).
+GapStats controlStream(int frames, double fps, const std::vector<Image>& fluoro, const FluoroBlendSettings& blend);
+
+}  // namespace af::app

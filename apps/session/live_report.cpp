@@ -1,13 +1,15 @@
-#include "apps/trace/live_report.h"
+#include "apps/session/live_report.h"
 
 #include <algorithm>
 #include <map>
 #include <sstream>
+#include <thread>
 
+#include "apps/session/cpu_fluoro_path.h"
 #include "apps/session/frame_helpers.h"
 #include "io/output_file.h"
 
-namespace af::trace {
+namespace af::app {
 
 GapStats gapStats(const std::vector<double>& delivered, double limitMs) {
   GapStats g;
@@ -18,7 +20,7 @@ GapStats gapStats(const std::vector<double>& delivered, double limitMs) {
     g.over += gap > limitMs;
     if (gap > g.maxMs) g.maxMs = gap, g.maxAtFrame = int(i);
   }
-  g.p99Ms = app::percentiles(gaps).p99;
+  g.p99Ms = percentiles(gaps).p99;
   return g;
 }
 
@@ -26,10 +28,10 @@ namespace {
 
 nlohmann::json renderTimes(const std::vector<const LiveRecord*>& frames) {
   std::map<std::string, std::vector<double>> byPath;
-  for (const LiveRecord* r : frames) byPath[app::livePathName(r->path)].push_back(r->renderMs);
+  for (const LiveRecord* r : frames) byPath[livePathName(r->path)].push_back(r->renderMs);
   nlohmann::json j = nlohmann::json::object();
   for (const auto& [path, ms] : byPath) {
-    const app::Percentiles p = app::percentiles(ms);
+    const Percentiles p = percentiles(ms);
     j[path] = {{"frames", p.count}, {"p50_ms", p.p50}, {"p95_ms", p.p95}, {"max_ms", p.max}};
   }
   return j;
@@ -38,22 +40,22 @@ nlohmann::json renderTimes(const std::vector<const LiveRecord*>& frames) {
 nlohmann::json counts(const std::vector<const LiveRecord*>& frames, bool byState) {
   nlohmann::json j = nlohmann::json::object();
   for (const LiveRecord* r : frames) {
-    const std::string key = byState ? app::liveStateName(r->state) : app::livePathName(r->path);
+    const std::string key = byState ? liveStateName(r->state) : livePathName(r->path);
     j[key] = j.value(key, 0) + 1;
   }
   return j;
 }
 
-double msSince(app::LiveClock::time_point start, app::LiveClock::time_point t) {
+double msSince(LiveClock::time_point start, LiveClock::time_point t) {
   return std::chrono::duration<double, std::milli>(t - start).count();
 }
 
 nlohmann::json eventJson(const std::vector<LiveRecord>& records, const LiveFaultEvent& e, size_t end,
-                         const std::vector<app::LiveFailureRecord>& failures, size_t failuresEnd,
-                         app::LiveClock::time_point streamStart, double periodMs) {
+                         const std::vector<LiveFailureRecord>& failures, size_t failuresEnd,
+                         LiveClock::time_point streamStart, double periodMs) {
   size_t degraded = end, recovered = end;
   for (size_t i = size_t(e.frame); i < end; ++i) {
-    const bool fused = records[i].path == app::LivePath::Fused;
+    const bool fused = records[i].path == LivePath::Fused;
     if (degraded == end && !fused) degraded = i;
     if (degraded != end && fused) {
       recovered = i;
@@ -89,7 +91,7 @@ nlohmann::json eventJson(const std::vector<LiveRecord>& records, const LiveFault
   j["rebuild_attempts"] = attempts;
   nlohmann::json reported = nlohmann::json::array();
   for (size_t i = e.failuresBefore; i < failuresEnd; ++i)
-    reported.push_back({{"kind", app::liveFailureName(failures[i].kind)}, {"message", failures[i].message},
+    reported.push_back({{"kind", liveFailureName(failures[i].kind)}, {"message", failures[i].message},
                         {"at_ms", msSince(streamStart, failures[i].at)}, {"during_recovery", failures[i].duringRecovery}});
   j["failures_reported"] = reported;
   if (degraded != end) j["banner_text"] = records[degraded].text;
@@ -99,7 +101,7 @@ nlohmann::json eventJson(const std::vector<LiveRecord>& records, const LiveFault
 }  // namespace
 
 nlohmann::json liveReportJson(const std::vector<LiveRecord>& records, const std::vector<LiveFaultEvent>& events,
-                              const std::vector<app::LiveFailureRecord>& failures, app::LiveClock::time_point streamStart,
+                              const std::vector<LiveFailureRecord>& failures, LiveClock::time_point streamStart,
                               double fps) {
   const double periodMs = 1000.0 / fps;
   std::vector<double> delivered;
@@ -133,9 +135,24 @@ Status writeLiveCsv(const std::vector<LiveRecord>& records, const std::string& p
   std::ostringstream out;
   out << "index,due_ms,delivered_ms,render_ms,state,path,failure,attempt\n";
   for (const LiveRecord& r : records)
-    out << r.index << ',' << r.dueMs << ',' << r.deliveredMs << ',' << r.renderMs << ',' << app::liveStateName(r.state) << ','
-        << app::livePathName(r.path) << ',' << app::liveFailureName(r.failure) << ',' << r.attempt << '\n';
+    out << r.index << ',' << r.dueMs << ',' << r.deliveredMs << ',' << r.renderMs << ',' << liveStateName(r.state) << ','
+        << livePathName(r.path) << ',' << liveFailureName(r.failure) << ',' << r.attempt << '\n';
   return io::writeFileAtomically(path, out.str());
 }
 
-}  // namespace af::trace
+GapStats controlStream(int frames, double fps, const std::vector<Image>& fluoro, const FluoroBlendSettings& blend) {
+  CpuFluoroPath cpu;
+  std::vector<double> delivered;
+  double sink = 0.0;  // keeps the frames' processing from being optimised away
+  const auto start = LiveClock::now();
+  for (int n = 0; n < frames; ++n) {
+    std::this_thread::sleep_until(start + std::chrono::duration_cast<LiveClock::duration>(std::chrono::duration<double>(n / fps)));
+    sink += cpu.render(fluoro[size_t(n) % fluoro.size()], blend).pixels[0];
+    delivered.push_back(msSince(start, LiveClock::now()));
+  }
+  GapStats g = gapStats(delivered, 2000.0 / fps);
+  if (sink < 0.0) g.maxAtFrame = -2;  // never: frames are in [0, 1]
+  return g;
+}
+
+}  // namespace af::app
