@@ -54,15 +54,6 @@ void FaultInjectionOptions::addTo(CLI::App& app, const std::string& fromWhen, bo
       ->delimiter(',');
 }
 
-void FaultInjectionOptions::arm() const {
-  if (after <= 0 || kinds.empty()) return;
-  const std::string& kind = kinds.front();
-  const VkResult result = kind == "device_lost"            ? VK_ERROR_DEVICE_LOST
-                          : kind == "out_of_device_memory" ? VK_ERROR_OUT_OF_DEVICE_MEMORY
-                                                           : VK_ERROR_OUT_OF_HOST_MEMORY;
-  vk::injectFaultAfter(after, result);
-}
-
 Percentiles percentiles(std::vector<double> v) {
   Percentiles p;
   p.count = int(v.size());

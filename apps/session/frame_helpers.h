@@ -34,15 +34,14 @@ Result<std::unique_ptr<render::FusionRenderer>> makeSessionRenderer(const vk::Co
 // The first `count` frames of the session's simulated fluoroscopy (streams loop over them).
 Result<std::vector<Image>> simulateFluoroFrames(PhantomSession& s, int count);
 
-// --inject-fault-after N / --inject-fault KIND (testing): arm() makes the N-th Vulkan call from
-// then on fail with KIND (the first of the list). With liveKinds (the trace tool's live run,
+// --inject-fault-after N / --inject-fault KIND (testing): the N-th Vulkan call of the faulted
+// frame fails with KIND. With liveKinds (the trace tool's live run and the viewer,
 // apps/session/live_faults.h) the option takes a comma-separated list of every kind a running
-// session survives, layer failures included.
+// session survives, layer failures included; the program injects them.
 struct FaultInjectionOptions {
   int after = 0;
   std::vector<std::string> kinds{"device_lost"};
   void addTo(CLI::App& app, const std::string& fromWhen, bool liveKinds = false);
-  void arm() const;
 };
 
 // Frame-time statistics (nearest rank; p50 of an even count is the upper middle value).

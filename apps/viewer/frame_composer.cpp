@@ -30,6 +30,20 @@ void FrameComposer::recordBlit(VkCommandBuffer cmd, const ViewBlit& v, VkImage t
                  sameSize || !linearOk ? VK_FILTER_NEAREST : VK_FILTER_LINEAR);
 }
 
+void FrameComposer::recordUpload(VkCommandBuffer cmd, const ViewBlit& v) {
+  if (!v.image || !v.upload) return;
+  // The old content is replaced whole; the previous frame's blit read it before this frame began.
+  vk::imageBarrier(cmd, v.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                   VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  VkBufferImageCopy region{};
+  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  region.imageExtent = {uint32_t(v.width), uint32_t(v.height), 1};
+  vkCmdCopyBufferToImage(cmd, v.upload, v.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+  vk::imageBarrier(cmd, v.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                   VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+}
+
 Result<bool> FrameComposer::present(const std::vector<ViewBlit>& views, bool screenshot) {
   frame_.wait();
   AF_ASSIGN(std::optional<vk::SwapchainImage> acquired, swapchain_->acquire());
@@ -65,6 +79,7 @@ Result<bool> FrameComposer::present(const std::vector<ViewBlit>& views, bool scr
                            VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT);
     };
     moveTargets(VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+    for (const ViewBlit& v : views) recordUpload(cmd, v);
     for (const ViewBlit& v : views) recordBlit(cmd, v, target);
     moveTargets(VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL);
     vk::imageBarrier(cmd, target, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,

@@ -30,6 +30,9 @@ struct ViewBlit {
   VkFormat format = VK_FORMAT_UNDEFINED;
   int width = 0, height = 0;
   Rect cell;
+  // When set: the image's new content (width x height RGBA8, tightly packed), copied in before
+  // the blit (the image then ends in TRANSFER_SRC_OPTIMAL, `layout` must say so).
+  VkBuffer upload = VK_NULL_HANDLE;
 };
 
 class FrameComposer {
@@ -45,6 +48,7 @@ class FrameComposer {
 
  private:
   void recordBlit(VkCommandBuffer cmd, const ViewBlit& v, VkImage target) const;
+  static void recordUpload(VkCommandBuffer cmd, const ViewBlit& v);
 
   const vk::Context* ctx_;
   vk::Swapchain* swapchain_;

@@ -9,7 +9,6 @@ namespace af::app {
 
 namespace {
 constexpr int kLoopedFrames = 16;  // the fluoroscopy frames kept in memory; the stream loops over them
-constexpr double kMovingSamplesPerVoxel = 1.0;
 }  // namespace
 
 Result<std::unique_ptr<ViewerSource>> ViewerSource::phantom(const vk::Context& ctx, const std::string& size, int width,
@@ -79,19 +78,6 @@ Result<std::unique_ptr<ViewerSource>> ViewerSource::fromScene(const std::string&
   }
   s->description_ = "scene " + path;
   return s;
-}
-
-Result<std::unique_ptr<render::FusionRenderer>> makeFusedRenderer(const vk::Context& ctx, const FusedInputs& in,
-                                                                  int factor, bool meshOn, bool slabOn) {
-  AF_ASSIGN(auto r, render::FusionRenderer::create(ctx, in.pose.detectorWidthPx / factor, in.pose.detectorHeightPx / factor));
-  r->setReadBack(false);
-  if (meshOn && in.mesh) AF_TRY(r->setMesh(factor == 1 ? in.mesh : in.previewMesh, in.meshRgb, in.meshAmbient));
-  if (slabOn && in.softTissue) {
-    render::SoftTissueLayer layer = *in.softTissue;
-    if (factor != 1) layer.samplesPerVoxel = kMovingSamplesPerVoxel;
-    AF_TRY(r->setSoftTissue(&layer));
-  }
-  return r;
 }
 
 }  // namespace af::app

@@ -65,10 +65,4 @@ class ViewerSource {
   std::string description_;
 };
 
-// A fusion renderer for the inputs at 1/factor of the detector: the full mesh and the slab's
-// own sampling for factor 1, else the preview mesh and preview slab sampling. Frames stay on the
-// GPU (no read back).
-Result<std::unique_ptr<render::FusionRenderer>> makeFusedRenderer(const vk::Context& ctx, const FusedInputs& in,
-                                                                  int factor, bool meshOn, bool slabOn);
-
 }  // namespace af::app

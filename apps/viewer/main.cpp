@@ -6,7 +6,9 @@
 // the view under it (fused: drag turns the C-arm, the wheel moves the slab; volume: orbit and
 // zoom; MPR: the cursor; angioscopy: turn and push); R resets, space pauses the fluoroscopy,
 // Esc quits. --frames N renders N frames with scripted input in the middle (as if dragged,
-// unless --still) and prints a JSON summary; --screenshot writes the last frame's window.
+// unless --still) and prints a JSON summary; --screenshot writes the last frame's window. The
+// fused view runs through the live session (apps/session/live_session.h): it keeps showing the
+// live frames whatever fails in the 3-D layers or their device (--inject-fault proves it).
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -36,11 +38,37 @@ int main(int argc, char** argv) {
   app.add_option("--motion-check-period", a.motionCheckPeriodS,
                  "seconds between patient-motion checks of the fused view's frame (0: none; default 2)")
       ->check(CLI::Range(0.0, 3600.0));
-  a.fault.addTo(app, "after the first frame");
+  // Testing: faults injected into the running viewer (apps/viewer/viewer_faults.h).
+  app::FaultInjectionOptions fault;
+  fault.addTo(app, "of the fused view's frame at each fault (default 1)", true);
+  app.add_option("--recovery-faults", a.faults.recoveryFaults,
+                 "testing: rebuild attempts after each injected fault that fail as well (the back-off)")
+      ->check(CLI::Range(0, 10));
+  app.add_option("--inject-fault-frame", a.faults.firstFrame, "testing: frames before the first injected fault (default 15)")
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--frames-per-fault", a.faults.framesPerFault,
+                 "testing: frames from one injected fault to the next (default 45)")
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--inject-window-fault", a.faults.window,
+                 "testing: fail the window's own device at --inject-fault-frame (the viewer stops with the failure named)")
+      ->check(CLI::IsMember({"device_lost", "out_of_device_memory", "out_of_host_memory"}));
+  app.add_option("--fault-out", a.faults.outDir,
+                 "testing: folder for the window screenshots of each fault's first degraded and first recovered frame "
+                 "(and live.csv, every frame of the stream, and the layer files the load faults read)");
   af::app::refuseEmptyAndNonFiniteValues(app);
   try {
     app.parse(argc, argv);
     if (!a.screenshot.empty() && a.frames == 0) throw std::runtime_error("--screenshot needs --frames N");
+    // --inject-fault-after alone injects the default kind (device_lost), as in the trace tool.
+    if (app.count("--inject-fault") > 0 || app.count("--inject-fault-after") > 0) a.faults.session = fault.kinds;
+    a.faults.vulkanCallsAfter = fault.after > 0 ? fault.after : 1;
+    const bool anyFault = !a.faults.session.empty() || !a.faults.window.empty();
+    for (const char* option : {"--recovery-faults", "--inject-fault-frame", "--frames-per-fault", "--fault-out"})
+      if (!anyFault && app.count(option) > 0)
+        throw std::runtime_error(std::string(option) + " applies only with --inject-fault or --inject-window-fault");
+    if (anyFault && a.frames == 0) throw std::runtime_error("--inject-fault and --inject-window-fault need --frames N");
+    if (!a.faults.session.empty() && a.view != "fused" && a.view != "grid")
+      throw std::runtime_error("--inject-fault: the faults go into the fused view's session (--view fused or grid)");
     return app::runViewer(a);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);

@@ -68,6 +68,19 @@ void motionLine(const MotionVerdict& v) {
                       v.atSeconds);
 }
 
+// The live session's state: green while the fused view is shown, amber while the live frames
+// come from the device's fluoroscopy-only renderer, red from the CPU (the banner's colours).
+void liveLine(const LiveStatus& s) {
+  if (s.path == LivePath::Fused) {
+    ImGui::TextColored(ImVec4(0.4f, 0.9f, 0.4f, 1.0f), "live: fused view (3-D layers on)");
+    return;
+  }
+  const ImVec4 colour = s.path == LivePath::CpuFluoroOnly ? ImVec4(1.0f, 0.25f, 0.2f, 1.0f) : ImVec4(1.0f, 0.7f, 0.0f, 1.0f);
+  ImGui::TextColored(colour, "live: %s, %s", liveStateName(s.state), livePathName(s.path));
+  ImGui::TextColored(colour, "  3-D layers off: %s, rebuild attempt %d", liveFailureName(s.failure), s.attempt);
+  ImGui::TextWrapped("  %s", s.text.c_str());
+}
+
 void fusedPanel(PanelState& st, ViewerSession& f) {
   FusedLayers layers = f.layers();
   bool changed = ImGui::Checkbox("vessel mesh", &layers.mesh);
@@ -231,6 +244,7 @@ void drawPanels(PanelState& st, const PanelTargets& t, float left, float height)
   ImGui::TextWrapped("%s on %s", t.source.c_str(), t.device.c_str());
   if (ImGui::CollapsingHeader("Views", ImGuiTreeNodeFlags_DefaultOpen)) viewsPanel(st, t);
   if (t.fused && ImGui::CollapsingHeader("Fused C-arm view", ImGuiTreeNodeFlags_DefaultOpen)) {
+    if (t.live) liveLine(*t.live);
     fusedPanel(st, *t.fused);
     if (t.motion) motionLine(*t.motion);
   }

@@ -43,6 +43,7 @@ struct PanelTargets {
   const FrameTimings* timings = nullptr;
   std::string source, device;
   const MotionVerdict* motion = nullptr;  // the patient-motion check's last verdict (null: off)
+  const LiveStatus* live = nullptr;       // the fused view's last frame: what it shows and why
 };
 
 // Builds the panels in the column at x = left (the window's height tall).

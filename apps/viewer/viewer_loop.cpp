@@ -25,6 +25,7 @@
 #include "platform/window.h"
 #include "vk/context.h"
 #include "vk/swapchain.h"
+#include "vk/vk_check.h"
 
 namespace af::app {
 
@@ -69,9 +70,9 @@ struct Views {
   std::string volumesMissing, angioscopyMissing;  // why a view is not available
 };
 
-Views makeViews(const vk::Context& ctx, const ViewerSource& source, ViewMode mode) {
+Views makeViews(const vk::Context& ctx, const ViewerSource& source, ViewMode mode, FusedSessionOptions fused) {
   Views v;
-  v.fused = valueOrThrow(ViewerSession::create(ctx, source.fused(), 2));
+  v.fused = valueOrThrow(ViewerSession::create(ctx, source.fused(), std::move(fused)));
   auto volumes = VolumeViews::create(ctx, source.volume());
   if (volumes.ok()) v.volumes = std::move(volumes).value();
   else v.volumesMissing = volumes.error().message;
@@ -93,6 +94,25 @@ Views makeViews(const vk::Context& ctx, const ViewerSource& source, ViewMode mod
     throw std::runtime_error(std::string("--view ") + viewModeName(mode) + ": " + v.volumesMissing);
   if (mode == ViewMode::Angioscopy && !v.angioscopy) throw std::runtime_error("--view angioscopy: " + v.angioscopyMissing);
   return v;
+}
+
+// A failure of the window's own device (the composer's, the panels', the volume views'): the
+// viewer does not re-create that device, its swapchain, panels and views, so it stops, naming
+// it; the fused view's live session has a device of its own and is not what failed.
+[[noreturn]] void stopOnWindowDevice(const std::string& what) {
+  throw std::runtime_error("the window's Vulkan device failed (" + what +
+                           "): the viewer stops (it does not re-create the window's device, swapchain and panels; "
+                           "the fused view's live session runs on a device of its own)");
+}
+
+bool presentOrStop(FrameComposer& composer, const std::vector<ViewBlit>& blits, bool screenshot) {
+  try {
+    Result<bool> presented = composer.present(blits, screenshot);
+    if (!presented.ok()) stopOnWindowDevice(presented.error().message);
+    return presented.value();
+  } catch (const vk::VulkanError& e) {
+    stopOnWindowDevice(e.what());
+  }
 }
 
 ViewBlit blitOf(const render::RenderTarget* t, const Rect& cell) {
@@ -121,7 +141,14 @@ int runViewer(const ViewerArgs& a) {
   } surfaceRelease{*window};
   std::unique_ptr<ViewerSource> source =
       sceneSource ? std::move(sceneSource) : valueOrThrow(ViewerSource::phantom(*ctx, a.size, a.width, a.height, a.fps));
-  Views views = makeViews(*ctx, *source, startMode);
+  // Testing: the faults of this run; before the views, whose live session calls its injector.
+  const std::unique_ptr<ViewerFaults> faults = valueOrThrow(ViewerFaults::create(a.faults, source->fused()));
+  LiveSession::keepFrameMemoryMapped();
+  FusedSessionOptions fusedOptions;
+  fusedOptions.validation = a.validation;
+  if (faults->sessionFaults()) fusedOptions.rebuildHook = faults->injector().hook();
+  fusedOptions.layers = valueOrThrow(faults->layerSource(source->fused()));
+  Views views = makeViews(*ctx, *source, startMode, std::move(fusedOptions));
   // Declared after the views and their images, so that whatever ends runViewer(), the composer
   // goes first and its destructor waits for the last frame that blitted them (also when a
   // failed wait left that frame pending), then the panels, then the swapchain.
@@ -138,6 +165,7 @@ int runViewer(const ViewerArgs& a) {
       motion = valueOrThrow(MotionSchedule::create(*ctx, *registered, a.motionCheckPeriodS, {}));
   PanelTargets targets{views.fused.get(), views.volumes.get(), views.angioscopy.get(), nullptr, source->describe(),
                        ctx->deviceName()};
+  targets.live = &views.fused->status();
   FrameTimings timings;
   targets.timings = &timings;
   if (motion) targets.motion = &motion->verdict();
@@ -145,10 +173,29 @@ int runViewer(const ViewerArgs& a) {
   int rendered = 0;
   const auto start = std::chrono::steady_clock::now();
   auto lastFrame = start;
-  bool armed = false;
+  // Runs with faults are paced: frame n at n / fps of the fluoroscopy, as the feed brings them,
+  // so that the gaps and recovery times are real time; they go on after --frames (at most 20 s)
+  // until every fault was injected and the fused view is back from the last. The stream starts
+  // after the first frame, the window's warm-up (its panels' first frame uploads the font and
+  // builds their pipeline), as the trace tool's stream starts once the session is up.
+  const bool paced = faults->sessionFaults();
+  const double fps = source->fused().fluoroFps;
+  ViewerLiveLog live(fps);
+  std::optional<Image> lastShot;
+  std::vector<std::pair<std::string, Image>> faultShots;
+  const int maxFrames = a.frames + (paced ? int(20.0 * fps) : 0);
+  auto running = [&] {
+    if (a.frames == 0) return true;
+    if (rendered < a.frames) return true;
+    return paced && rendered < maxFrames && !faults->done(*views.fused);
+  };
   int dragView = -1;  // the view a drag started in keeps it until the button is released
   int dragRuler = -1, dragEnd = 0;  // the ruler end being dragged (-1: none)
-  while (!window->shouldClose() && (a.frames == 0 || rendered < a.frames)) {
+  while (!window->shouldClose() && running()) {
+    const bool warmUp = rendered == 0;
+    const double dueMs = double(rendered - 1) * 1000.0 / fps;
+    if (paced && !warmUp) std::this_thread::sleep_until(live.start() + std::chrono::duration_cast<LiveClock::duration>(
+                                                                std::chrono::duration<double, std::milli>(dueMs)));
     composer.waitForPreviousFrame();
     const auto frameStart = std::chrono::steady_clock::now();
     const double dt = a.frames > 0 ? 1.0 / 30.0 : std::chrono::duration<double>(frameStart - lastFrame).count();
@@ -206,7 +253,8 @@ int runViewer(const ViewerArgs& a) {
     // of frame `rendered`, so that rounding cannot repeat a frame index).
     const double seconds = a.frames > 0 ? (double(rendered) + 0.5) / source->fused().fluoroFps : millisecondsSince(start) / 1000.0;
     std::vector<ViewBlit> blits;
-    bool anyRendered = false;
+    bool anyRendered = false, delivered = false;
+    faults->beforeFrame(rendered, *views.fused, live);
     for (size_t i = 0; i < cells.size(); ++i) {
       const ViewCell& c = cells[i];
       platform::InputEvents e = inputFor(i);
@@ -215,12 +263,11 @@ int runViewer(const ViewerArgs& a) {
       std::string category;
       bool drew = false;
       if (c.kind == ViewKind::Fused) {
+        const double startedMs = live.msNow();
         category = valueOrThrow(views.fused->step(e, seconds));
-        drew = !category.empty();
-        const ShownImage shown = views.fused->shown();
-        if (shown.image)
-          blits.push_back({shown.image->handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, shown.image->desc().format,
-                           shown.width, shown.height, c.rect});
+        drew = delivered = !category.empty();
+        if (drew && !warmUp) live.onDelivered(dueMs, startedMs, views.fused->status());
+        blits.push_back(views.fused->blit(c.rect));
       } else if (c.kind == ViewKind::Volume && views.volumes) {
         bool moving = false;
         drew = valueOrThrow(views.volumes->renderVolume(e, c.rect.width, c.rect.height, moving));
@@ -254,14 +301,26 @@ int runViewer(const ViewerArgs& a) {
         throwIfError(views.angioscopy->dragRulerEnd(0, 1, Vec2(0.7 * r.width, 0.6 * r.height)));
       }
     }
-    drawViewOverlay(cells, {panel.mode == ViewMode::Grid, views.fused->registrationUnconfirmed(), views.volumes.get(),
-                            views.angioscopy.get()});
-    const bool finalFrame = a.frames > 0 && rendered + 1 == a.frames;
+    // The stripes mark an overlay whose registration is unconfirmed: not a live-only frame (no overlay).
+    const bool stripes = views.fused->registrationUnconfirmed() && views.fused->status().path == LivePath::Fused;
+    drawViewOverlay(cells, {panel.mode == ViewMode::Grid, stripes, views.volumes.get(), views.angioscopy.get()});
+    // The last frame of a --frames run (in a fault run that went on after --frames, any of those).
+    const bool finalFrame = a.frames > 0 && rendered + 1 >= a.frames;
+    const std::string milestone = delivered && !a.faults.outDir.empty() ? live.milestone() : "";
     const auto t1 = std::chrono::steady_clock::now();
-    const bool shown = valueOrThrow(composer.present(blits, finalFrame && !a.screenshot.empty()));
+    faults->beforePresent(rendered);
+    const bool shot = (finalFrame && !a.screenshot.empty()) || !milestone.empty();
+    const bool shown = presentOrStop(composer, blits, shot);
     const double composeMs = millisecondsSince(t1);
     timings.add("compose + present", composeMs);
     if (!shown) continue;
+    if (delivered && !warmUp) live.onPresented();
+    if (warmUp) live.restart();
+    if (shot) {  // written after the run: a PNG takes longer than a frame period
+      Image window = valueOrThrow(composer.screenshot());
+      if (!milestone.empty()) faultShots.emplace_back(a.faults.outDir + "/fault_" + milestone + ".png", window);
+      if (finalFrame) lastShot = std::move(window);
+    }
     stats.addFrame(composeMs, millisecondsSince(frameStart));
     if (motion && views.fused->currentFluoro()) {
       const double budgetMs = 1000.0 / source->fused().fluoroFps - millisecondsSince(frameStart) - 4.0;
@@ -271,10 +330,6 @@ int runViewer(const ViewerArgs& a) {
       valueOrThrow(motion->runIdle(budgetMs));
     }
     ++rendered;
-    if (!armed) {  // after the first frame, as the trace tool arms it after its warm-up
-      a.fault.arm();
-      armed = true;
-    }
     if (rendered % 30 == 0) {
       char title[160];
       std::snprintf(title, sizeof title, "angiofuse  %s  LAO/RAO %.1f  CRA/CAU %.1f", viewModeName(panel.mode),
@@ -283,7 +338,12 @@ int runViewer(const ViewerArgs& a) {
     }
     if (a.frames == 0 && !anyRendered) std::this_thread::sleep_for(std::chrono::milliseconds(4));  // nothing new
   }
-  if (!a.screenshot.empty()) writeScreenshot(valueOrThrow(composer.screenshot()), a.screenshot);
+  if (!a.screenshot.empty()) {
+    if (!lastShot) throw std::runtime_error("--screenshot: the last frame was not shown (the swapchain was out of date)");
+    writeScreenshot(*lastShot, a.screenshot);
+  }
+  for (const auto& [path, image] : faultShots) writeScreenshot(image, path);
+  if (!a.faults.outDir.empty()) throwIfError(live.writeCsv(a.faults.outDir + "/live.csv"));
   composer.waitForPreviousFrame();
   const auto counts = ctx->validationCounts();
   if (counts.errors + counts.warnings > 0)
@@ -291,8 +351,10 @@ int runViewer(const ViewerArgs& a) {
                              std::to_string(counts.warnings) + " warnings");
   SummaryInputs si{a, panel.mode, layoutViews(panel.mode, a.width, a.height), windowWidth, windowHeight, ctx->deviceName(),
                    views.fused.get(), views.volumes.get(), views.angioscopy.get(), motion.get()};
-  std::printf("%s\n", viewerSummary(stats, si).dump(2).c_str());
-  return 0;
+  nlohmann::json summary = viewerSummary(stats, si);
+  const bool ok = addLiveSummary(summary, live, *views.fused, *faults, source->fused(), rendered - 1);
+  std::printf("%s\n", summary.dump(2).c_str());
+  return ok ? 0 : 3;
 }
 
 }  // namespace af::app

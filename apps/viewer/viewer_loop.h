@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "apps/session/frame_helpers.h"
+#include "apps/viewer/viewer_faults.h"
 
 namespace af::app {
 
@@ -18,7 +18,7 @@ struct ViewerArgs {
   double fps = 15.0;
   bool validation = false;
   double motionCheckPeriodS = 2.0;  // the patient-motion check of the fused view (0: off)
-  FaultInjectionOptions fault;  // armed after the first frame (testing)
+  ViewerFaultOptions faults;  // testing (viewer_faults.h)
 };
 
 // Returns the exit code; throws std::runtime_error with the message for main to print.

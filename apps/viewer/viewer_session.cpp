@@ -3,28 +3,73 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/image_resample.h"
 #include "motion/motion_check.h"
+#include "render/slab_slices.h"
+#include "vk/vk_check.h"
 
 namespace af::app {
 
-Result<std::unique_ptr<ViewerSession>> ViewerSession::create(const vk::Context& ctx, const FusedInputs& inputs,
-                                                             int movingFactor) {
-  std::unique_ptr<ViewerSession> s(new ViewerSession(ctx, inputs, movingFactor));
-  AF_TRY(s->rebuildRenderers());
+namespace {
+constexpr double kMovingSamplesPerVoxel = 1.0;  // as the viewer's own renderers used before
+}  // namespace
+
+std::shared_ptr<SessionLayers> sessionLayersOf(const FusedInputs& in, bool withData) {
+  auto l = std::make_shared<SessionLayers>();
+  if (in.mesh && withData) {
+    l->mesh = *in.mesh;
+    l->previewMesh = in.previewMesh ? *in.previewMesh : *in.mesh;
+  }
+  l->meshRgb = in.meshRgb;
+  l->meshAmbient = in.meshAmbient;
+  if (in.softTissue && in.softTissue->volume) {
+    const render::SoftTissueLayer& s = *in.softTissue;
+    if (withData) l->volume = *s.volume;
+    l->movingFromFixed = s.movingFromFixed;
+    l->transferFunction = s.transferFunction;
+    l->samplesPerVoxel = s.samplesPerVoxel;
+    l->cullTransparentSlices = s.cullTransparentSlices;
+    l->preintegrated = s.preintegrated;
+  }
+  return l;
+}
+
+ViewerSession::ViewerSession(const vk::Context& windowCtx, const FusedInputs& inputs, int movingFactor)
+    : in_(inputs),
+      movingFactor_(movingFactor),
+      texture_(windowCtx, inputs.pose.detectorWidthPx, inputs.pose.detectorHeightPx),
+      blend_(inputs.blend),
+      pose_(inputs.pose) {
+  if (inputs.softTissue) slab_ = inputs.softTissue->slab;
+}
+
+Result<std::unique_ptr<ViewerSession>> ViewerSession::create(const vk::Context& windowCtx, const FusedInputs& inputs,
+                                                             FusedSessionOptions o) {
+  std::unique_ptr<ViewerSession> s(new ViewerSession(windowCtx, inputs, o.movingFactor));
+  LiveSessionOptions lo;
+  lo.width = inputs.pose.detectorWidthPx;
+  lo.height = inputs.pose.detectorHeightPx;
+  lo.movingFactor = o.movingFactor;
+  lo.movingSamplesPerVoxel = kMovingSamplesPerVoxel;
+  lo.blend = inputs.blend;
+  lo.calibration = inputs.calibration;
+  lo.context.validation = o.validation;
+  lo.registrationUnconfirmed = inputs.registrationUnconfirmed;
+  lo.rebuildHook = std::move(o.rebuildHook);
+  std::unique_ptr<LayerSource> layers =
+      o.layers ? std::move(o.layers) : std::make_unique<MemoryLayerSource>(sessionLayersOf(inputs));
+  const LiveInput start = s->inputAt(inputs.fluoroFrames.front(), false);
+  s->live_ = std::make_unique<LiveSession>(lo, std::move(layers), start);
+  // The first frames show the layers (a --still screenshot is the fused view): wait for them.
+  if (!s->live_->waitUntilFull(start, o.startTimeoutMs)) {
+    const auto& failures = s->live_->failures();
+    return makeError(ErrorCode::DeviceUnavailable, "the fused view's live session did not come up: " +
+                                                (failures.empty() ? std::string("timed out") : failures.back().message));
+  }
   return s;
 }
 
-Status ViewerSession::rebuildRenderers() {
-  // A layer switched on or off changes which pipelines the renderers hold: new renderers
-  // (each waited for its own last frame, so nothing still uses the old ones).
-  AF_ASSIGN(full_, makeFusedRenderer(*ctx_, in_, 1, layers_.mesh, layers_.slab));
-  AF_ASSIGN(reduced_, makeFusedRenderer(*ctx_, in_, movingFactor_, layers_.mesh, layers_.slab));
-  if (in_.softTissue && layers_.slab)
-    for (render::FusionRenderer* r : {full_.get(), reduced_.get()}) AF_TRY(r->updateSoftTissue(slab_, in_.softTissue->transferFunction));
-  last_ = nullptr;
-  first_ = true;
-  return {};
+LiveInput ViewerSession::inputAt(const Image& fluoro, bool moving) const {
+  return LiveInput{pose_, slab_, &fluoro, moving, &blend_};
 }
 
 void ViewerSession::setPose(const geometry::CarmPose& pose) {
@@ -33,38 +78,21 @@ void ViewerSession::setPose(const geometry::CarmPose& pose) {
 }
 
 Status ViewerSession::setSlab(const render::Slab& slab) {
+  AF_TRY(render::validateSlab(slab));
   slab_ = slab;
   changed_ = true;
-  if (!in_.softTissue || !layers_.slab) return {};
-  for (render::FusionRenderer* r : {full_.get(), reduced_.get()}) AF_TRY(r->updateSoftTissue(slab_, in_.softTissue->transferFunction));
   return {};
 }
 
 Status ViewerSession::setLayers(const FusedLayers& layers) {
-  const bool rebuild = layers.mesh != layers_.mesh || layers.slab != layers_.slab;
   layers_ = layers;
   changed_ = true;
-  return rebuild ? rebuildRenderers() : Status{};
-}
-
-FluoroBlendSettings ViewerSession::blend() const {
-  FluoroBlendSettings b = in_.blend;
+  blend_ = in_.blend;
   if (!layers_.fluoro)
-    for (RegionBlend& r : b.regions) r.fluoroWeight = 0.0;  // the fluoroscopy layer off: the 3-D layers alone
-  return b;
-}
-
-Result<geometry::CarmGeometry> ViewerSession::geometryAt(int factor) const {
-  geometry::CarmPose p = pose_;
-  p.detectorWidthPx /= factor;
-  p.detectorHeightPx /= factor;
-  p.pixelPitchMm *= double(factor);  // the same field of view in fewer pixels
-  return geometry::computeCarmGeometry(p, in_.calibration);
-}
-
-ShownImage ViewerSession::shown() const {
-  if (!last_) return {};
-  return {&last_->outputImage(), last_->width(), last_->height()};
+    for (RegionBlend& r : blend_.regions) r.fluoroWeight = 0.0;  // the fluoroscopy layer off: the 3-D layers alone
+  const Image& fluoro = currentFluoro() ? *currentFluoro() : in_.fluoroFrames.front();
+  live_->showLayers(layers_.mesh, layers_.slab, inputAt(fluoro, true));
+  return {};
 }
 
 Result<std::string> ViewerSession::step(const platform::InputEvents& input, double seconds) {
@@ -72,7 +100,7 @@ Result<std::string> ViewerSession::step(const platform::InputEvents& input, doub
   bool moved = std::exchange(changed_, false);
   if (input.resetView) {
     pose_ = in_.pose;
-    if (in_.softTissue) AF_TRY(setSlab(in_.softTissue->slab));
+    if (in_.softTissue) slab_ = in_.softTissue->slab;
     moved = true;
   }
   if (input.dragX != 0.0 || input.dragY != 0.0) {
@@ -92,27 +120,30 @@ Result<std::string> ViewerSession::step(const platform::InputEvents& input, doub
   const bool newFluoro = fluoroIndex != lastFluoroIndex_;
   lastFluoroIndex_ = fluoroIndex;
   const Image& fluoro = in_.fluoroFrames[size_t(fluoroIndex) % in_.fluoroFrames.size()];
-  const FluoroBlendSettings b = blend();
 
+  std::string category;
+  bool moving = false;
   if (moved || (input.dragging && wasMoving_)) {
-    const Image small = downsampleBox(fluoro, movingFactor_);
-    AF_ASSIGN(const geometry::CarmGeometry g, geometryAt(movingFactor_));
-    AF_TRY(reduced_->render(g, &small, b, true, true));
-    last_ = reduced_.get();
-    wasMoving_ = true;
-    return std::string("moving");
+    category = "moving";
+    moving = true;
+  } else if (wasMoving_ || first_) {  // the motion ended: one full-quality frame
+    category = "still";
+  } else if (newFluoro) {
+    category = "fluoro_only";
+  } else {
+    return std::string();
   }
-  AF_ASSIGN(const geometry::CarmGeometry g, geometryAt(1));
-  if (wasMoving_ || first_) {  // the motion ended: one full-quality frame
-    AF_TRY(full_->render(g, &fluoro, b, true, first_));
-    last_ = full_.get();
-    wasMoving_ = first_ = false;
-    return std::string("still");
-  }
-  if (!newFluoro) return std::string();
-  AF_TRY(full_->render(g, &fluoro, b, false));
-  last_ = full_.get();
-  return std::string("fluoro_only");
+  wasMoving_ = moving;
+  first_ = false;
+  const LiveInput in = inputAt(fluoro, moving);
+  if (beforeDelivery_) std::exchange(beforeDelivery_, nullptr)(*live_, in);
+  LiveFrame f = live_->deliver(in);
+  // A fault armed for this frame's Vulkan calls that none of them took (the frame came from the
+  // CPU path) must not fall on the window's device.
+  vk::injectFaultOnThisThreadAfter(0, VK_SUCCESS);
+  status_ = f.status;
+  texture_.write(f.rgb);
+  return category;
 }
 
 std::optional<Volume> ViewerSession::registeredVolume() const {

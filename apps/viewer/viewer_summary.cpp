@@ -93,4 +93,34 @@ nlohmann::json viewerSummary(const ViewerStats& stats, const SummaryInputs& in) 
   return j;
 }
 
+bool addLiveSummary(nlohmann::json& summary, const ViewerLiveLog& log, const ViewerSession& fused, const ViewerFaults& faults,
+                    const FusedInputs& in, int frames) {
+  nlohmann::json j = log.report(fused.live().failures());
+  j["state_at_end"] = liveStateName(fused.live().status().state);
+  j["path_at_end"] = livePathName(fused.status().path);
+  j["device"] = fused.live().deviceName();
+  j["rebuilds_started"] = fused.live().rebuildsStarted();
+  if (!faults.sessionFaults()) {
+    summary["live"] = j;
+    return true;
+  }
+  j["faults_requested"] = faults.options().session;
+  j["faults_injected"] = faults.injected();
+  const GapStats control = controlStream(int(log.frames()), in.fluoroFps, in.fluoroFrames, in.blend);
+  j["control"] = {{"frames", log.frames()}, {"max_gap_ms", control.maxMs}, {"gap_p99_ms", control.p99Ms},
+                  {"gaps_over_limit", control.over}};
+  const bool delivered = int(log.frames()) >= frames && j["presented"]["frames"].get<int>() == frames;
+  const bool injected = faults.injected() == int(faults.options().session.size());
+  // The gaps as in the trace tool: none over two frame periods, or no more than the control's
+  // plus one (this shared VM stalls any paced stream), between deliveries and between presented frames.
+  const int over = j["gaps_over_limit"].get<int>(), presentedOver = j["presented"]["gaps_over_limit"].get<int>();
+  j["every_frame_delivered"] = delivered;
+  j["max_gap_within_limit"] = j["max_gap_ms"].get<double>() <= j["gap_limit_ms"].get<double>();
+  j["gap_criterion_met"] = over <= control.over + 1 && presentedOver <= control.over + 1;
+  const bool ok = delivered && injected && j["all_recovered"].get<bool>();
+  j["criteria_met"] = ok;  // the timing one (gap_criterion_met) is reported beside it
+  summary["live"] = j;
+  return ok;
+}
+
 }  // namespace af::app

@@ -1,7 +1,7 @@
 // The JSON summary of a --frames run: frame counts and times per view (the fused view's
 // categories "moving", "still", "fluoro_only" also at the top level, as the trace tool reports
 // them), the time to compose and present, where each view lies in the window, and each view's
-// camera and settings at the end, so a test can render the same view with the headless
+// camera and settings at the end, and the fused view's live stream (and injected faults), so a test can render the same view with the headless
 // commands and compare.
 #pragma once
 
@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "apps/viewer/angioscopy_view.h"
+#include "apps/viewer/live_log.h"
+#include "apps/viewer/viewer_faults.h"
 #include "apps/viewer/view_layout.h"
 #include "apps/viewer/viewer_loop.h"
 #include "apps/viewer/viewer_session.h"
@@ -46,5 +48,14 @@ struct SummaryInputs {
 };
 
 nlohmann::json viewerSummary(const ViewerStats& stats, const SummaryInputs& in);
+
+// The fused view's live stream in the summary ("live"): the stream's report (live_log.h), the
+// session's state at the end; with faults injected into the session also the no-Vulkan control
+// stream of as many frames and the criteria (as the trace tool's live run). Returns false when
+// a fault run failed them: a fault not injected or not followed by the fused view again, or a
+// presented frame without a newly delivered fused frame (`frames`: the stream's frames, all
+// presented ones but the warm-up frame).
+bool addLiveSummary(nlohmann::json& summary, const ViewerLiveLog& log, const ViewerSession& fused, const ViewerFaults& faults,
+                    const FusedInputs& in, int frames);
 
 }  // namespace af::app
