@@ -175,3 +175,58 @@ TEST_CASE("live session: the CPU live-only frames equal the GPU live-only frames
   }
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
+
+TEST_CASE("live session: switching the mesh or slab off rebuilds the layers without it, live frames meanwhile, and "
+          "back on gives the same fused view", "[gpu][live]") {
+  AF_REQUIRE_GPU();
+  const std::vector<Image> frames{test::testFluoroFrame(kPx, kPx, 0)};
+  auto s = makeSession(frames[0]);
+  LiveInput in{pose(), render::Slab{{0, 0, 0}, {0, 1, 0}, 30.0}, &frames[0], false};
+  REQUIRE(s->waitUntilFull(in, 60000));
+  const Image both = s->renderCheckFrame(in).value();
+  auto viewWith = [&](bool mesh, bool slab) {
+    s->showLayers(mesh, slab, in);
+    // The layers stop being shown at once: the next frame is a live-only one with the banner.
+    const LiveFrame f = s->deliver(in);
+    CHECK(f.status.path != LivePath::Fused);
+    CHECK(f.status.failure == LiveFailure::None);  // nothing failed: the layers are loading
+    REQUIRE(s->waitUntilFull(in, 60000));
+    return s->renderCheckFrame(in).value();
+  };
+  const Image noMesh = viewWith(false, true), noSlab = viewWith(true, false), again = viewWith(true, true);
+  CHECK(compareImages(noMesh, both).meanAbs > 0.002);  // the sphere is gone
+  CHECK(compareImages(noSlab, both).meanAbs > 0.002);  // the tissue ball is gone
+  CHECK(compareImages(noMesh, noSlab).meanAbs > 0.002);
+  CHECK(compareImages(again, both).maxAbs <= 1.0 / 255.0);
+  CHECK(s->failures().empty());
+  // A frame's own blend (the viewer's fluoroscopy switch) is the one applied.
+  FluoroBlendSettings off = blend();
+  for (RegionBlend& r : off.regions) r.fluoroWeight = 0.0;
+  LiveInput dark = in;
+  dark.blend = &off;
+  CHECK(compareImages(s->renderCheckFrame(dark).value(), both).meanAbs > 0.002);
+  CHECK(compareImages(s->renderCheckFrame(in).value(), both).maxAbs <= 1.0 / 255.0);
+}
+
+TEST_CASE("live session: layers without a slab (a scene with the mesh alone) give the fused view of the mesh",
+          "[gpu][live]") {
+  AF_REQUIRE_GPU();
+  const std::vector<Image> frames{test::testFluoroFrame(kPx, kPx, 0)};
+  auto layers = std::make_shared<SessionLayers>();
+  layers->mesh = layers->previewMesh = test::sphereMesh({0, 0, 20}, 10, 8, 16);
+  LiveSessionOptions o;
+  o.width = o.height = kPx;
+  o.blend = blend();
+  o.context.validation = true;
+  const LiveInput in{pose(), render::Slab{{0, 0, 0}, {0, 1, 0}, 30.0}, &frames[0], false};
+  LiveSession s(o, std::make_unique<MemoryLayerSource>(layers), in);
+  REQUIRE(s.waitUntilFull(in, 60000));
+  // A slab change is no failure without a slab layer.
+  LiveInput moved = in;
+  moved.slab.centerMm = {0, 5, 0};
+  CHECK(s.deliver(moved).status.path == LivePath::Fused);
+  CHECK(s.deliver(moved).status.path == LivePath::Fused);
+  CHECK(s.failures().empty());
+  CpuFluoroPath cpu;
+  CHECK(compareImages(s.renderCheckFrame(in).value(), cpu.render(frames[0], blend())).meanAbs > 0.002);  // the mesh is in it
+}
