@@ -12,6 +12,7 @@
 #include "apps/session/rebuild_worker.h"
 #include "apps/session/status_banner.h"
 #include "apps/session/thread_priority.h"
+#include "core/image_resample.h"
 #include "core/log.h"
 
 namespace af::app {
@@ -120,7 +121,12 @@ void LiveSession::onStackFailure(const std::string& message, bool deviceUsable) 
 bool LiveSession::renderFused(const LiveInput& in, Image& rgb) {
   if (!stack_ || !stack_->hasLayers() || machine_.state() != LiveState::Full) return false;
   Result<render::FusionFrame> f = makeError(ErrorCode::InvalidArgument, "no frame");
-  if (in.moving) {
+  if (in.moving && options_.movingAtReducedSize) {
+    const Image small = downsampleBox(*in.fluoro, options_.movingFactor);
+    f = stack_->reduced->render(geometryFor(in.pose, options_.movingFactor, options_.calibration), &small, blendOf(in),
+                                true, true);
+    stack_->layerClipFromWorld = Mat4(0.0);
+  } else if (in.moving) {
     f = renderReduced(*stack_->reduced, in.pose, options_.movingFactor, *in.fluoro, blendOf(in), options_.width,
                       options_.height, options_.calibration);
     stack_->layerClipFromWorld = Mat4(0.0);  // the full renderer's cached layer is of another pose now

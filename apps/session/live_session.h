@@ -35,6 +35,9 @@ enum class LiveOnlyPath { Auto, Gpu, Cpu };
 struct LiveSessionOptions {
   int width = 512, height = 512;  // detector pixels of every frame
   int movingFactor = 2;           // resolution divisor of moving frames
+  // Moving frames stay at 1/movingFactor of the detector instead of being brought back to its
+  // grid on the CPU (a window scales them in its blit for nothing; the viewer).
+  bool movingAtReducedSize = false;
   double movingSamplesPerVoxel = 1.0;
   FluoroBlendSettings blend;      // unless a frame brings its own (LiveInput::blend)
   const geometry::CalibrationTable* calibration = nullptr;  // null: the ideal geometry; outlives the session
@@ -64,7 +67,8 @@ struct LiveStatus {
 };
 
 struct LiveFrame {
-  Image rgb;  // 3 channels, width x height, banner and registration stripe drawn in
+  Image rgb;  // 3 channels, width x height (a moving fused frame: 1/movingFactor of it with
+              // movingAtReducedSize), banner and registration stripe drawn in
   LiveStatus status;
 };
 

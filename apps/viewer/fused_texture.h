@@ -20,7 +20,8 @@ class FusedTexture {
   FusedTexture(const vk::Context& ctx, int width, int height);
 
   // Between frames only (after FrameComposer::waitForPreviousFrame): the previous frame's copy
-  // has read the staging buffer by then. rgb must be width x height, 3 channels, in [0, 1].
+  // has read the staging buffer by then. rgb: 3 channels in [0, 1], at most width x height (a
+  // reduced moving frame fills the image's corner and the blit scales that part to the cell).
   void write(const Image& rgb);
   // The blit of the image into `cell`, with the copy from the staging buffer recorded first
   // (every frame: the staging buffer always holds the latest image, so a frame the swapchain
@@ -29,6 +30,7 @@ class FusedTexture {
 
  private:
   int width_, height_;
+  int writtenWidth_ = 0, writtenHeight_ = 0;
   vk::Image image_;
   vk::Buffer staging_;
   bool written_ = false;

@@ -49,6 +49,7 @@ Result<std::unique_ptr<ViewerSession>> ViewerSession::create(const vk::Context& 
   lo.width = inputs.pose.detectorWidthPx;
   lo.height = inputs.pose.detectorHeightPx;
   lo.movingFactor = o.movingFactor;
+  lo.movingAtReducedSize = true;  // the composer's blit scales them, as it did the viewer's own renderer's
   lo.movingSamplesPerVoxel = kMovingSamplesPerVoxel;
   lo.blend = inputs.blend;
   lo.calibration = inputs.calibration;
