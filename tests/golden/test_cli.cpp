@@ -454,13 +454,15 @@ TEST_CASE("viewer: the fused view keeps showing live frames through every inject
         std::string::npos);
   CHECK(live["faults"][3]["failures_reported"][0]["message"].get<std::string>().find("vessels.ply") != std::string::npos);
   CHECK(live["faults"][4]["failures_reported"][0]["message"].get<std::string>().find("ct.nii") != std::string::npos);
-  // The timing, recorded (this shared VM stalls any paced stream; docs/RELIABILITY.md section 5):
-  // gaps between delivered and between presented frames against the no-Vulkan control's.
+  // The timing (recorded in the log): no gap between delivered frames, nor between presented
+  // ones, over two frame periods (66.7 ms), or, where this shared VM stalled the process, no more
+  // such gaps than the no-Vulkan control stream of as many frames had, plus one (as the trace
+  // tool's test; docs/RELIABILITY.md section 5). A rebuild on the frame thread would add one long
+  // gap per fault.
   WARN("viewer live run: max gap " << live["max_gap_ms"] << " ms, over 2 periods " << live["gaps_over_limit"]
-                                   << ", presented " << live["presented"] << ", control " << live["control"]
-                                   << ", gap criterion met " << live["gap_criterion_met"]);
+                                   << ", presented " << live["presented"] << ", control " << live["control"]);
   CHECK(live["gap_limit_ms"].get<double>() == Approx(2000.0 / 30.0));
-  CHECK(live["gap_criterion_met"].is_boolean());
+  CHECK(live["gap_criterion_met"] == true);
 }
 
 TEST_CASE("viewer: a fault of the window's own device stops it with the failure named", "[golden][viewer][faults]") {
