@@ -96,6 +96,39 @@ Result<render::FusionFrame> renderReduced(render::FusionRenderer& reduced, const
   return frame;
 }
 
+namespace {
+// Whether pixel (x, y) of a width x height frame is in the stripes' border, and amber there.
+struct StripePixel {
+  bool border, amber;
+};
+StripePixel stripeAt(int x, int y, int width, int height) {
+  const int border = std::max(4, std::min(width, height) / 40);
+  const int stripe = 2 * border;
+  const int edge = std::min({x, y, width - 1 - x, height - 1 - y});
+  return {edge < border, ((x + y) / stripe) % 2 == 0};
+}
+}  // namespace
+
+void markUnconfirmedRegistration(std::vector<uint8_t>& rgba8, int width, int height) {
+  if (width <= 0 || height <= 0 || rgba8.size() < size_t(width) * size_t(height) * 4) return;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const StripePixel p = stripeAt(x, y, width, height);
+      if (!p.border) continue;
+      uint8_t* px = &rgba8[(size_t(y) * size_t(width) + size_t(x)) * 4];
+      px[0] = p.amber ? 255 : 0;
+      px[1] = p.amber ? 179 : 0;
+      px[2] = 0;
+    }
+}
+
+Image imageOfRgba8(const std::vector<uint8_t>& rgba8, int width, int height) {
+  Image out(width, height, 3);
+  for (size_t i = 0, n = size_t(width) * size_t(height); i < n; ++i)
+    for (size_t c = 0; c < 3; ++c) out.pixels[i * 3 + c] = float(rgba8[i * 4 + c]) / 255.0f;
+  return out;
+}
+
 void markUnconfirmedRegistration(Image& rgb) {
   if (rgb.channels < 3 || rgb.width <= 0 || rgb.height <= 0) return;
   const int border = std::max(4, std::min(rgb.width, rgb.height) / 40);

@@ -69,5 +69,9 @@ Result<render::FusionFrame> renderReduced(render::FusionRenderer& reduced, const
 // frame's edge, where it covers no anatomy at the centre and cannot be taken for an image
 // feature. Every program that shows the fused view applies it (render, trace, viewer).
 void markUnconfirmedRegistration(Image& rgb);
+// The same on RGBA8 bytes (amber 255, 179, 0: 0.7 rounded as the float frame's upload rounds it).
+void markUnconfirmedRegistration(std::vector<uint8_t>& rgba8, int width, int height);
+// RGBA8 bytes (rows top down) as a 3-channel float image in [0, 1].
+Image imageOfRgba8(const std::vector<uint8_t>& rgba8, int width, int height);
 
 }  // namespace af::app

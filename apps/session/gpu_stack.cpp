@@ -33,6 +33,7 @@ StackBuild failed(std::unique_ptr<GpuStack> stack, LiveFailure kind, std::string
 Result<std::unique_ptr<render::FusionRenderer>> makeStackRenderer(const vk::Context& ctx, const SessionLayers& data,
                                                                   const StackRequest& rq, int factor) {
   AF_ASSIGN(auto r, render::FusionRenderer::create(ctx, rq.width / factor, rq.height / factor));
+  r->setReadBackRgba8(factor == 1 ? rq.rgba8Full : rq.rgba8Reduced);
   if (rq.meshShown && data.hasMesh())
     AF_TRY(r->setMesh(factor == 1 ? &data.mesh : &data.previewMesh, data.meshRgb, data.meshAmbient));
   if (rq.slabShown && data.hasSlab()) {

@@ -49,6 +49,7 @@ struct StackRequest {
   FluoroBlendSettings blend;
   const geometry::CalibrationTable* calibration = nullptr;  // outlives the session
   bool meshShown = true, slabShown = true;  // the layer selection (LiveSession::showLayers)
+  bool rgba8Full = false, rgba8Reduced = false;  // the layer renderers read back RGBA8 bytes
   geometry::CarmPose pose;  // the layers are rendered once at this pose, so the first frame is cheap
   render::Slab slab;
   Image fluoro;             // the frame they are rendered with (its output is discarded)

@@ -55,6 +55,8 @@ StackRequest LiveSession::requestFor(const LiveInput& in) const {
   rq.calibration = options_.calibration;
   rq.meshShown = meshShown_;
   rq.slabShown = slabShown_;
+  rq.rgba8Full = options_.rgba8Frames;
+  rq.rgba8Reduced = options_.rgba8Frames && options_.movingAtReducedSize;
   rq.pose = in.pose;
   rq.slab = in.slab;
   rq.fluoro = in.fluoro ? *in.fluoro : Image(options_.width, options_.height);
@@ -118,10 +120,13 @@ void LiveSession::onStackFailure(const std::string& message, bool deviceUsable) 
   stack_->dropLayers();
 }
 
-bool LiveSession::renderFused(const LiveInput& in, Image& rgb) {
+bool LiveSession::renderFused(const LiveInput& in, LiveFrame& out) {
   if (!stack_ || !stack_->hasLayers() || machine_.state() != LiveState::Full) return false;
   Result<render::FusionFrame> f = makeError(ErrorCode::InvalidArgument, "no frame");
+  int width = options_.width, height = options_.height;
   if (in.moving && options_.movingAtReducedSize) {
+    width /= options_.movingFactor;
+    height /= options_.movingFactor;
     const Image small = downsampleBox(*in.fluoro, options_.movingFactor);
     f = stack_->reduced->render(geometryFor(in.pose, options_.movingFactor, options_.calibration), &small, blendOf(in),
                                 true, true);
@@ -149,7 +154,13 @@ bool LiveSession::renderFused(const LiveInput& in, Image& rgb) {
     onStackFailure(f.error().message, true);
     return false;
   }
-  rgb = std::move(f.value().rgb);
+  if (!f.value().rgba8.empty()) {
+    out.rgba8 = std::move(f.value().rgba8);
+    out.rgba8Width = width;
+    out.rgba8Height = height;
+  } else {
+    out.rgb = std::move(f.value().rgb);
+  }
   return true;
 }
 
@@ -177,7 +188,7 @@ LiveFrame LiveSession::deliver(const LiveInput& in) {
   poll(in);
   LiveFrame out;
   LivePath path = LivePath::Fused;
-  if (!renderFused(in, out.rgb)) {
+  if (!renderFused(in, out)) {
     path = LivePath::GpuFluoroOnly;
     if (lastPath_ != path) resetFilter_ = true;
     if (!gpuLiveOnlyPreferred() || !renderGpuFluoroOnly(in, out.rgb)) {
@@ -191,7 +202,10 @@ LiveFrame LiveSession::deliver(const LiveInput& in) {
   out.status = status();
   out.status.path = path;
   out.status.text = path == LivePath::Fused ? "" : statusText(path);
-  if (options_.registrationUnconfirmed && path == LivePath::Fused) markUnconfirmedRegistration(out.rgb);
+  if (options_.registrationUnconfirmed && path == LivePath::Fused) {
+    if (out.rgba8.empty()) markUnconfirmedRegistration(out.rgb);
+    else markUnconfirmedRegistration(out.rgba8, out.rgba8Width, out.rgba8Height);
+  }
   if (path != LivePath::Fused)
     drawStatusBanner(out.rgb, out.status.text, path == LivePath::CpuFluoroOnly ? kBannerRed : kBannerAmber);
   return out;
@@ -251,6 +265,7 @@ Result<Image> LiveSession::renderCheckFrame(const LiveInput& in) {
   AF_ASSIGN(render::FusionFrame f, stack_->full->render(geometryFor(in.pose, 1, options_.calibration), in.fluoro,
                                                         blendOf(in), true, true));
   resetFilter_ = true;
+  if (f.rgb.pixels.empty() && !f.rgba8.empty()) return imageOfRgba8(f.rgba8, options_.width, options_.height);
   return std::move(f.rgb);
 }
 

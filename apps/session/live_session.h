@@ -38,6 +38,9 @@ struct LiveSessionOptions {
   // Moving frames stay at 1/movingFactor of the detector instead of being brought back to its
   // grid on the CPU (a window scales them in its blit for nothing; the viewer).
   bool movingAtReducedSize = false;
+  // Fused frames come as the renderer's RGBA8 bytes (LiveFrame::rgba8), not converted to floats
+  // (moving ones too with movingAtReducedSize): for a window that uploads them as they are.
+  bool rgba8Frames = false;
   double movingSamplesPerVoxel = 1.0;
   FluoroBlendSettings blend;      // unless a frame brings its own (LiveInput::blend)
   const geometry::CalibrationTable* calibration = nullptr;  // null: the ideal geometry; outlives the session
@@ -69,6 +72,9 @@ struct LiveStatus {
 struct LiveFrame {
   Image rgb;  // 3 channels, width x height (a moving fused frame: 1/movingFactor of it with
               // movingAtReducedSize), banner and registration stripe drawn in
+  // With rgba8Frames, a fused frame as RGBA8 bytes (rows top down) instead, rgb then empty.
+  std::vector<uint8_t> rgba8;
+  int rgba8Width = 0, rgba8Height = 0;
   LiveStatus status;
 };
 
@@ -115,7 +121,7 @@ class LiveSession {
   void onStackFailure(const std::string& message, bool deviceUsable);
   void rebuildLayers(const LiveInput& current);
   const FluoroBlendSettings& blendOf(const LiveInput& input) const { return input.blend ? *input.blend : options_.blend; }
-  bool renderFused(const LiveInput& input, Image& rgb);
+  bool renderFused(const LiveInput& input, LiveFrame& out);
   bool renderGpuFluoroOnly(const LiveInput& input, Image& rgb);
   bool gpuLiveOnlyPreferred() const;
   std::string statusText(LivePath path) const;

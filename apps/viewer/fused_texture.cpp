@@ -1,6 +1,7 @@
 #include "apps/viewer/fused_texture.h"
 
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -32,6 +33,18 @@ void FusedTexture::write(const Image& rgb) {
   written_ = true;
   writtenWidth_ = rgb.width;
   writtenHeight_ = rgb.height;
+}
+
+void FusedTexture::write(const std::vector<uint8_t>& rgba8, int width, int height) {
+  if (width > width_ || height > height_ || width <= 0 || height <= 0 || rgba8.size() != size_t(width) * size_t(height) * 4)
+    throw std::invalid_argument("fused view: a " + std::to_string(width) + " x " + std::to_string(height) +
+                                " RGBA8 frame of " + std::to_string(rgba8.size()) + " bytes for a (at most) " +
+                                std::to_string(width_) + " x " + std::to_string(height_) + " cell");
+  std::memcpy(staging_.mapped(), rgba8.data(), rgba8.size());
+  staging_.flush();
+  written_ = true;
+  writtenWidth_ = width;
+  writtenHeight_ = height;
 }
 
 ViewBlit FusedTexture::blit(const Rect& cell) const {

@@ -5,6 +5,9 @@
 #pragma once
 
 #include "apps/viewer/frame_composer.h"
+#include <cstdint>
+#include <vector>
+
 #include "core/image.h"
 #include "vk/buffer.h"
 #include "vk/image.h"
@@ -23,6 +26,8 @@ class FusedTexture {
   // has read the staging buffer by then. rgb: 3 channels in [0, 1], at most width x height (a
   // reduced moving frame fills the image's corner and the blit scales that part to the cell).
   void write(const Image& rgb);
+  // The same from RGBA8 bytes (rows top down) of a width x height frame: copied as they are.
+  void write(const std::vector<uint8_t>& rgba8, int width, int height);
   // The blit of the image into `cell`, with the copy from the staging buffer recorded first
   // (every frame: the staging buffer always holds the latest image, so a frame the swapchain
   // dropped loses nothing). Empty before the first write.

@@ -50,6 +50,7 @@ Result<std::unique_ptr<ViewerSession>> ViewerSession::create(const vk::Context& 
   lo.height = inputs.pose.detectorHeightPx;
   lo.movingFactor = o.movingFactor;
   lo.movingAtReducedSize = true;  // the composer's blit scales them, as it did the viewer's own renderer's
+  lo.rgba8Frames = true;          // uploaded as they are (no conversion to floats and back)
   lo.movingSamplesPerVoxel = kMovingSamplesPerVoxel;
   lo.blend = inputs.blend;
   lo.calibration = inputs.calibration;
@@ -143,7 +144,8 @@ Result<std::string> ViewerSession::step(const platform::InputEvents& input, doub
   // CPU path) must not fall on the window's device.
   vk::injectFaultOnThisThreadAfter(0, VK_SUCCESS);
   status_ = f.status;
-  texture_.write(f.rgb);
+  if (f.rgba8.empty()) texture_.write(f.rgb);
+  else texture_.write(f.rgba8, f.rgba8Width, f.rgba8Height);
   return category;
 }
 

@@ -169,8 +169,14 @@ Result<FusionFrame> FusionRenderer::render(const geometry::CarmGeometry& geometr
   timings.cpuTotalMs = millisecondsSince(t0);
   frame.timings = timings;
   if (!m.readBack) return frame;
-  frame.rgb = Image(int(m.targets.width), int(m.targets.height), 3);
   const uint8_t* px = m.readback.as<uint8_t>();
+  if (m.readBackRgba8) {
+    frame.rgba8.assign(px, px + m.pixelCount() * 4);
+    timings.cpuTotalMs = millisecondsSince(t0);
+    frame.timings = timings;
+    return frame;
+  }
+  frame.rgb = Image(int(m.targets.width), int(m.targets.height), 3);
   float* out = frame.rgb.pixels.data();
   constexpr float kInv255 = 1.0f / 255.0f;
   for (size_t i = 0, n = m.pixelCount(); i < n; ++i, px += 4, out += 3) {

@@ -38,6 +38,7 @@ struct FusionRenderer::Impl {
   bool haveLayer = false;     // a layer image from an earlier frame is stored
   bool stateValid = false;    // the temporal filter has a history
   bool readBack = true;       // copy each frame to the host (off: it stays in targets.output)
+  bool readBackRgba8 = false; // ... as its bytes (FusionFrame::rgba8), not converted to floats
   VkFrontFace meshFrontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;  // of this frame's C-arm geometry
 
   size_t pixelCount() const { return size_t(targets.width) * targets.height; }

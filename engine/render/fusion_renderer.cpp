@@ -49,6 +49,7 @@ FusionRenderer::~FusionRenderer() = default;
 int FusionRenderer::width() const { return int(impl_->targets.width); }
 int FusionRenderer::height() const { return int(impl_->targets.height); }
 void FusionRenderer::setReadBack(bool readBack) { impl_->readBack = readBack; }
+void FusionRenderer::setReadBackRgba8(bool rgba8) { impl_->readBackRgba8 = rgba8; }
 const vk::Image& FusionRenderer::outputImage() const { return impl_->targets.output; }
 bool FusionRenderer::meshBackFacesCulled() const { return impl_->mesh && impl_->mesh->closedOutward; }
 

@@ -10,8 +10,10 @@
 // (a load-op variant of the same pass) and runs only subpass 2.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "core/fluoro_reference.h"
 #include "core/image.h"
@@ -50,6 +52,9 @@ struct FusionTimings {
 
 struct FusionFrame {
   Image rgb;  // 3 channels, [0, 1], detector pixel grid (empty when the renderer does not read back)
+  // With setReadBackRgba8: the frame's bytes as rendered (R, G, B, A per pixel, rows top down)
+  // instead of rgb, for a caller that hands them to another device (a window) as they are.
+  std::vector<uint8_t> rgba8;
   FusionTimings timings;
 };
 
@@ -84,6 +89,8 @@ class FusionRenderer {
   // readBack false: frames stay on the GPU in outputImage() (a window blits it to its
   // swapchain); FusionFrame::rgb is then empty. On by default.
   void setReadBack(bool readBack);
+  // Read back as RGBA8 bytes (FusionFrame::rgba8) instead of the float image (rgb empty).
+  void setReadBackRgba8(bool rgba8);
   // The last frame's RGBA8 image, in TRANSFER_SRC_OPTIMAL after render() (which waits for its
   // frame), ready to be copied or blitted; later frames overwrite it.
   const vk::Image& outputImage() const;

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "apps/session/cpu_fluoro_path.h"
+#include "apps/session/frame_helpers.h"
 #include "apps/session/live_session.h"
 #include "apps/session/status_banner.h"
 #include "core/image_resample.h"
@@ -229,4 +230,42 @@ TEST_CASE("live session: layers without a slab (a scene with the mesh alone) giv
   CHECK(s.failures().empty());
   CpuFluoroPath cpu;
   CHECK(compareImages(s.renderCheckFrame(in).value(), cpu.render(frames[0], blend())).meanAbs > 0.002);  // the mesh is in it
+}
+
+TEST_CASE("live session: RGBA8 frames (a window's upload) are the float frames' bytes, moving ones at the reduced size",
+          "[gpu][live]") {
+  AF_REQUIRE_GPU();
+  const std::vector<Image> frames{test::testFluoroFrame(kPx, kPx, 0)};
+  auto layers = std::make_shared<SessionLayers>();
+  layers->mesh = layers->previewMesh = test::sphereMesh({0, 0, 20}, 10, 8, 16);
+  layers->volume = test::tissueBall({0, 0, 0}, 4.0);
+  const LiveInput in{pose(), render::Slab{{0, 0, 0}, {0, 1, 0}, 30.0}, &frames[0], false};
+  auto sessionWith = [&](bool rgba8) {
+    LiveSessionOptions o;
+    o.width = o.height = kPx;
+    o.blend = blend();
+    o.registrationUnconfirmed = true;  // the stripes are drawn into either kind of frame
+    o.rgba8Frames = o.movingAtReducedSize = rgba8;
+    auto s = std::make_unique<LiveSession>(o, std::make_unique<MemoryLayerSource>(layers), in);
+    REQUIRE(s->waitUntilFull(in, 60000));
+    return s;
+  };
+  auto floats = sessionWith(false), bytes = sessionWith(true);
+  const LiveFrame f = floats->deliver(in), b = bytes->deliver(in);
+  REQUIRE(f.status.path == LivePath::Fused);
+  REQUIRE(b.status.path == LivePath::Fused);
+  CHECK(b.rgb.pixels.empty());
+  REQUIRE(b.rgba8Width == kPx);
+  REQUIRE(b.rgba8.size() == size_t(kPx * kPx * 4));
+  // Every byte is the float frame's value in 8 bits (the stripes' amber 0.7 is 179 or 178).
+  CHECK(compareImages(imageOfRgba8(b.rgba8, kPx, kPx), f.rgb).maxAbs <= 1.0 / 255.0 + 1e-6);
+  LiveInput moving = in;
+  moving.moving = true;
+  const LiveFrame m = bytes->deliver(moving);
+  CHECK(m.status.path == LivePath::Fused);
+  CHECK(m.rgba8Width == kPx / 2);
+  CHECK(m.rgba8Height == kPx / 2);
+  CHECK(m.rgba8.size() == size_t(kPx * kPx));
+  // The check frame of an RGBA8 session is a float image too.
+  CHECK(compareImages(bytes->renderCheckFrame(in).value(), floats->renderCheckFrame(in).value()).maxAbs <= 1.0 / 255.0 + 1e-6);
 }
