@@ -30,7 +30,7 @@ target_link_libraries(angiofuse PRIVATE af_analysis)
 add_library(af_session STATIC session/phantom_session.cpp session/frame_helpers.cpp
   session/live_state.cpp session/cpu_fluoro_path.cpp session/status_banner.cpp session/layer_source.cpp
   session/gpu_stack.cpp session/rebuild_worker.cpp session/live_session.cpp session/live_faults.cpp
-  session/thread_priority.cpp)
+  session/thread_priority.cpp session/live_report.cpp)
 target_include_directories(af_session PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(af_session PUBLIC af_fluoro af_segmentation af_registration af_render af_sim af_io af_vk af_core
   nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE af_warnings)
@@ -39,7 +39,7 @@ target_sources(af_session PRIVATE session/motion_schedule.cpp)
 target_link_libraries(af_session PUBLIC af_motion)
 
 add_executable(angiofuse-trace trace/main.cpp trace/trace_report.cpp trace/soak.cpp trace/soak_control.cpp
-  trace/live_run.cpp trace/live_report.cpp)
+  trace/live_run.cpp)
 target_include_directories(angiofuse-trace PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(angiofuse-trace PRIVATE af_session af_scene af_io af_vk CLI11::CLI11 opencv_core opencv_imgproc
   opencv_imgcodecs af_warnings)
@@ -49,7 +49,8 @@ target_link_libraries(angiofuse-trace PRIVATE af_session af_scene af_io af_vk CL
 # on the GPU into the swapchain; --frames N runs N frames and prints a JSON summary.
 add_executable(angiofuse-viewer viewer/main.cpp viewer/viewer_loop.cpp viewer/viewer_summary.cpp
   viewer/viewer_session.cpp viewer/fused_source.cpp viewer/volume_views.cpp viewer/angioscopy_view.cpp
-  viewer/view_layout.cpp viewer/frame_composer.cpp viewer/view_overlay.cpp viewer/panels.cpp viewer/tf_editor.cpp)
+  viewer/view_layout.cpp viewer/frame_composer.cpp viewer/view_overlay.cpp viewer/panels.cpp viewer/tf_editor.cpp
+  viewer/fused_texture.cpp viewer/live_log.cpp viewer/viewer_faults.cpp)
 target_include_directories(angiofuse-viewer PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(angiofuse-viewer PRIVATE af_session af_angioscopy af_analysis af_scene af_render af_io af_platform af_vk
   CLI11::CLI11 nlohmann_json::nlohmann_json af_warnings)

@@ -54,15 +54,6 @@ void FaultInjectionOptions::addTo(CLI::App& app, const std::string& fromWhen, bo
       ->delimiter(',');
 }
 
-void FaultInjectionOptions::arm() const {
-  if (after <= 0 || kinds.empty()) return;
-  const std::string& kind = kinds.front();
-  const VkResult result = kind == "device_lost"            ? VK_ERROR_DEVICE_LOST
-                          : kind == "out_of_device_memory" ? VK_ERROR_OUT_OF_DEVICE_MEMORY
-                                                           : VK_ERROR_OUT_OF_HOST_MEMORY;
-  vk::injectFaultAfter(after, result);
-}
-
 Percentiles percentiles(std::vector<double> v) {
   Percentiles p;
   p.count = int(v.size());
@@ -84,22 +75,58 @@ double residentMiB() {
   return -1.0;
 }
 
-geometry::CarmGeometry geometryFor(const geometry::CarmPose& pose, int factor) {
+geometry::CarmGeometry geometryFor(const geometry::CarmPose& pose, int factor,
+                                   const geometry::CalibrationTable* calibration) {
   geometry::CarmPose p = pose;
   p.detectorWidthPx /= factor;
   p.detectorHeightPx /= factor;
   p.pixelPitchMm *= double(factor);
-  auto g = geometry::computeCarmGeometry(p);
+  auto g = geometry::computeCarmGeometry(p, calibration);
   if (!g.ok()) throw std::runtime_error("scripted C-arm pose: " + g.error().message);
   return std::move(g).value();
 }
 
 Result<render::FusionFrame> renderReduced(render::FusionRenderer& reduced, const geometry::CarmPose& pose, int factor,
-                                          const Image& fluoroFull, const FluoroBlendSettings& blend, int width, int height) {
+                                          const Image& fluoroFull, const FluoroBlendSettings& blend, int width, int height,
+                                          const geometry::CalibrationTable* calibration) {
   const Image fluoroSmall = downsampleBox(fluoroFull, factor);
-  AF_ASSIGN(render::FusionFrame frame, reduced.render(geometryFor(pose, factor), &fluoroSmall, blend, true, true));
+  AF_ASSIGN(render::FusionFrame frame,
+            reduced.render(geometryFor(pose, factor, calibration), &fluoroSmall, blend, true, true));
   frame.rgb = upsampleBilinear(frame.rgb, width, height);
   return frame;
+}
+
+namespace {
+// Whether pixel (x, y) of a width x height frame is in the stripes' border, and amber there.
+struct StripePixel {
+  bool border, amber;
+};
+StripePixel stripeAt(int x, int y, int width, int height) {
+  const int border = std::max(4, std::min(width, height) / 40);
+  const int stripe = 2 * border;
+  const int edge = std::min({x, y, width - 1 - x, height - 1 - y});
+  return {edge < border, ((x + y) / stripe) % 2 == 0};
+}
+}  // namespace
+
+void markUnconfirmedRegistration(std::vector<uint8_t>& rgba8, int width, int height) {
+  if (width <= 0 || height <= 0 || rgba8.size() < size_t(width) * size_t(height) * 4) return;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const StripePixel p = stripeAt(x, y, width, height);
+      if (!p.border) continue;
+      uint8_t* px = &rgba8[(size_t(y) * size_t(width) + size_t(x)) * 4];
+      px[0] = p.amber ? 255 : 0;
+      px[1] = p.amber ? 179 : 0;
+      px[2] = 0;
+    }
+}
+
+Image imageOfRgba8(const std::vector<uint8_t>& rgba8, int width, int height) {
+  Image out(width, height, 3);
+  for (size_t i = 0, n = size_t(width) * size_t(height); i < n; ++i)
+    for (size_t c = 0; c < 3; ++c) out.pixels[i * 3 + c] = float(rgba8[i * 4 + c]) / 255.0f;
+  return out;
 }
 
 void markUnconfirmedRegistration(Image& rgb) {

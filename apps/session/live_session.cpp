@@ -12,6 +12,7 @@
 #include "apps/session/rebuild_worker.h"
 #include "apps/session/status_banner.h"
 #include "apps/session/thread_priority.h"
+#include "core/image_resample.h"
 #include "core/log.h"
 
 namespace af::app {
@@ -50,7 +51,12 @@ StackRequest LiveSession::requestFor(const LiveInput& in) const {
   rq.height = options_.height;
   rq.movingFactor = options_.movingFactor;
   rq.movingSamplesPerVoxel = options_.movingSamplesPerVoxel;
-  rq.blend = options_.blend;
+  rq.blend = blendOf(in);
+  rq.calibration = options_.calibration;
+  rq.meshShown = meshShown_;
+  rq.slabShown = slabShown_;
+  rq.rgba8Full = options_.rgba8Frames;
+  rq.rgba8Reduced = options_.rgba8Frames && options_.movingAtReducedSize;
   rq.pose = in.pose;
   rq.slab = in.slab;
   rq.fluoro = in.fluoro ? *in.fluoro : Image(options_.width, options_.height);
@@ -87,11 +93,11 @@ void LiveSession::adopt(StackBuild build) {
   }
   resetFilter_ = true;
   if (std::exchange(reloadAfterBuild_, false)) {
-    // Built from the layers before a reload: their device serves live frames, the new layers follow.
+    // Built from the layers (or selection) before a reload: their device serves live frames, the
+    // new layers follow (freshLayers_ still says whether they are read again).
     stack_->dropLayers();
     machine_.onAttemptSucceeded();
     machine_.requestRebuild(now);
-    freshLayers_ = true;
   } else if (stack_->hasLayers()) {
     machine_.onAttemptSucceeded();
   } else {
@@ -114,33 +120,47 @@ void LiveSession::onStackFailure(const std::string& message, bool deviceUsable) 
   stack_->dropLayers();
 }
 
-bool LiveSession::renderFused(const LiveInput& in, Image& rgb) {
+bool LiveSession::renderFused(const LiveInput& in, LiveFrame& out) {
   if (!stack_ || !stack_->hasLayers() || machine_.state() != LiveState::Full) return false;
   Result<render::FusionFrame> f = makeError(ErrorCode::InvalidArgument, "no frame");
-  if (in.moving) {
-    f = renderReduced(*stack_->reduced, in.pose, options_.movingFactor, *in.fluoro, options_.blend, options_.width,
-                      options_.height);
+  int width = options_.width, height = options_.height;
+  if (in.moving && options_.movingAtReducedSize) {
+    width /= options_.movingFactor;
+    height /= options_.movingFactor;
+    const Image small = downsampleBox(*in.fluoro, options_.movingFactor);
+    f = stack_->reduced->render(geometryFor(in.pose, options_.movingFactor, options_.calibration), &small, blendOf(in),
+                                true, true);
+    stack_->layerClipFromWorld = Mat4(0.0);
+  } else if (in.moving) {
+    f = renderReduced(*stack_->reduced, in.pose, options_.movingFactor, *in.fluoro, blendOf(in), options_.width,
+                      options_.height, options_.calibration);
     stack_->layerClipFromWorld = Mat4(0.0);  // the full renderer's cached layer is of another pose now
   } else {
-    const geometry::CarmGeometry g = geometryFor(in.pose, 1);
+    const geometry::CarmGeometry g = geometryFor(in.pose, 1, options_.calibration);
     bool dirty = g.clipFromWorld != stack_->layerClipFromWorld || !sameSlab(in.slab, stack_->layerSlab);
-    if (!sameSlab(in.slab, stack_->layerSlab)) {
+    if (stack_->slabShown && !sameSlab(in.slab, stack_->layerSlab)) {
       for (render::FusionRenderer* r : {stack_->full.get(), stack_->reduced.get()})
         if (auto st = r->updateSoftTissue(in.slab, stack_->layers->transferFunction); !st.ok()) {
           onStackFailure(st.error().message, true);
           return false;
         }
-      stack_->layerSlab = in.slab;
       dirty = true;
     }
-    f = stack_->full->render(g, in.fluoro, options_.blend, dirty, resetFilter_);
+    stack_->layerSlab = in.slab;
+    f = stack_->full->render(g, in.fluoro, blendOf(in), dirty, resetFilter_);
     if (f.ok()) stack_->layerClipFromWorld = g.clipFromWorld;
   }
   if (!f.ok()) {
     onStackFailure(f.error().message, true);
     return false;
   }
-  rgb = std::move(f.value().rgb);
+  if (!f.value().rgba8.empty()) {
+    out.rgba8 = std::move(f.value().rgba8);
+    out.rgba8Width = width;
+    out.rgba8Height = height;
+  } else {
+    out.rgb = std::move(f.value().rgb);
+  }
   return true;
 }
 
@@ -151,7 +171,8 @@ bool LiveSession::gpuLiveOnlyPreferred() const {
 
 bool LiveSession::renderGpuFluoroOnly(const LiveInput& in, Image& rgb) {
   if (!stack_ || !stack_->fluoroOnly) return false;
-  auto f = stack_->fluoroOnly->render(geometryFor(in.pose, 1), in.fluoro, options_.blend, false, resetFilter_);
+  auto f = stack_->fluoroOnly->render(geometryFor(in.pose, 1, options_.calibration), in.fluoro, blendOf(in), false,
+                                      resetFilter_);
   if (!f.ok()) {
     onStackFailure(f.error().message, false);
     return false;
@@ -167,13 +188,13 @@ LiveFrame LiveSession::deliver(const LiveInput& in) {
   poll(in);
   LiveFrame out;
   LivePath path = LivePath::Fused;
-  if (!renderFused(in, out.rgb)) {
+  if (!renderFused(in, out)) {
     path = LivePath::GpuFluoroOnly;
     if (lastPath_ != path) resetFilter_ = true;
     if (!gpuLiveOnlyPreferred() || !renderGpuFluoroOnly(in, out.rgb)) {
       path = LivePath::CpuFluoroOnly;
       if (lastPath_ != path) cpu_.reset();
-      out.rgb = cpu_.render(*in.fluoro, options_.blend);
+      out.rgb = cpu_.render(*in.fluoro, blendOf(in));
     }
   }
   if (path != LivePath::CpuFluoroOnly) resetFilter_ = false;
@@ -181,7 +202,10 @@ LiveFrame LiveSession::deliver(const LiveInput& in) {
   out.status = status();
   out.status.path = path;
   out.status.text = path == LivePath::Fused ? "" : statusText(path);
-  if (options_.registrationUnconfirmed && path == LivePath::Fused) markUnconfirmedRegistration(out.rgb);
+  if (options_.registrationUnconfirmed && path == LivePath::Fused) {
+    if (out.rgba8.empty()) markUnconfirmedRegistration(out.rgb);
+    else markUnconfirmedRegistration(out.rgba8, out.rgba8Width, out.rgba8Height);
+  }
   if (path != LivePath::Fused)
     drawStatusBanner(out.rgb, out.status.text, path == LivePath::CpuFluoroOnly ? kBannerRed : kBannerAmber);
   return out;
@@ -206,8 +230,19 @@ LiveStatus LiveSession::status() const {
 }
 
 void LiveSession::reloadLayers(const LiveInput& current) {
-  if (stack_) stack_->dropLayers();
   freshLayers_ = true;
+  rebuildLayers(current);
+}
+
+void LiveSession::showLayers(bool mesh, bool slab, const LiveInput& current) {
+  if (mesh == meshShown_ && slab == slabShown_) return;
+  meshShown_ = mesh;
+  slabShown_ = slab;
+  rebuildLayers(current);
+}
+
+void LiveSession::rebuildLayers(const LiveInput& current) {
+  if (stack_) stack_->dropLayers();
   if (machine_.state() == LiveState::Recovering) reloadAfterBuild_ = true;
   machine_.requestRebuild(LiveClock::now());
   poll(current);
@@ -227,8 +262,10 @@ Result<Image> LiveSession::renderCheckFrame(const LiveInput& in) {
   if (!stack_ || !stack_->hasLayers() || machine_.state() != LiveState::Full)
     return makeError(ErrorCode::InvalidArgument, "the 3-D layers are not shown (session " +
                                                      std::string(liveStateName(machine_.state())) + ")");
-  AF_ASSIGN(render::FusionFrame f, stack_->full->render(geometryFor(in.pose, 1), in.fluoro, options_.blend, true, true));
+  AF_ASSIGN(render::FusionFrame f, stack_->full->render(geometryFor(in.pose, 1, options_.calibration), in.fluoro,
+                                                        blendOf(in), true, true));
   resetFilter_ = true;
+  if (f.rgb.pixels.empty() && !f.rgba8.empty()) return imageOfRgba8(f.rgba8, options_.width, options_.height);
   return std::move(f.rgb);
 }
 

@@ -35,8 +35,15 @@ enum class LiveOnlyPath { Auto, Gpu, Cpu };
 struct LiveSessionOptions {
   int width = 512, height = 512;  // detector pixels of every frame
   int movingFactor = 2;           // resolution divisor of moving frames
+  // Moving frames stay at 1/movingFactor of the detector instead of being brought back to its
+  // grid on the CPU (a window scales them in its blit for nothing; the viewer).
+  bool movingAtReducedSize = false;
+  // Fused frames come as the renderer's RGBA8 bytes (LiveFrame::rgba8), not converted to floats
+  // (moving ones too with movingAtReducedSize): for a window that uploads them as they are.
+  bool rgba8Frames = false;
   double movingSamplesPerVoxel = 1.0;
-  FluoroBlendSettings blend;
+  FluoroBlendSettings blend;      // unless a frame brings its own (LiveInput::blend)
+  const geometry::CalibrationTable* calibration = nullptr;  // null: the ideal geometry; outlives the session
   vk::ContextOptions context;     // every rebuilt device uses these
   bool registrationUnconfirmed = false;
   LiveOnlyPath liveOnly = LiveOnlyPath::Auto;
@@ -51,6 +58,7 @@ struct LiveInput {
   render::Slab slab;
   const Image* fluoro = nullptr;
   bool moving = false;
+  const FluoroBlendSettings* blend = nullptr;  // null: the session's (LiveSessionOptions::blend)
 };
 
 struct LiveStatus {
@@ -62,7 +70,11 @@ struct LiveStatus {
 };
 
 struct LiveFrame {
-  Image rgb;  // 3 channels, width x height, banner and registration stripe drawn in
+  Image rgb;  // 3 channels, width x height (a moving fused frame: 1/movingFactor of it with
+              // movingAtReducedSize), banner and registration stripe drawn in
+  // With rgba8Frames, a fused frame as RGBA8 bytes (rows top down) instead, rgb then empty.
+  std::vector<uint8_t> rgba8;
+  int rgba8Width = 0, rgba8Height = 0;
   LiveStatus status;
 };
 
@@ -87,6 +99,9 @@ class LiveSession {
   // The layer data changed (a new mesh, volume or registration): the current layers stop being
   // shown at once and are loaded and built again in the background.
   void reloadLayers(const LiveInput& current);
+  // Which of the loaded layers are drawn (a viewer's layer switches). A change stops the layers
+  // being shown at once and builds them again from the loaded data (no reload) in the background.
+  void showLayers(bool mesh, bool slab, const LiveInput& current);
   // Between frames: adopts a finished rebuild and starts a due one (deliver does this too).
   void poll(const LiveInput& current);
   // Polls until the fused view is back or the time is up (start-up and tests; not per frame).
@@ -104,7 +119,9 @@ class LiveSession {
   StackRequest requestFor(const LiveInput& input) const;
   void adopt(StackBuild build);
   void onStackFailure(const std::string& message, bool deviceUsable);
-  bool renderFused(const LiveInput& input, Image& rgb);
+  void rebuildLayers(const LiveInput& current);
+  const FluoroBlendSettings& blendOf(const LiveInput& input) const { return input.blend ? *input.blend : options_.blend; }
+  bool renderFused(const LiveInput& input, LiveFrame& out);
   bool renderGpuFluoroOnly(const LiveInput& input, Image& rgb);
   bool gpuLiveOnlyPreferred() const;
   std::string statusText(LivePath path) const;
@@ -117,6 +134,7 @@ class LiveSession {
   bool resetFilter_ = true;     // the next frame restarts the temporal filter (a path change)
   bool freshLayers_ = true;     // the next rebuild loads the layers again
   bool reloadAfterBuild_ = false;  // a reload came while a build of the old layers ran
+  bool meshShown_ = true, slabShown_ = true;
   int rebuildsStarted_ = 0;
   bool priorityWarned_ = false;
   std::string deviceName_;
