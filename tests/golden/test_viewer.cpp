@@ -251,7 +251,9 @@ TEST_CASE("viewer: a scene that cannot be opened is refused with its name, befor
 
 TEST_CASE("viewer: the fused view checks for patient motion on its schedule and reports the verdict", "[golden][viewer]") {
   // The phantom session: its frames were taken at its pose and the patient did not move.
-  const test::CliResult still = test::runProgram(underXvfb(), "--view fused --frames 40 --still --width 128 --height 128 "
+  // Steps run only in the frame period's spare time: 90 frames leave room for a whole check even
+  // when the 2-core VM is loaded (40 were once too few under load 6).
+  const test::CliResult still = test::runProgram(underXvfb(), "--view fused --frames 90 --still --width 128 --height 128 "
                                                               "--motion-check-period 1 --validation");
   requireOk(still);
   const nlohmann::json j = still.json();
@@ -261,7 +263,7 @@ TEST_CASE("viewer: the fused view checks for patient motion on its schedule and 
   CHECK(j["motion_check"]["displacement_mm"].get<double>() < 0.5);
   // The test scene has no fluoroscopy layer (black frames): nothing to compare, so it cannot
   // tell, and says so (moved: the overlay is not confirmed).
-  const test::CliResult dark = test::runProgram(underXvfb(), "--scene " + fixture().scene + " --view fused --frames 30 --still "
+  const test::CliResult dark = test::runProgram(underXvfb(), "--scene " + fixture().scene + " --view fused --frames 60 --still "
                                                              "--motion-check-period 1");
   requireOk(dark);
   const nlohmann::json d = dark.json();
