@@ -57,7 +57,7 @@ target_link_libraries(angiofuse-viewer PRIVATE af_session af_angioscopy af_analy
 # Checks every program applies to every option value (empty, NaN, infinity): apps/cli.
 add_library(af_cli STATIC cli/cli_values.cpp)
 target_include_directories(af_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(af_cli PUBLIC CLI11::CLI11 PRIVATE af_warnings)
+target_link_libraries(af_cli PUBLIC CLI11::CLI11 af_core PRIVATE af_warnings)
 foreach(program angiofuse angiofuse-trace angiofuse-viewer)
   target_link_libraries(${program} PRIVATE af_cli)
 endforeach()

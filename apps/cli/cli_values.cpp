@@ -38,4 +38,17 @@ void addChecks(CLI::App& app) {
 
 void refuseEmptyAndNonFiniteValues(CLI::App& app) { addChecks(app); }
 
+CLI::Validator inRange(const InputRange& range) {
+  return CLI::Validator(
+      [range](std::string& value) -> std::string {
+        if (value.empty()) return {};
+        char* end = nullptr;
+        const double v = std::strtod(value.c_str(), &end);
+        if (!end || *end != '\0') return {};  // not a number: CLI11's conversion says so
+        if (af::inRange(v, range)) return {};
+        return outOfRangeProblem(value, range);
+      },
+      describeRange(range));
+}
+
 }  // namespace af::app

@@ -12,6 +12,7 @@ add_library(af_core STATIC
   mesh_topology.cpp
   image_resample.cpp
   read_faults.cpp
+  input_range.cpp
 )
 target_include_directories(af_core PUBLIC ${PROJECT_SOURCE_DIR}/engine)
 target_link_libraries(af_core PUBLIC glm::glm af_warnings Threads::Threads)
