@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/cli/cli_values.h"
 #include "commands.h"
 #include "geometry/calibration_json.h"
 #include "geometry/carm_geometry.h"
@@ -183,18 +184,24 @@ void registerCarmCommand(CLI::App& app) {
   c.cmd = app.add_subcommand("carm", "C-arm view/projection matrices and detector pixels of points");
   c.cmd->footer(kCarmHelp);
   c.carm = c.cmd->add_option("--carm", o.poseFile, "pose file POSE.json (format below)");
-  c.primary = c.cmd->add_option("--primary", o.primaryDeg, "primary angle, deg: LAO > 0, RAO < 0, [-180, 180]");
-  c.secondary = c.cmd->add_option("--secondary", o.secondaryDeg, "secondary angle, deg: CRA > 0, CAUD < 0, [-90, 90]");
+  c.primary = c.cmd->add_option("--primary", o.primaryDeg, "primary angle, deg: LAO > 0, RAO < 0")->check(inRange(kPrimaryDegRange));
+  c.secondary = c.cmd->add_option("--secondary", o.secondaryDeg, "secondary angle, deg: CRA > 0, CAUD < 0")->check(inRange(kSecondaryDegRange));
   c.rotation = c.cmd->add_option("--detector-rotation", o.detectorRotationDeg,
-                                 "detector rotation about the central ray, deg, [-180, 180] (default 0)");
-  c.sid = c.cmd->add_option("--sid", o.sidMm, "source to image distance, mm");
-  c.sod = c.cmd->add_option("--sod", o.sodMm, "source to isocenter distance, mm (0 < SOD < SID)");
-  c.detectorPx = c.cmd->add_option("--detector-px", o.detectorPx, "detector width and height, pixels")->expected(2);
-  c.pixelMm = c.cmd->add_option("--pixel-mm", o.pixelMm, "pixel pitch, mm: P, or PU PV")->expected(1, 2);
+                                 "detector rotation about the central ray, deg (default 0)")
+                   ->check(inRange(kDetectorRotationDegRange));
+  c.sid = c.cmd->add_option("--sid", o.sidMm, "source to image distance, mm")->check(inRange(kSidMmRange));
+  c.sod = c.cmd->add_option("--sod", o.sodMm, "source to isocenter distance, mm (SOD < SID)")->check(inRange(kSodMmRange));
+  c.detectorPx = c.cmd->add_option("--detector-px", o.detectorPx, "detector width and height, pixels")->expected(2)
+                     ->check(inRange(kDetectorPxRange));
+  c.pixelMm = c.cmd->add_option("--pixel-mm", o.pixelMm, "pixel pitch, mm: P, or PU PV")->expected(1, 2)
+                  ->check(inRange(kPixelPitchMmRange));
   c.principal = c.cmd->add_option("--principal-offset-mm", o.principalOffsetMm,
-                                  "where the central ray hits the detector, from its centre, mm (u v)")->expected(2);
-  c.table = c.cmd->add_option("--table-offset-mm", o.tableOffsetMm, "table translation X Y Z, mm")->expected(3);
-  c.iso = c.cmd->add_option("--isocenter-mm", o.isocenterMm, "isocenter X Y Z (world), mm")->expected(3);
+                                  "where the central ray hits the detector, from its centre, mm (u v)")->expected(2)
+                    ->check(inRange(kPrincipalPointOffsetMmRange));
+  c.table = c.cmd->add_option("--table-offset-mm", o.tableOffsetMm, "table translation X Y Z, mm")->expected(3)
+                ->check(inRange(kPositionMmRange));
+  c.iso = c.cmd->add_option("--isocenter-mm", o.isocenterMm, "isocenter X Y Z (world), mm")->expected(3)
+              ->check(inRange(kPositionMmRange));
   c.point = c.cmd->add_option("--point", o.pointsMm, "world point X Y Z, mm (repeatable)")->expected(3)
                 ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   c.calibration = c.cmd->add_option("--calibration", o.calibrationFile,

@@ -1,29 +1,18 @@
 #include "geometry/carm_pose.h"
 
-#include <cmath>
-#include <sstream>
+#include <string>
 
 namespace af::geometry {
 namespace {
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
 
 Error invalid(const char* field, const std::string& problem) {
   return makeError(ErrorCode::InvalidArgument, std::string(field) + ": " + problem);
 }
 
-bool finite2(const Vec2& v) { return std::isfinite(v.x) && std::isfinite(v.y); }
-
-Status checkAngle(double deg, double maxAbsDeg, const char* field, const char* what) {
-  if (!std::isfinite(deg)) return invalid(field, std::string(what) + " must be finite, got " + fmt(deg));
-  if (std::abs(deg) > maxAbsDeg)
-    return invalid(field, std::string(what) + " " + fmt(deg) + " deg is outside [-" +
-                              fmt(maxAbsDeg) + ", " + fmt(maxAbsDeg) + "]");
+// A vector field names its component: "pixel_mm[1]: 0 is outside ...".
+Status checkEach(const double* v, int n, const InputRange& r, const char* field) {
+  for (int k = 0; k < n; ++k)
+    AF_TRY(checkRange(v[k], r, n == 1 ? std::string(field) : std::string(field) + "[" + std::to_string(k) + "]"));
   return {};
 }
 
@@ -31,33 +20,29 @@ Status checkAngle(double deg, double maxAbsDeg, const char* field, const char* w
 
 Status validateCarmPose(const CarmPose& p, const CarmPoseFieldNames& n) {
   if (carmPoseWithinLimits(p)) return {};
-  AF_TRY(checkAngle(p.primaryDeg, kMaxPrimaryDeg, n.primary, "primary angle (LAO > 0)"));
-  AF_TRY(checkAngle(p.secondaryDeg, kMaxSecondaryDeg, n.secondary, "secondary angle (CRA > 0)"));
-  AF_TRY(checkAngle(p.detectorRotationDeg, kMaxDetectorRotationDeg, n.detectorRotation,
-                    "detector rotation"));
-  if (!std::isfinite(p.sidMm) || p.sidMm <= 0.0)
-    return invalid(n.sid, "SID must be a finite positive distance in mm, got " + fmt(p.sidMm));
-  if (!std::isfinite(p.sodMm) || p.sodMm <= 0.0)
-    return invalid(n.sod, "SOD must be a finite positive distance in mm, got " + fmt(p.sodMm));
-  if (p.sodMm >= p.sidMm)
-    return invalid(n.sod, "SOD " + fmt(p.sodMm) + " mm must be smaller than SID " +
-                              fmt(p.sidMm) + " mm (the isocenter lies between source and detector)");
-  if (p.detectorWidthPx < 1 || p.detectorHeightPx < 1 || p.detectorWidthPx > kMaxDetectorPx ||
-      p.detectorHeightPx > kMaxDetectorPx)
-    return invalid(n.detectorPx, "detector size must be 1.." + std::to_string(kMaxDetectorPx) +
-                                     " pixels per side, got " + std::to_string(p.detectorWidthPx) +
-                                     " x " + std::to_string(p.detectorHeightPx));
-  if (!finite2(p.pixelPitchMm) || p.pixelPitchMm.x <= 0.0 || p.pixelPitchMm.y <= 0.0)
-    return invalid(n.pixelPitch, "pixel pitch must be finite and positive in mm, got (" +
-                                     fmt(p.pixelPitchMm.x) + ", " + fmt(p.pixelPitchMm.y) + ")");
-  if (!finite2(p.principalPointOffsetMm))
-    return invalid(n.principalPointOffset, "principal point offset must be finite");
-  if (!allFinite(p.tableOffsetMm)) return invalid(n.tableOffset, "table offset must be finite");
-  if (!allFinite(p.isocenterMm)) return invalid(n.isocenter, "isocenter must be finite");
-  if (!std::isfinite(p.clipNearMm) || !std::isfinite(p.clipFarMm) || p.clipNearMm <= 0.0 ||
-      p.clipFarMm <= p.clipNearMm)
-    return invalid(n.clipRange, "clip range needs 0 < near < far (finite mm from the source), got " +
-                                    fmt(p.clipNearMm) + " .. " + fmt(p.clipFarMm));
+  AF_TRY(checkRange(p.primaryDeg, kPrimaryDegRange, n.primary));
+  AF_TRY(checkRange(p.secondaryDeg, kSecondaryDegRange, n.secondary));
+  AF_TRY(checkRange(p.detectorRotationDeg, kDetectorRotationDegRange, n.detectorRotation));
+  AF_TRY(checkRange(p.sidMm, kSidMmRange, n.sid));
+  AF_TRY(checkRange(p.sodMm, kSodMmRange, n.sod));
+  if (!(p.sodMm < p.sidMm))
+    return invalid(n.sod, formatValue(p.sodMm) + " mm must be smaller than the SID, " + formatValue(p.sidMm) +
+                              " mm (the isocenter lies between source and detector)");
+  const double detector[2] = {double(p.detectorWidthPx), double(p.detectorHeightPx)};
+  AF_TRY(checkEach(detector, 2, kDetectorPxRange, n.detectorPx));
+  const double pitch[2] = {p.pixelPitchMm.x, p.pixelPitchMm.y};
+  AF_TRY(checkEach(pitch, 2, kPixelPitchMmRange, n.pixelPitch));
+  const double principal[2] = {p.principalPointOffsetMm.x, p.principalPointOffsetMm.y};
+  AF_TRY(checkEach(principal, 2, kPrincipalPointOffsetMmRange, n.principalPointOffset));
+  const double table[3] = {p.tableOffsetMm.x, p.tableOffsetMm.y, p.tableOffsetMm.z};
+  AF_TRY(checkEach(table, 3, kPositionMmRange, n.tableOffset));
+  const double iso[3] = {p.isocenterMm.x, p.isocenterMm.y, p.isocenterMm.z};
+  AF_TRY(checkEach(iso, 3, kPositionMmRange, n.isocenter));
+  AF_TRY(checkRange(p.clipNearMm, kClipMmRange, n.clipNear));
+  AF_TRY(checkRange(p.clipFarMm, kClipMmRange, n.clipFar));
+  if (!(p.clipFarMm > p.clipNearMm))
+    return invalid(n.clipFar, formatValue(p.clipFarMm) + " mm must be larger than " + n.clipNear + ", " +
+                                  formatValue(p.clipNearMm) + " mm");
   return {};
 }
 

@@ -37,15 +37,16 @@
 
 #include "core/math.h"
 #include "core/result.h"
+#include "core/input_range.h"
 
 namespace af::geometry {
 
 struct CarmPose {
-  double primaryDeg = 0.0;           // LAO > 0, RAO < 0; accepted range [-180, 180]
-  double secondaryDeg = 0.0;         // CRA > 0, CAUD < 0; accepted range [-90, 90]
-  double detectorRotationDeg = 0.0;  // about the central ray; accepted range [-180, 180]
+  double primaryDeg = 0.0;           // LAO > 0, RAO < 0 (ranges: k*Range below)
+  double secondaryDeg = 0.0;         // CRA > 0, CAUD < 0
+  double detectorRotationDeg = 0.0;  // about the central ray
   double sidMm = 1200.0;             // source to image (detector plane) distance
-  double sodMm = 800.0;              // source to isocenter distance, 0 < SOD < SID
+  double sodMm = 800.0;              // source to isocenter distance, SOD < SID
   int detectorWidthPx = 1024;        // columns (u)
   int detectorHeightPx = 1024;       // rows (v)
   Vec2 pixelPitchMm{0.3, 0.3};       // (u, v) pitch at the detector
@@ -58,10 +59,27 @@ struct CarmPose {
   double clipFarMm = 2000.0;
 };
 
-inline constexpr double kMaxPrimaryDeg = 180.0;
-inline constexpr double kMaxSecondaryDeg = 90.0;  // real C-arms reach about +-90 CRA/CAUD
-inline constexpr double kMaxDetectorRotationDeg = 180.0;
-inline constexpr int kMaxDetectorPx = 65536;
+// The valid range of every pose field (docs/INPUT_RANGES.md): the pose file, the `carm` options
+// and every reader of a pose check these, through validateCarmPose.
+inline constexpr InputRange kPrimaryDegRange{-180.0, 180.0, "deg", "a full turn of the C about the patient"};
+inline constexpr InputRange kSecondaryDegRange{-90.0, 90.0, "deg", "real C-arms reach about +-90 CRA/CAUD"};
+inline constexpr InputRange kDetectorRotationDegRange{-180.0, 180.0, "deg", "a full turn of the detector"};
+inline constexpr InputRange kSidMmRange{100.0, 5000.0, "mm",
+                                        "clinical C-arms have 900..1300 mm; the bounds keep every coordinate far inside "
+                                        "the projection kernels' 32-bit floats"};
+// SOD also lies below the SID (the isocenter is between source and detector).
+inline constexpr InputRange kSodMmRange{10.0, 5000.0, "mm", "the isocenter lies between source and detector"};
+inline constexpr InputRange kPixelPitchMmRange{0.01, 10.0, "mm",
+                                               "flat panels have 0.1..0.2 mm, intensifiers about 0.3..0.5 mm"};
+inline constexpr InputRange kDetectorPxRange{1.0, 8192.0, "px",
+                                             "the largest panels have about 3000 px a side; 8192^2 float pixels are "
+                                             "256 MiB, so larger sizes are refused before any image is allocated",
+                                             true};
+inline constexpr InputRange kPrincipalPointOffsetMmRange{-1000.0, 1000.0, "mm", "beyond any detector's extent"};
+inline constexpr InputRange kPositionMmRange{-10000.0, 10000.0, "mm", "10 m: beyond any room"};
+inline constexpr InputRange kClipMmRange{1e-3, 1e5, "mm", "distances from the source; near < far"};
+
+inline constexpr double kMaxPrimaryDeg = kPrimaryDegRange.max;
 
 // How validation errors name each field: JSON keys by default; the command line passes its option
 // names so that a message says "--sod" where the user typed --sod.
@@ -76,27 +94,27 @@ struct CarmPoseFieldNames {
   const char* principalPointOffset = "principal_point_offset_mm";
   const char* tableOffset = "table_offset_mm";
   const char* isocenter = "isocenter_mm";
-  const char* clipRange = "clip_near_mm/clip_far_mm";
+  const char* clipNear = "clip_near_mm";
+  const char* clipFar = "clip_far_mm";
 };
 
 // The per-frame check, inline: one branch, true when every field is finite and in range. Every
 // comparison is false for NaN, so any bad field makes it false; validateCarmPose then says which.
 inline bool carmPoseWithinLimits(const CarmPose& p) {
-  constexpr double kInf = INFINITY;
-  const auto finite = [](double v) { return std::abs(v) < kInf; };
-  return std::abs(p.primaryDeg) <= kMaxPrimaryDeg && std::abs(p.secondaryDeg) <= kMaxSecondaryDeg &&
-         std::abs(p.detectorRotationDeg) <= kMaxDetectorRotationDeg && p.sodMm > 0.0 &&
-         p.sodMm < p.sidMm && p.sidMm < kInf && p.detectorWidthPx >= 1 && p.detectorHeightPx >= 1 &&
-         p.detectorWidthPx <= kMaxDetectorPx && p.detectorHeightPx <= kMaxDetectorPx &&
-         p.pixelPitchMm.x > 0.0 && p.pixelPitchMm.x < kInf && p.pixelPitchMm.y > 0.0 &&
-         p.pixelPitchMm.y < kInf && finite(p.principalPointOffsetMm.x) && finite(p.principalPointOffsetMm.y) &&
-         finite(p.tableOffsetMm.x) && finite(p.tableOffsetMm.y) && finite(p.tableOffsetMm.z) &&
-         finite(p.isocenterMm.x) && finite(p.isocenterMm.y) && finite(p.isocenterMm.z) &&
-         p.clipNearMm > 0.0 && p.clipFarMm > p.clipNearMm && p.clipFarMm < kInf;
+  const auto in = [](double v, const InputRange& r) { return v >= r.min && v <= r.max; };
+  const auto in2 = [&](const Vec2& v, const InputRange& r) { return in(v.x, r) && in(v.y, r); };
+  const auto in3 = [&](const Vec3& v, const InputRange& r) { return in(v.x, r) && in(v.y, r) && in(v.z, r); };
+  return in(p.primaryDeg, kPrimaryDegRange) && in(p.secondaryDeg, kSecondaryDegRange) &&
+         in(p.detectorRotationDeg, kDetectorRotationDegRange) && in(p.sidMm, kSidMmRange) &&
+         in(p.sodMm, kSodMmRange) && p.sodMm < p.sidMm && in(p.detectorWidthPx, kDetectorPxRange) &&
+         in(p.detectorHeightPx, kDetectorPxRange) && in2(p.pixelPitchMm, kPixelPitchMmRange) &&
+         in2(p.principalPointOffsetMm, kPrincipalPointOffsetMmRange) && in3(p.tableOffsetMm, kPositionMmRange) &&
+         in3(p.isocenterMm, kPositionMmRange) && in(p.clipNearMm, kClipMmRange) && in(p.clipFarMm, kClipMmRange) &&
+         p.clipFarMm > p.clipNearMm;
 }
 
-// Rejects non-physical or non-finite poses (SOD >= SID, SOD <= 0, pitch <= 0 or NaN, NaN/inf
-// angles, angles out of range, empty detector, near >= far) with InvalidArgument. Cheap enough
+// Rejects a pose with any field outside its range above (NaN and inf included), SOD >= SID or
+// near >= far, with InvalidArgument naming the field, the value and the range. Cheap enough
 // to run every frame (a few comparisons; strings are built only on failure).
 Status validateCarmPose(const CarmPose& pose, const CarmPoseFieldNames& names = {});
 

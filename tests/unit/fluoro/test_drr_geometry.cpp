@@ -50,19 +50,20 @@ TEST_CASE("perspectiveFromCarm rays project back onto their own pixels", "[fluor
 }
 
 TEST_CASE("a projection finite in double but beyond the kernel's 32-bit floats is refused", "[fluoro][drr-geometry]") {
-  // Issue 18: a pose with sid_mm 1e300 has a finite geometry, but its source at 1e299 mm is inf
-  // as a float and every line integral was NaN (printed as null with exit 0).
+  // Issue 18: a pose with sid_mm 1e300 had a finite geometry, but its source at 1e299 mm is inf
+  // as a float and every line integral was NaN (printed as null with exit 0). The pose's SID
+  // range (issue 17) now refuses such a pose first; the kernel's own limit stays, checked here on
+  // a projection built directly with its source that far out.
   geometry::CarmPose pose;
   pose.detectorWidthPx = pose.detectorHeightPx = 64;
   pose.pixelPitchMm = {1.0, 1.0};
-  pose.sidMm = 1e300;
-  pose.sodMm = 1e299;
-  const auto g = geometry::computeCarmGeometry(pose);
-  REQUIRE(g.ok());
-  const Status s = validatePerspectiveProjection(render::perspectiveFromCarm(*g, 0.5));
+  PerspectiveProjection far = render::perspectiveFromCarm(geometry::computeCarmGeometry(pose).value(), 0.5);
+  CHECK(validatePerspectiveProjection(far).ok());
+  far.sourceMm.y = -9e299;
+  const Status s = validatePerspectiveProjection(far);
   REQUIRE_FALSE(s.ok());
   CHECK_THAT(s.error().message, Catch::Contains("projection geometry reaches 9e+299 mm") && Catch::Contains("1e7 mm"));
-  pose.sidMm = 1200;
-  pose.sodMm = 800;
-  CHECK(validatePerspectiveProjection(render::perspectiveFromCarm(geometry::computeCarmGeometry(pose).value(), 0.5)).ok());
+  pose.sidMm = 1e300;
+  pose.sodMm = 1e299;
+  CHECK_FALSE(geometry::computeCarmGeometry(pose).ok());
 }

@@ -1,6 +1,7 @@
 // Pose validation and pose files.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -145,18 +146,63 @@ TEST_CASE("bad pose files are rejected with the file and key named", "[geometry]
   CHECK(missing.error().code == ErrorCode::IoError);
 }
 
-TEST_CASE("a pose of finite values whose computed geometry overflows is refused, not printed as null", "[geometry][pose]") {
-  // Issue 18: `carm --sid 1e308 --sod 1e307` passed every check of the inputs and printed null.
+TEST_CASE("a pose of finite values whose computed geometry would overflow is refused by its ranges", "[geometry][pose]") {
+  // Issue 18: `carm --sid 1e308 --sod 1e307` passed every check of the inputs and printed null;
+  // issue 17 then gave the SID a physical range, so such a pose no longer reaches the geometry.
   for (const auto& [sid, sod] : {std::pair{1e308, 1e307}, std::pair{1.7e308, 1.0}}) {
     CarmPose pose = testPose(0, 0);
     pose.sidMm = sid;
     pose.sodMm = sod;
     INFO("SID " << sid);
-    REQUIRE(validateCarmPose(pose).ok());
-    const auto g = computeCarmGeometry(pose);
-    REQUIRE_FALSE(g.ok());
-    CHECK(g.error().code == ErrorCode::NumericalFailure);
-    CHECK_THAT(g.error().message, Catch::Contains("geometry of this pose is not finite") && Catch::Contains("SID"));
+    const Status s = validateCarmPose(pose);
+    REQUIRE_FALSE(s.ok());
+    CHECK_THAT(s.error().message, Catch::Contains("sid_mm: ") && Catch::Contains("outside the valid range [100, 5000] mm"));
+    CHECK_FALSE(computeCarmGeometry(pose).ok());
   }
   CHECK(computeCarmGeometry(testPose(0, 0)).ok());
+}
+
+TEST_CASE("every pose range is inclusive, and a value just outside names the field, the value and the range", "[geometry][pose]") {
+  struct Case {
+    const char* field;
+    const InputRange& range;
+    std::function<void(CarmPose&, double)> set;
+  };
+  const Case cases[] = {
+      {"primary_deg", kPrimaryDegRange, [](CarmPose& p, double v) { p.primaryDeg = v; }},
+      {"secondary_deg", kSecondaryDegRange, [](CarmPose& p, double v) { p.secondaryDeg = v; }},
+      {"detector_rotation_deg", kDetectorRotationDegRange, [](CarmPose& p, double v) { p.detectorRotationDeg = v; }},
+      {"sid_mm", kSidMmRange, [](CarmPose& p, double v) {
+         p.sidMm = v;
+         p.sodMm = 50;
+       }},
+      {"detector_px[0]", kDetectorPxRange, [](CarmPose& p, double v) { p.detectorWidthPx = int(v); }},
+      {"detector_px[1]", kDetectorPxRange, [](CarmPose& p, double v) { p.detectorHeightPx = int(v); }},
+      {"pixel_mm[0]", kPixelPitchMmRange, [](CarmPose& p, double v) { p.pixelPitchMm.x = v; }},
+      {"pixel_mm[1]", kPixelPitchMmRange, [](CarmPose& p, double v) { p.pixelPitchMm.y = v; }},
+      {"principal_point_offset_mm[1]", kPrincipalPointOffsetMmRange, [](CarmPose& p, double v) { p.principalPointOffsetMm.y = v; }},
+      {"table_offset_mm[2]", kPositionMmRange, [](CarmPose& p, double v) { p.tableOffsetMm.z = v; }},
+      {"isocenter_mm[0]", kPositionMmRange, [](CarmPose& p, double v) { p.isocenterMm.x = v; }},
+  };
+  for (const Case& c : cases) {
+    INFO(c.field);
+    const double step = c.range.integer ? 1.0 : 1e-6 * std::max(1.0, std::abs(c.range.max));
+    for (double inside : {c.range.min, c.range.max}) {
+      CarmPose p = testPose(0, 0);
+      c.set(p, inside);
+      CHECK(validateCarmPose(p).ok());
+    }
+    for (double outside : {c.range.min - step, c.range.max + step, double(NAN)}) {
+      if (c.range.integer && std::isnan(outside)) continue;  // an int field holds no NaN
+      CarmPose p = testPose(0, 0);
+      c.set(p, outside);
+      const Status s = validateCarmPose(p);
+      REQUIRE_FALSE(s.ok());
+      CHECK_THAT(s.error().message, Catch::Contains(std::string(c.field) + ": " + formatValue(outside)) &&
+                                        Catch::Contains(describeRange(c.range)));
+    }
+  }
+  CarmPose p = testPose(0, 0);
+  p.sodMm = kSodMmRange.min - 0.5;
+  CHECK_THAT(validateCarmPose(p).error().message, Catch::Contains("sod_mm: 9.5 is outside the valid range [10, 5000] mm"));
 }
