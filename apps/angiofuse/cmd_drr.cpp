@@ -9,6 +9,7 @@
 
 #include "apps/angiofuse/commands.h"
 #include "apps/angiofuse/json_output.h"
+#include "apps/cli/cli_values.h"
 #include "core/perspective_projection.h"
 #include "fluoro/quantum_noise.h"
 #include "geometry/calibration_json.h"
@@ -64,12 +65,10 @@ void runDrr(const DrrArgs& a) {
   auto geometryResult = geometry::computeCarmGeometry(setup.pose, setup.calibration ? &*setup.calibration : nullptr);
   if (!geometryResult.ok()) throw CommandError("drr: pose '" + a.carm + "': " + geometryResult.error().message);
   const geometry::CarmGeometry& g = geometryResult.value();
-  if (!(a.stepMm >= 0.01 && a.stepMm <= 100.0)) throw CommandError("drr: --step-mm must be in [0.01, 100] mm");
   // The geometry the kernel gets, checked with the pose named before the volume is read.
   const PerspectiveProjection projection = render::perspectiveFromCarm(g, a.stepMm);
   if (const Status p = validatePerspectiveProjection(projection); !p.ok())
     throw CommandError("drr: pose '" + a.carm + "': " + p.error().message);
-  if (!(a.muWaterPerMm > 0.0 && a.muWaterPerMm < 10.0)) throw CommandError("drr: --mu-water must be in (0, 10) per mm");
   fluoro::DisplayWindow window;
   if (!a.window.empty()) {
     window = {a.window[0], a.window[1]};
@@ -135,12 +134,13 @@ void registerDrrCommand(CLI::App& app) {
   cmd->add_option("--in", a->in, "volume (NIfTI, DICOM folder, raw + JSON)")->required();
   cmd->add_option("--carm", a->carm, "C-arm pose file POSE.json")->required();
   cmd->add_option("--out", a->out, "output PNG")->required();
-  cmd->add_option("--step-mm", a->stepMm, "sample spacing along each ray, mm (default 0.5)");
+  cmd->add_option("--step-mm", a->stepMm, "sample spacing along each ray, mm (default 0.5)")->check(inRange(kDrrStepMmRange));
   cmd->add_option("--line-integrals", a->lineIntegrals, "also write the optical depths as float NIfTI (.nii/.nii.gz)");
   cmd->add_option("--calibration", a->calibration, "calibration table (default: the pose file's, else ideal)");
   cmd->add_option("--attenuation", a->attenuation, "hu (CT, default) or mu (values are mu in 1/mm)")
       ->check(CLI::IsMember({"hu", "mu"}));
-  cmd->add_option("--mu-water", a->muWaterPerMm, "water attenuation for --attenuation hu, 1/mm (default 0.0193)");
+  cmd->add_option("--mu-water", a->muWaterPerMm, "water attenuation for --attenuation hu, 1/mm (default 0.0193)")
+      ->check(inRange(kMuWaterPerMmRange));
   cmd->add_option("--window", a->window, "optical depths shown white and black (default: 2nd and 99.5th percentiles in the patient)")
       ->expected(2);
   cmd->add_option("--bits", a->bits, "PNG bit depth, 8 or 16 (default 16)")->check(CLI::IsMember({8, 16}));

@@ -9,6 +9,7 @@
 
 #include "apps/angiofuse/commands.h"
 #include "apps/angiofuse/json_output.h"
+#include "apps/cli/cli_values.h"
 #include "fluoro/fluoro_simulator.h"
 #include "geometry/carm_pose_json.h"
 #include "io/frame_files.h"
@@ -48,8 +49,6 @@ double percentile(std::vector<double> v, double q) {
 void runFluoro(const FluoroArgs& a) {
   if (a.fps != 15.0 && a.fps != 30.0 && a.fps != 7.5)
     throw CommandError("fluoro: --fps must be 7.5, 15 or 30 (pulsed fluoroscopy rates), got " + std::to_string(a.fps));
-  if (!(a.wireStartFraction >= 0.0 && a.wireStartFraction <= 1.0))
-    throw CommandError("fluoro: --wire-start must be a fraction of the route in [0, 1]");
   const CarmSetup setup = loadCarmSetup("fluoro", a.carm, a.calibration);
   const auto target = fluoro::vesselTargetFromName(a.target);
   if (!target.ok()) throw CommandError("fluoro: --target: " + target.error().message);
@@ -143,18 +142,21 @@ void registerFluoroCommand(CLI::App& app) {
   cmd->footer(kFluoroHelp);
   cmd->add_option("--carm", a->carm, "C-arm pose file POSE.json")->required();
   cmd->add_option("--out", a->out, "output folder (PNG sequence) or FILE.avi (MJPG)")->required();
-  cmd->add_option("--frames", a->frames, "number of frames (default 30)");
+  cmd->add_option("--frames", a->frames, "number of frames (default 30)")->check(inRange(fluoro::kFluoroFrameCountRange));
   cmd->add_option("--fps", a->fps, "frames per second: 7.5, 15 (default) or 30");
   cmd->add_option("--size", a->size, "CT phantom: small (128 grid) or seed (256 x 256 x 198)")
       ->check(CLI::IsMember({"small", "seed"}));
-  cmd->add_option("--dose", a->dose, "unattenuated quanta per detector pixel, N0 (default 5000)");
+  cmd->add_option("--dose", a->dose, "unattenuated quanta per detector pixel, N0 (default 5000)")
+      ->check(inRange(fluoro::kDoseQuantaRange));
   cmd->add_option("--seed", a->seed, "noise seed (default 1)");
   cmd->add_flag("--no-noise", a->noNoise, "expected counts instead of Poisson draws");
-  cmd->add_option("--sweep-primary-deg", a->sweepPrimaryDeg, "turn the primary angle by this much over the run");
-  cmd->add_option("--step-mm", a->stepMm, "DRR sample spacing, mm (default 1)");
+  cmd->add_option("--sweep-primary-deg", a->sweepPrimaryDeg, "turn the primary angle by this much over the run")
+      ->check(inRange(fluoro::kSweepPrimaryDegRange));
+  cmd->add_option("--step-mm", a->stepMm, "DRR sample spacing, mm (default 1)")->check(inRange(kDrrStepMmRange));
   cmd->add_option("--target", a->target, "vessel route: avm (default) or aneurysm")->check(CLI::IsMember({"avm", "aneurysm"}));
-  cmd->add_option("--wire-speed", a->wireSpeedMmPerS, "tip advance, mm/s (default 15)");
-  cmd->add_option("--wire-start", a->wireStartFraction, "inserted fraction of the route at frame 0 (default 0.5)");
+  cmd->add_option("--wire-speed", a->wireSpeedMmPerS, "tip advance, mm/s (default 15)")->check(inRange(fluoro::kWireSpeedMmPerSRange));
+  cmd->add_option("--wire-start", a->wireStartFraction, "inserted fraction of the route at frame 0 (default 0.5)")
+      ->check(inRange(fluoro::kWireStartFractionRange));
   cmd->add_option("--calibration", a->calibration, "calibration table (default: the pose file's, else ideal)");
   cmd->add_option("--patient-motion", a->patientMotion, "T.json: the patient moved rigidly, X -> M X");
   cmd->add_option("--device", a->device, "Vulkan device name substring or index");

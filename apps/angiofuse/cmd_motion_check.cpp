@@ -8,6 +8,7 @@
 
 #include "apps/angiofuse/commands.h"
 #include "apps/angiofuse/json_output.h"
+#include "apps/cli/cli_values.h"
 #include "geometry/carm_pose_json.h"
 #include "io/image_io.h"
 #include "io/transform_json.h"
@@ -82,7 +83,6 @@ void runMotionCheck(const MotionCheckArgs& a) {
   options.movedThresholdMm = a.thresholdMm;
   options.drrStepMm = a.stepMm;
   options.attenuation = a.attenuation == "mu" ? AttenuationMap{1.0, 0.0} : AttenuationMap::fromHounsfield();
-  if (!(a.stepMm >= 0.1 && a.stepMm <= 10.0)) throw CommandError("motion-check: --step-mm must be in [0.1, 10] mm");
   if (const Status valid = motion::validateMotionCheckOptions(options); !valid.ok())
     throw CommandError("motion-check: " + valid.error().message);
 
@@ -168,9 +168,11 @@ void registerMotionCheckCommand(CLI::App& app) {
   cmd->add_flag("--estimate", a->estimate, "also compute the rigid correction (2-D/3-D registration)");
   cmd->add_option("--out", a->out, "with --estimate: write the correction as T.json (movingFromFixed)");
   cmd->add_option("--registration", a->registration, "movingFromFixed of the volume to the C-arm world (T.json)");
-  cmd->add_option("--threshold-mm", a->thresholdMm, "projection shift at the isocentre that counts as moved (default 0.5)");
-  cmd->add_option("--check-size", a->checkSizePx, "longer side of the analysed image, px (default 128)");
-  cmd->add_option("--step-mm", a->stepMm, "DRR sample spacing, mm (default 2)");
+  cmd->add_option("--threshold-mm", a->thresholdMm, "projection shift at the isocentre that counts as moved (default 0.5)")
+      ->check(inRange(motion::kMovedThresholdMmRange));
+  cmd->add_option("--check-size", a->checkSizePx, "longer side of the analysed image, px (default 128)")
+      ->check(inRange(motion::kCheckSizePxRange));
+  cmd->add_option("--step-mm", a->stepMm, "DRR sample spacing, mm (default 2)")->check(inRange(motion::kMotionDrrStepMmRange));
   cmd->add_option("--attenuation", a->attenuation, "hu (CT, default) or mu (values proportional to attenuation)");
   cmd->add_option("--calibration", a->calibration, "calibration table (default: the pose file's, else ideal)");
   cmd->add_option("--device", a->device, "Vulkan device name substring or index");

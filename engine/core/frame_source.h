@@ -7,9 +7,14 @@
 #include <string>
 
 #include "core/image.h"
+#include "core/input_range.h"
 #include "core/result.h"
 
 namespace af {
+
+// A frame stream's rate (docs/INPUT_RANGES.md): the scene's fluoro.fps, the simulator's and the
+// video writer's. Pulsed fluoroscopy runs at 7.5..30 frames/s.
+inline constexpr InputRange kFramesPerSecondRange{0.1, 1000.0, "frames/s", "pulsed fluoroscopy runs at 7.5..30"};
 
 struct FluoroFrame {
   Image image;           // 1 channel, values in [0, 1] (display intensity, bright = less attenuation)

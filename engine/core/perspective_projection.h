@@ -6,6 +6,7 @@
 #pragma once
 
 #include "core/image.h"
+#include "core/input_range.h"
 #include "core/volume.h"
 
 namespace af {
@@ -27,6 +28,11 @@ struct AttenuationMap {
     return {muWaterPerMm / 1000.0, muWaterPerMm};
   }
 };
+
+// Valid ranges of the DRR inputs (docs/INPUT_RANGES.md): `drr`, `fluoro` and the scene check these.
+inline constexpr InputRange kDrrStepMmRange{0.01, 100.0, "mm",
+                                            "finer than any voxel; a ray of 1 m at 0.01 mm is 1e5 samples"};
+inline constexpr InputRange kMuWaterPerMmRange{1e-4, 1.0, "1/mm", "water is about 0.02/mm at diagnostic energies"};
 
 // Source, detector and its extent within this distance of the origin (see the .cpp for why).
 constexpr double kMaxProjectionDistanceMm = 1e7;

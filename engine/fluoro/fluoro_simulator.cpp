@@ -38,17 +38,14 @@ PoseAtFrame primarySweep(const geometry::CarmPose& start, double sweepDeg, int f
 }
 
 Status validateFluoroSimulatorOptions(const FluoroSimulatorOptions& o) {
-  if (o.frameCount < 1 || o.frameCount > 1000000)
-    return makeError(ErrorCode::InvalidArgument, "frame count must be 1..1000000");
-  if (!(o.framesPerSecond > 0.0 && o.framesPerSecond <= 1000.0))
-    return makeError(ErrorCode::InvalidArgument, "frame rate must be in (0, 1000] per second");
-  if (!(o.stepMm >= 0.01 && o.stepMm <= 100.0)) return makeError(ErrorCode::InvalidArgument, "DRR step must be in [0.01, 100] mm");
+  AF_TRY(checkRange(o.frameCount, kFluoroFrameCountRange, "frame count"));
+  AF_TRY(checkRange(o.framesPerSecond, kFramesPerSecondRange, "frame rate"));
+  AF_TRY(checkRange(o.stepMm, kDrrStepMmRange, "DRR step"));
   AF_TRY(validateDose(o.photonsPerPixel));
   AF_TRY(validateGuidewireSpec(o.wire));
   if (!(o.wireStartMm >= 0.0 && std::isfinite(o.wireStartMm)))
     return makeError(ErrorCode::InvalidArgument, "guidewire start length must be finite and >= 0 mm");
-  if (!(std::isfinite(o.wireSpeedMmPerS) && o.wireSpeedMmPerS >= 0.0 && o.wireSpeedMmPerS <= 1000.0))
-    return makeError(ErrorCode::InvalidArgument, "guidewire speed must be in [0, 1000] mm/s");
+  AF_TRY(checkRange(o.wireSpeedMmPerS, kWireSpeedMmPerSRange, "guidewire speed"));
   if (o.wireSamplesPerAxis < 1 || o.wireSamplesPerAxis > 16)
     return makeError(ErrorCode::InvalidArgument, "guidewire samples per pixel axis must be 1..16");
   if (o.display) AF_TRY(validateDisplayWindow(*o.display));

@@ -60,6 +60,13 @@ struct FluoroSimulatorOptions {
   std::optional<DisplayWindow> display;  // empty: from frame 0's noise-free depth
 };
 
+// Valid ranges (docs/INPUT_RANGES.md); `fluoro` checks its options against the same definitions.
+inline constexpr InputRange kFluoroFrameCountRange{1.0, 1e6, "frames", "over 9 hours at 30 frames/s", true};
+inline constexpr InputRange kWireSpeedMmPerSRange{0.0, 1000.0, "mm/s", "a guidewire advances at about 1..50 mm/s"};
+inline constexpr InputRange kWireStartFractionRange{0.0, 1.0, "", "a fraction of the vessel route"};
+inline constexpr InputRange kSweepPrimaryDegRange{-720.0, 720.0, "deg",
+                                                  "two turns; a rotational run turns about 200 deg"};
+
 Status validateFluoroSimulatorOptions(const FluoroSimulatorOptions& options);
 
 struct SimulatedFrame {

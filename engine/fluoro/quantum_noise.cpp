@@ -17,9 +17,7 @@ double windowed(double depthEstimate, const DisplayWindow& w) {
 }  // namespace
 
 Status validateDose(double photonsPerPixel) {
-  if (!(photonsPerPixel >= 1.0 && photonsPerPixel <= 1e9))
-    return makeError(ErrorCode::InvalidArgument, "dose (unattenuated quanta per pixel) must be in [1, 1e9]");
-  return {};
+  return checkRange(photonsPerPixel, kDoseQuantaRange, "dose");
 }
 
 Status validateDisplayWindow(const DisplayWindow& w) {

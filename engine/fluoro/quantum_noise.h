@@ -21,6 +21,7 @@
 
 #include "core/image.h"
 #include "core/result.h"
+#include "core/input_range.h"
 
 namespace af::fluoro {
 
@@ -31,6 +32,9 @@ struct DisplayWindow {
   double depthHigh = 6.0;  // optical depth shown black (0)
 };
 
+// N0, unattenuated quanta per detector pixel (docs/INPUT_RANGES.md).
+inline constexpr InputRange kDoseQuantaRange{1.0, 1e9, "quanta/px",
+                                             "a clinical frame has about 1e2..1e4; the Poisson sampler needs >= 1"};
 Status validateDose(double photonsPerPixel);
 Status validateDisplayWindow(const DisplayWindow& window);
 

@@ -33,9 +33,7 @@ bool isVideoExtension(const std::string& ext) {
 bool isFrameExtension(const std::string& ext) { return ext == ".png" || ext == ".tif" || ext == ".tiff"; }
 
 Status checkRate(double fps) {
-  if (!(fps > 0.0 && fps <= 1000.0))
-    return makeError(ErrorCode::InvalidArgument, "frame rate must be in (0, 1000] frames per second, got " + std::to_string(fps));
-  return {};
+  return checkRange(fps, kFramesPerSecondRange, "frame rate");
 }
 
 // Natural order: runs of digits compare by value (then by length, so "01" < "1" stays total).

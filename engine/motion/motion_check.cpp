@@ -23,13 +23,11 @@ Volume inCarmWorld(Volume volume, const Mat4& movingFromFixed) {
 }
 
 Status validateMotionCheckOptions(const MotionCheckOptions& o) {
-  if (!(o.checkSizePx >= 16 && o.checkSizePx <= 1024))
-    return makeError(ErrorCode::InvalidArgument, "check size must be in [16, 1024] px, got " + std::to_string(o.checkSizePx));
+  AF_TRY(checkRange(o.checkSizePx, kCheckSizePxRange, "check size"));
+  AF_TRY(checkRange(o.drrStepMm, kMotionDrrStepMmRange, "DRR step"));
   if (!(o.smoothingPx >= 0.0 && o.smoothingPx <= 8.0))
     return makeError(ErrorCode::InvalidArgument, "smoothing must be in [0, 8] px");
-  if (!(o.movedThresholdMm > 0.0 && o.movedThresholdMm <= 50.0))
-    return makeError(ErrorCode::InvalidArgument,
-                     "the moved threshold must be in (0, 50] mm, got " + std::to_string(o.movedThresholdMm));
+  AF_TRY(checkRange(o.movedThresholdMm, kMovedThresholdMmRange, "moved threshold"));
   if (!(o.minSimilarity >= -1.0 && o.minSimilarity < 1.0))
     return makeError(ErrorCode::InvalidArgument, "the minimum similarity must be in [-1, 1)");
   return {};

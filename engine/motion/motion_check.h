@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "core/input_range.h"
 #include "motion/motion_solver.h"
 #include "motion/motion_view.h"
 
@@ -32,6 +33,13 @@ struct MotionCheckOptions {
   double minSimilarity = 0.5;      // below this at the registered pose: inconclusive (moved: true)
   AttenuationMap attenuation = AttenuationMap::fromHounsfield();
 };
+// Valid ranges (docs/INPUT_RANGES.md), checked by validateMotionCheckOptions and by the
+// `motion-check` options.
+inline constexpr InputRange kCheckSizePxRange{16.0, 1024.0, "px",
+                                              "below 16 px no vessel edge survives; above 1024 the check is no longer fast",
+                                              true};
+inline constexpr InputRange kMovedThresholdMmRange{1e-3, 50.0, "mm", "a shift at the isocentre; 50 mm is a lost registration"};
+inline constexpr InputRange kMotionDrrStepMmRange{0.1, 10.0, "mm", "the check's DRR is coarse: finer steps only cost time"};
 Status validateMotionCheckOptions(const MotionCheckOptions& options);
 
 struct ViewCheck {
