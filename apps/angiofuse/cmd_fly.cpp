@@ -14,6 +14,7 @@
 #include "angioscopy/angioscopy_preset.h"
 #include "angioscopy/fly_through.h"
 #include "angioscopy/interactive_view.h"
+#include "apps/cli/cli_values.h"
 #include "apps/angiofuse/commands.h"
 #include "apps/angiofuse/endoscope_options.h"
 #include "apps/angiofuse/json_output.h"
@@ -186,15 +187,15 @@ void registerFlyCommand(CLI::App& app) {
   cmd->add_option("--out", a->out, "output folder for frame_NNNNN.png (must not exist or be empty)")->required();
   cmd->add_option("--segments", a->segments, "segment ids of the path, joined at shared nodes (default: the longest)");
   cmd->add_option("--speed-mm-per-s", a->speedMmPerS, "speed along the path, mm/s; negative flies backwards (default 10)")
-      ->check(CLI::Range(-1e4, 1e4));
-  cmd->add_option("--fps", a->fps, "frames per second of the flight (default 15)")->check(CLI::Range(0.1, 1000.0));
-  cmd->add_option("--max-frames", a->maxFrames, "at most this many frames (default 100000)")->check(CLI::Range(1, 100000));
+      ->check(inRange({-1e4, 1e4, "mm/s"}));
+  cmd->add_option("--fps", a->fps, "frames per second of the flight (default 15)")->check(inRange({0.1, 1000.0, "frames/s"}));
+  cmd->add_option("--max-frames", a->maxFrames, "at most this many frames (default 100000)")->check(inRange({1, 100000, "frames"}));
   cmd->add_option("--look-ahead-mm", a->lookAheadMm, "the view direction's chord half-length, mm (default 1)")
-      ->check(CLI::Range(0.0, 1e4));
+      ->check(inRange({0.0, 1e4, "mm"}));
   cmd->add_option("--fov-deg", a->fovDeg, "vertical field of view, degrees (default 80)")
-      ->check(CLI::Range(geometry::kMinFovDeg, geometry::kMaxFovDeg));
-  cmd->add_option("--width", a->width, "frame width in pixels (default 256)")->check(CLI::Range(1, geometry::kMaxCameraPx));
-  cmd->add_option("--height", a->height, "frame height in pixels (default 256)")->check(CLI::Range(1, geometry::kMaxCameraPx));
+      ->check(inRange(geometry::kFovDegRange));
+  cmd->add_option("--width", a->width, "frame width in pixels (default 256)")->check(inRange(geometry::kCameraPxRange));
+  cmd->add_option("--height", a->height, "frame height in pixels (default 256)")->check(inRange(geometry::kCameraPxRange));
   addAngioscopyTfOption(cmd, a->tf);
   cmd->add_flag("--interactive", a->interactive, "zoom rendering at --fps (as the viewer flies)");
   cmd->add_option("--device", a->device, "Vulkan device name substring or index (default: $ANGIOFUSE_DEVICE, GPU, lavapipe)");

@@ -4,6 +4,7 @@
 
 #include "angioscopy/angioscopy_preset.h"
 #include "apps/angiofuse/commands.h"
+#include "apps/cli/cli_values.h"
 
 namespace af::app {
 
@@ -25,11 +26,11 @@ void addEndoscopeCameraOptions(CLI::App* cmd, EndoscopeCameraArgs& a, bool withI
   cmd->add_option("--up", a.up, "up vector X Y Z (default 0 0 1; must not be parallel to --dir)")->expected(3);
   if (!withImage) return;
   cmd->add_option("--fov-deg", a.fovDeg, "vertical field of view, degrees (default 60)")
-      ->check(CLI::Range(geometry::kMinFovDeg, geometry::kMaxFovDeg));
-  cmd->add_option("--width", a.width, "image width in pixels (default 512)")->check(CLI::Range(1, geometry::kMaxCameraPx));
-  cmd->add_option("--height", a.height, "image height in pixels (default 512)")->check(CLI::Range(1, geometry::kMaxCameraPx));
+      ->check(inRange(geometry::kFovDegRange));
+  cmd->add_option("--width", a.width, "image width in pixels (default 512)")->check(inRange(geometry::kCameraPxRange));
+  cmd->add_option("--height", a.height, "image height in pixels (default 512)")->check(inRange(geometry::kCameraPxRange));
   cmd->add_option("--near-mm", a.nearMm, "near plane: rays start this far from the eye, mm (default 0.1)")
-      ->check(CLI::Range(0.0, 1e5));
+      ->check(inRange({0.0, 1e5, "mm"}));
 }
 
 geometry::PinholeParams makeEndoscopeParams(const std::string& command, const EndoscopeCameraArgs& a) {

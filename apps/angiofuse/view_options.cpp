@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "apps/angiofuse/commands.h"
+#include "apps/cli/cli_values.h"
 #include "geometry/carm_geometry.h"
 
 namespace af::app {
@@ -13,29 +14,29 @@ void addCameraOptions(CLI::App* cmd, CameraArgs& a) {
   cmd->add_option("--carm", a.carm, "C-arm pose file POSE.json: the view is the C-arm's projection (detector size from the pose)");
   cmd->add_option("--calibration", a.calibration, "calibration table for --carm (default: the pose file's, else ideal)");
   cmd->add_option("--azimuth-deg", a.azimuthDeg, "orbit camera: turn about +z from the anterior view, degrees (default 0)")
-      ->check(CLI::Range(-360.0, 360.0));
-  cmd->add_option("--elevation-deg", a.elevationDeg, "orbit camera: tilt towards +z, degrees in (-90, 90) (default 0)")
-      ->check(CLI::Range(-89.9, 89.9));
+      ->check(inRange(geometry::kOrbitTurnDegRange));
+  cmd->add_option("--elevation-deg", a.elevationDeg, "orbit camera: tilt towards +z, degrees (default 0)")
+      ->check(inRange(geometry::kOrbitElevationDegRange));
   cmd->add_option("--roll-deg", a.rollDeg, "orbit camera: roll about the view direction, degrees (default 0)")
-      ->check(CLI::Range(-360.0, 360.0));
+      ->check(inRange(geometry::kOrbitTurnDegRange));
   cmd->add_option("--fov-deg", a.fovDeg, "orbit camera: vertical field of view, degrees (default 30)")
-      ->check(CLI::Range(geometry::kMinFovDeg, geometry::kMaxFovDeg));
+      ->check(inRange(geometry::kFovDegRange));
   cmd->add_option("--distance-mm", a.distanceMm, "orbit camera: eye distance from the centre (default: the volume fills the view)")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(inRange(geometry::kOrbitDistanceMmRange));
   cmd->add_option("--center", a.center, "orbit camera: centre X Y Z in world mm (default: the volume's centre)")->expected(3);
   cmd->add_flag("--ortho", a.ortho, "orbit camera: orthographic (parallel rays) instead of perspective");
   cmd->add_option("--width", a.width, "image width in pixels (default 512; --carm: the detector's)")
-      ->check(CLI::Range(1, geometry::kMaxCameraPx));
+      ->check(inRange(geometry::kCameraPxRange));
   cmd->add_option("--height", a.height, "image height in pixels (default 512; --carm: the detector's)")
-      ->check(CLI::Range(1, geometry::kMaxCameraPx));
+      ->check(inRange(geometry::kCameraPxRange));
 }
 
 std::unique_ptr<geometry::Camera> makeCamera(const std::string& command, const CameraArgs& a, const Volume& volume,
                                              double frameTurnDeg) {
   if (!a.carm.empty()) {
     CarmSetup setup = loadCarmSetup(command, a.carm, a.calibration);
-    setup.pose.primaryDeg += frameTurnDeg;
-    if (setup.pose.primaryDeg > geometry::kMaxPrimaryDeg) setup.pose.primaryDeg -= 360.0;
+    // --frames turns the view a degree a frame: the same direction, wrapped into the primary range.
+    setup.pose.primaryDeg = std::remainder(setup.pose.primaryDeg + frameTurnDeg, 360.0);
     auto g = geometry::computeCarmGeometry(setup.pose, setup.calibration ? &*setup.calibration : nullptr);
     if (!g.ok()) throw CommandError(command + ": pose '" + a.carm + "': " + g.error().message);
     return std::make_unique<geometry::CarmCamera>(*g);
@@ -44,7 +45,7 @@ std::unique_ptr<geometry::Camera> makeCamera(const std::string& command, const C
   if (a.center.size() == 3) p.centerMm = Vec3(a.center[0], a.center[1], a.center[2]);
   render::fitOrbitToVolume(volume, p, a.center.size() == 3);
   if (!allFinite(p.centerMm)) throw CommandError(command + ": --center must be finite");
-  p.azimuthDeg = a.azimuthDeg + frameTurnDeg;
+  p.azimuthDeg = std::remainder(a.azimuthDeg + frameTurnDeg, 360.0);  // within the azimuth range
   p.elevationDeg = a.elevationDeg;
   p.rollDeg = a.rollDeg;
   p.distanceMm = a.distanceMm;
@@ -69,13 +70,13 @@ void addRenderOptions(CLI::App* cmd, RenderArgs& a) {
       ->check(CLI::IsMember({"nearest", "linear", "cubic"}));
   cmd->add_option("--gradient", a.gradient, "gradient operator for shading: central | sobel (default central)")
       ->check(CLI::IsMember({"central", "sobel"}));
-  cmd->add_option("--step-mm", a.stepMm, "sample spacing along each ray, mm (default 0.5)")->check(CLI::Range(0.001, 100.0));
+  cmd->add_option("--step-mm", a.stepMm, "sample spacing along each ray, mm (default 0.5)")->check(inRange(render::kRayStepMmRange));
   cmd->add_option("--early-termination", a.earlyTermination,
                   "dvr: stop a ray when its transmittance falls below this (default 1/1024; 0: never)")
-      ->check(CLI::Range(0.0, 0.5));
+      ->check(inRange(render::kEarlyTerminationRange));
   cmd->add_flag("--shading", a.shading, "dvr: Blinn-Phong shading on gradient normals (iso is always shaded)");
   cmd->add_option("--depth-shading", a.depthShading, "darken with depth by up to this fraction, 0..1 (default 0)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(inRange(render::kDepthShadingRange));
   cmd->add_flag("--no-skipping", a.noSkipping, "turn empty-space and result-bound skipping off (for comparison)");
   cmd->add_option("--window", a.window, "scalar modes: values shown black and white (default: the volume's range)")->expected(2);
   cmd->add_option("--iso", a.iso, "iso: surface value (default: the automatic vessel wall threshold)")->expected(1);

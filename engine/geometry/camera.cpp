@@ -44,10 +44,8 @@ Status viewBasis(const Vec3& direction, const Vec3& up, Vec3& f, Vec3& r, Vec3& 
 }
 
 Status validateSize(int width, int height) {
-  if (width < 1 || height < 1 || width > kMaxCameraPx || height > kMaxCameraPx)
-    return makeError(ErrorCode::InvalidArgument, "image size " + std::to_string(width) + " x " + std::to_string(height) +
-                                                     " is outside 1.." + std::to_string(kMaxCameraPx) + " pixels per side");
-  return {};
+  AF_TRY(checkRange(width, kCameraPxRange, "image width"));
+  return checkRange(height, kCameraPxRange, "image height");
 }
 
 }  // namespace
@@ -73,9 +71,7 @@ Result<PinholeCamera> PinholeCamera::create(const PinholeParams& p) {
   PinholeCamera c;
   AF_TRY(validateSize(p.width, p.height));
   if (!allFinite(p.eyeMm)) return makeError(ErrorCode::InvalidArgument, "camera eye must be finite");
-  if (!(p.fovDeg >= kMinFovDeg && p.fovDeg <= kMaxFovDeg))
-    return makeError(ErrorCode::InvalidArgument, "field of view " + std::to_string(p.fovDeg) + " degrees is outside [" +
-                                                     std::to_string(kMinFovDeg) + ", " + std::to_string(kMaxFovDeg) + "]");
+  AF_TRY(checkRange(p.fovDeg, kFovDegRange, "field of view"));
   if (!(p.nearMm >= 0.0 && p.nearMm < 1e6)) return makeError(ErrorCode::InvalidArgument, "near plane must be in [0, 1e6) mm");
   if (!(std::abs(p.shiftPx) <= 4.0 * p.width))
     return makeError(ErrorCode::InvalidArgument, "principal point shift must be finite and within 4 image widths");
@@ -137,10 +133,11 @@ Mat4 OrthographicCamera::clipFromWorld(double nearMm, double farMm) const {
 }
 
 Result<std::unique_ptr<Camera>> makeOrbitCamera(const OrbitParams& p) {
-  if (!allFinite(p.centerMm) || !std::isfinite(p.azimuthDeg) || !std::isfinite(p.elevationDeg) ||
-      !std::isfinite(p.rollDeg) || !std::isfinite(p.distanceMm))
-    return makeError(ErrorCode::InvalidArgument, "orbit camera parameters must be finite");
-  if (!(std::abs(p.elevationDeg) < 90.0)) return makeError(ErrorCode::InvalidArgument, "orbit elevation must be in (-90, 90) degrees");
+  if (!allFinite(p.centerMm)) return makeError(ErrorCode::InvalidArgument, "orbit camera centre must be finite");
+  AF_TRY(checkRange(p.azimuthDeg, kOrbitTurnDegRange, "azimuth_deg"));
+  AF_TRY(checkRange(p.elevationDeg, kOrbitElevationDegRange, "elevation_deg"));
+  AF_TRY(checkRange(p.rollDeg, kOrbitTurnDegRange, "roll_deg"));
+  AF_TRY(checkRange(p.distanceMm, kOrbitDistanceMmRange, "distance_mm"));
   if (!(p.fitRadiusMm > 0.0 && p.fitRadiusMm < 1e6)) return makeError(ErrorCode::InvalidArgument, "orbit fit radius must be in (0, 1e6) mm");
   // The eye's direction from the centre: anterior (+y) turned by azimuth about +z and raised by
   // elevation towards +z; the camera looks back at the centre with up +z (rolled).
@@ -162,8 +159,7 @@ Result<std::unique_ptr<Camera>> makeOrbitCamera(const OrbitParams& p) {
     if (!cam.ok()) return cam.error();
     return std::unique_ptr<Camera>(std::make_unique<OrthographicCamera>(std::move(cam).value()));
   }
-  if (!(p.fovDeg >= kMinFovDeg && p.fovDeg <= kMaxFovDeg))
-    return makeError(ErrorCode::InvalidArgument, "field of view must be in [0.1, 170] degrees");
+  AF_TRY(checkRange(p.fovDeg, kFovDegRange, "fov_deg"));
   const double distance = p.distanceMm > 0.0 ? p.distanceMm : p.fitRadiusMm / std::sin(0.5 * degToRad(p.fovDeg));
   PinholeParams pin;
   pin.eyeMm = p.centerMm - distance * forward;

@@ -15,6 +15,7 @@
 
 #include "core/math.h"
 #include "core/result.h"
+#include "core/input_range.h"
 #include "geometry/carm_geometry.h"
 
 namespace af::geometry {
@@ -78,9 +79,13 @@ class CarmCamera final : public Camera {
   CarmGeometry g_;
 };
 
-// Valid ranges, checked where the parameters are parsed and again by create().
-inline constexpr int kMaxCameraPx = 16384;
-inline constexpr double kMinFovDeg = 0.1, kMaxFovDeg = 170.0;
+// Valid ranges (docs/INPUT_RANGES.md), checked where the parameters are parsed (options, scene
+// files) and again by create().
+inline constexpr InputRange kCameraPxRange{1.0, 16384.0, "px",
+                                           "the 2-D image limit Vulkan devices guarantee (maxImageDimension2D)", true};
+inline constexpr InputRange kFovDegRange{0.1, 170.0, "deg", "a pinhole view: 180 deg has no image plane"};
+inline constexpr int kMaxCameraPx = int(kCameraPxRange.max);
+inline constexpr double kMinFovDeg = kFovDegRange.min, kMaxFovDeg = kFovDegRange.max;
 
 struct PinholeParams {
   Vec3 eyeMm{0.0};
@@ -168,6 +173,11 @@ struct OrbitParams {
   int width = 512, height = 512;
   double nearMm = 0.5;
 };
+// Valid orbit ranges (docs/INPUT_RANGES.md): the `vr` options and the scene's camera.orbit keys.
+inline constexpr InputRange kOrbitTurnDegRange{-360.0, 360.0, "deg", "azimuth and roll: a full turn either way"};
+inline constexpr InputRange kOrbitElevationDegRange{-89.9, 89.9, "deg", "at +-90 the view direction is parallel to up (+z)"};
+inline constexpr InputRange kOrbitDistanceMmRange{0.0, 1e6, "mm", "0: the volume fills the view; 1 km is far beyond any volume"};
+// Refuses out-of-range parameters, naming them by their scene keys (azimuth_deg, ...).
 Result<std::unique_ptr<Camera>> makeOrbitCamera(const OrbitParams& params);
 
 }  // namespace af::geometry

@@ -10,9 +10,7 @@ Status validateSlab(const Slab& slab) {
   if (!allFinite(slab.centerMm) || !allFinite(slab.normal))
     return makeError(ErrorCode::InvalidArgument, "slab centre and normal must be finite");
   if (!(glm::length(slab.normal) > 1e-9)) return makeError(ErrorCode::InvalidArgument, "slab normal must be non-zero");
-  if (!(slab.thicknessMm > 0.0 && slab.thicknessMm <= 1000.0))
-    return makeError(ErrorCode::InvalidArgument, "slab thickness must be in (0, 1000] mm");
-  return {};
+  return checkRange(slab.thicknessMm, kSlabThicknessMmRange, "thickness_mm");
 }
 
 std::vector<HalfSpace> gridHalfSpaces(const Dims3& dims, const Mat4& fixedFromVoxel) {

@@ -8,6 +8,7 @@
 
 #include "core/math.h"
 #include "core/result.h"
+#include "core/input_range.h"
 #include "core/volume.h"
 
 namespace af::render {
@@ -17,6 +18,11 @@ struct Slab {
   Vec3 normal{0.0, 1.0, 0.0};  // unit, perpendicular to the slab faces
   double thicknessMm = 20.0;
 };
+// docs/INPUT_RANGES.md: the scene's slab.thickness_mm.
+inline constexpr InputRange kSlabThicknessMmRange{0.01, 1000.0, "mm", "thinner than any voxel up to a whole body"};
+// The scene's samples_per_voxel and the trace's --moving-samples-per-voxel.
+inline constexpr InputRange kSlabSamplesPerVoxelRange{0.25, 16.0, "",
+                                                      "slices per voxel: below 1/4 the slab aliases, above 16 only costs time"};
 Status validateSlab(const Slab& slab);
 
 // Half-space n . x <= d.

@@ -1,5 +1,6 @@
 #include <filesystem>
 
+#include "core/frame_source.h"
 #include "geometry/carm_pose_json.h"
 #include "geometry/json_util.h"
 #include "io/output_file.h"
@@ -93,8 +94,8 @@ Result<SoftTissueLayer> parseSoftTissue(const nlohmann::json& o, const std::stri
     if (!valid.ok()) return ju::fileError(w + ": " + valid.error().message);
   }
   if (o.contains("samples_per_voxel")) { AF_ASSIGN(s.samplesPerVoxel, ju::getNumber(o, "samples_per_voxel", what)); }
-  if (!(s.samplesPerVoxel >= 0.25 && s.samplesPerVoxel <= 16.0))
-    return ju::fileError(what + ".samples_per_voxel must be in [0.25, 16]");
+  if (const Status r = checkRange(s.samplesPerVoxel, render::kSlabSamplesPerVoxelRange, what + ".samples_per_voxel"); !r.ok())
+    return ju::fileError(r.error().message);
   if (o.contains("cull_transparent_slices")) {
     if (!o["cull_transparent_slices"].is_boolean()) return ju::fileError(what + ".cull_transparent_slices must be a boolean");
     s.cullTransparentSlices = o["cull_transparent_slices"].get<bool>();
@@ -114,8 +115,9 @@ Result<VolumeView> parseVolumeView(const nlohmann::json& o, const std::string& w
   int width = 512, height = 512;
   if (o.contains("width")) { AF_ASSIGN(width, ju::getInt(o["width"], what + ".width")); }
   if (o.contains("height")) { AF_ASSIGN(height, ju::getInt(o["height"], what + ".height")); }
-  if (width < 1 || height < 1 || width > geometry::kMaxCameraPx || height > geometry::kMaxCameraPx)
-    return ju::fileError(what + ": width and height must be 1.." + std::to_string(geometry::kMaxCameraPx) + " pixels");
+  if (const Status s = checkRange(width, geometry::kCameraPxRange, what + ".width"); !s.ok()) return ju::fileError(s.error().message);
+  if (const Status s = checkRange(height, geometry::kCameraPxRange, what + ".height"); !s.ok())
+    return ju::fileError(s.error().message);
   v.orbit.width = v.endoscope.width = width;
   v.orbit.height = v.endoscope.height = height;
   if (o.contains("camera")) {
@@ -223,7 +225,8 @@ Result<Scene> sceneFromJson(const nlohmann::json& j, const std::string& src, con
     FluoroLayer layer;
     AF_ASSIGN(layer.file, getFile(f, "file", what, baseDir));
     if (f.contains("fps")) { AF_ASSIGN(layer.framesPerSecond, ju::getNumber(f, "fps", what)); }
-    if (!(layer.framesPerSecond > 0.0 && layer.framesPerSecond <= 1000.0)) return ju::fileError(what + ".fps must be in (0, 1000]");
+    if (const Status r = checkRange(layer.framesPerSecond, kFramesPerSecondRange, what + ".fps"); !r.ok())
+      return ju::fileError(r.error().message);
     s.fluoro = layer;
   }
   if (j.contains("blend")) {

@@ -64,13 +64,12 @@ double gradientOpacityFactor(const std::vector<GradientOpacityPoint>& pts, doubl
 
 Status validateRenderSettings(const VolumeRenderSettings& s) {
   auto bad = [](const std::string& m) { return makeError(ErrorCode::InvalidArgument, m); };
-  if (!(s.stepMm >= 1e-3 && s.stepMm <= 100.0)) return bad("step " + std::to_string(s.stepMm) + " mm is outside [0.001, 100] mm");
+  AF_TRY(checkRange(s.stepMm, kRayStepMmRange, "step_mm"));
   if (!finite(s.windowLow) || !finite(s.windowHigh) || !(s.windowLow < s.windowHigh))
     return bad("display window needs finite low < high");
-  if (!(s.earlyTerminationTransmittance >= 0.0 && s.earlyTerminationTransmittance < 1.0))
-    return bad("early termination transmittance must be in [0, 1)");
+  AF_TRY(checkRange(s.earlyTerminationTransmittance, kEarlyTerminationRange, "early_termination"));
   if (!(s.bisectionSteps >= 0 && s.bisectionSteps <= 40)) return bad("bisection steps must be in [0, 40]");
-  if (!(s.depthShading >= 0.0 && s.depthShading <= 1.0)) return bad("depth shading strength must be in [0, 1]");
+  AF_TRY(checkRange(s.depthShading, kDepthShadingRange, "depth_shading"));
   if (!finite(s.depthNearMm) || !finite(s.depthFarMm) || !(s.depthNearMm < s.depthFarMm))
     return bad("depth shading needs finite near < far");
   if (!finite(s.missValue) || !finite(s.cvpThreshold) || !finite(s.isoValue)) return bad("thresholds must be finite");

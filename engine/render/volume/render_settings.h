@@ -143,6 +143,13 @@ struct VolumeRenderSettings {
 
 // Ranges: step in [1e-3, 100] mm, window low < high (finite), termination in [0, 1), bisection
 // steps in [0, 40], depth shading in [0, 1], gradient opacity points valid and increasing.
+// Valid ranges (docs/INPUT_RANGES.md) of the settings the `vr` options and a scene's
+// volume_view.render keys give (step_mm, early_termination, depth_shading).
+inline constexpr InputRange kRayStepMmRange{1e-3, 100.0, "mm",
+                                            "a micrometre is far finer than any voxel; 100 mm skips whole heads"};
+inline constexpr InputRange kEarlyTerminationRange{0.0, 0.5, "",
+                                                   "a transmittance: beyond 0.5 rays stop while half the light still passes"};
+inline constexpr InputRange kDepthShadingRange{0.0, 1.0, "", "a fraction of the brightness"};
 Status validateRenderSettings(const VolumeRenderSettings& settings);
 
 // factor(|g|) of the gradient opacity points (1 when there are none).

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <tuple>
 
 #include "geometry/json_util.h"
 #include "render/volume/tf_presets.h"
@@ -119,6 +120,11 @@ Result<RenderSpec> renderSpecFromJson(const nlohmann::json& j, const std::string
   if (j.contains("step_mm")) { AF_ASSIGN(s.stepMm, ju::getNumber(j, "step_mm", what)); }
   if (j.contains("early_termination")) { AF_ASSIGN(s.earlyTermination, ju::getNumber(j, "early_termination", what)); }
   if (j.contains("depth_shading")) { AF_ASSIGN(s.depthShading, ju::getNumber(j, "depth_shading", what)); }
+  // The ranges at the file, not only once the volume is read (validateRenderSettings again).
+  for (const auto& [key, value, range] : {std::tuple{"step_mm", s.stepMm, kRayStepMmRange},
+                                          std::tuple{"early_termination", s.earlyTermination, kEarlyTerminationRange},
+                                          std::tuple{"depth_shading", s.depthShading, kDepthShadingRange}})
+    if (const Status r = checkRange(value, range, what + "." + key); !r.ok()) return ju::fileError(r.error().message);
   if (j.contains("shading")) { AF_ASSIGN(s.shading, getBool(j, "shading", what)); }
   if (j.contains("skipping")) { AF_ASSIGN(s.skipping, getBool(j, "skipping", what)); }
   if (j.contains("window")) {

@@ -231,14 +231,14 @@ TEST_CASE("cameras refuse bad parameters and say which", "[geometry][camera]") {
   SECTION("field of view 0, 180 or NaN") {
     for (double fov : {0.0, 180.0, kNan}) {
       p.fovDeg = fov;
-      CHECK_THAT(pinholeError(p), Catch::Contains("field of view"));
+      CHECK_THAT(pinholeError(p), Catch::Contains("field of view") && Catch::Contains("[0.1, 170] deg"));
     }
   }
   SECTION("size 0 or 20000") {
     for (auto [w, h] : {std::pair{0, 48}, std::pair{64, 0}, std::pair{20000, 48}, std::pair{64, 20000}}) {
       p.width = w;
       p.height = h;
-      CHECK_THAT(pinholeError(p), Catch::Contains("image size"));
+      CHECK_THAT(pinholeError(p), Catch::Contains("image") && Catch::Contains("outside the valid range [1, 16384] px"));
     }
   }
   SECTION("orthographic and orbit") {
@@ -251,7 +251,7 @@ TEST_CASE("cameras refuse bad parameters and say which", "[geometry][camera]") {
     b.azimuthDeg = kNan;
     auto bc = makeOrbitCamera(b);
     REQUIRE_FALSE(bc.ok());
-    CHECK_THAT(bc.error().message, Catch::Contains("finite"));
+    CHECK_THAT(bc.error().message, Catch::Contains("azimuth_deg: nan is outside the valid range [-360, 360] deg"));
     b = OrbitParams{};
     b.elevationDeg = 90.0;
     REQUIRE_FALSE(makeOrbitCamera(b).ok());

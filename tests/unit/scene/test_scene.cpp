@@ -259,7 +259,7 @@ TEST_CASE("bad volume views are refused naming the field", "[scene][volume-view]
   expectError(R"({"file": "a.nii", "colour": 1})", "colour");
   expectError(R"({"file": "a.nii", "camera": "side"})", "camera");
   expectError(R"({"file": "a.nii", "width": 0})", "width");
-  expectError(R"({"file": "a.nii", "camera": {"orbit": {"fov_deg": 200}}})", "field of view");
+  expectError(R"({"file": "a.nii", "camera": {"orbit": {"fov_deg": 200}}})", "fov_deg: 200 is outside the valid range [0.1, 170] deg");
   expectError(R"({"file": "a.nii", "camera": {"endoscope": {"eye_mm": [0, 0, 0], "dir": [0, 0, 0]}}})", "endoscope");
   expectError(R"({"file": "a.nii", "camera": {"endoscope": {"dir": [0, 1, 0]}}})", "eye_mm");
   expectError(R"({"file": "a.nii", "render": {"mode": 3}})", "mode");
