@@ -12,6 +12,7 @@
 
 #include "core/timing.h"
 #include "apps/cli/cli_values.h"
+#include "apps/session/live_option_ranges.h"
 #include "apps/session/phantom_session.h"
 #include "apps/trace/live_run.h"
 #include "apps/trace/soak.h"
@@ -281,16 +282,16 @@ int main(int argc, char** argv) {
   TraceArgs a;
   app.add_option("--out", a.out, "output folder");
   app.add_option("--size", a.size, "phantom size: small (128) or seed (256)")->check(CLI::IsMember({"small", "seed"}));
-  app.add_option("--width", a.width, "detector width in pixels")->check(CLI::Range(64, 4096));
-  app.add_option("--height", a.height, "detector height in pixels")->check(CLI::Range(64, 4096));
-  app.add_option("--frames", a.framesPerPhase, "frames per phase")->check(CLI::Range(1, 100000));
+  app.add_option("--width", a.width, "detector width in pixels")->check(af::app::inRange(af::app::kLiveViewPxRange));
+  app.add_option("--height", a.height, "detector height in pixels")->check(af::app::inRange(af::app::kLiveViewPxRange));
+  app.add_option("--frames", a.framesPerPhase, "frames per phase")->check(af::app::inRange(af::app::kTraceFramesPerPhaseRange));
   app.add_option("--fps", a.fps, "fluoroscopy frame rate")->check(CLI::IsMember({7.5, 15.0, 30.0}));
   app.add_option("--moving-divisor", a.movingFactor, "resolution divisor while moving")->check(CLI::IsMember({1, 2, 4}));
   app.add_option("--moving-samples-per-voxel", a.movingSamplesPerVoxel, "slab slices per voxel while moving")
-      ->check(CLI::Range(0.25, 16.0));
+      ->check(af::app::inRange(af::render::kSlabSamplesPerVoxelRange));
   app.add_option("--soak-minutes", a.soakMinutes,
                  "run the soak script for this much session time instead of the trace (exit 3: a criterion failed)")
-      ->check(CLI::Range(0.5, 600.0));
+      ->check(af::app::inRange(af::app::kSoakMinutesRange));
   app.add_flag("--soak-paced", a.soakPaced,
                "start each soak frame at its session time, as the fluoroscopy feed does (30 minutes take 30 "
                "minutes); default: back to back")
@@ -300,10 +301,10 @@ int main(int argc, char** argv) {
                              "recovery; live.json) instead of the trace; --frames is the frames per injected fault");
   app.add_option("--motion-check-period", a.motionCheckPeriodS,
                  "live run: seconds between patient-motion checks of the frame on screen (0: none; default 2)")
-      ->check(CLI::Range(0.0, 3600.0));
+      ->check(af::app::inRange(af::app::kMotionCheckPeriodSRange));
   a.fault.addTo(app, "of the live frame thread at each fault (default 1)", true);
   app.add_option("--inject-fault-frame", a.faultFrame, "testing: live frames before the first injected fault")
-      ->check(CLI::Range(1, 1000000));
+      ->check(af::app::inRange({1, 1000000, ""}));
   app.add_flag("--validation", a.validation, "live run: every device with the Khronos validation layer");
   app.add_option("--live-only-path", a.liveOnly,
                  "live run: what draws the live-only view while the device works: gpu (its fluoroscopy-only "
@@ -311,7 +312,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "gpu", "cpu"}));
   app.add_option("--recovery-faults", a.recoveryFaults,
                  "testing: rebuild attempts after each injected fault that fail as well (the back-off)")
-      ->check(CLI::Range(0, 10));
+      ->check(af::app::inRange({0, 10, ""}));
   af::app::refuseEmptyAndNonFiniteValues(app);
   try {
     app.parse(argc, argv);

@@ -14,6 +14,7 @@
 
 #include "apps/cli/cli_values.h"
 #include "apps/session/frame_helpers.h"
+#include "apps/session/live_option_ranges.h"
 #include "apps/viewer/viewer_loop.h"
 
 using namespace af;
@@ -25,17 +26,19 @@ int main(int argc, char** argv) {
   app.add_option("--view", a.view, "fused | volume | mpr | angioscopy | grid (all four, default)")
       ->check(CLI::IsMember({"fused", "volume", "mpr", "angioscopy", "grid"}));
   app.add_option("--size", a.size, "phantom size: small (128) or seed (256)")->check(CLI::IsMember({"small", "seed"}));
-  app.add_option("--width", a.width, "width of the view area in pixels (and the phantom's detector)")->check(CLI::Range(64, 4096));
-  app.add_option("--height", a.height, "height of the view area in pixels (and the phantom's detector)")->check(CLI::Range(64, 4096));
+  app.add_option("--width", a.width, "width of the view area in pixels (and the phantom's detector)")
+      ->check(af::app::inRange(af::app::kLiveViewPxRange));
+  app.add_option("--height", a.height, "height of the view area in pixels (and the phantom's detector)")
+      ->check(af::app::inRange(af::app::kLiveViewPxRange));
   app.add_option("--frames", a.frames, "render this many frames with scripted input, print a summary, exit")
-      ->check(CLI::Range(1, 1000000));
+      ->check(af::app::inRange(af::app::kViewerFramesRange));
   app.add_flag("--still", a.still, "--frames without the scripted input: every view stays at its start");
   app.add_option("--screenshot", a.screenshot, "with --frames: write the last frame's window to this PNG");
   app.add_option("--fps", a.fps, "the phantom's fluoroscopy frame rate")->check(CLI::IsMember({7.5, 15.0, 30.0}));
   app.add_flag("--validation", a.validation, "Khronos validation layer on; any message fails the run");
   app.add_option("--motion-check-period", a.motionCheckPeriodS,
                  "seconds between patient-motion checks of the fused view's frame (0: none; default 2)")
-      ->check(CLI::Range(0.0, 3600.0));
+      ->check(af::app::inRange(af::app::kMotionCheckPeriodSRange));
   a.fault.addTo(app, "after the first frame");
   af::app::refuseEmptyAndNonFiniteValues(app);
   try {
