@@ -9,6 +9,7 @@
 
 #include "core/timing.h"
 #include "apps/angiofuse/commands.h"
+#include "apps/cli/cli_values.h"
 #include "apps/angiofuse/json_output.h"
 #include "apps/session/frame_helpers.h"
 #include "apps/session/motion_schedule.h"
@@ -84,7 +85,7 @@ void registerDemoCommand(CLI::App& app) {
   cmd->add_option("--out", a->out, "output folder (created)");
   cmd->add_option("--size", a->size, "small (128 grid, 256^2 detector) or seed (256^3 / 256x256x198, 512^2)")
       ->check(CLI::IsMember({"small", "seed"}));
-  cmd->add_option("--frames", a->frames, "fluoroscopy frames to fuse (default 12 small, 30 seed)")->check(CLI::Range(1, 1000));
+  cmd->add_option("--frames", a->frames, "fluoroscopy frames to fuse (default 12 small, 30 seed)")->check(inRange({1, 1000, "frames"}));
   cmd->callback([a] {
     ensureDirectory(a->out);
     const std::string dir = a->out + "/";

@@ -12,6 +12,7 @@
 #include "angioscopy/interactive_view.h"
 #include "angioscopy/stereo.h"
 #include "apps/angiofuse/commands.h"
+#include "apps/cli/cli_values.h"
 #include "apps/angiofuse/endoscope_options.h"
 #include "apps/angiofuse/json_output.h"
 #include "apps/session/frame_helpers.h"
@@ -268,30 +269,30 @@ void registerEndoscopeCommand(CLI::App& app) {
   cmd->add_option("--method", a->method, "raycast | slicing (default raycast)")->check(CLI::IsMember({"raycast", "slicing"}));
   cmd->add_option("--step-mm", a->stepMm, "sample spacing near the eye, mm (default: half the smallest voxel spacing)")
       ->expected(1)
-      ->check(CLI::Range(0.001, 100.0));
+      ->check(inRange({0.001, 100.0, "mm"}));
   cmd->add_option("--sampling", a->sampling,
                   "uniform | adaptive (spacing growing with the distance) | auto (default: uniform for raycast, adaptive "
                   "for slicing, the faster at equal error)")
       ->check(CLI::IsMember({"auto", "uniform", "adaptive"}));
   cmd->add_option("--adaptive-near-mm", a->adaptiveNearMm, "adaptive: full resolution up to this distance, mm (default 10)")
-      ->check(CLI::Range(0.01, 1e5));
+      ->check(inRange({0.01, 1e5, "mm"}));
   cmd->add_option("--adaptive-max-step", a->adaptiveMaxStepFactor, "adaptive: the largest spacing, in steps (default 4)")
-      ->check(CLI::Range(1.0, 100.0));
+      ->check(inRange({1.0, 100.0, ""}));
   cmd->add_flag("--shading", a->shading, "Blinn-Phong shading on gradient normals");
   cmd->add_option("--depth-shading", a->depthShading, "darken with distance by up to this fraction over 60 mm (default 0.5)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(inRange({0.0, 1.0, ""}));
   cmd->add_option("--stereo", a->stereo, "sbs (side by side) | anaglyph (red-cyan)")->check(CLI::IsMember({"sbs", "anaglyph"}));
   cmd->add_option("--eye-separation-mm", a->eyeSeparationMm, "stereo: eye separation, mm (default 1)")
-      ->check(CLI::Range(1e-3, 1000.0));
+      ->check(inRange({1e-3, 1000.0, "mm"}));
   cmd->add_option("--convergence-mm", a->convergenceMm, "stereo: zero-parallax distance, mm (default 15)")
-      ->check(CLI::Range(1e-3, 1e6));
+      ->check(inRange({1e-3, 1e6, "mm"}));
   cmd->add_option("--frames", a->frames, "render N frames, the eye advancing 0.2 mm per frame along --dir (default 1)")
-      ->check(CLI::Range(1, 100000));
+      ->check(inRange({1, 100000, "frames"}));
   cmd->add_flag("--interactive", a->interactive, "zoom rendering while moving, then the full-resolution still frame");
-  cmd->add_option("--target-fps", a->targetFps, "zoom rendering's target frame rate (default 30)")->check(CLI::Range(0.1, 1000.0));
+  cmd->add_option("--target-fps", a->targetFps, "zoom rendering's target frame rate (default 30)")->check(inRange({0.1, 1000.0, "frames/s"}));
   cmd->add_option("--hq-region", a->hqRegion, "a high-quality ray-cast rectangle X Y W H (pixels) over the frame")->expected(4);
   cmd->add_option("--hq-step-mm-factor", a->hqStepFactor, "the region's step, as a fraction of --step-mm (default 1/4)")
-      ->check(CLI::Range(0.01, 1.0));
+      ->check(inRange({0.01, 1.0, ""}));
   cmd->add_flag("--reference", a->reference, "render with the CPU reference ray caster in double instead");
   cmd->add_option("--device", a->device, "Vulkan device name substring or index (default: $ANGIOFUSE_DEVICE, GPU, lavapipe)");
   cmd->callback([a]() { runEndoscope(*a); });

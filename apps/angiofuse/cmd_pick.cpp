@@ -9,6 +9,7 @@
 #include "angioscopy/picking.h"
 #include "angioscopy/ruler.h"
 #include "apps/angiofuse/commands.h"
+#include "apps/cli/cli_values.h"
 #include "apps/angiofuse/endoscope_options.h"
 #include "apps/angiofuse/json_output.h"
 #include "io/volume_reader.h"
@@ -92,14 +93,14 @@ void registerPickCommand(CLI::App& app) {
   addAngioscopyTfOption(cmd, a->tf);
   cmd->add_option("--opacity-threshold", a->settings.opacityThreshold, "stop where the accumulated opacity exceeds this, (0, 1)")
       ->required()
-      ->check(CLI::Range(1e-6, 1.0 - 1e-6));
+      ->check(inRange({1e-6, 1.0 - 1e-6, ""}));
   cmd->add_option("--sample-threshold", a->settings.sampleOpacityThreshold,
                   "samples whose own opacity is below this count as zero, [0, 1) (default 0)")
-      ->check(CLI::Range(0.0, 1.0 - 1e-6));
+      ->check(inRange({0.0, 1.0 - 1e-6, ""}));
   cmd->add_option("--step-mm", a->settings.stepMm, "sample spacing, mm (default: an eighth of the smallest voxel spacing)")
-      ->check(CLI::Range(1e-4, 10.0));
+      ->check(inRange({1e-4, 10.0, "mm"}));
   cmd->add_option("--max-distance-mm", a->settings.maxDistanceMm, "give up beyond this distance, mm (default 1e4)")
-      ->check(CLI::Range(1e-3, 1e6));
+      ->check(inRange({1e-3, 1e6, "mm"}));
   cmd->add_option("--ruler-dir", a->rulerDir, "a second ray X Y Z from the same eye: report the ruler between the two points")
       ->expected(3);
   cmd->callback([a]() { runPick(*a); });

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "apps/angiofuse/commands.h"
+#include "apps/cli/cli_values.h"
 #include "apps/angiofuse/json_output.h"
 #include "apps/angiofuse/view_options.h"
 #include "core/timing.h"
@@ -171,7 +172,7 @@ void registerVrCommand(CLI::App& app) {
   addCameraOptions(cmd, a->camera);
   addRenderOptions(cmd, a->render);
   cmd->add_option("--frames", a->frames, "render N frames, the camera turning 1 degree per frame (default 1)")
-      ->check(CLI::Range(1, 100000));
+      ->check(inRange({1, 100000, "frames"}));
   cmd->add_flag("--reference", a->reference,
                 "render with the CPU reference ray caster in double instead (give a fine --step-mm: the ground truth)");
   cmd->add_option("--device", a->device, "Vulkan device name substring or index (default: $ANGIOFUSE_DEVICE, GPU, lavapipe)");
