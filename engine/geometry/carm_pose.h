@@ -76,10 +76,10 @@ inline constexpr InputRange kDetectorPxRange{1.0, 8192.0, "px",
                                              "256 MiB, so larger sizes are refused before any image is allocated",
                                              true};
 inline constexpr InputRange kPrincipalPointOffsetMmRange{-1000.0, 1000.0, "mm", "beyond any detector's extent"};
-inline constexpr InputRange kPositionMmRange{-10000.0, 10000.0, "mm", "10 m: beyond any room"};
+inline constexpr InputRange kPositionMmRange{-1e6, 1e6, "mm",
+                                            "world coordinates may lie far from the origin (tested at 1e5 mm); "
+                                            "the projection kernels take 1e7 mm"};
 inline constexpr InputRange kClipMmRange{1e-3, 1e5, "mm", "distances from the source; near < far"};
-
-inline constexpr double kMaxPrimaryDeg = kPrimaryDegRange.max;
 
 // How validation errors name each field: JSON keys by default; the command line passes its option
 // names so that a message says "--sod" where the user typed --sod.

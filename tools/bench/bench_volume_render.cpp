@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
     geometry::OrbitParams p;
     p.centerMm = 0.5 * (lo + hi);
     p.fitRadiusMm = 0.5 * glm::length(hi - lo);
-    p.azimuthDeg = azimuthDeg;
+    p.azimuthDeg = std::remainder(azimuthDeg, 360.0);  // --frames may turn past the azimuth range
     p.fovDeg = 30.0;
     p.width = width;
     p.height = height;
