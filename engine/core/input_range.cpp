@@ -27,8 +27,16 @@ std::string formatValue(double v) {
 }
 
 std::string describeRange(const InputRange& r) {
-  std::string text = "[" + formatValue(r.min) + ", " + formatValue(r.max) + "]";
-  if (r.unit && *r.unit) text += std::string(" ") + r.unit;
+  // Appended piece by piece: "[" + std::string(...) trips GCC 12's false -Wrestrict (PR 105329).
+  std::string text = "[";
+  text += formatValue(r.min);
+  text += ", ";
+  text += formatValue(r.max);
+  text += "]";
+  if (r.unit && *r.unit) {
+    text += ' ';
+    text += r.unit;
+  }
   return text;
 }
 
