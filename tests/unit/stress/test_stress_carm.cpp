@@ -33,8 +33,8 @@ void checkGeometry(const CarmPose& pose) {
   const double sid = glm::dot(g->sourceWorld - g->detectorCenterWorld, n);
   CHECK(std::abs(sid - pose.sidMm) < 1e-9 * std::max(1.0, pose.sidMm));
   // Pixel round trips lose what double keeps of the world coordinates, amplified by the
-  // magnification (SID / SOD) and divided by the pitch: at iso 1e5 mm and SOD 1e-3 mm that is
-  // ~1e-4 px. The tolerance follows that conditioning (1e-6 px for ordinary poses).
+  // magnification (SID / SOD) and divided by the pitch: at iso 1e5 mm and SID / SOD 500 that
+  // is ~1e-7 px (it was ~1e-4 px at SOD 1e-3 mm, before the ranges). The tolerance follows that conditioning (1e-6 px for ordinary poses).
   const double lever = (glm::length(pose.isocenterMm) + pose.sidMm) * (pose.sidMm / pose.sodMm) / pose.pixelPitchMm.x;
   const double tolPx = std::max(1e-6, 1e-14 * lever);
   // The isocenter projects to the detector centre (no principal point offset).
@@ -76,7 +76,10 @@ TEST_CASE("C-arm geometry at extreme SID/SOD ratios and far isocenters", "[stres
   struct Case {
     double sid, sod;
   };
-  for (const Case c : {Case{1200.0, 1e-3}, Case{1200.0, 1199.999}, Case{100.0, 50.0}, Case{1e5, 5e4}, Case{1e5, 1.0}}) {
+  // The corners of the valid ranges (carm_pose.h: SID 100..5000 mm, SOD 10..5000 mm and below
+  // the SID): the largest magnification (5000 / 10), SID and SOD 1 um apart, the smallest SID.
+  for (const Case c : {Case{1200.0, 10.0}, Case{1200.0, 1199.999}, Case{100.0, 50.0}, Case{5000.0, 2500.0},
+                       Case{5000.0, 10.0}, Case{100.0, 10.0}}) {
     for (double iso : {0.0, 1e5, -1e5}) {
       CarmPose pose;
       pose.sidMm = c.sid;
@@ -117,6 +120,20 @@ TEST_CASE("Impossible C-arm poses are refused with typed errors, never NaN geome
   CarmPose beyond;
   beyond.secondaryDeg = 90.0 + 1e-6;
   CHECK_FALSE(computeCarmGeometry(beyond).ok());
+  // Outside the valid SID / SOD ranges (what this test stressed before the ranges existed).
+  struct Outside {
+    double sid, sod;
+  };
+  for (const Outside o : {Outside{1200.0, 1e-3}, Outside{1e5, 5e4}, Outside{1e5, 1.0}, Outside{99.999, 50.0}}) {
+    CarmPose pose;
+    pose.sidMm = o.sid;
+    pose.sodMm = o.sod;
+    auto g = computeCarmGeometry(pose);
+    INFO("sid " << o.sid << " sod " << o.sod);
+    REQUIRE_FALSE(g.ok());
+    CHECK(g.error().code == ErrorCode::InvalidArgument);
+    CHECK(g.error().message.find("valid range") != std::string::npos);
+  }
   CarmPose sodPastSid;
   sodPastSid.sodMm = sodPastSid.sidMm;
   CHECK_FALSE(computeCarmGeometry(sodPastSid).ok());
