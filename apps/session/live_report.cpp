@@ -131,6 +131,12 @@ nlohmann::json liveReportJson(const std::vector<LiveRecord>& records, const std:
           {"all_recovered", allRecovered}};
 }
 
+nlohmann::json gapStatsJson(const GapStats& g, size_t frames) {
+  return {{"frames", frames}, {"max_gap_ms", g.maxMs}, {"gap_p99_ms", g.p99Ms}, {"gaps_over_limit", g.over}};
+}
+
+bool gapsWithinControl(int over, const GapStats& control) { return over <= control.over + 1; }
+
 Status writeLiveCsv(const std::vector<LiveRecord>& records, const std::string& path) {
   std::ostringstream out;
   out << "index,due_ms,delivered_ms,render_ms,state,path,failure,attempt\n";

@@ -38,6 +38,8 @@ struct GapStats {
   int maxAtFrame = -1;
 };
 GapStats gapStats(const std::vector<double>& deliveredMs, double limitMs);
+// {"frames", "max_gap_ms", "gap_p99_ms", "gaps_over_limit"} of a stream of `frames` frames.
+nlohmann::json gapStatsJson(const GapStats& g, size_t frames);
 
 // The report of a run (everything but the check frames, which the caller adds).
 nlohmann::json liveReportJson(const std::vector<LiveRecord>& records, const std::vector<LiveFaultEvent>& events,
@@ -49,5 +51,8 @@ Status writeLiveCsv(const std::vector<LiveRecord>& records, const std::string& p
 // CPU live-only processing of the next of `fluoro`; its gaps are what this machine does to any
 // paced stream (the gap criterion: no more gaps over two periods than the control's plus one).
 GapStats controlStream(int frames, double fps, const std::vector<Image>& fluoro, const FluoroBlendSettings& blend);
+// The gap criterion: `over` gaps over two frame periods are no more than the control's plus one
+// (with none over the limit it is met outright).
+bool gapsWithinControl(int over, const GapStats& control);
 
 }  // namespace af::app

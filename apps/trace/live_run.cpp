@@ -172,8 +172,7 @@ int runLive(const LiveRunOptions& o, app::PhantomSession& s, const std::vector<I
   summary["height"] = o.height;
 
   const GapStats control = controlStream(int(records.size()), o.fps, fluoroFrames, blend);
-  summary["control"] = {{"frames", records.size()}, {"max_gap_ms", control.maxMs}, {"gap_p99_ms", control.p99Ms},
-                        {"gaps_over_limit", control.over}};
+  summary["control"] = app::gapStatsJson(control, records.size());
   // Every frame the feed brought was delivered (one record per frame, in order).
   bool delivered = int(records.size()) >= total;
   for (size_t i = 0; i < records.size(); ++i) delivered = delivered && records[i].index == int(i);
@@ -181,11 +180,11 @@ int runLive(const LiveRunOptions& o, app::PhantomSession& s, const std::vector<I
   // docs/RELIABILITY.md) no more gaps over two periods than the no-Vulkan control stream plus one.
   const int over = summary["gaps_over_limit"].get<int>();
   const bool gapsStrict = summary["max_gap_ms"].get<double>() <= summary["gap_limit_ms"].get<double>();
-  const bool gapsOk = over <= control.over + 1;  // (within the limit: none over it)
+  const bool gapsOk = app::gapsWithinControl(over, control);
   const bool ok = delivered && summary["all_recovered"].get<bool>() && events.size() == o.faults.size() && layersBack && gapsOk;
   summary["every_frame_delivered"] = delivered;
   summary["max_gap_within_limit"] = gapsStrict;
-  summary["gaps_within_control_plus_1"] = over <= control.over + 1;
+  summary["gaps_within_control_plus_1"] = gapsOk;
   summary["gap_criterion_met"] = gapsOk;
   summary["criteria_met"] = ok;
   orThrow(writeLiveCsv(records, o.out + "/live.csv"));

@@ -26,8 +26,7 @@ std::string ViewerLiveLog::milestone() {
 nlohmann::json ViewerLiveLog::report(const std::vector<LiveFailureRecord>& failures) const {
   nlohmann::json j = liveReportJson(records_, events_, failures, start_, fps_);
   const GapStats p = gapStats(presentedMs_, 2000.0 / fps_);
-  j["presented"] = {{"frames", presentedMs_.size()}, {"max_gap_ms", p.maxMs}, {"gap_p99_ms", p.p99Ms},
-                    {"gaps_over_limit", p.over}};
+  j["presented"] = gapStatsJson(p, presentedMs_.size());
   return j;
 }
 

@@ -107,8 +107,7 @@ bool addLiveSummary(nlohmann::json& summary, const ViewerLiveLog& log, const Vie
   j["faults_requested"] = faults.options().session;
   j["faults_injected"] = faults.injected();
   const GapStats control = controlStream(int(log.frames()), in.fluoroFps, in.fluoroFrames, in.blend);
-  j["control"] = {{"frames", log.frames()}, {"max_gap_ms", control.maxMs}, {"gap_p99_ms", control.p99Ms},
-                  {"gaps_over_limit", control.over}};
+  j["control"] = gapStatsJson(control, log.frames());
   const bool delivered = int(log.frames()) >= frames && j["presented"]["frames"].get<int>() == frames;
   const bool injected = faults.injected() == int(faults.options().session.size());
   // The gaps as in the trace tool: none over two frame periods, or no more than the control's
@@ -116,7 +115,7 @@ bool addLiveSummary(nlohmann::json& summary, const ViewerLiveLog& log, const Vie
   const int over = j["gaps_over_limit"].get<int>(), presentedOver = j["presented"]["gaps_over_limit"].get<int>();
   j["every_frame_delivered"] = delivered;
   j["max_gap_within_limit"] = j["max_gap_ms"].get<double>() <= j["gap_limit_ms"].get<double>();
-  j["gap_criterion_met"] = over <= control.over + 1 && presentedOver <= control.over + 1;
+  j["gap_criterion_met"] = gapsWithinControl(over, control) && gapsWithinControl(presentedOver, control);
   const bool ok = delivered && injected && j["all_recovered"].get<bool>();
   j["criteria_met"] = ok;  // the timing one (gap_criterion_met) is reported beside it
   summary["live"] = j;
