@@ -3,7 +3,7 @@ find_package(Catch2 REQUIRED)
 # Shared test main: Catch2 session plus the "skip loudly" rule for tests that need
 # ../shared/data (exit code 77, which ctest reports as skipped, never as passed).
 add_library(af_test_main STATIC support/catch_main.cpp support/test_paths.cpp support/special_files.cpp
-  support/tube_volume.cpp)
+  support/tube_volume.cpp support/sampling_mask.cpp)
 target_include_directories(af_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(af_test_main PUBLIC Catch2::Catch2 af_core)
 target_compile_definitions(af_test_main PRIVATE

@@ -9,6 +9,7 @@
 #include "gpu/registration/registration_fixtures.h"
 #include "registration/cpu_metric.h"
 #include "registration/gpu_metric.h"
+#include "support/sampling_mask.h"
 
 using namespace af;
 using namespace af::registration;
@@ -103,14 +104,7 @@ TEST_CASE("GPU histograms of a masked level equal the double CPU reference", "[g
   const Mat4 truth = test::knownRigid(8.0, 10.0);
   const sim::Phantom& fixed = test::cachedPhantom(sim::PhantomKind::Angio, 64, Mat4(1.0));
   const sim::Phantom& moving = test::cachedPhantom(sim::PhantomKind::Ct, 64, truth);
-  Volume mask = Volume::create(fixed.volume.dims(), VoxelType::UInt8, fixed.volume.worldFromVoxel()).value();
-  const Dims3 d = mask.dims();
-  for (int64_t k = 0; k < d.z; ++k)
-    for (int64_t j = 0; j < d.y; ++j)
-      for (int64_t i = 0; i < d.x; ++i) {
-        const double r2 = (i - 40.0) * (i - 40.0) + (j - 28.0) * (j - 28.0) + (k - 32.0) * (k - 32.0);
-        if (r2 <= 12.0 * 12.0 || (i * 7 + j * 13 + k * 29) % 101 == 0) mask.setStored(mask.index(i, j, k), 1.0);
-      }
+  const Volume mask = test::ballMask(fixed.volume, Vec3(40.0, 28.0, 32.0), 12.0, 101);
   for (int64_t maxSamples : {int64_t(0), int64_t(3000)}) {
     auto made = makeMetricLevel(fixed.volume, moving.volume, specFor(fixed.volume, moving.volume, 64), maxSamples, 7, &mask);
     REQUIRE(made.ok());

@@ -8,6 +8,7 @@
 #include "registration/cpu_metric.h"
 #include "registration/fast_cpu_metric.h"
 #include "sim/phantom.h"
+#include "support/sampling_mask.h"
 
 using namespace af;
 using namespace af::registration;
@@ -37,21 +38,6 @@ std::shared_ptr<const MetricLevel> level(const Volume& fixed, const Volume& movi
 }
 
 const Mat4 kTruth = rigidFromRotationVector(Vec3(0.05, -0.08, 0.1), Vec3(4.0, -6.0, 3.0));
-
-// A sampling mask on v's grid: the ball of `radiusVoxels` about (cx, cy, cz), a few scattered
-// voxels elsewhere (so the listed points are not one contiguous block).
-Volume ballMask(const Volume& v, double cx, double cy, double cz, double radiusVoxels) {
-  Volume m = Volume::create(v.dims(), VoxelType::UInt8, v.worldFromVoxel()).value();
-  const Dims3& d = v.dims();
-  for (int64_t k = 0; k < d.z; ++k)
-    for (int64_t j = 0; j < d.y; ++j)
-      for (int64_t i = 0; i < d.x; ++i) {
-        const double r2 = (i - cx) * (i - cx) + (j - cy) * (j - cy) + (k - cz) * (k - cz);
-        const bool scattered = (i * 7 + j * 13 + k * 29) % 97 == 0;
-        if (r2 <= radiusVoxels * radiusVoxels || scattered) m.setStored(m.index(i, j, k), 1.0);
-      }
-  return m;
-}
 }  // namespace
 
 TEST_CASE("The fast float CPU path equals the double reference to 1e-5 relative", "[registration]") {
@@ -119,7 +105,7 @@ TEST_CASE("On a masked level the fast path walks only the listed points and equa
           "[registration][mask]") {
   const Volume& fixed = phantom(sim::PhantomKind::Angio).volume;
   const Volume& moving = phantom(sim::PhantomKind::Ct, kTruth).volume;
-  const Volume mask = ballMask(fixed, 30.0, 20.0, 24.0, 9.0);
+  const Volume mask = test::ballMask(fixed, Vec3(30.0, 20.0, 24.0), 9.0, 97);
   for (int64_t maxSamples : {int64_t(0), int64_t(1500)}) {
     HistogramSpec spec;
     spec.fixedRange = fixed.valueRange();
