@@ -211,6 +211,8 @@ int main(int argc, char** argv) {
   if (!ctxResult.ok()) { std::fprintf(stderr, "%s\n", ctxResult.error().message.c_str()); return 1; }
   const vk::Context& ctx = **ctxResult;
   out["device"] = ctx.deviceName();
+  RegistrationOptions base;  // every run's options start here (--metric)
+  base.metricBackend = a.metricBackend;
   out["fixed_dims"] = {fixed.volume.dims().x, fixed.volume.dims().y, fixed.volume.dims().z};
 
   if (a.mode == "eval") {
@@ -221,8 +223,7 @@ int main(int argc, char** argv) {
     out["moving_dims"] = {moving.volume.dims().x, moving.volume.dims().y, moving.volume.dims().z};
     out["truth_angle_deg"] = a.angleDeg;
     out["truth_shift_mm"] = a.shiftMm;
-    RegistrationOptions o;
-    o.metricBackend = a.metricBackend;
+    RegistrationOptions o = base;
     out["result"] = registrationJson(registerRigid(fixed.volume, moving.volume, o, &ctx), truth, points);
   } else if (a.mode == "accuracy") {
     // The pair with a known transform (TRE against the truth) and the fixed volume against
@@ -230,8 +231,7 @@ int main(int argc, char** argv) {
     const sim::Phantom moving = phantom(kind, a.size, truth);
     json rows = json::array();
     for (int combo = 0; combo < 4; ++combo) {
-      RegistrationOptions o;
-      o.metricBackend = a.metricBackend;
+      RegistrationOptions o = base;
       o.symmetric = (combo & 1) != 0;
       o.polish = (combo & 2) != 0;
       json j = registrationJson(registerRigid(fixed.volume, moving.volume, o, &ctx), truth, points);
@@ -249,8 +249,7 @@ int main(int argc, char** argv) {
   } else if (a.mode == "sweep") {
     const sim::Phantom moving = phantom(kind, a.size, truth);
     json rows = json::array();
-    auto run = [&](const char* what, RegistrationOptions o) {
-      o.metricBackend = a.metricBackend;
+    auto run = [&](const char* what, const RegistrationOptions& o) {
       json j = registrationJson(registerRigid(fixed.volume, moving.volume, o, &ctx), truth, points);
       j["vary"] = what;
       j["samples_per_level"] = o.maxSamplesPerLevel;
@@ -260,20 +259,17 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s\n", j.dump().c_str());
     };
     for (int64_t s : {1 << 14, 1 << 15, 1 << 16, 1 << 17, 1 << 18, 1 << 19}) {
-      RegistrationOptions o;
-      o.metricBackend = a.metricBackend;
+      RegistrationOptions o = base;
       o.maxSamplesPerLevel = s;
       run("samples", o);
     }
     for (int bins : {16, 32, 48, 64}) {
-      RegistrationOptions o;
-      o.metricBackend = a.metricBackend;
+      RegistrationOptions o = base;
       o.bins = bins;
       run("bins", o);
     }
     for (int levels : {1, 2, 3, 4, 5}) {
-      RegistrationOptions o;
-      o.metricBackend = a.metricBackend;
+      RegistrationOptions o = base;
       o.levels = levels;
       run("levels", o);
     }
@@ -317,8 +313,7 @@ int main(int argc, char** argv) {
                             glm::translate(Mat4(1.0), -movingVolume.centerWorld()) * m.worldFromVoxel());
         const Mat4 t2 = glm::translate(Mat4(1.0), movingVolume.centerWorld()) * p *
                         glm::translate(Mat4(1.0), -movingVolume.centerWorld());
-        RegistrationOptions o;
-        o.metricBackend = a.metricBackend;
+        RegistrationOptions o = base;
         o.samplingSeed = a.seed + uint32_t(t);
         auto r = registerRigid(fixedVolume, m, o, &ctx);
         const double tre = r.ok() ? targetRegistrationError(r->movingFromFixed, t2, capturePoints).meanMm : 1e9;
