@@ -1,7 +1,8 @@
 // A fast CPU path for the joint histogram: the reference's lattice and binning rule, but the
 // moving volume read as stored (1, 2 or 4 bytes a voxel) with inline float trilinear
-// interpolation and the rescale folded into the binning, all cores. It is the fallback when no Vulkan device is present and the "plain C++" yardstick
-// for the compute path's speed (LAVAPIPE.md: 60 ms for a 256^3 evaluation on 2 threads).
+// interpolation and the rescale folded into the binning, all cores. It is the fallback when no
+// Vulkan device is present, the default on a CPU device, and the "plain C++" yardstick for the
+// compute path's speed (LAVAPIPE.md: 60 ms for a 256^3 evaluation on 2 threads).
 // Its histogram matches the double reference to within rounding (same argument as the GPU's).
 #pragma once
 
@@ -21,9 +22,9 @@ class FastCpuMetricEvaluator final : public MetricEvaluator {
 
  private:
   std::shared_ptr<const MetricLevel> level_;
-  // Every sampled point's fixed-voxel position (SampleLattice::fixedPoint, in float), computed
-  // once per level: the hashes and clamps in double cost more than the resampling itself.
-  // Only the sampled points (MetricLevel::sampledPoints on a masked level), with their fixed bins.
+  // Every sampled point's fixed-voxel position (SampleLattice::fixedPoint, in float) and fixed
+  // bin, computed once per level (the hashes and clamps in double cost more than the resampling
+  // itself); on a masked level only MetricLevel::sampledPoints.
   std::vector<std::array<float, 3>> points_;
   std::vector<uint8_t> bins_;
   std::vector<std::vector<uint64_t>> partial_;  // per-thread histograms, reused by every evaluation
