@@ -11,6 +11,13 @@ void GpuStack::dropLayers() {
   reduced.reset();
 }
 
+std::unique_ptr<GpuStack> GpuStack::takeLayers() {
+  auto layersOnly = std::make_unique<GpuStack>();
+  layersOnly->full = std::move(full);
+  layersOnly->reduced = std::move(reduced);
+  return layersOnly;
+}
+
 LiveFailure failureOfVulkanError(const std::string& message) {
   switch (vk::resultNamedIn(message)) {
     case VK_ERROR_DEVICE_LOST: return LiveFailure::DeviceLost;

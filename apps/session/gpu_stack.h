@@ -34,6 +34,9 @@ struct GpuStack {
 
   bool hasLayers() const { return full && reduced; }
   void dropLayers();
+  // The layer renderers alone, moved out into a stack without a device of its own (theirs stays
+  // in this one, which must outlive them): for destruction on another thread (RebuildWorker).
+  std::unique_ptr<GpuStack> takeLayers();
 };
 
 // Where in a rebuild an injected fault (the testing hook) is armed: before the device and its

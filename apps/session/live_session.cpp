@@ -95,7 +95,7 @@ void LiveSession::adopt(StackBuild build) {
   if (std::exchange(reloadAfterBuild_, false)) {
     // Built from the layers (or selection) before a reload: their device serves live frames, the
     // new layers follow (freshLayers_ still says whether they are read again).
-    stack_->dropLayers();
+    releaseLayers();
     machine_.onAttemptSucceeded();
     machine_.requestRebuild(now);
   } else if (stack_->hasLayers()) {
@@ -115,9 +115,19 @@ void LiveSession::onStackFailure(const std::string& message, bool deviceUsable) 
     worker_->destroyLater(std::move(stack_));
     return;
   }
-  // Memory or a pipeline: free the layers' memory here (the live-only renderer shares their
-  // queue and command pool, so no other thread may touch them) and go on without them.
-  stack_->dropLayers();
+  // Memory or a pipeline: free the layers' memory and go on without them.
+  releaseLayers();
+}
+
+void LiveSession::releaseLayers() {
+  if (!stack_ || !stack_->hasLayers()) return;
+  // While the GPU live-only renderer draws the live frames it shares the layers' queue and
+  // command pool, so they go here, on this thread. Otherwise the frames go to the CPU path,
+  // which leaves this device alone until the stack is replaced, and the rebuild thread frees
+  // them: at seed size on lavapipe that took about 33 ms, a frame period, inside the frame that
+  // failed (docs/RELIABILITY.md). The worker destroys in order: they go before their stack does.
+  if (gpuLiveOnlyPreferred()) stack_->dropLayers();
+  else worker_->destroyLater(stack_->takeLayers());
 }
 
 bool LiveSession::renderFused(const LiveInput& in, LiveFrame& out) {
@@ -242,7 +252,7 @@ void LiveSession::showLayers(bool mesh, bool slab, const LiveInput& current) {
 }
 
 void LiveSession::rebuildLayers(const LiveInput& current) {
-  if (stack_) stack_->dropLayers();
+  releaseLayers();
   if (machine_.state() == LiveState::Recovering) reloadAfterBuild_ = true;
   machine_.requestRebuild(LiveClock::now());
   poll(current);

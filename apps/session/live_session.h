@@ -119,6 +119,7 @@ class LiveSession {
   StackRequest requestFor(const LiveInput& input) const;
   void adopt(StackBuild build);
   void onStackFailure(const std::string& message, bool deviceUsable);
+  void releaseLayers();  // the layers stop being shown; their memory is freed off this frame when it can be
   void rebuildLayers(const LiveInput& current);
   const FluoroBlendSettings& blendOf(const LiveInput& input) const { return input.blend ? *input.blend : options_.blend; }
   bool renderFused(const LiveInput& input, LiveFrame& out);

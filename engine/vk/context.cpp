@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdlib>
 #include <cstring>
 
@@ -251,10 +252,18 @@ std::vector<std::string> Context::recentValidationMessages() const {
   return messages_;
 }
 
+namespace {
+std::atomic<int> gProcessErrors{0}, gProcessWarnings{0};
+}  // namespace
+
 void Context::acknowledgeValidationMessages(const ValidationCounts& expected) {
   errors_ -= expected.errors;
   warnings_ -= expected.warnings;
+  gProcessErrors -= expected.errors;
+  gProcessWarnings -= expected.warnings;
 }
+
+ValidationCounts Context::processValidationCounts() { return {gProcessErrors.load(), gProcessWarnings.load()}; }
 
 VKAPI_ATTR VkBool32 VKAPI_CALL Context::debugCallback(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
                                                       VkDebugUtilsMessageTypeFlagsEXT,
@@ -263,6 +272,7 @@ VKAPI_ATTR VkBool32 VKAPI_CALL Context::debugCallback(VkDebugUtilsMessageSeverit
   auto* self = static_cast<Context*>(user);
   const bool error = severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
   (error ? self->errors_ : self->warnings_)++;
+  (error ? gProcessErrors : gProcessWarnings)++;
   const std::string text = std::string(error ? "validation error: " : "validation warning: ") +
                            (data->pMessageIdName ? data->pMessageIdName : "") + " " + data->pMessage;
   logMessage(error ? LogLevel::Error : LogLevel::Warn, text);

@@ -61,6 +61,9 @@ class Context {
   std::vector<std::string> recentValidationMessages() const;
   // For the canary test: forget messages that a test provoked on purpose.
   void acknowledgeValidationMessages(const ValidationCounts& expected);
+  // Every context's messages since the process started, less the acknowledged ones, also of
+  // contexts already destroyed (a live session's rebuilt devices): what a test binary checks at exit.
+  static ValidationCounts processValidationCounts();
 
   PFN_vkCmdPushDescriptorSetKHR cmdPushDescriptorSet = nullptr;
 

@@ -46,8 +46,8 @@ std::string validationReport(const vk::Context& ctx) {
 
 void destroyGpuContext() { gContext.reset(); }
 int unexpectedValidationMessages() {
-  if (!gContext) return 0;
-  const auto c = gContext->validationCounts();
+  // Of every context, the fixture's and those the code under test made (a live session's).
+  const auto c = vk::Context::processValidationCounts();
   return c.errors + c.warnings;
 }
 

@@ -39,7 +39,8 @@ FluoroBlendSettings blend() {
   return b;
 }
 
-std::unique_ptr<LiveSession> makeSession(const Image& first, RebuildHook hook = {}) {
+std::unique_ptr<LiveSession> makeSession(const Image& first, RebuildHook hook = {},
+                                         LiveOnlyPath liveOnly = LiveOnlyPath::Gpu) {
   auto layers = std::make_shared<SessionLayers>();
   layers->mesh = layers->previewMesh = test::sphereMesh({0, 0, 20}, 10, 8, 16);
   layers->volume = test::tissueBall({0, 0, 0}, 4.0);
@@ -48,7 +49,7 @@ std::unique_ptr<LiveSession> makeSession(const Image& first, RebuildHook hook = 
   o.blend = blend();
   o.context.validation = true;
   o.retry = {20.0, 2.0, 200.0};
-  o.liveOnly = LiveOnlyPath::Gpu;  // lavapipe would get the CPU path (Auto); the GPU one is under test
+  o.liveOnly = liveOnly;  // Gpu: lavapipe would get the CPU path (Auto); the GPU one is under test
   o.rebuildHook = std::move(hook);
   const LiveInput in{pose(), render::Slab{{0, 0, 0}, {0, 1, 0}, 30.0}, &first, false};
   return std::make_unique<LiveSession>(o, std::make_unique<MemoryLayerSource>(layers), in);
@@ -96,12 +97,18 @@ TEST_CASE("live session: a fault in a fused frame still delivers that frame, rec
     VkResult fault;
     LiveFailure kind;
     LivePath fallback;
+    LiveOnlyPath liveOnly = LiveOnlyPath::Gpu;
   };
+  // With the CPU live-only path (lavapipe's default) the layers of a stack that ran out of memory
+  // are freed on the rebuild thread while the frames go on: the validation layer, on here, checks
+  // that no Vulkan object is used by two threads at once.
   for (const Case c : {Case{VK_ERROR_DEVICE_LOST, LiveFailure::DeviceLost, LivePath::CpuFluoroOnly},
                        Case{VK_ERROR_OUT_OF_DEVICE_MEMORY, LiveFailure::OutOfDeviceMemory, LivePath::GpuFluoroOnly},
-                       Case{VK_ERROR_OUT_OF_HOST_MEMORY, LiveFailure::OutOfHostMemory, LivePath::GpuFluoroOnly}}) {
-    INFO(vk::resultName(c.fault));
-    auto s = makeSession(frames[0]);
+                       Case{VK_ERROR_OUT_OF_HOST_MEMORY, LiveFailure::OutOfHostMemory, LivePath::GpuFluoroOnly},
+                       Case{VK_ERROR_OUT_OF_DEVICE_MEMORY, LiveFailure::OutOfDeviceMemory, LivePath::CpuFluoroOnly,
+                            LiveOnlyPath::Cpu}}) {
+    INFO(vk::resultName(c.fault) << (c.liveOnly == LiveOnlyPath::Cpu ? ", CPU live-only path" : ""));
+    auto s = makeSession(frames[0], {}, c.liveOnly);
     LiveInput in{pose(), render::Slab{{0, 0, 0}, {0, 1, 0}, 30.0}, &frames[0], false};
     REQUIRE(s->waitUntilFull(in, 60000));
     const Image before = s->renderCheckFrame(in).value();
