@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config ninja-build
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-tools spirv-tools
-  libglm-dev libglfw3-dev libopencv-dev catch2 zlib1g-dev libpng-dev
+  libglm-dev libglfw3-dev libx11-dev libopencv-dev catch2 zlib1g-dev libpng-dev
   libnifti2-dev libgdcm-dev libgdcm-tools nlohmann-json3-dev libcli11-dev
   # The viewer's panels: Dear ImGui from Debian (a well-kept packaged library rather than a copy
   # in the repository); its GLFW and Vulkan backends ship as sources in the package's examples

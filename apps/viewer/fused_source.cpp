@@ -23,6 +23,9 @@ Result<std::unique_ptr<ViewerSource>> ViewerSource::phantom(const vk::Context& c
   AF_ASSIGN(s->session_, buildPhantomSession(ctx, so));
   PhantomSession& p = *s->session_;
   AF_ASSIGN(s->fused_.fluoroFrames, simulateFluoroFrames(p, so.fluoroFrames));
+  // The frames are made: the simulator and its renderer go with the device they were made on
+  // (the source outlives the window's device, which the viewer may re-create).
+  p.fluoro.reset();
   s->fused_.mesh = &p.vessels.mesh;
   s->fused_.previewMesh = &p.previewMesh;
   s->fused_.softTissue = p.softTissueLayer();

@@ -45,6 +45,7 @@ struct VolumeInputs {
 // Owns whatever the inputs point into.
 class ViewerSource {
  public:
+  // ctx: the device the phantom is simulated on (nothing of the source stays on it).
   static Result<std::unique_ptr<ViewerSource>> phantom(const vk::Context& ctx, const std::string& size, int width,
                                                        int height, double fps);
   // Errors name the scene file and the problem.

@@ -4,8 +4,9 @@
 //    next one --frames-per-fault frames later once the previous one has recovered; the session
 //    keeps delivering live frames through each and brings its layers back;
 //  - the window's own device (--inject-window-fault KIND, at --inject-fault-frame): the next
-//    Vulkan call of the frame that composes the window fails. The viewer does not re-create the
-//    window's device, swapchain and panels: it stops with the failure named (exit 1).
+//    Vulkan call of the frame that composes the window fails. The viewer keeps delivering the
+//    live frames and draws them without Vulkan while it builds a new window device (the first
+//    --recovery-faults rebuilds failing too), then composes on that (window_device.h).
 // For the layer faults the layers are files (written at set-up, under --fault-out or a
 // temporary folder), so that a load failure is a real failed read.
 #pragma once
@@ -49,6 +50,8 @@ class ViewerFaults {
   // Before the window's frame is composed: arms the window fault at its frame.
   void beforePresent(int frame);
   bool windowFaultArmed() const { return windowArmed_; }
+  bool windowFault() const { return windowResult_.has_value(); }
+  VkResult windowResult() const { return windowResult_.value_or(VK_SUCCESS); }
   // Every session fault injected and the fused view back from the last.
   bool done(const ViewerSession& fused) const;
   int injected() const { return int(next_); }

@@ -11,6 +11,8 @@
 #include <thread>
 #include <unistd.h>
 
+#include "apps/session/gpu_stack.h"
+#include "apps/session/thread_priority.h"
 #include "apps/viewer/angioscopy_view.h"
 #include "apps/viewer/frame_composer.h"
 #include "apps/viewer/fused_source.h"
@@ -19,6 +21,8 @@
 #include "apps/viewer/viewer_session.h"
 #include "apps/viewer/viewer_summary.h"
 #include "apps/viewer/volume_views.h"
+#include "apps/viewer/window_device.h"
+#include "apps/viewer/window_screen.h"
 #include "core/timing.h"
 #include "io/image_io.h"
 #include "platform/imgui_layer.h"
@@ -63,57 +67,9 @@ void writeScreenshot(const Image& rgb, const std::string& path) {
   }
 }
 
-struct Views {
-  std::unique_ptr<ViewerSession> fused;
-  std::unique_ptr<VolumeViews> volumes;
-  std::unique_ptr<AngioscopyView> angioscopy;
-  std::string volumesMissing, angioscopyMissing;  // why a view is not available
-};
-
-Views makeViews(const vk::Context& ctx, const ViewerSource& source, ViewMode mode, FusedSessionOptions fused) {
-  Views v;
-  v.fused = valueOrThrow(ViewerSession::create(ctx, source.fused(), std::move(fused)));
-  auto volumes = VolumeViews::create(ctx, source.volume());
-  if (volumes.ok()) v.volumes = std::move(volumes).value();
-  else v.volumesMissing = volumes.error().message;
-  if (source.volume().volume) {
-    std::optional<geometry::PinholeParams> start;
-    const auto& view = source.volume().view;
-    if (view && view->camera == scene::ViewCamera::Endoscope) start = view->endoscope;
-    auto angio = AngioscopyView::create(ctx, *source.volume().volume, start);
-    if (angio.ok()) v.angioscopy = std::move(angio).value();
-    else v.angioscopyMissing = angio.error().message;
-  } else {
-    v.angioscopyMissing = v.volumesMissing;
-  }
-  if (!v.volumesMissing.empty()) std::fprintf(stderr, "angiofuse-viewer: no volume views: %s\n", v.volumesMissing.c_str());
-  if (!v.angioscopyMissing.empty())
-    std::fprintf(stderr, "angiofuse-viewer: no angioscopy view: %s\n", v.angioscopyMissing.c_str());
-  // A view asked for by name must exist; the grid shows what there is.
-  if ((mode == ViewMode::Volume || mode == ViewMode::Mpr) && !v.volumes)
-    throw std::runtime_error(std::string("--view ") + viewModeName(mode) + ": " + v.volumesMissing);
-  if (mode == ViewMode::Angioscopy && !v.angioscopy) throw std::runtime_error("--view angioscopy: " + v.angioscopyMissing);
-  return v;
-}
-
-// A failure of the window's own device (the composer's, the panels', the volume views'): the
-// viewer does not re-create that device, its swapchain, panels and views, so it stops, naming
-// it; the fused view's live session has a device of its own and is not what failed.
-[[noreturn]] void stopOnWindowDevice(const std::string& what) {
-  throw std::runtime_error("the window's Vulkan device failed (" + what +
-                           "): the viewer stops (it does not re-create the window's device, swapchain and panels; "
-                           "the fused view's live session runs on a device of its own)");
-}
-
-bool presentOrStop(FrameComposer& composer, const std::vector<ViewBlit>& blits, bool screenshot) {
-  try {
-    Result<bool> presented = composer.present(blits, screenshot);
-    if (!presented.ok()) stopOnWindowDevice(presented.error().message);
-    return presented.value();
-  } catch (const vk::VulkanError& e) {
-    stopOnWindowDevice(e.what());
-  }
-}
+// Whether an error from a view on the window's device is that device failing (a VkResult
+// named in it: lost, out of memory) rather than a problem of the view's input.
+bool isDeviceFailure(const std::string& message) { return vk::resultNamedIn(message) != VK_SUCCESS; }
 
 ViewBlit blitOf(const render::RenderTarget* t, const Rect& cell) {
   if (!t) return {};
@@ -129,18 +85,15 @@ int runViewer(const ViewerArgs& a) {
   if (!a.scene.empty()) sceneSource = valueOrThrow(ViewerSource::fromScene(a.scene));
   const int windowWidth = a.width + kPanelWidthPx, windowHeight = std::max(a.height, kMinWindowHeightPx);
   auto window = valueOrThrow(platform::Window::create("angiofuse", windowWidth, windowHeight));
-  vk::ContextOptions co;
-  co.validation = a.validation;
-  co.instanceExtensions = platform::Window::requiredInstanceExtensions();
-  co.deviceExtensions = {VK_KHR_SWAPCHAIN_EXTENSION_NAME};
-  auto ctx = valueOrThrow(vk::Context::create(co));
-  const VkSurfaceKHR surface = valueOrThrow(window->createSurface(ctx->instance()));
-  struct SurfaceRelease {  // the surface goes before the instance, whatever ends runViewer()
-    platform::Window& w;
-    ~SurfaceRelease() { w.destroySurface(); }
-  } surfaceRelease{*window};
+  const auto runStart = std::chrono::steady_clock::now();
+  WindowDeviceRequest request;
+  request.validation = a.validation;
+  request.width = windowWidth;
+  request.height = windowHeight;
+  // The window's device first: the phantom source is simulated on it; its views follow.
+  std::unique_ptr<WindowDevice> device = valueOrThrow(WindowDevice::create(*window, request));
   std::unique_ptr<ViewerSource> source =
-      sceneSource ? std::move(sceneSource) : valueOrThrow(ViewerSource::phantom(*ctx, a.size, a.width, a.height, a.fps));
+      sceneSource ? std::move(sceneSource) : valueOrThrow(ViewerSource::phantom(device->ctx(), a.size, a.width, a.height, a.fps));
   // Testing: the faults of this run; before the views, whose live session calls its injector.
   const std::unique_ptr<ViewerFaults> faults = valueOrThrow(ViewerFaults::create(a.faults, source->fused()));
   LiveSession::keepFrameMemoryMapped();
@@ -148,37 +101,114 @@ int runViewer(const ViewerArgs& a) {
   fusedOptions.validation = a.validation;
   if (faults->sessionFaults()) fusedOptions.rebuildHook = faults->injector().hook();
   fusedOptions.layers = valueOrThrow(faults->layerSource(source->fused()));
-  Views views = makeViews(*ctx, *source, startMode, std::move(fusedOptions));
-  // Declared after the views and their images, so that whatever ends runViewer(), the composer
-  // goes first and its destructor waits for the last frame that blitted them (also when a
-  // failed wait left that frame pending), then the panels, then the swapchain.
-  auto swapchain = valueOrThrow(vk::Swapchain::create(*ctx, surface, uint32_t(windowWidth), uint32_t(windowHeight)));
-  auto overlay = valueOrThrow(platform::ImGuiLayer::create(*window, *ctx, *swapchain));
-  FrameComposer composer(*ctx, *swapchain, *overlay);
+  std::unique_ptr<ViewerSession> fused = valueOrThrow(ViewerSession::create(device->ctx(), source->fused(), std::move(fusedOptions)));
+  // The patient-motion check of the fused view, in the time each frame period leaves.
+  std::optional<Volume> registered;
+  if (a.motionCheckPeriodS > 0.0) registered = fused->registeredVolume();
+  request.volume = &source->volume();
+  request.registeredVolume = registered ? &*registered : nullptr;
+  request.motionCheckPeriodS = a.motionCheckPeriodS;
+  throwIfError(device->buildViews(request));
+  if (!device->volumesMissing().empty())
+    std::fprintf(stderr, "angiofuse-viewer: no volume views: %s\n", device->volumesMissing().c_str());
+  if (!device->angioscopyMissing().empty())
+    std::fprintf(stderr, "angiofuse-viewer: no angioscopy view: %s\n", device->angioscopyMissing().c_str());
+  // A view asked for by name must exist; the grid shows what there is.
+  if ((startMode == ViewMode::Volume || startMode == ViewMode::Mpr) && !device->volumes())
+    throw std::runtime_error(std::string("--view ") + viewModeName(startMode) + ": " + device->volumesMissing());
+  if (startMode == ViewMode::Angioscopy && !device->angioscopy())
+    throw std::runtime_error("--view angioscopy: " + device->angioscopyMissing());
+  request.volumesRequired = device->volumes() != nullptr;
+  request.angioscopyRequired = device->angioscopy() != nullptr;
+  auto overlay = valueOrThrow(platform::ImGuiLayer::create(*window));
+  throwIfError(device->attachPanels(*overlay));
+
+  // When the window's device fails, the recovery rebuilds it beside the frames (window_device.h).
+  WindowRecovery::Options recoveryOptions;
+  if (!a.faults.window.empty()) {
+    recoveryOptions.injectedFailures = a.faults.recoveryFaults;
+    recoveryOptions.injectedResult = faults->windowResult();
+  }
+  WindowRecovery recovery(*window, request, recoveryOptions, runStart);
+  WindowHealth health;
+  const auto sinceStartMs = [&] { return millisecondsSince(runStart); };
+  // Whatever ends runViewer(), the last composed frame is waited for before its images, the
+  // panels' buffers and the device go (the fused cell's texture lives on it).
+  struct WindowTeardown {
+    std::unique_ptr<WindowDevice>& device;
+    platform::ImGuiLayer& overlay;
+    ViewerSession& fused;
+    ~WindowTeardown() {
+      if (device) try {
+          device->composer().waitForPreviousFrame();
+        } catch (const vk::VulkanError&) {  // lost: nothing runs on it any more
+        }
+      fused.detachWindow();
+      overlay.detachDevice();
+      device.reset();
+    }
+  } teardown{device, *overlay, *fused};
 
   PanelState panel;
   panel.mode = startMode;
-  // The patient-motion check of the fused view, in the time each frame period leaves.
-  std::unique_ptr<MotionSchedule> motion;
-  if (a.motionCheckPeriodS > 0.0)
-    if (const std::optional<Volume> registered = views.fused->registeredVolume())
-      motion = valueOrThrow(MotionSchedule::create(*ctx, *registered, a.motionCheckPeriodS, {}));
-  PanelTargets targets{views.fused.get(), views.volumes.get(), views.angioscopy.get(), nullptr, source->describe(),
-                       ctx->deviceName()};
-  targets.live = &views.fused->status();
+  PanelTargets targets{fused.get(), device->volumes(), device->angioscopy(), nullptr, source->describe(),
+                       device->ctx().deviceName()};
+  targets.live = &fused->status();
   FrameTimings timings;
   targets.timings = &timings;
-  if (motion) targets.motion = &motion->verdict();
+  if (device->motion()) targets.motion = &device->motion()->verdict();
+  const std::string deviceName = device->ctx().deviceName();
+
+  // The window's device failed: its frame is waited for (or found lost), the panels and the
+  // fused cell let go of it, and the recovery destroys it and builds a new one.
+  bool recoveredShotDue = false;
+  auto windowFailed = [&](const std::string& message, int frame) {
+    std::fprintf(stderr, "angiofuse-viewer: the window's Vulkan device failed: %s; the live image goes on, drawn "
+                         "without it, while a new device is built\n", message.c_str());
+    const bool duringRecovery = health.down();
+    health.failures.push_back({message, sinceStartMs(), duringRecovery});
+    if (!duringRecovery) health.outages.push_back({frame, sinceStartMs()});
+    try {
+      device->composer().waitForPreviousFrame();
+    } catch (const vk::VulkanError&) {
+    }
+    overlay->detachDevice();
+    fused->detachWindow();
+    targets.volumes = nullptr;
+    targets.angioscopy = nullptr;
+    targets.motion = nullptr;
+    recovery.start(std::move(device), layoutViews(panel.mode, a.width, a.height));
+  };
+  // A rebuilt device: the frame thread's priority for its driver threads, the panels and the
+  // fused cell on it, and the views it holds in the panels.
+  auto adoptWindowDevice = [&](std::unique_ptr<WindowDevice> d, int frame) {
+    matchThisThreadPriority(d->driverThreads());
+    device = std::move(d);
+    Status attached = device->attachPanels(*overlay);
+    if (attached.ok()) try {
+        fused->attachWindow(device->ctx());
+      } catch (const vk::VulkanError& e) {
+        attached = makeError(ErrorCode::DeviceLost, std::string("the fused cell on the new device: ") + e.what());
+      }
+    if (!attached.ok()) return windowFailed(attached.error().message, frame);
+    targets.volumes = device->volumes();
+    targets.angioscopy = device->angioscopy();
+    targets.motion = device->motion() ? &device->motion()->verdict() : nullptr;
+    health.outages.back().upAtMs = sinceStartMs();
+    recoveredShotDue = true;
+  };
+
   ViewerStats stats;
   int rendered = 0;
   const auto start = std::chrono::steady_clock::now();
   auto lastFrame = start;
   // Runs with faults are paced: frame n at n / fps of the fluoroscopy, as the feed brings them,
   // so that the gaps and recovery times are real time; they go on after --frames (at most 20 s)
-  // until every fault was injected and the fused view is back from the last. The stream starts
-  // after the first frame, the window's warm-up (its panels' first frame uploads the font and
-  // builds their pipeline), as the trace tool's stream starts once the session is up.
-  const bool paced = faults->sessionFaults();
+  // until every fault was injected and the fused view (and the window's device) is back from
+  // the last. The stream starts after the first frame, the window's warm-up (its panels' first
+  // frame uploads the font and builds their pipeline), as the trace tool's stream starts once
+  // the session is up.
+  const bool paced = faults->sessionFaults() || faults->windowFault();
   const double fps = source->fused().fluoroFps;
   ViewerLiveLog live(fps);
   std::optional<Image> lastShot;
@@ -187,7 +217,8 @@ int runViewer(const ViewerArgs& a) {
   auto running = [&] {
     if (a.frames == 0) return true;
     if (rendered < a.frames) return true;
-    return paced && rendered < maxFrames && !faults->done(*views.fused);
+    return paced && rendered < maxFrames &&
+           (!faults->done(*fused) || health.down() || (faults->windowFault() && health.outages.empty()));
   };
   int dragView = -1;  // the view a drag started in keeps it until the button is released
   int dragRuler = -1, dragEnd = 0;  // the ruler end being dragged (-1: none)
@@ -196,25 +227,37 @@ int runViewer(const ViewerArgs& a) {
     const double dueMs = double(rendered - 1) * 1000.0 / fps;
     if (paced && !warmUp) std::this_thread::sleep_until(live.start() + std::chrono::duration_cast<LiveClock::duration>(
                                                                 std::chrono::duration<double, std::milli>(dueMs)));
-    composer.waitForPreviousFrame();
+    if (!device)
+      if (std::unique_ptr<WindowDevice> rebuilt = recovery.take()) adoptWindowDevice(std::move(rebuilt), rendered);
+    if (device) try {
+        device->composer().waitForPreviousFrame();
+      } catch (const vk::VulkanError& e) {
+        windowFailed(e.what(), rendered);
+      }
+    const bool windowUp = device != nullptr;
+    VolumeViews* volumes = windowUp ? device->volumes() : nullptr;
+    AngioscopyView* angioscopy = windowUp ? device->angioscopy() : nullptr;
     const auto frameStart = std::chrono::steady_clock::now();
     const double dt = a.frames > 0 ? 1.0 / 30.0 : std::chrono::duration<double>(frameStart - lastFrame).count();
     lastFrame = frameStart;
     platform::InputEvents raw = window->poll();
-    if (overlay->wantsKeyboard()) raw.resetView = raw.togglePause = false;  // the keys are typed into a panel
-    overlay->newFrame();
-    drawPanels(panel, targets, float(a.width), float(windowHeight));
+    if (windowUp) {
+      if (overlay->wantsKeyboard()) raw.resetView = raw.togglePause = false;  // the keys are typed into a panel
+      overlay->newFrame();
+      drawPanels(panel, targets, float(a.width), float(windowHeight));
+    }
     const std::vector<ViewCell> cells = layoutViews(panel.mode, a.width, a.height);
 
     // Input goes to one view: the scripted input to the fused view (or the single view shown),
-    // the pointer's to the view the drag started in (none while a panel has the pointer).
+    // the pointer's to the view the drag started in (none while a panel has the pointer, nor
+    // while the window has no device: the pointer's position comes through the panels).
     const ImGuiIO& io = ImGui::GetIO();
     int target = -1;
     platform::InputEvents input = raw;
     if (a.frames > 0) {
       input = a.still ? platform::InputEvents{} : scripted(rendered, a.frames);
       target = 0;
-    } else if (!overlay->wantsMouse()) {
+    } else if (windowUp && !overlay->wantsMouse()) {
       if (!raw.dragging || dragView >= int(cells.size())) dragView = -1;
       for (size_t i = 0; i < cells.size(); ++i)
         if (cells[i].rect.contains(io.MousePos.x, io.MousePos.y)) target = int(i);
@@ -233,18 +276,18 @@ int runViewer(const ViewerArgs& a) {
     };
     // Ruler mode: a click picks a point (two make a ruler) or grabs a ruler end, a drag moves it.
     if (!ImGui::IsMouseDown(0)) dragRuler = -1;
-    if (a.frames == 0 && panel.rulerMode && views.angioscopy && !overlay->wantsMouse())
+    if (a.frames == 0 && panel.rulerMode && angioscopy && !overlay->wantsMouse())
       for (const ViewCell& c : cells) {
         if (c.kind != ViewKind::Angioscopy || !c.rect.contains(io.MousePos.x, io.MousePos.y)) continue;
         const Vec2 pixel(io.MousePos.x - c.rect.x - 0.5, io.MousePos.y - c.rect.y - 0.5);
         Status s;
         if (ImGui::IsMouseClicked(0)) {
-          const auto grabbed = views.angioscopy->rulerEndAt(pixel, 6.0);
+          const auto grabbed = angioscopy->rulerEndAt(pixel, 6.0);
           dragRuler = grabbed ? int(grabbed->first) : -1;
           dragEnd = grabbed ? grabbed->second : 0;
-          if (!grabbed) s = views.angioscopy->addRulerPoint(pixel);
+          if (!grabbed) s = angioscopy->addRulerPoint(pixel);
         } else if (dragRuler >= 0 && (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f)) {
-          s = views.angioscopy->dragRulerEnd(size_t(dragRuler), dragEnd, pixel);
+          s = angioscopy->dragRulerEnd(size_t(dragRuler), dragEnd, pixel);
         }
         if (!s.ok()) panel.message = s.error().message;
       }
@@ -254,7 +297,8 @@ int runViewer(const ViewerArgs& a) {
     const double seconds = a.frames > 0 ? (double(rendered) + 0.5) / source->fused().fluoroFps : millisecondsSince(start) / 1000.0;
     std::vector<ViewBlit> blits;
     bool anyRendered = false, delivered = false;
-    faults->beforeFrame(rendered, *views.fused, live);
+    std::string viewFailure;  // a view on the window's device found the device failing
+    faults->beforeFrame(rendered, *fused, live);
     for (size_t i = 0; i < cells.size(); ++i) {
       const ViewCell& c = cells[i];
       platform::InputEvents e = inputFor(i);
@@ -262,25 +306,34 @@ int runViewer(const ViewerArgs& a) {
       const auto t0 = std::chrono::steady_clock::now();
       std::string category;
       bool drew = false;
+      // A view's own failure ends the viewer with its message; the device's failing goes to recovery.
+      auto viewResult = [&](Result<bool> r) {
+        if (r.ok()) return r.value();
+        if (!isDeviceFailure(r.error().message)) throw std::runtime_error(r.error().message);
+        viewFailure = r.error().message;
+        return false;
+      };
       if (c.kind == ViewKind::Fused) {
         const double startedMs = live.msNow();
-        category = valueOrThrow(views.fused->step(e, seconds));
+        category = valueOrThrow(fused->step(e, seconds));
         drew = delivered = !category.empty();
-        if (drew && !warmUp) live.onDelivered(dueMs, startedMs, views.fused->status());
-        blits.push_back(views.fused->blit(c.rect));
-      } else if (c.kind == ViewKind::Volume && views.volumes) {
+        if (drew && !warmUp) live.onDelivered(dueMs, startedMs, fused->status());
+        blits.push_back(fused->blit(c.rect));
+      } else if (!viewFailure.empty()) {
+        continue;
+      } else if (c.kind == ViewKind::Volume && volumes) {
         bool moving = false;
-        drew = valueOrThrow(views.volumes->renderVolume(e, c.rect.width, c.rect.height, moving));
+        drew = viewResult(volumes->renderVolume(e, c.rect.width, c.rect.height, moving));
         if (drew) category = moving ? "moving" : "still";
-        blits.push_back(blitOf(views.volumes->vrTarget(), c.rect));
-      } else if (c.kind == ViewKind::Mpr && views.volumes) {
-        drew = valueOrThrow(views.volumes->renderMpr(e, c.rect.width, c.rect.height));
-        blits.push_back(blitOf(views.volumes->mprTarget(), c.rect));
-      } else if (c.kind == ViewKind::Angioscopy && views.angioscopy) {
+        blits.push_back(blitOf(volumes->vrTarget(), c.rect));
+      } else if (c.kind == ViewKind::Mpr && volumes) {
+        drew = viewResult(volumes->renderMpr(e, c.rect.width, c.rect.height));
+        blits.push_back(blitOf(volumes->mprTarget(), c.rect));
+      } else if (c.kind == ViewKind::Angioscopy && angioscopy) {
         bool moving = false;
-        drew = valueOrThrow(views.angioscopy->render(e, dt, c.rect.width, c.rect.height, moving));
+        drew = viewResult(angioscopy->render(e, dt, c.rect.width, c.rect.height, moving));
         if (drew) category = moving ? "moving" : "still";
-        blits.push_back(blitOf(views.angioscopy->target(), c.rect));
+        blits.push_back(blitOf(angioscopy->target(), c.rect));
       }
       if (drew) {
         const double ms = millisecondsSince(t0);
@@ -289,51 +342,90 @@ int runViewer(const ViewerArgs& a) {
         anyRendered = true;
       }
     }
-    if (a.frames > 1 && !a.still && views.angioscopy && panel.mode == ViewMode::Angioscopy) {
+    if (windowUp && viewFailure.empty() && a.frames > 1 && !a.still && angioscopy && panel.mode == ViewMode::Angioscopy) {
       // Scripted: a fly-through along the nearest centreline from the middle of the run, then a
       // ruler (two picks across the middle row of the view) and its second end dragged.
       const Rect r = cells[0].rect;
-      if (rendered == a.frames / 2) throwIfError(views.angioscopy->startFlyThrough());  // and fly to the end
+      if (rendered == a.frames / 2) throwIfError(angioscopy->startFlyThrough());  // and fly to the end
       if (rendered == a.frames - 2) {
-        throwIfError(views.angioscopy->addRulerPoint(Vec2(0.25 * r.width, 0.5 * r.height)));
-        throwIfError(views.angioscopy->addRulerPoint(Vec2(0.75 * r.width, 0.5 * r.height)));
+        throwIfError(angioscopy->addRulerPoint(Vec2(0.25 * r.width, 0.5 * r.height)));
+        throwIfError(angioscopy->addRulerPoint(Vec2(0.75 * r.width, 0.5 * r.height)));
       } else if (rendered == a.frames - 1) {
-        throwIfError(views.angioscopy->dragRulerEnd(0, 1, Vec2(0.7 * r.width, 0.6 * r.height)));
+        throwIfError(angioscopy->dragRulerEnd(0, 1, Vec2(0.7 * r.width, 0.6 * r.height)));
       }
     }
-    // The stripes mark an overlay whose registration is unconfirmed: not a live-only frame (no overlay).
-    const bool stripes = views.fused->registrationUnconfirmed() && views.fused->status().path == LivePath::Fused;
-    drawViewOverlay(cells, {panel.mode == ViewMode::Grid, stripes, views.volumes.get(), views.angioscopy.get()});
     // The last frame of a --frames run (in a fault run that went on after --frames, any of those).
     const bool finalFrame = a.frames > 0 && rendered + 1 >= a.frames;
     const std::string milestone = delivered && !a.faults.outDir.empty() ? live.milestone() : "";
     const auto t1 = std::chrono::steady_clock::now();
-    faults->beforePresent(rendered);
-    const bool shot = (finalFrame && !a.screenshot.empty()) || !milestone.empty();
-    const bool shown = presentOrStop(composer, blits, shot);
+    bool shown = false;
+    if (windowUp && viewFailure.empty()) {
+      // The stripes mark an overlay whose registration is unconfirmed: not a live-only frame (no overlay).
+      const bool stripes = fused->registrationUnconfirmed() && fused->status().path == LivePath::Fused;
+      drawViewOverlay(cells, {panel.mode == ViewMode::Grid, stripes, volumes, angioscopy});
+      faults->beforePresent(rendered);
+      const bool shot = (finalFrame && !a.screenshot.empty()) || !milestone.empty() || recoveredShotDue;
+      std::string failure;
+      try {
+        Result<bool> presented = device->composer().present(blits, shot);
+        if (presented.ok()) shown = presented.value();
+        else failure = presented.error().message;
+      } catch (const vk::VulkanError& e) {
+        failure = e.what();
+      }
+      if (!failure.empty()) {
+        windowFailed(failure, rendered);
+      } else if (shown && shot) {  // written after the run: a PNG takes longer than a frame period
+        Result<Image> screen = device->composer().screenshot();
+        if (!screen.ok()) {
+          windowFailed(screen.error().message, rendered);
+        } else {
+          if (!milestone.empty()) faultShots.emplace_back(a.faults.outDir + "/fault_" + milestone + ".png", screen.value());
+          if (recoveredShotDue && !a.faults.outDir.empty())
+            faultShots.emplace_back(a.faults.outDir + "/fault_window_recovered.png", screen.value());
+          if (finalFrame) lastShot = std::move(screen).value();
+        }
+      }
+      recoveredShotDue = recoveredShotDue && !shown;
+    } else if (windowUp) {
+      windowFailed(viewFailure, rendered);
+    }
+    if (!device) {
+      // No window device: the live image drawn by the CPU, the red banner where the panels were.
+      WindowHealth::Outage& outage = health.outages.back();
+      const std::string kind = liveFailureName(failureOfVulkanError(health.failures.back().message));
+      const Image screen = windowWithoutDevice(windowWidth, windowHeight, a.width, cells, fused->lastFrame(),
+                                               windowDownText(kind, recovery.attempts()));
+      shown = window->showPixels(screen);
+      (shown ? outage.framesDrawnByCpu : outage.framesNotShown)++;
+      // The screenshot is what the window system shows (read back), not the image handed to it.
+      Image onScreen;
+      if (shown && outage.framesDrawnByCpu == 1 && !a.faults.outDir.empty() && window->readShownPixels(onScreen))
+        faultShots.emplace_back(a.faults.outDir + "/fault_window_degraded.png", std::move(onScreen));
+      if (finalFrame && !a.screenshot.empty()) lastShot = screen;
+    }
     const double composeMs = millisecondsSince(t1);
     timings.add("compose + present", composeMs);
-    if (!shown) continue;
-    if (delivered && !warmUp) live.onPresented();
+    // A swapchain out of date shows nothing this iteration: it is redone. Without a device the
+    // frame counts whether or not the CPU could draw it (the frames go on: the window system
+    // may have no way to draw without Vulkan).
+    if (!shown && device) continue;
+    if (shown && delivered && !warmUp) live.onPresented();
     if (warmUp) live.restart();
-    if (shot) {  // written after the run: a PNG takes longer than a frame period
-      Image window = valueOrThrow(composer.screenshot());
-      if (!milestone.empty()) faultShots.emplace_back(a.faults.outDir + "/fault_" + milestone + ".png", window);
-      if (finalFrame) lastShot = std::move(window);
-    }
     stats.addFrame(composeMs, millisecondsSince(frameStart));
-    if (motion && views.fused->currentFluoro()) {
+    MotionSchedule* motion = device ? device->motion() : nullptr;
+    if (motion && fused->currentFluoro()) {
       const double budgetMs = 1000.0 / source->fused().fluoroFps - millisecondsSince(frameStart) - 4.0;
       // The pose the frames were taken at (the viewer's fluoroscopy is a recorded or simulated
       // stream at the source's pose; turning the view's C-arm does not retake it).
-      throwIfError(motion->offer(*views.fused->currentFluoro(), source->fused().pose, seconds));
+      throwIfError(motion->offer(*fused->currentFluoro(), source->fused().pose, seconds));
       valueOrThrow(motion->runIdle(budgetMs));
     }
     ++rendered;
     if (rendered % 30 == 0) {
       char title[160];
       std::snprintf(title, sizeof title, "angiofuse  %s  LAO/RAO %.1f  CRA/CAU %.1f", viewModeName(panel.mode),
-                    views.fused->pose().primaryDeg, views.fused->pose().secondaryDeg);
+                    fused->pose().primaryDeg, fused->pose().secondaryDeg);
       window->setTitle(title);
     }
     if (a.frames == 0 && !anyRendered) std::this_thread::sleep_for(std::chrono::milliseconds(4));  // nothing new
@@ -344,15 +436,22 @@ int runViewer(const ViewerArgs& a) {
   }
   for (const auto& [path, image] : faultShots) writeScreenshot(image, path);
   if (!a.faults.outDir.empty()) throwIfError(live.writeCsv(a.faults.outDir + "/live.csv"));
-  composer.waitForPreviousFrame();
-  const auto counts = ctx->validationCounts();
+  if (device) try {
+      device->composer().waitForPreviousFrame();
+    } catch (const vk::VulkanError& e) {
+      windowFailed(e.what(), rendered);
+    }
+  // Every device's messages: the window's (also a failed one's), the live session's.
+  const auto counts = vk::Context::processValidationCounts();
   if (counts.errors + counts.warnings > 0)
     throw std::runtime_error("the validation layer reported " + std::to_string(counts.errors) + " errors and " +
                              std::to_string(counts.warnings) + " warnings");
-  SummaryInputs si{a, panel.mode, layoutViews(panel.mode, a.width, a.height), windowWidth, windowHeight, ctx->deviceName(),
-                   views.fused.get(), views.volumes.get(), views.angioscopy.get(), motion.get()};
+  SummaryInputs si{a, panel.mode, layoutViews(panel.mode, a.width, a.height), windowWidth, windowHeight, deviceName,
+                   fused.get(), device ? device->volumes() : nullptr, device ? device->angioscopy() : nullptr,
+                   device ? device->motion() : nullptr};
   nlohmann::json summary = viewerSummary(stats, si);
-  const bool ok = addLiveSummary(summary, live, *views.fused, *faults, source->fused(), rendered - 1);
+  bool ok = addLiveSummary(summary, live, *fused, *faults, source->fused(), rendered - 1);
+  ok = addWindowDeviceSummary(summary, health, recovery.failures(), recovery.attempts(), faults->windowFault()) && ok;
   std::printf("%s\n", summary.dump(2).c_str());
   return ok ? 0 : 3;
 }

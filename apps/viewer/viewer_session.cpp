@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "apps/session/frame_helpers.h"
 #include "motion/motion_check.h"
 #include "render/slab_slices.h"
 #include "vk/vk_check.h"
@@ -33,10 +34,9 @@ std::shared_ptr<SessionLayers> sessionLayersOf(const FusedInputs& in, bool withD
   return l;
 }
 
-ViewerSession::ViewerSession(const vk::Context& windowCtx, const FusedInputs& inputs, int movingFactor)
+ViewerSession::ViewerSession(const FusedInputs& inputs, int movingFactor)
     : in_(inputs),
       movingFactor_(movingFactor),
-      texture_(windowCtx, inputs.pose.detectorWidthPx, inputs.pose.detectorHeightPx),
       blend_(inputs.blend),
       pose_(inputs.pose) {
   if (inputs.softTissue) slab_ = inputs.softTissue->slab;
@@ -44,7 +44,8 @@ ViewerSession::ViewerSession(const vk::Context& windowCtx, const FusedInputs& in
 
 Result<std::unique_ptr<ViewerSession>> ViewerSession::create(const vk::Context& windowCtx, const FusedInputs& inputs,
                                                              FusedSessionOptions o) {
-  std::unique_ptr<ViewerSession> s(new ViewerSession(windowCtx, inputs, o.movingFactor));
+  std::unique_ptr<ViewerSession> s(new ViewerSession(inputs, o.movingFactor));
+  s->attachWindow(windowCtx);
   LiveSessionOptions lo;
   lo.width = inputs.pose.detectorWidthPx;
   lo.height = inputs.pose.detectorHeightPx;
@@ -144,9 +145,25 @@ Result<std::string> ViewerSession::step(const platform::InputEvents& input, doub
   // CPU path) must not fall on the window's device.
   vk::injectFaultOnThisThreadAfter(0, VK_SUCCESS);
   status_ = f.status;
-  if (f.rgba8.empty()) texture_.write(f.rgb);
-  else texture_.write(f.rgba8, f.rgba8Width, f.rgba8Height);
+  last_ = std::move(f);
+  writeTexture();
   return category;
+}
+
+void ViewerSession::writeTexture() {
+  if (!texture_) return;
+  if (!last_.rgba8.empty()) texture_->write(last_.rgba8, last_.rgba8Width, last_.rgba8Height);
+  else if (!last_.rgb.pixels.empty()) texture_->write(last_.rgb);
+}
+
+void ViewerSession::attachWindow(const vk::Context& windowCtx) {
+  texture_ = std::make_unique<FusedTexture>(windowCtx, in_.pose.detectorWidthPx, in_.pose.detectorHeightPx);
+  writeTexture();
+}
+
+Image ViewerSession::lastFrame() const {
+  if (!last_.rgba8.empty()) return imageOfRgba8(last_.rgba8, last_.rgba8Width, last_.rgba8Height);
+  return last_.rgb;
 }
 
 std::optional<Volume> ViewerSession::registeredVolume() const {

@@ -47,7 +47,15 @@ class ViewerSession {
   // ("moving", "still", "fluoro_only") or "" when nothing changed (the last image stays).
   // Between composed frames only (FusedTexture::write).
   Result<std::string> step(const platform::InputEvents& input, double seconds);
-  ViewBlit blit(const Rect& cell) const { return texture_.blit(cell); }
+  ViewBlit blit(const Rect& cell) const { return texture_ ? texture_->blit(cell) : ViewBlit{}; }
+  // The window's device failed: the cell's texture goes (before that device), frames go on
+  // being delivered and kept (lastFrame()); attachWindow() puts a texture on the new device,
+  // holding the last frame, so the next composed frame shows it.
+  void detachWindow() { texture_.reset(); }
+  void attachWindow(const vk::Context& windowCtx);
+  // The last delivered frame as an RGB image (3 channels, [0, 1]; a reduced moving frame at its
+  // reduced size); empty before the first.
+  Image lastFrame() const;
   // What the last delivered frame showed (state, path, failure, attempt, banner text).
   const LiveStatus& status() const { return status_; }
   LiveSession& live() { return *live_; }
@@ -78,13 +86,15 @@ class ViewerSession {
   bool paused() const { return paused_; }
 
  private:
-  ViewerSession(const vk::Context& windowCtx, const FusedInputs& inputs, int movingFactor);
+  ViewerSession(const FusedInputs& inputs, int movingFactor);
+  void writeTexture();
   LiveInput inputAt(const Image& fluoro, bool moving) const;
 
   const FusedInputs& in_;
   int movingFactor_;
-  FusedTexture texture_;
+  std::unique_ptr<FusedTexture> texture_;  // on the window's device; null while it is gone
   std::unique_ptr<LiveSession> live_;
+  LiveFrame last_;  // the last delivered frame (status_ is its status)
   LiveStatus status_;
   std::function<void(LiveSession&, const LiveInput&)> beforeDelivery_;
   FluoroBlendSettings blend_;  // the inputs' blend, the fluoroscopy weight off when switched off

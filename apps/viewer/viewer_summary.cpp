@@ -1,6 +1,9 @@
 #include "apps/viewer/viewer_summary.h"
 
+#include <algorithm>
+
 #include "apps/session/frame_helpers.h"
+#include "apps/session/gpu_stack.h"
 
 namespace af::app {
 
@@ -100,7 +103,7 @@ bool addLiveSummary(nlohmann::json& summary, const ViewerLiveLog& log, const Vie
   j["path_at_end"] = livePathName(fused.status().path);
   j["device"] = fused.live().deviceName();
   j["rebuilds_started"] = fused.live().rebuildsStarted();
-  if (!faults.sessionFaults()) {
+  if (!faults.sessionFaults() && !faults.windowFault()) {
     summary["live"] = j;
     return true;
   }
@@ -119,6 +122,28 @@ bool addLiveSummary(nlohmann::json& summary, const ViewerLiveLog& log, const Vie
   const bool ok = delivered && injected && j["all_recovered"].get<bool>();
   j["criteria_met"] = ok;  // the timing one (gap_criterion_met) is reported beside it
   summary["live"] = j;
+  return ok;
+}
+
+bool addWindowDeviceSummary(nlohmann::json& summary, const WindowHealth& health,
+                            const std::vector<WindowFailure>& rebuildFailures, int attempts, bool faultInjected) {
+  std::vector<WindowFailure> all = health.failures;
+  all.insert(all.end(), rebuildFailures.begin(), rebuildFailures.end());
+  std::sort(all.begin(), all.end(), [](const WindowFailure& x, const WindowFailure& y) { return x.atMs < y.atMs; });
+  nlohmann::json failures = nlohmann::json::array();
+  for (const WindowFailure& f : all)
+    failures.push_back({{"kind", liveFailureName(failureOfVulkanError(f.message))}, {"message", f.message},
+                        {"at_ms", f.atMs}, {"during_recovery", f.duringRecovery}});
+  nlohmann::json outages = nlohmann::json::array();
+  for (const WindowHealth::Outage& o : health.outages) {
+    nlohmann::json j = {{"frame", o.frame}, {"down_at_ms", o.downAtMs}, {"recovered", o.upAtMs >= 0.0},
+                        {"frames_drawn_by_cpu", o.framesDrawnByCpu}, {"frames_not_shown", o.framesNotShown}};
+    if (o.upAtMs >= 0.0) j["time_to_recovery_ms"] = o.upAtMs - o.downAtMs;
+    outages.push_back(j);
+  }
+  const bool ok = !faultInjected || (!health.outages.empty() && !health.down());
+  summary["window_device"] = {{"failures", failures}, {"outages", outages}, {"rebuild_attempts", attempts},
+                              {"down_at_end", health.down()}, {"criteria_met", ok}};
   return ok;
 }
 

@@ -19,6 +19,7 @@
 #include "apps/viewer/viewer_loop.h"
 #include "apps/viewer/viewer_session.h"
 #include "apps/viewer/volume_views.h"
+#include "apps/viewer/window_device.h"
 
 namespace af::app {
 
@@ -57,5 +58,13 @@ nlohmann::json viewerSummary(const ViewerStats& stats, const SummaryInputs& in);
 // presented ones but the warm-up frame).
 bool addLiveSummary(nlohmann::json& summary, const ViewerLiveLog& log, const ViewerSession& fused, const ViewerFaults& faults,
                     const FusedInputs& in, int frames);
+
+// The window's own device in the summary ("window_device"): each outage (the frame whose
+// composition failed, how long until a frame was composed on a new device, the frames drawn by
+// the CPU meanwhile), the failures (the device's, then the failed rebuilds) and the rebuild
+// attempts. Returns false when a window fault was injected and the device is not back, or
+// never failed.
+bool addWindowDeviceSummary(nlohmann::json& summary, const WindowHealth& health,
+                            const std::vector<WindowFailure>& rebuildFailures, int attempts, bool faultInjected);
 
 }  // namespace af::app

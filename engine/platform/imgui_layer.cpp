@@ -21,9 +21,8 @@ void checkBackendResult(VkResult r) {
 }
 }  // namespace
 
-Result<std::unique_ptr<ImGuiLayer>> ImGuiLayer::create(Window& window, const vk::Context& ctx,
-                                                       const vk::Swapchain& swapchain) {
-  std::unique_ptr<ImGuiLayer> layer(new ImGuiLayer(ctx, swapchain));
+Result<std::unique_ptr<ImGuiLayer>> ImGuiLayer::create(Window& window) {
+  std::unique_ptr<ImGuiLayer> layer(new ImGuiLayer());
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGuiIO& io = ImGui::GetIO();
@@ -32,14 +31,21 @@ Result<std::unique_ptr<ImGuiLayer>> ImGuiLayer::create(Window& window, const vk:
   if (!ImGui_ImplGlfw_InitForVulkan(window.handle(), true))
     return makeError(ErrorCode::DeviceUnavailable, "Dear ImGui's GLFW backend did not start");
   layer->glfwReady_ = true;
+  return layer;
+}
+
+Status ImGuiLayer::attachDevice(const vk::Context& ctx, const vk::Swapchain& swapchain) {
+  if (vulkanReady_) detachDevice();
+  ctx_ = &ctx;
+  swapchain_ = &swapchain;
   try {
-    layer->pool_ = vk::DescriptorPool(ctx, 8, {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 8}});
+    pool_ = vk::DescriptorPool(ctx, 8, {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 8}});
     vk::AttachmentDesc color{swapchain.format()};
     color.load = VK_ATTACHMENT_LOAD_OP_LOAD;  // over the views already in the image
     color.initialLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
     color.finalLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    layer->pass_ = vk::RenderPass(ctx, {color}, {vk::SubpassDesc{{0}}});
-    layer->makeFramebuffers();
+    pass_ = vk::RenderPass(ctx, {color}, {vk::SubpassDesc{{0}}});
+    makeFramebuffers();
 
     ImGui_ImplVulkan_InitInfo info{};
     info.Instance = ctx.instance();
@@ -47,15 +53,15 @@ Result<std::unique_ptr<ImGuiLayer>> ImGuiLayer::create(Window& window, const vk:
     info.Device = ctx.device();
     info.QueueFamily = ctx.queueFamily();
     info.Queue = ctx.queue();
-    info.DescriptorPool = layer->pool_.handle();
+    info.DescriptorPool = pool_.handle();
     info.Subpass = 0;
     info.MinImageCount = swapchain.minImageCount();
     info.ImageCount = std::max(swapchain.imageCount(), swapchain.minImageCount());
     info.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
     info.CheckVkResultFn = checkBackendResult;
-    if (!ImGui_ImplVulkan_Init(&info, layer->pass_.handle()))
+    if (!ImGui_ImplVulkan_Init(&info, pass_.handle()))
       return makeError(ErrorCode::DeviceUnavailable, "Dear ImGui's Vulkan backend did not start");
-    layer->vulkanReady_ = true;
+    vulkanReady_ = true;
     vk::OneShot upload(ctx);
     ImGui_ImplVulkan_CreateFontsTexture(upload.cmd());
     upload.submitAndWait();
@@ -63,7 +69,18 @@ Result<std::unique_ptr<ImGuiLayer>> ImGuiLayer::create(Window& window, const vk:
   } catch (const vk::VulkanError& e) {
     return makeError(ErrorCode::DeviceLost, std::string("starting the panels failed: ") + e.what());
   }
-  return layer;
+  return {};
+}
+
+void ImGuiLayer::detachDevice() {
+  if (frameOpen_) discardFrame();  // the frame whose composition failed: its panels go unseen
+  if (vulkanReady_) ImGui_ImplVulkan_Shutdown();
+  vulkanReady_ = false;
+  framebuffers_.clear();
+  pass_ = {};
+  pool_ = {};
+  ctx_ = nullptr;
+  swapchain_ = nullptr;
 }
 
 ImGuiLayer::~ImGuiLayer() {
@@ -85,10 +102,12 @@ void ImGuiLayer::newFrame() {
   ImGui_ImplVulkan_NewFrame();
   ImGui_ImplGlfw_NewFrame();
   ImGui::NewFrame();
+  frameOpen_ = true;
 }
 
 void ImGuiLayer::record(VkCommandBuffer cmd, const vk::SwapchainImage& image) {
   ImGui::Render();
+  frameOpen_ = false;
   // A rebuilt swapchain has new views; the frames that used the old framebuffers have been
   // waited for (the swapchain waits for its queue before rebuilding).
   if (generation_ != swapchain_->generation()) makeFramebuffers();
@@ -102,7 +121,10 @@ void ImGuiLayer::record(VkCommandBuffer cmd, const vk::SwapchainImage& image) {
   vkCmdEndRenderPass(cmd);
 }
 
-void ImGuiLayer::discardFrame() { ImGui::EndFrame(); }
+void ImGuiLayer::discardFrame() {
+  ImGui::EndFrame();
+  frameOpen_ = false;
+}
 
 bool ImGuiLayer::wantsMouse() const { return ImGui::GetIO().WantCaptureMouse; }
 bool ImGuiLayer::wantsKeyboard() const { return ImGui::GetIO().WantCaptureKeyboard; }

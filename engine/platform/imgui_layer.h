@@ -26,9 +26,17 @@ class Window;
 
 class ImGuiLayer {
  public:
-  // One layer per process (ImGui's backends keep global state). The font atlas is uploaded here.
-  static Result<std::unique_ptr<ImGuiLayer>> create(Window& window, const vk::Context& ctx, const vk::Swapchain& swapchain);
+  // One layer per process (ImGui's backends keep global state): ImGui's context and its GLFW
+  // backend; the Vulkan backend comes with attachDevice().
+  static Result<std::unique_ptr<ImGuiLayer>> create(Window& window);
   ~ImGuiLayer();
+  // The window's device failed: the Vulkan backend lets go of it (its last frame waited for or
+  // the device lost), while ImGui's context, the panels' state and the GLFW backend stay.
+  // newFrame(), record() and discardFrame() need a device: attachDevice() starts the Vulkan
+  // backend on it and uploads the font atlas there.
+  void detachDevice();
+  Status attachDevice(const vk::Context& ctx, const vk::Swapchain& swapchain);
+  bool hasDevice() const { return vulkanReady_; }
   ImGuiLayer(const ImGuiLayer&) = delete;
   ImGuiLayer& operator=(const ImGuiLayer&) = delete;
 
@@ -43,16 +51,17 @@ class ImGuiLayer {
   bool wantsKeyboard() const;
 
  private:
-  ImGuiLayer(const vk::Context& ctx, const vk::Swapchain& swapchain) : ctx_(&ctx), swapchain_(&swapchain) {}
+  ImGuiLayer() = default;
   void makeFramebuffers();
 
-  const vk::Context* ctx_;
-  const vk::Swapchain* swapchain_;
+  const vk::Context* ctx_ = nullptr;
+  const vk::Swapchain* swapchain_ = nullptr;
   vk::DescriptorPool pool_;
   vk::RenderPass pass_;
   std::vector<vk::Framebuffer> framebuffers_;  // one per swapchain image
   uint64_t generation_ = 0;                    // the swapchain's, when they were made
   bool glfwReady_ = false, vulkanReady_ = false;
+  bool frameOpen_ = false;  // newFrame() ran and neither record() nor discardFrame() since
 };
 
 }  // namespace af::platform

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/image.h"
 #include "core/result.h"
 
 struct GLFWwindow;
@@ -37,6 +38,16 @@ class Window {
   // must run before the instance is destroyed.
   Result<VkSurfaceKHR> createSurface(VkInstance instance);
   void destroySurface();
+
+  // Draws an RGB image (3 channels in [0, 1]) at the window's top left corner without any
+  // Vulkan device: the viewer's way of showing the live image while its window's device is
+  // gone (window_pixels.cpp, through X11). False when the window system is not X11 (GLFW on
+  // Wayland) or its visual is not 24-bit true colour; nothing is drawn then. While a swapchain
+  // presents to the window its images cover what this drew.
+  bool showPixels(const Image& rgb);
+  // What the window system holds for the window now (XGetImage), as RGB: a test's proof of what
+  // showPixels drew. False (rgb untouched) where showPixels cannot draw.
+  bool readShownPixels(Image& rgb) const;
 
   bool shouldClose() const;
   InputEvents poll();

@@ -392,6 +392,21 @@ double topRowShare(const std::string& png, int x0, int y0, int width, std::array
   return double(match) / width;
 }
 constexpr std::array<int, 3> kBannerRed{255, 38, 26}, kBannerAmber{255, 178, 0};
+// The share of a rectangle's pixels that are not the window's background (the composer's clear colour).
+double drawnShare(const std::string& png, int x0, int y0, int width, int height) {
+  auto image = io::readImage(png);
+  if (!image.ok() || image.value().channels < 3) return 0.0;
+  const Image& im = image.value();
+  const std::array<int, 3> background{20, 20, 23};
+  int drawn = 0, all = 0;
+  for (int y = y0; y < y0 + height && y < im.height; ++y)
+    for (int x = x0; x < x0 + width && x < im.width; ++x, ++all) {
+      bool same = true;
+      for (int c = 0; c < 3; ++c) same = same && std::abs(std::lround(im.at(x, y, c) * 255.0) - background[size_t(c)]) <= 2;
+      drawn += !same;
+    }
+  return all ? double(drawn) / all : 0.0;
+}
 }  // namespace
 
 TEST_CASE("viewer: the fused view keeps showing live frames through every injected fault and the layers come back",
@@ -468,19 +483,70 @@ TEST_CASE("viewer: the fused view keeps showing live frames through every inject
   CHECK(live.contains("gap_criterion_met"));
 }
 
-TEST_CASE("viewer: a fault of the window's own device stops it with the failure named", "[golden][viewer][faults]") {
+TEST_CASE("viewer: a fault of the window's own device keeps the live image on screen, drawn without Vulkan, and "
+          "brings the device, the panels and the views back", "[golden][viewer][faults]") {
   if (!haveXvfb()) {
     WARN("SKIPPED: xvfb-run is not installed (tools/install-deps.sh installs xvfb)");
     return;
   }
   for (const std::string fault : {"device_lost", "out_of_device_memory"}) {
-    const test::CliResult r = test::runProgram(underXvfb(), "--view fused --frames 40 --width 64 --height 64 --validation "
-                                                            "--inject-fault-frame 20 --inject-window-fault " + fault);
+    const std::string dir = test::makeTempDir("viewer-window-" + fault);
+    // The grid (every view on the window's device), paced at 30 fps, the fault at frame 20 and
+    // the first rebuild failing too (the back-off); the validation layer on every device.
+    const test::CliResult r = test::runProgram(underXvfb(), "--view grid --frames 90 --width 128 --height 128 --fps 30 "
+                                                            "--validation --inject-fault-frame 20 --inject-window-fault " +
+                                                                fault + " --recovery-faults 1 --fault-out " + dir);
     INFO(fault << ": " << r.err);
-    CHECK(r.exitCode == 1);
-    CHECK(r.err.find("angiofuse-viewer: error: the window's Vulkan device failed") != std::string::npos);
+    REQUIRE(r.exitCode == 0);  // 0: every frame delivered and shown, the window's device back
+    CHECK(r.err.find("validation error") == std::string::npos);
+    CHECK(r.err.find("validation warning") == std::string::npos);
+    CHECK(r.err.find("the window's Vulkan device failed") != std::string::npos);
     CHECK(r.err.find(fault == "device_lost" ? "VK_ERROR_DEVICE_LOST" : "VK_ERROR_OUT_OF_DEVICE_MEMORY") != std::string::npos);
-    CHECK(r.err.find("validation error") == std::string::npos);  // nothing leaked or misused on the way out
+    const nlohmann::json j = r.json();
+    REQUIRE(j.is_object());
+    const nlohmann::json& w = j["window_device"];
+    INFO(w.dump());
+    CHECK(w["criteria_met"] == true);
+    CHECK(w["down_at_end"] == false);
+    REQUIRE(w["outages"].size() == 1);
+    const nlohmann::json& outage = w["outages"][0];
+    CHECK(outage["frame"] == 20);
+    CHECK(outage["recovered"] == true);
+    CHECK(outage["frames_drawn_by_cpu"].get<int>() >= 2);  // the live image stayed on screen meanwhile
+    CHECK(outage["frames_not_shown"] == 0);
+    REQUIRE(w["failures"].size() >= 2);
+    CHECK(w["failures"][0]["kind"] == fault);
+    CHECK(w["failures"][0]["during_recovery"] == false);
+    CHECK(w["failures"][1]["during_recovery"] == true);  // the injected failed rebuild
+    CHECK(w["rebuild_attempts"].get<int>() >= 2);
+    // The fused view's stream never stopped: every frame delivered and shown, on its own device.
+    const nlohmann::json& live = j["live"];
+    CHECK(live["every_frame_delivered"] == true);
+    CHECK(live["state_at_end"] == "full");
+    CHECK(live["path_at_end"] == "fused");
+    WARN("viewer window fault " << fault << ": time to recovery " << outage["time_to_recovery_ms"] << " ms, max gap "
+                                << live["max_gap_ms"] << " ms, presented " << live["presented"] << ", control "
+                                << live["control"]);
+    // The views are back on the new device (the summary describes those at the end) ...
+    CHECK(j.contains("volume"));
+    CHECK(j.contains("mpr"));
+    CHECK(j.contains("angioscopy"));
+    // ... and the window shows them: while its device was gone, the red banner where the panels
+    // were and the other cells dark, nothing over the live image; after, no banner and every cell drawn.
+    REQUIRE(j["cells"].size() == 4);
+    REQUIRE(j["cells"][0]["view"] == "fused");
+    const int width = j["window"][0], panelX = j["width"];
+    const std::string degraded = dir + "/fault_window_degraded.png", recovered = dir + "/fault_window_recovered.png";
+    CHECK(topRowShare(degraded, panelX, 0, width - panelX, kBannerRed) > 0.9);
+    CHECK(topRowShare(recovered, panelX, 0, width - panelX, kBannerRed) < 0.5);
+    for (const nlohmann::json& c : j["cells"]) {
+      INFO(c.dump());
+      const int x = c["x"], y = c["y"], w = c["width"], h = c["height"];
+      const double drawnThen = drawnShare(degraded, x, y, w, h), drawnNow = drawnShare(recovered, x, y, w, h);
+      if (c["view"] == "fused") CHECK(drawnThen > 0.9);  // the live image stayed, whole
+      else CHECK(drawnThen < 0.01);
+      CHECK(drawnNow > 0.05);
+    }
   }
 }
 
