@@ -162,6 +162,7 @@ int runViewer(const ViewerArgs& a) {
   // The window's device failed: its frame is waited for (or found lost), the panels and the
   // fused cell let go of it, and the recovery destroys it and builds a new one.
   bool recoveredShotDue = false;
+  std::string backdropText;  // what the CPU-drawn backdrop says ("" none drawn since the device was last up)
   auto windowFailed = [&](const std::string& message, int frame) {
     std::fprintf(stderr, "angiofuse-viewer: the window's Vulkan device failed: %s; the live image goes on, drawn "
                          "without it, while a new device is built\n", message.c_str());
@@ -196,6 +197,7 @@ int runViewer(const ViewerArgs& a) {
     targets.motion = device->motion() ? &device->motion()->verdict() : nullptr;
     health.outages.back().upAtMs = sinceStartMs();
     recoveredShotDue = true;
+    backdropText.clear();
   };
 
   ViewerStats stats;
@@ -391,18 +393,28 @@ int runViewer(const ViewerArgs& a) {
       windowFailed(viewFailure, rendered);
     }
     if (!device) {
-      // No window device: the live image drawn by the CPU, the red banner where the panels were.
+      // No window device: the live image drawn by the CPU into its cell, over a backdrop with the
+      // red banner where the panels were (drawn when the outage starts or its text changes).
       WindowHealth::Outage& outage = health.outages.back();
       const std::string kind = liveFailureName(failureOfVulkanError(health.failures.back().message));
-      const Image screen = windowWithoutDevice(windowWidth, windowHeight, a.width, cells, fused->lastFrame(),
-                                               windowDownText(kind, recovery.attempts()));
-      shown = window->showPixels(screen);
+      const std::string text = windowDownText(kind, recovery.attempts());
+      shown = true;
+      if (text != backdropText) {
+        shown = window->showPixels(windowBackdrop(windowWidth, windowHeight, a.width, text));
+        if (shown) backdropText = text;
+      }
+      for (const ViewCell& c : cells)
+        if (const Image cell = fusedCell(c, fused->lastFrame()); shown && !cell.pixels.empty())
+          shown = window->showPixels(cell, c.rect.x, c.rect.y);
       (shown ? outage.framesDrawnByCpu : outage.framesNotShown)++;
-      // The screenshot is what the window system shows (read back), not the image handed to it.
+      // The screenshots are what the window system shows (read back), not the images handed to it.
       Image onScreen;
-      if (shown && outage.framesDrawnByCpu == 1 && !a.faults.outDir.empty() && window->readShownPixels(onScreen))
-        faultShots.emplace_back(a.faults.outDir + "/fault_window_degraded.png", std::move(onScreen));
-      if (finalFrame && !a.screenshot.empty()) lastShot = screen;
+      const bool shotDue = (outage.framesDrawnByCpu == 1 && !a.faults.outDir.empty()) || (finalFrame && !a.screenshot.empty());
+      if (shown && shotDue && window->readShownPixels(onScreen)) {
+        if (outage.framesDrawnByCpu == 1 && !a.faults.outDir.empty())
+          faultShots.emplace_back(a.faults.outDir + "/fault_window_degraded.png", onScreen);
+        if (finalFrame && !a.screenshot.empty()) lastShot = std::move(onScreen);
+      }
     }
     const double composeMs = millisecondsSince(t1);
     timings.add("compose + present", composeMs);

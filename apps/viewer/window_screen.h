@@ -15,10 +15,13 @@ namespace af::app {
 // "WINDOW GPU: DEVICE LOST - 3D VIEWS OFF - RECOVERING (TRY 2)"
 std::string windowDownText(const std::string& failureKind, int attempt);
 
-// The window-sized RGB image, the panels' column from x = panelX to the right edge; `fused`
-// may be empty (nothing delivered yet) or smaller than its cell (a reduced moving frame), and
-// is scaled to the cell.
-Image windowWithoutDevice(int width, int height, int panelX, const std::vector<ViewCell>& cells, const Image& fused,
-                          const std::string& bannerText);
+// The window-sized RGB image without the live image: the background and, in the panels'
+// column from x = panelX to the right edge, the banner. Drawn when the outage starts and when
+// its text changes; each frame then draws only the fused cell over it (fusedCell).
+Image windowBackdrop(int width, int height, int panelX, const std::string& bannerText);
+
+// The fused view's frame scaled (nearest pixel) to its cell's size: empty when there is no
+// frame yet (or no fused cell). `fused` may be smaller than the cell (a reduced moving frame).
+Image fusedCell(const ViewCell& cell, const Image& fused);
 
 }  // namespace af::app

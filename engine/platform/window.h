@@ -39,12 +39,12 @@ class Window {
   Result<VkSurfaceKHR> createSurface(VkInstance instance);
   void destroySurface();
 
-  // Draws an RGB image (3 channels in [0, 1]) at the window's top left corner without any
+  // Draws an RGB image (3 channels in [0, 1]) with its top left corner at window pixel (x, y) without any
   // Vulkan device: the viewer's way of showing the live image while its window's device is
   // gone (window_pixels.cpp, through X11). False when the window system is not X11 (GLFW on
   // Wayland) or its visual is not 24-bit true colour; nothing is drawn then. While a swapchain
   // presents to the window its images cover what this drew.
-  bool showPixels(const Image& rgb);
+  bool showPixels(const Image& rgb, int x = 0, int y = 0);
   // What the window system holds for the window now (XGetImage), as RGB: a test's proof of what
   // showPixels drew. False (rgb untouched) where showPixels cannot draw.
   bool readShownPixels(Image& rgb) const;

@@ -24,14 +24,14 @@ Display* glfwGetX11Display(void);
 namespace af::platform {
 
 namespace {
-// The byte a channel in [0, 1] becomes, placed in a true-colour visual's mask.
-uint32_t packChannel(float v, unsigned long mask) {
-  if (mask == 0) return 0;
-  const int shift = std::countr_zero(mask);
-  const uint32_t maxValue = uint32_t(mask >> shift);
-  const double clamped = std::clamp(double(v), 0.0, 1.0);
-  return uint32_t(clamped * maxValue + 0.5) << shift;
-}
+// A channel in [0, 1] placed in a true-colour visual's mask.
+struct ChannelPacking {
+  explicit ChannelPacking(unsigned long mask)
+      : shift(mask ? std::countr_zero(mask) : 0), maxValue(mask ? float(mask >> shift) : 0.0f) {}
+  uint32_t operator()(float v) const { return uint32_t(std::clamp(v, 0.0f, 1.0f) * maxValue + 0.5f) << shift; }
+  int shift;
+  float maxValue;
+};
 }  // namespace
 
 namespace {
@@ -75,28 +75,29 @@ bool Window::readShownPixels(Image& rgb) const {
   return true;
 }
 
-bool Window::showPixels(const Image& rgb) {
-  if (rgb.channels != 3 || rgb.width <= 0 || rgb.height <= 0) return false;
+bool Window::showPixels(const Image& rgb, int x0, int y0) {
+  if (rgb.channels != 3 || rgb.width <= 0 || rgb.height <= 0 || x0 < 0 || y0 < 0) return false;
   TrueColourWindow w;
   if (!trueColourWindow(window_, w)) return false;
   Display* display = w.display;
   const ::Window xwindow = w.window;
   const XWindowAttributes& attributes = w.attributes;
   const Visual* visual = attributes.visual;
-  const int width = std::min(rgb.width, attributes.width), height = std::min(rgb.height, attributes.height);
+  const int width = std::min(rgb.width, attributes.width - x0), height = std::min(rgb.height, attributes.height - y0);
   if (width <= 0 || height <= 0) return false;
+  const ChannelPacking red(visual->red_mask), green(visual->green_mask), blue(visual->blue_mask);
   std::vector<uint32_t> pixels(size_t(width) * size_t(height));
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x)
-      pixels[size_t(y) * size_t(width) + size_t(x)] = packChannel(rgb.at(x, y, 0), visual->red_mask) |
-                                                      packChannel(rgb.at(x, y, 1), visual->green_mask) |
-                                                      packChannel(rgb.at(x, y, 2), visual->blue_mask);
+  for (int y = 0; y < height; ++y) {
+    const float* in = &rgb.pixels[size_t(y) * size_t(rgb.width) * 3];
+    uint32_t* out = &pixels[size_t(y) * size_t(width)];
+    for (int x = 0; x < width; ++x, in += 3) out[x] = red(in[0]) | green(in[1]) | blue(in[2]);
+  }
   XImage* image = XCreateImage(display, attributes.visual, unsigned(attributes.depth), ZPixmap, 0,
                                reinterpret_cast<char*>(pixels.data()), unsigned(width), unsigned(height), 32, 0);
   if (!image) return false;
   image->byte_order = std::endian::native == std::endian::little ? LSBFirst : MSBFirst;  // our words, our order
   GC gc = XCreateGC(display, xwindow, 0, nullptr);
-  XPutImage(display, xwindow, gc, image, 0, 0, 0, 0, unsigned(width), unsigned(height));
+  XPutImage(display, xwindow, gc, image, 0, 0, x0, y0, unsigned(width), unsigned(height));
   XFreeGC(display, gc);
   image->data = nullptr;  // the pixels are the vector's, not Xlib's to free
   XDestroyImage(image);
