@@ -10,6 +10,11 @@ namespace {
 constexpr VkClearColorValue kBackground{{0.08f, 0.08f, 0.09f, 1.0f}};
 }  // namespace
 
+ViewBlit viewBlitOf(const render::RenderTarget* t, const Rect& cell) {
+  if (!t) return {};
+  return {t->image().handle(), VK_IMAGE_LAYOUT_GENERAL, render::kRenderTargetFormat, t->width(), t->height(), cell};
+}
+
 FrameComposer::FrameComposer(const vk::Context& ctx, vk::Swapchain& swapchain, platform::ImGuiLayer& overlay)
     : ctx_(&ctx), swapchain_(&swapchain), overlay_(&overlay), frame_(ctx) {}
 
@@ -44,6 +49,52 @@ void FrameComposer::recordUpload(VkCommandBuffer cmd, const ViewBlit& v) {
                    VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
 }
 
+void FrameComposer::recordViews(VkCommandBuffer cmd, const std::vector<ViewBlit>& views, VkImage target) const {
+  // The views were written by earlier submissions (the renderers', each waited for): make
+  // their writes visible to the blits. The swapchain image's old content is not needed.
+  vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT,
+                    VK_ACCESS_2_TRANSFER_READ_BIT);
+  vk::imageBarrier(cmd, target, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                   VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE,
+                   VK_PIPELINE_STAGE_2_CLEAR_BIT | VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+  vkCmdClearColorImage(cmd, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &kBackground, 1, &all);
+  vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT,
+                    VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  // A render target stays in GENERAL for its compute writers; the blit reads it in
+  // TRANSFER_SRC_OPTIMAL (the layout copies are fastest from), and it goes back after.
+  auto moveTargets = [&](VkImageLayout from, VkImageLayout to) {
+    for (const ViewBlit& v : views)
+      if (v.image && v.layout == VK_IMAGE_LAYOUT_GENERAL)
+        vk::imageBarrier(cmd, v.image, VK_IMAGE_ASPECT_COLOR_BIT, from, to, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                         VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                         VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT);
+  };
+  moveTargets(VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+  for (const ViewBlit& v : views) recordUpload(cmd, v);
+  for (const ViewBlit& v : views) recordBlit(cmd, v, target);
+  moveTargets(VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL);
+  vk::imageBarrier(cmd, target, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                   VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                   VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+}
+
+Status FrameComposer::warmUp(const vk::Context& ctx, VkFormat format, VkExtent2D extent, const std::vector<ViewBlit>& views) {
+  try {
+    const vk::Image target(ctx, vk::ImageDesc{VK_IMAGE_TYPE_2D, format, {extent.width, extent.height, 1},
+                                              VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT,
+                                              VK_IMAGE_ASPECT_COLOR_BIT});
+    const FrameComposer recorder(ctx);
+    vk::OneShot shot(ctx);
+    recorder.recordViews(shot.cmd(), views, target.handle());
+    shot.submitAndWait();
+  } catch (const vk::VulkanError& e) {
+    return makeError(ErrorCode::DeviceLost, std::string("warming up the window's composition failed: ") + e.what());
+  }
+  return {};
+}
+
 Result<bool> FrameComposer::present(const std::vector<ViewBlit>& views, bool screenshot) {
   frame_.wait();
   AF_ASSIGN(std::optional<vk::SwapchainImage> acquired, swapchain_->acquire());
@@ -58,34 +109,7 @@ Result<bool> FrameComposer::present(const std::vector<ViewBlit>& views, bool scr
                              vk::MemoryUse::Readback);
     const VkCommandBuffer cmd = frame_.begin();
     const VkImage target = acquired->image;
-    // The views were written by earlier submissions (the renderers', each waited for): make
-    // their writes visible to the blits. The swapchain image's old content is not needed.
-    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT,
-                      VK_ACCESS_2_TRANSFER_READ_BIT);
-    vk::imageBarrier(cmd, target, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                     VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE,
-                     VK_PIPELINE_STAGE_2_CLEAR_BIT | VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
-    const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-    vkCmdClearColorImage(cmd, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &kBackground, 1, &all);
-    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT,
-                      VK_ACCESS_2_TRANSFER_WRITE_BIT);
-    // A render target stays in GENERAL for its compute writers; the blit reads it in
-    // TRANSFER_SRC_OPTIMAL (the layout copies are fastest from), and it goes back after.
-    auto moveTargets = [&](VkImageLayout from, VkImageLayout to) {
-      for (const ViewBlit& v : views)
-        if (v.image && v.layout == VK_IMAGE_LAYOUT_GENERAL)
-          vk::imageBarrier(cmd, v.image, VK_IMAGE_ASPECT_COLOR_BIT, from, to, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                           VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                           VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT);
-    };
-    moveTargets(VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
-    for (const ViewBlit& v : views) recordUpload(cmd, v);
-    for (const ViewBlit& v : views) recordBlit(cmd, v, target);
-    moveTargets(VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL);
-    vk::imageBarrier(cmd, target, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                     VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                     VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                     VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+    recordViews(cmd, views, target);
     overlay_->record(cmd, *acquired);
     VkImageLayout layout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
     VkPipelineStageFlags2 lastStage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;

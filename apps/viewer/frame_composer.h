@@ -16,6 +16,7 @@
 #include "apps/viewer/view_layout.h"
 #include "core/image.h"
 #include "platform/imgui_layer.h"
+#include "render/volume/render_target.h"
 #include "vk/buffer.h"
 #include "vk/frame_context.h"
 #include "vk/image.h"
@@ -35,6 +36,9 @@ struct ViewBlit {
   VkBuffer upload = VK_NULL_HANDLE;
 };
 
+// A render target's blit into `cell` (empty for a null target).
+ViewBlit viewBlitOf(const render::RenderTarget* target, const Rect& cell);
+
 class FrameComposer {
  public:
   FrameComposer(const vk::Context& ctx, vk::Swapchain& swapchain, platform::ImGuiLayer& overlay);
@@ -45,8 +49,16 @@ class FrameComposer {
   // once this frame has completed. False when the swapchain was out of date (no frame shown).
   Result<bool> present(const std::vector<ViewBlit>& views, bool screenshot);
   Result<Image> screenshot();
+  // The blits and uploads of a frame of these views, into an image of the swapchain's format and
+  // size instead of a swapchain image, waited for: the first frame composed on a new device then
+  // does not pay lavapipe's shader compilation for each blit (its variants are made at first use;
+  // measured: the first frame on a rebuilt window device at seed size took 165 ms). Any thread
+  // that owns the device (the window's recovery, before handing the device over).
+  static Status warmUp(const vk::Context& ctx, VkFormat format, VkExtent2D extent, const std::vector<ViewBlit>& views);
 
  private:
+  explicit FrameComposer(const vk::Context& ctx) : ctx_(&ctx), swapchain_(nullptr), overlay_(nullptr) {}  // warmUp's recorder
+  void recordViews(VkCommandBuffer cmd, const std::vector<ViewBlit>& views, VkImage target) const;
   void recordBlit(VkCommandBuffer cmd, const ViewBlit& v, VkImage target) const;
   static void recordUpload(VkCommandBuffer cmd, const ViewBlit& v);
 

@@ -71,11 +71,6 @@ void writeScreenshot(const Image& rgb, const std::string& path) {
 // named in it: lost, out of memory) rather than a problem of the view's input.
 bool isDeviceFailure(const std::string& message) { return vk::resultNamedIn(message) != VK_SUCCESS; }
 
-ViewBlit blitOf(const render::RenderTarget* t, const Rect& cell) {
-  if (!t) return {};
-  return {t->image().handle(), VK_IMAGE_LAYOUT_GENERAL, render::kRenderTargetFormat, t->width(), t->height(), cell};
-}
-
 }  // namespace
 
 int runViewer(const ViewerArgs& a) {
@@ -327,15 +322,15 @@ int runViewer(const ViewerArgs& a) {
         bool moving = false;
         drew = viewResult(volumes->renderVolume(e, c.rect.width, c.rect.height, moving));
         if (drew) category = moving ? "moving" : "still";
-        blits.push_back(blitOf(volumes->vrTarget(), c.rect));
+        blits.push_back(viewBlitOf(volumes->vrTarget(), c.rect));
       } else if (c.kind == ViewKind::Mpr && volumes) {
         drew = viewResult(volumes->renderMpr(e, c.rect.width, c.rect.height));
-        blits.push_back(blitOf(volumes->mprTarget(), c.rect));
+        blits.push_back(viewBlitOf(volumes->mprTarget(), c.rect));
       } else if (c.kind == ViewKind::Angioscopy && angioscopy) {
         bool moving = false;
         drew = viewResult(angioscopy->render(e, dt, c.rect.width, c.rect.height, moving));
         if (drew) category = moving ? "moving" : "still";
-        blits.push_back(blitOf(angioscopy->target(), c.rect));
+        blits.push_back(viewBlitOf(angioscopy->target(), c.rect));
       }
       if (drew) {
         const double ms = millisecondsSince(t0);

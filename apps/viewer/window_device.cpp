@@ -70,7 +70,15 @@ Status WindowDevice::primeViews(const std::vector<ViewCell>& cells) {
     else if (c.kind == ViewKind::Angioscopy && angioscopy_) drawn = angioscopy_->render({}, 0.0, c.rect.width, c.rect.height, moving);
     if (!drawn.ok()) return drawn.error();
   }
-  return {};
+  std::vector<ViewBlit> blits;
+  for (const ViewCell& c : cells) {
+    const render::RenderTarget* t = nullptr;
+    if (c.kind == ViewKind::Volume && volumes_) t = volumes_->vrTarget();
+    else if (c.kind == ViewKind::Mpr && volumes_) t = volumes_->mprTarget();
+    else if (c.kind == ViewKind::Angioscopy && angioscopy_) t = angioscopy_->target();
+    blits.push_back(viewBlitOf(t, c.rect));
+  }
+  return FrameComposer::warmUp(*ctx_, swapchain_->format(), swapchain_->extent(), blits);
 }
 
 Status WindowDevice::attachPanels(platform::ImGuiLayer& overlay) {
