@@ -51,7 +51,7 @@ add_executable(angiofuse-viewer viewer/main.cpp viewer/viewer_loop.cpp viewer/vi
   viewer/viewer_session.cpp viewer/fused_source.cpp viewer/volume_views.cpp viewer/angioscopy_view.cpp
   viewer/view_layout.cpp viewer/frame_composer.cpp viewer/view_overlay.cpp viewer/panels.cpp viewer/tf_editor.cpp
   viewer/fused_texture.cpp viewer/live_log.cpp viewer/viewer_faults.cpp viewer/window_device.cpp
-  viewer/window_screen.cpp)
+  viewer/window_screen.cpp viewer/window_keeper.cpp)
 target_include_directories(angiofuse-viewer PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(angiofuse-viewer PRIVATE af_session af_angioscopy af_analysis af_scene af_render af_io af_platform af_vk
   CLI11::CLI11 nlohmann_json::nlohmann_json af_warnings)

@@ -11,8 +11,6 @@
 #include <thread>
 #include <unistd.h>
 
-#include "apps/session/gpu_stack.h"
-#include "apps/session/thread_priority.h"
 #include "apps/viewer/angioscopy_view.h"
 #include "apps/viewer/frame_composer.h"
 #include "apps/viewer/fused_source.h"
@@ -21,8 +19,7 @@
 #include "apps/viewer/viewer_session.h"
 #include "apps/viewer/viewer_summary.h"
 #include "apps/viewer/volume_views.h"
-#include "apps/viewer/window_device.h"
-#include "apps/viewer/window_screen.h"
+#include "apps/viewer/window_keeper.h"
 #include "core/timing.h"
 #include "io/image_io.h"
 #include "platform/imgui_layer.h"
@@ -80,15 +77,14 @@ int runViewer(const ViewerArgs& a) {
   if (!a.scene.empty()) sceneSource = valueOrThrow(ViewerSource::fromScene(a.scene));
   const int windowWidth = a.width + kPanelWidthPx, windowHeight = std::max(a.height, kMinWindowHeightPx);
   auto window = valueOrThrow(platform::Window::create("angiofuse", windowWidth, windowHeight));
-  const auto runStart = std::chrono::steady_clock::now();
   WindowDeviceRequest request;
   request.validation = a.validation;
   request.width = windowWidth;
   request.height = windowHeight;
   // The window's device first: the phantom source is simulated on it; its views follow.
-  std::unique_ptr<WindowDevice> device = valueOrThrow(WindowDevice::create(*window, request));
+  std::unique_ptr<WindowDevice> firstDevice = valueOrThrow(WindowDevice::create(*window, request));
   std::unique_ptr<ViewerSource> source =
-      sceneSource ? std::move(sceneSource) : valueOrThrow(ViewerSource::phantom(device->ctx(), a.size, a.width, a.height, a.fps));
+      sceneSource ? std::move(sceneSource) : valueOrThrow(ViewerSource::phantom(firstDevice->ctx(), a.size, a.width, a.height, a.fps));
   // Testing: the faults of this run; before the views, whose live session calls its injector.
   const std::unique_ptr<ViewerFaults> faults = valueOrThrow(ViewerFaults::create(a.faults, source->fused()));
   LiveSession::keepFrameMemoryMapped();
@@ -96,104 +92,45 @@ int runViewer(const ViewerArgs& a) {
   fusedOptions.validation = a.validation;
   if (faults->sessionFaults()) fusedOptions.rebuildHook = faults->injector().hook();
   fusedOptions.layers = valueOrThrow(faults->layerSource(source->fused()));
-  std::unique_ptr<ViewerSession> fused = valueOrThrow(ViewerSession::create(device->ctx(), source->fused(), std::move(fusedOptions)));
+  std::unique_ptr<ViewerSession> fused = valueOrThrow(ViewerSession::create(firstDevice->ctx(), source->fused(), std::move(fusedOptions)));
   // The patient-motion check of the fused view, in the time each frame period leaves.
   std::optional<Volume> registered;
   if (a.motionCheckPeriodS > 0.0) registered = fused->registeredVolume();
   request.volume = &source->volume();
   request.registeredVolume = registered ? &*registered : nullptr;
   request.motionCheckPeriodS = a.motionCheckPeriodS;
-  throwIfError(device->buildViews(request));
-  if (!device->volumesMissing().empty())
-    std::fprintf(stderr, "angiofuse-viewer: no volume views: %s\n", device->volumesMissing().c_str());
-  if (!device->angioscopyMissing().empty())
-    std::fprintf(stderr, "angiofuse-viewer: no angioscopy view: %s\n", device->angioscopyMissing().c_str());
+  throwIfError(firstDevice->buildViews(request));
+  if (!firstDevice->volumesMissing().empty())
+    std::fprintf(stderr, "angiofuse-viewer: no volume views: %s\n", firstDevice->volumesMissing().c_str());
+  if (!firstDevice->angioscopyMissing().empty())
+    std::fprintf(stderr, "angiofuse-viewer: no angioscopy view: %s\n", firstDevice->angioscopyMissing().c_str());
   // A view asked for by name must exist; the grid shows what there is.
-  if ((startMode == ViewMode::Volume || startMode == ViewMode::Mpr) && !device->volumes())
-    throw std::runtime_error(std::string("--view ") + viewModeName(startMode) + ": " + device->volumesMissing());
-  if (startMode == ViewMode::Angioscopy && !device->angioscopy())
-    throw std::runtime_error("--view angioscopy: " + device->angioscopyMissing());
-  request.volumesRequired = device->volumes() != nullptr;
-  request.angioscopyRequired = device->angioscopy() != nullptr;
+  if ((startMode == ViewMode::Volume || startMode == ViewMode::Mpr) && !firstDevice->volumes())
+    throw std::runtime_error(std::string("--view ") + viewModeName(startMode) + ": " + firstDevice->volumesMissing());
+  if (startMode == ViewMode::Angioscopy && !firstDevice->angioscopy())
+    throw std::runtime_error("--view angioscopy: " + firstDevice->angioscopyMissing());
+  request.volumesRequired = firstDevice->volumes() != nullptr;
+  request.angioscopyRequired = firstDevice->angioscopy() != nullptr;
   auto overlay = valueOrThrow(platform::ImGuiLayer::create(*window));
-  throwIfError(device->attachPanels(*overlay));
+  throwIfError(firstDevice->attachPanels(*overlay));
 
-  // When the window's device fails, the recovery rebuilds it beside the frames (window_device.h).
+  // When the window's device fails, the keeper draws the live image without it and takes over
+  // the device its recovery rebuilds beside the frames (window_keeper.h).
   WindowRecovery::Options recoveryOptions;
   if (!a.faults.window.empty()) {
     recoveryOptions.injectedFailures = a.faults.recoveryFaults;
     recoveryOptions.injectedResult = faults->windowResult();
   }
-  WindowRecovery recovery(*window, request, recoveryOptions, runStart);
-  WindowHealth health;
-  const auto sinceStartMs = [&] { return millisecondsSince(runStart); };
-  // Whatever ends runViewer(), the last composed frame is waited for before its images, the
-  // panels' buffers and the device go (the fused cell's texture lives on it).
-  struct WindowTeardown {
-    std::unique_ptr<WindowDevice>& device;
-    platform::ImGuiLayer& overlay;
-    ViewerSession& fused;
-    ~WindowTeardown() {
-      if (device) try {
-          device->composer().waitForPreviousFrame();
-        } catch (const vk::VulkanError&) {  // lost: nothing runs on it any more
-        }
-      fused.detachWindow();
-      overlay.detachDevice();
-      device.reset();
-    }
-  } teardown{device, *overlay, *fused};
+  const std::string deviceName = firstDevice->ctx().deviceName();
+  WindowKeeper keeper(*window, *overlay, *fused, std::move(firstDevice), request, recoveryOptions);
 
   PanelState panel;
   panel.mode = startMode;
-  PanelTargets targets{fused.get(), device->volumes(), device->angioscopy(), nullptr, source->describe(),
-                       device->ctx().deviceName()};
+  PanelTargets targets{fused.get(), nullptr, nullptr, nullptr, source->describe(), deviceName};
   targets.live = &fused->status();
   FrameTimings timings;
   targets.timings = &timings;
-  if (device->motion()) targets.motion = &device->motion()->verdict();
-  const std::string deviceName = device->ctx().deviceName();
-
-  // The window's device failed: its frame is waited for (or found lost), the panels and the
-  // fused cell let go of it, and the recovery destroys it and builds a new one.
-  bool recoveredShotDue = false;
-  std::string backdropText;  // what the CPU-drawn backdrop says ("" none drawn since the device was last up)
-  auto windowFailed = [&](const std::string& message, int frame) {
-    std::fprintf(stderr, "angiofuse-viewer: the window's Vulkan device failed: %s; the live image goes on, drawn "
-                         "without it, while a new device is built\n", message.c_str());
-    const bool duringRecovery = health.down();
-    health.failures.push_back({message, sinceStartMs(), duringRecovery});
-    if (!duringRecovery) health.outages.push_back({frame, sinceStartMs()});
-    try {
-      device->composer().waitForPreviousFrame();
-    } catch (const vk::VulkanError&) {
-    }
-    overlay->detachDevice();
-    fused->detachWindow();
-    targets.volumes = nullptr;
-    targets.angioscopy = nullptr;
-    targets.motion = nullptr;
-    recovery.start(std::move(device), layoutViews(panel.mode, a.width, a.height));
-  };
-  // A rebuilt device: the frame thread's priority for its driver threads, the panels and the
-  // fused cell on it, and the views it holds in the panels.
-  auto adoptWindowDevice = [&](std::unique_ptr<WindowDevice> d, int frame) {
-    matchThisThreadPriority(d->driverThreads());
-    device = std::move(d);
-    Status attached = device->attachPanels(*overlay);
-    if (attached.ok()) try {
-        fused->attachWindow(device->ctx());
-      } catch (const vk::VulkanError& e) {
-        attached = makeError(ErrorCode::DeviceLost, std::string("the fused cell on the new device: ") + e.what());
-      }
-    if (!attached.ok()) return windowFailed(attached.error().message, frame);
-    targets.volumes = device->volumes();
-    targets.angioscopy = device->angioscopy();
-    targets.motion = device->motion() ? &device->motion()->verdict() : nullptr;
-    health.outages.back().upAtMs = sinceStartMs();
-    recoveredShotDue = true;
-    backdropText.clear();
-  };
+  bool recoveredShotDue = false;  // the first frame composed on a rebuilt device is kept (--fault-out)
 
   ViewerStats stats;
   int rendered = 0;
@@ -215,7 +152,7 @@ int runViewer(const ViewerArgs& a) {
     if (a.frames == 0) return true;
     if (rendered < a.frames) return true;
     return paced && rendered < maxFrames &&
-           (!faults->done(*fused) || health.down() || (faults->windowFault() && health.outages.empty()));
+           (!faults->done(*fused) || keeper.health().down() || (faults->windowFault() && keeper.health().outages.empty()));
   };
   int dragView = -1;  // the view a drag started in keeps it until the button is released
   int dragRuler = -1, dragEnd = 0;  // the ruler end being dragged (-1: none)
@@ -224,16 +161,19 @@ int runViewer(const ViewerArgs& a) {
     const double dueMs = double(rendered - 1) * 1000.0 / fps;
     if (paced && !warmUp) std::this_thread::sleep_until(live.start() + std::chrono::duration_cast<LiveClock::duration>(
                                                                 std::chrono::duration<double, std::milli>(dueMs)));
-    if (!device)
-      if (std::unique_ptr<WindowDevice> rebuilt = recovery.take()) adoptWindowDevice(std::move(rebuilt), rendered);
-    if (device) try {
-        device->composer().waitForPreviousFrame();
+    recoveredShotDue = keeper.adoptIfReady(rendered, layoutViews(panel.mode, a.width, a.height)) || recoveredShotDue;
+    if (WindowDevice* d = keeper.device()) try {
+        d->composer().waitForPreviousFrame();
       } catch (const vk::VulkanError& e) {
-        windowFailed(e.what(), rendered);
+        keeper.fail(e.what(), rendered, layoutViews(panel.mode, a.width, a.height));
       }
+    WindowDevice* const device = keeper.device();  // this frame's (null: an outage)
     const bool windowUp = device != nullptr;
     VolumeViews* volumes = windowUp ? device->volumes() : nullptr;
     AngioscopyView* angioscopy = windowUp ? device->angioscopy() : nullptr;
+    targets.volumes = volumes;
+    targets.angioscopy = angioscopy;
+    targets.motion = windowUp && device->motion() ? &device->motion()->verdict() : nullptr;
     const auto frameStart = std::chrono::steady_clock::now();
     const double dt = a.frames > 0 ? 1.0 / 30.0 : std::chrono::duration<double>(frameStart - lastFrame).count();
     lastFrame = frameStart;
@@ -371,11 +311,11 @@ int runViewer(const ViewerArgs& a) {
         failure = e.what();
       }
       if (!failure.empty()) {
-        windowFailed(failure, rendered);
+        keeper.fail(failure, rendered, cells);
       } else if (shown && shot) {  // written after the run: a PNG takes longer than a frame period
         Result<Image> screen = device->composer().screenshot();
         if (!screen.ok()) {
-          windowFailed(screen.error().message, rendered);
+          keeper.fail(screen.error().message, rendered, cells);
         } else {
           if (!milestone.empty()) faultShots.emplace_back(a.faults.outDir + "/fault_" + milestone + ".png", screen.value());
           if (recoveredShotDue && !a.faults.outDir.empty())
@@ -385,27 +325,16 @@ int runViewer(const ViewerArgs& a) {
       }
       recoveredShotDue = recoveredShotDue && !shown;
     } else if (windowUp) {
-      windowFailed(viewFailure, rendered);
+      keeper.fail(viewFailure, rendered, cells);
     }
-    if (!device) {
-      // No window device: the live image drawn by the CPU into its cell, over a backdrop with the
-      // red banner where the panels were (drawn when the outage starts or its text changes).
-      WindowHealth::Outage& outage = health.outages.back();
-      const std::string kind = liveFailureName(failureOfVulkanError(health.failures.back().message));
-      const std::string text = windowDownText(kind, recovery.attempts());
-      shown = true;
-      if (text != backdropText) {
-        shown = window->showPixels(windowBackdrop(windowWidth, windowHeight, a.width, text));
-        if (shown) backdropText = text;
-      }
-      for (const ViewCell& c : cells)
-        if (const Image cell = fusedCell(c, fused->lastFrame()); shown && !cell.pixels.empty())
-          shown = window->showPixels(cell, c.rect.x, c.rect.y);
-      (shown ? outage.framesDrawnByCpu : outage.framesNotShown)++;
-      // The screenshots are what the window system shows (read back), not the images handed to it.
+    if (!keeper.device()) {
+      // No window device: the live image drawn by the CPU into its cell, the banner where the
+      // panels were; screenshots of it are what the window system shows (read back).
+      const WindowHealth::Outage& outage = keeper.health().outages.back();
+      const bool shotDue = (outage.framesDrawnByCpu == 0 && !a.faults.outDir.empty()) || (finalFrame && !a.screenshot.empty());
       Image onScreen;
-      const bool shotDue = (outage.framesDrawnByCpu == 1 && !a.faults.outDir.empty()) || (finalFrame && !a.screenshot.empty());
-      if (shown && shotDue && window->readShownPixels(onScreen)) {
+      shown = keeper.drawWithoutDevice(windowWidth, windowHeight, a.width, cells, shotDue ? &onScreen : nullptr);
+      if (!onScreen.pixels.empty()) {
         if (outage.framesDrawnByCpu == 1 && !a.faults.outDir.empty())
           faultShots.emplace_back(a.faults.outDir + "/fault_window_degraded.png", onScreen);
         if (finalFrame && !a.screenshot.empty()) lastShot = std::move(onScreen);
@@ -416,11 +345,11 @@ int runViewer(const ViewerArgs& a) {
     // A swapchain out of date shows nothing this iteration: it is redone. Without a device the
     // frame counts whether or not the CPU could draw it (the frames go on: the window system
     // may have no way to draw without Vulkan).
-    if (!shown && device) continue;
+    if (!shown && keeper.device()) continue;
     if (shown && delivered && !warmUp) live.onPresented();
     if (warmUp) live.restart();
     stats.addFrame(composeMs, millisecondsSince(frameStart));
-    MotionSchedule* motion = device ? device->motion() : nullptr;
+    MotionSchedule* motion = keeper.device() ? keeper.device()->motion() : nullptr;
     if (motion && fused->currentFluoro()) {
       const double budgetMs = 1000.0 / source->fused().fluoroFps - millisecondsSince(frameStart) - 4.0;
       // The pose the frames were taken at (the viewer's fluoroscopy is a recorded or simulated
@@ -443,10 +372,10 @@ int runViewer(const ViewerArgs& a) {
   }
   for (const auto& [path, image] : faultShots) writeScreenshot(image, path);
   if (!a.faults.outDir.empty()) throwIfError(live.writeCsv(a.faults.outDir + "/live.csv"));
-  if (device) try {
-      device->composer().waitForPreviousFrame();
+  if (WindowDevice* d = keeper.device()) try {
+      d->composer().waitForPreviousFrame();
     } catch (const vk::VulkanError& e) {
-      windowFailed(e.what(), rendered);
+      keeper.fail(e.what(), rendered, {});
     }
   // Every device's messages: the window's (also a failed one's), the live session's.
   const auto counts = vk::Context::processValidationCounts();
@@ -454,11 +383,12 @@ int runViewer(const ViewerArgs& a) {
     throw std::runtime_error("the validation layer reported " + std::to_string(counts.errors) + " errors and " +
                              std::to_string(counts.warnings) + " warnings");
   SummaryInputs si{a, panel.mode, layoutViews(panel.mode, a.width, a.height), windowWidth, windowHeight, deviceName,
-                   fused.get(), device ? device->volumes() : nullptr, device ? device->angioscopy() : nullptr,
-                   device ? device->motion() : nullptr};
+                   fused.get(), keeper.device() ? keeper.device()->volumes() : nullptr,
+                   keeper.device() ? keeper.device()->angioscopy() : nullptr, keeper.device() ? keeper.device()->motion() : nullptr};
   nlohmann::json summary = viewerSummary(stats, si);
   bool ok = addLiveSummary(summary, live, *fused, *faults, source->fused(), rendered - 1);
-  ok = addWindowDeviceSummary(summary, health, recovery.failures(), recovery.attempts(), faults->windowFault()) && ok;
+  ok = addWindowDeviceSummary(summary, keeper.health(), keeper.recovery().failures(), keeper.recovery().attempts(),
+                              faults->windowFault()) && ok;
   std::printf("%s\n", summary.dump(2).c_str());
   return ok ? 0 : 3;
 }
