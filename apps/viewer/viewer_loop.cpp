@@ -333,7 +333,7 @@ int runViewer(const ViewerArgs& a) {
       const WindowHealth::Outage& outage = keeper.health().outages.back();
       const bool shotDue = (outage.framesDrawnByCpu == 0 && !a.faults.outDir.empty()) || (finalFrame && !a.screenshot.empty());
       Image onScreen;
-      shown = keeper.drawWithoutDevice(windowWidth, windowHeight, a.width, cells, shotDue ? &onScreen : nullptr);
+      shown = keeper.drawWithoutDevice(windowWidth, windowHeight, a.width, cells, delivered, shotDue ? &onScreen : nullptr);
       if (!onScreen.pixels.empty()) {
         if (outage.framesDrawnByCpu == 1 && !a.faults.outDir.empty())
           faultShots.emplace_back(a.faults.outDir + "/fault_window_degraded.png", onScreen);

@@ -75,10 +75,11 @@ bool WindowKeeper::adoptIfReady(int frame, const std::vector<ViewCell>& cells) {
 }
 
 bool WindowKeeper::drawWithoutDevice(int windowWidth, int windowHeight, int panelX, const std::vector<ViewCell>& cells,
-                                     Image* readBack) {
+                                     bool fusedChanged, Image* readBack) {
   WindowHealth::Outage& outage = health_.outages.back();
   const std::string kind = liveFailureName(failureOfVulkanError(health_.failures.back().message));
   const std::string text = windowDownText(kind, recovery_.attempts());
+  if (!fusedChanged && text == backdropText_ && !readBack) return true;  // the window shows it already
   bool shown = true;
   if (text != backdropText_) {
     shown = window_->showPixels(windowBackdrop(windowWidth, windowHeight, panelX, text));

@@ -32,10 +32,11 @@ class WindowKeeper {
   // Between frames, during an outage: takes a rebuilt device when one is ready (true: the next
   // composed frame is the first on it). A failure to attach to it starts the recovery again.
   bool adoptIfReady(int frame, const std::vector<ViewCell>& cells);
-  // During an outage: draws the fused view's last frame into its cell, over the backdrop. False
+  // During an outage: draws the fused view's last frame into its cell, over the backdrop, when
+  // it is new (fusedChanged) or the backdrop's text changed; the window keeps it otherwise. False
   // when nothing could be drawn (no X11). With `readBack`, what the window shows afterwards.
   bool drawWithoutDevice(int windowWidth, int windowHeight, int panelX, const std::vector<ViewCell>& cells,
-                         Image* readBack);
+                         bool fusedChanged, Image* readBack);
 
   const WindowHealth& health() const { return health_; }
   const WindowRecovery& recovery() const { return recovery_; }
