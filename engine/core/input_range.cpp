@@ -52,4 +52,16 @@ Status checkRange(double v, const InputRange& r, const std::string& field, Error
   return makeError(code, field + ": " + outOfRangeProblem(formatValue(v), r));
 }
 
+Status checkEachInRange(const double* v, int n, const InputRange& r, const std::string& field, ErrorCode code) {
+  if (n == 1) return checkRange(v[0], r, field, code);
+  for (int k = 0; k < n; ++k) {
+    std::string component = field;  // appended piece by piece (GCC 12's false -Wrestrict)
+    component += '[';
+    component += std::to_string(k);
+    component += ']';
+    AF_TRY(checkRange(v[k], r, component, code));
+  }
+  return {};
+}
+
 }  // namespace af

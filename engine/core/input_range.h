@@ -35,4 +35,9 @@ std::string outOfRangeProblem(const std::string& valueText, const InputRange& r)
 Status checkRange(double v, const InputRange& r, const std::string& field,
                   ErrorCode code = ErrorCode::InvalidArgument);
 
+// checkRange on each of the n components of a vector field, the message naming the component
+// ("pixel_mm[1]: 0 is outside ..."); with n == 1 the field alone.
+Status checkEachInRange(const double* v, int n, const InputRange& r, const std::string& field,
+                        ErrorCode code = ErrorCode::InvalidArgument);
+
 }  // namespace af

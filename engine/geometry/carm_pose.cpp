@@ -9,13 +9,6 @@ Error invalid(const char* field, const std::string& problem) {
   return makeError(ErrorCode::InvalidArgument, std::string(field) + ": " + problem);
 }
 
-// A vector field names its component: "pixel_mm[1]: 0 is outside ...".
-Status checkEach(const double* v, int n, const InputRange& r, const char* field) {
-  for (int k = 0; k < n; ++k)
-    AF_TRY(checkRange(v[k], r, n == 1 ? std::string(field) : std::string(field) + "[" + std::to_string(k) + "]"));
-  return {};
-}
-
 }  // namespace
 
 Status validateCarmPose(const CarmPose& p, const CarmPoseFieldNames& n) {
@@ -29,15 +22,15 @@ Status validateCarmPose(const CarmPose& p, const CarmPoseFieldNames& n) {
     return invalid(n.sod, formatValue(p.sodMm) + " mm must be smaller than the SID, " + formatValue(p.sidMm) +
                               " mm (the isocenter lies between source and detector)");
   const double detector[2] = {double(p.detectorWidthPx), double(p.detectorHeightPx)};
-  AF_TRY(checkEach(detector, 2, kDetectorPxRange, n.detectorPx));
+  AF_TRY(checkEachInRange(detector, 2, kDetectorPxRange, n.detectorPx));
   const double pitch[2] = {p.pixelPitchMm.x, p.pixelPitchMm.y};
-  AF_TRY(checkEach(pitch, 2, kPixelPitchMmRange, n.pixelPitch));
+  AF_TRY(checkEachInRange(pitch, 2, kPixelPitchMmRange, n.pixelPitch));
   const double principal[2] = {p.principalPointOffsetMm.x, p.principalPointOffsetMm.y};
-  AF_TRY(checkEach(principal, 2, kPrincipalPointOffsetMmRange, n.principalPointOffset));
+  AF_TRY(checkEachInRange(principal, 2, kPrincipalPointOffsetMmRange, n.principalPointOffset));
   const double table[3] = {p.tableOffsetMm.x, p.tableOffsetMm.y, p.tableOffsetMm.z};
-  AF_TRY(checkEach(table, 3, kPositionMmRange, n.tableOffset));
+  AF_TRY(checkEachInRange(table, 3, kPositionMmRange, n.tableOffset));
   const double iso[3] = {p.isocenterMm.x, p.isocenterMm.y, p.isocenterMm.z};
-  AF_TRY(checkEach(iso, 3, kPositionMmRange, n.isocenter));
+  AF_TRY(checkEachInRange(iso, 3, kPositionMmRange, n.isocenter));
   AF_TRY(checkRange(p.clipNearMm, kClipMmRange, n.clipNear));
   AF_TRY(checkRange(p.clipFarMm, kClipMmRange, n.clipFar));
   if (!(p.clipFarMm > p.clipNearMm))
