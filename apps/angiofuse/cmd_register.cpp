@@ -17,6 +17,7 @@
 
 #include "apps/angiofuse/commands.h"
 #include "apps/angiofuse/json_output.h"
+#include "apps/cli/cli_values.h"
 #include "io/itk_transform.h"
 #include "io/transform_json.h"
 #include "io/volume_reader.h"
@@ -179,12 +180,17 @@ void registerRegisterCommand(CLI::App& app) {
   cmd->add_flag("--no-auto-mask", a->noAutoMask,
                 "do not mask volumes that are mostly one value (vessel-only, background masked) automatically");
   cmd->add_flag("--no-global-search", a->noGlobalSearch, "start the local optimiser at the start only");
-  cmd->add_option("--search-deg", a->searchDeg, "rotation range of the global search (degrees, default 20)");
-  cmd->add_option("--search-mm", a->searchMm, "translation range of the global search (mm, default 15)");
+  cmd->add_option("--search-deg", a->searchDeg, "rotation range of the global search (degrees, default 20)")
+      ->check(inRange(registration::kSearchRotationDegRange));
+  cmd->add_option("--search-mm", a->searchMm, "translation range of the global search (mm, default 15)")
+      ->check(inRange(registration::kSearchTranslationMmRange));
   cmd->add_option("--metric", a->metric, "mi (Maes) or nmi (Studholme)")->check(CLI::IsMember({"mi", "nmi"}));
-  cmd->add_option("--bins", a->bins, "joint histogram bins per axis (4..256 on the CPU, 4..64 on a GPU with 32 KiB of shared memory; default 64)");
-  cmd->add_option("--levels", a->levels, "pyramid levels (0: automatic, coarsest grid >= 24 voxels)");
-  cmd->add_option("--samples", a->samples, "fixed samples per evaluation at each level (default 262144)");
+  cmd->add_option("--bins", a->bins, "joint histogram bins per axis (4..256 on the CPU, 4..64 on a GPU with 32 KiB of shared memory; default 64)")
+      ->check(inRange(registration::kHistogramBinsRange));
+  cmd->add_option("--levels", a->levels, "pyramid levels (0: automatic, coarsest grid >= 24 voxels)")
+      ->check(inRange(registration::kPyramidLevelsRange));
+  cmd->add_option("--samples", a->samples, "fixed samples per evaluation at each level (default 262144)")
+      ->check(inRange(registration::kSamplesPerLevelRange));
   cmd->add_flag("--symmetric", a->symmetric,
                 "inverse-consistent metric: mean of MI on the fixed grid under T and on the moving grid under "
                 "T^-1 (twice the cost per evaluation; removes the one-directional estimate's bias)");

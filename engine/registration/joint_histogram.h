@@ -27,6 +27,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/input_range.h"
 #include "core/result.h"
 #include "core/volume.h"
 
@@ -36,8 +37,13 @@ enum class MetricKind { MutualInformation, NormalizedMutualInformation };
 const char* metricKindName(MetricKind kind);  // "mi", "nmi"
 Result<MetricKind> metricKindFromName(const std::string& name);
 
-constexpr int kMinBins = 4;
-constexpr int kMaxBins = 256;  // fixed bins are stored as bytes
+// Joint histogram bins per axis (docs/INPUT_RANGES.md; `register --bins`).
+inline constexpr InputRange kHistogramBinsRange{4.0, 256.0, "",
+                                                "fixed bins are stored as bytes; a GPU with 32 KiB of shared memory "
+                                                "takes at most 64",
+                                                true};
+constexpr int kMinBins = int(kHistogramBinsRange.min);
+constexpr int kMaxBins = int(kHistogramBinsRange.max);
 constexpr uint32_t kMaxWeightOne = 65536;  // the kernel's per-flush sums are uint32 (shared/registration.h)
 
 struct HistogramSpec {

@@ -59,13 +59,9 @@ const char* preAlignmentName(PreAlignment p) {
 }
 
 Status validateRegistrationOptions(const RegistrationOptions& o) {
-  if (o.bins < kMinBins || o.bins > kMaxBins)
-    return makeError(ErrorCode::InvalidArgument, "--bins must be in [" + std::to_string(kMinBins) + ", " +
-                                                     std::to_string(kMaxBins) + "], got " + std::to_string(o.bins));
-  if (o.levels < 0 || o.levels > 8)
-    return makeError(ErrorCode::InvalidArgument, "--levels must be in [0, 8] (0: automatic), got " + std::to_string(o.levels));
-  if (o.maxSamplesPerLevel < 4096)
-    return makeError(ErrorCode::InvalidArgument, "--samples must be at least 4096, got " + std::to_string(o.maxSamplesPerLevel));
+  AF_TRY(checkRange(o.bins, kHistogramBinsRange, "--bins"));
+  AF_TRY(checkRange(o.levels, kPyramidLevelsRange, "--levels"));
+  AF_TRY(checkRange(double(o.maxSamplesPerLevel), kSamplesPerLevelRange, "--samples"));
   if (!(o.minOverlapFraction > 0.0 && o.minOverlapFraction <= 1.0))
     return makeError(ErrorCode::InvalidArgument, "minimum overlap fraction must be in (0, 1]");
   if (!(o.toleranceMm > 0.0) || !(o.relativeTolerance > 0.0) || o.maxIterationsPerLevel < 1 ||
@@ -73,10 +69,11 @@ Status validateRegistrationOptions(const RegistrationOptions& o) {
     return makeError(ErrorCode::InvalidArgument, "optimizer tolerances and limits must be positive");
   if (!(o.polishStepVoxels > 0.0 && o.polishStepVoxels <= 1.0))
     return makeError(ErrorCode::InvalidArgument, "the polish stencil must be in (0, 1] voxel");
-  if (!(o.searchRotationDeg >= 0.0 && o.searchRotationDeg <= 90.0) ||
-      !(o.searchTranslationMm >= 0.0 && o.searchTranslationMm <= 200.0) || o.localSearches < 0 || o.localSearches > 32)
-    return makeError(ErrorCode::InvalidArgument,
-                     "the global search range must be 0..90 degrees and 0..200 mm with 0..32 local searches");
+  AF_TRY(checkRange(o.searchRotationDeg, kSearchRotationDegRange, "--search-deg"));
+  AF_TRY(checkRange(o.searchTranslationMm, kSearchTranslationMmRange, "--search-mm"));
+  if (o.localSearches < 0 || o.localSearches > 32)
+    return makeError(ErrorCode::InvalidArgument, "the global search needs 0..32 local searches, got " +
+                                                     std::to_string(o.localSearches));
   if (!(o.peakStepMm >= 0.0 && o.peakStepMm <= 50.0))
     return makeError(ErrorCode::InvalidArgument, "the verdict's perturbation must be in [0, 50] mm (0: automatic)");
   if (!allFinite(o.initialMovingFromFixed) || orthonormalityError(o.initialMovingFromFixed) > 1e-6 ||

@@ -105,6 +105,25 @@ struct RegistrationOptions {
   double peakStepMm = 0.0;               // the verdict's perturbation; 0: max(2 mm, 2 finest voxels)
 };
 
+// The ranges of the options a user gives (docs/INPUT_RANGES.md; `register --levels`, `--samples`,
+// `--search-deg`, `--search-mm`; the bins: kHistogramBinsRange), checked by the command line
+// where it parses them and by validateRegistrationOptions.
+inline constexpr InputRange kPyramidLevelsRange{0.0, 8.0, "",
+                                                "0: automatic (coarsest grid >= 24 voxels); 8 halvings bring the "
+                                                "largest grid, 65535 voxels an axis, below 256",
+                                                true};
+inline constexpr InputRange kSamplesPerLevelRange{4096.0, double(kMaxVolumeVoxels), "",
+                                                  "fewer leave the joint histogram mostly noise; no level has more "
+                                                  "voxels than the largest volume's 2^31",
+                                                  true};
+inline constexpr InputRange kSearchRotationDegRange{0.0, 90.0, "deg",
+                                                    "0: no rotation search; beyond a quarter turn the start says "
+                                                    "nothing about the pose"};
+inline constexpr InputRange kSearchTranslationMmRange{0.0, 200.0, "mm",
+                                                      "0: no translation search; 200 mm is the width of a head"};
+
+// Refuses options outside those ranges (the messages name the command-line option, quote the value
+// and give the range) and internal settings outside theirs.
 Status validateRegistrationOptions(const RegistrationOptions& options);
 
 struct RegistrationProgress {
