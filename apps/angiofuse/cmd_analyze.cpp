@@ -15,10 +15,12 @@
 #include "analysis/vessel_analysis.h"
 #include "apps/angiofuse/commands.h"
 #include "apps/angiofuse/json_output.h"
+#include "apps/cli/cli_values.h"
 #include "core/timing.h"
 #include "io/mesh_io.h"
 #include "io/output_file.h"
 #include "io/volume_reader.h"
+#include "segmentation/parallel.h"
 
 namespace af::app {
 
@@ -100,7 +102,7 @@ void registerAnalyzeCommand(CLI::App& app) {
   cmd->add_option("--centrelines", a->centrelines, "also write the centreline graph (.json, angiofuse-centrelines v1)");
   cmd->add_option("--aneurysm-seed", a->seed, "measure the aneurysm whose sac holds this world point (mm) instead of "
                                               "searching the tree")->expected(3);
-  cmd->add_option("--threads", a->threads, "worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", a->threads, "worker threads (0: all cores)")->check(inRange(seg::kWorkerThreadsRange));
   cmd->callback([a] { runAnalyze(*a); });
 }
 

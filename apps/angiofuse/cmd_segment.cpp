@@ -10,9 +10,11 @@
 #include "core/timing.h"
 #include "apps/angiofuse/commands.h"
 #include "apps/angiofuse/json_output.h"
+#include "apps/cli/cli_values.h"
 #include "core/mesh_topology.h"
 #include "io/mesh_io.h"
 #include "io/volume_reader.h"
+#include "segmentation/parallel.h"
 #include "segmentation/vessel_pipeline.h"
 
 namespace af::app {
@@ -114,11 +116,12 @@ void registerSegmentCommand(CLI::App& app) {
   cmd->add_option("--connectivity", a->connectivity, "voxel connectivity of the hysteresis: 6, 18 or 26")
       ->check(CLI::IsMember({6, 18, 26}));
   cmd->add_option("--min-component", a->minComponent, "remove vessel components smaller than N voxels")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--smooth", a->smooth, "Taubin smoothing iterations (lambda 0.5, mu -0.53)")->check(CLI::NonNegativeNumber);
+      ->check(inRange(seg::kMinComponentVoxelsRange));
+  cmd->add_option("--smooth", a->smooth, "Taubin smoothing iterations (lambda 0.5, mu -0.53)")
+      ->check(inRange(seg::kSmoothIterationsRange));
   cmd->add_option("--max-triangles", a->maxTriangles, "decimate to at most N triangles (quadric edge collapse)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--threads", a->threads, "worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+      ->check(inRange(seg::kMaxTrianglesRange));
+  cmd->add_option("--threads", a->threads, "worker threads (0: all cores)")->check(inRange(seg::kWorkerThreadsRange));
   cmd->callback([a] { runSegment(*a); });
 }
 

@@ -9,7 +9,14 @@
 #include <thread>
 #include <vector>
 
+#include "core/input_range.h"
+
 namespace af::seg {
+
+// Worker threads a user asks for (docs/INPUT_RANGES.md; `segment --threads`, `analyze --threads`).
+inline constexpr InputRange kWorkerThreadsRange{0.0, 1024.0, "",
+                                                "0: every core; more workers than cores only cost time and memory",
+                                                true};
 
 // 0 means std::thread::hardware_concurrency(); always at least 1.
 inline int resolveThreads(int requested) {

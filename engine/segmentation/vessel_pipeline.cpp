@@ -28,9 +28,9 @@ Result<VesselSegmentation> segmentVessels(const Volume& volume, const VesselSegm
   const auto start = Clock::now();
   if (volume.voxelCount() <= 0 || volume.bytes().size() != size_t(volume.voxelCount()) * volume.voxelSize())
     return makeError(ErrorCode::InvalidArgument, "segmentation: the volume is empty");
-  if (o.smoothIterations < 0 || o.maxTriangles < 0 || o.minComponentVoxels < 0)
-    return makeError(ErrorCode::InvalidArgument, "segmentation: smoothing iterations, triangle budget and minimum "
-                                                 "component size must not be negative");
+  AF_TRY(checkRange(double(o.minComponentVoxels), kMinComponentVoxelsRange, "segmentation: --min-component"));
+  AF_TRY(checkRange(o.smoothIterations, kSmoothIterationsRange, "segmentation: --smooth"));
+  AF_TRY(checkRange(double(o.maxTriangles), kMaxTrianglesRange, "segmentation: --max-triangles"));
   // NaN voxels slip through every threshold comparison and reached the mesh as NaN vertices,
   // reported at the output file; refuse them here, as render, drr and register do.
   if (volume.hasNonFinite()) {

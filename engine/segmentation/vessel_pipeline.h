@@ -19,6 +19,7 @@
 
 #include <optional>
 
+#include "core/input_range.h"
 #include "core/mesh.h"
 #include "core/volume.h"
 #include "segmentation/half_maximum.h"
@@ -26,6 +27,22 @@
 #include "segmentation/thresholds.h"
 
 namespace af::seg {
+
+// The ranges of the counts a user gives (docs/INPUT_RANGES.md; `segment --min-component`,
+// `--smooth`, `--max-triangles`), checked by the command line where it parses them and by
+// segmentVessels.
+inline constexpr InputRange kMinComponentVoxelsRange{0.0, double(kMaxVolumeVoxels), "voxels",
+                                                     "0: keep every component; none is larger than the largest "
+                                                     "volume, 2^31 voxels",
+                                                     true};
+inline constexpr InputRange kSmoothIterationsRange{0.0, 1000.0, "",
+                                                   "Taubin lambda/mu pairs, each a pass over the whole mesh; a few "
+                                                   "dozen already smooth the voxel steps away",
+                                                   true};
+inline constexpr InputRange kMaxTrianglesRange{0.0, 1431655765.0, "triangles",
+                                               "0: no decimation; a mesh's 32-bit indices hold at most 2^32 / 3 "
+                                               "triangles",
+                                               true};
 
 struct VesselSegmentationOptions {
   std::optional<double> lower, upper;  // overrides of the automatic thresholds (either or both)
