@@ -3,6 +3,7 @@
 
 #include "apps/angiofuse/commands.h"
 #include "apps/angiofuse/json_output.h"
+#include "apps/cli/cli_values.h"
 #include "io/transform_json.h"
 #include "io/volume_reader.h"
 #include "sim/phantom.h"
@@ -24,7 +25,8 @@ void registerPhantomCommand(CLI::App& app) {
   auto a = std::make_shared<PhantomArgs>();
   cmd->add_option("--kind", a->kind, "angio (3DRA-like), ct or mr")->required()->check(CLI::IsMember({"angio", "ct", "mr"}));
   cmd->add_option("--out", a->out, "output volume (.nii, .nii.gz)")->required();
-  cmd->add_option("--size", a->size, "largest grid dimension (16..1024; default: the seed's 256)");
+  cmd->add_option("--size", a->size, "largest grid dimension (16..1024; default: the seed's 256)")
+      ->check(inRange(sim::kPhantomSizeRange));
   cmd->add_option("--seed", a->seed, "noise seed");
   cmd->add_option("--anatomy-seed", a->anatomySeed, "vessel-tree layout seed (same for a 3DRA and its CT/MR)");
   cmd->add_option("--moving-from-fixed", a->movingFromFixed,

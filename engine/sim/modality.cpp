@@ -75,11 +75,7 @@ const ModalityContrast& modalityContrast(PhantomKind kind) {
 
 Result<PhantomGrid> phantomGrid(PhantomKind kind, int size) {
   if (size == 0) size = kSeedPhantomSize;
-  if (size < kMinPhantomSize || size > kMaxPhantomSize)
-    return makeError(ErrorCode::InvalidArgument,
-                     "phantom size " + std::to_string(size) + " is out of range (must be 0 for the seed's " +
-                         std::to_string(kSeedPhantomSize) + ", or " + std::to_string(kMinPhantomSize) +
-                         ".." + std::to_string(kMaxPhantomSize) + ")");
+  AF_TRY(checkRange(size, kPhantomSizeRange, "phantom size"));  // 0 became the seed's above
   PhantomGrid g;
   switch (kind) {
     case PhantomKind::Angio: g.fieldOfViewMm = Vec3(204.8); break;

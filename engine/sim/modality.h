@@ -7,6 +7,7 @@
 #include <array>
 #include <string>
 
+#include "core/input_range.h"
 #include "core/result.h"
 #include "core/volume.h"
 #include "sim/tissue.h"
@@ -42,8 +43,12 @@ struct PhantomGrid {
   Vec3 fieldOfViewMm{0.0};  // dims * spacing: the extent of the voxel faces
 };
 
-constexpr int kMinPhantomSize = 16;
-constexpr int kMaxPhantomSize = 1024;
+// The largest grid dimension a user asks for (docs/INPUT_RANGES.md; `phantom --size`).
+inline constexpr InputRange kPhantomSizeRange{16.0, 1024.0, "voxels",
+                                              "below 16 no vessel is resolved; a 1024^3 grid is 2 GiB of uint16",
+                                              true};
+constexpr int kMinPhantomSize = int(kPhantomSizeRange.min);
+constexpr int kMaxPhantomSize = int(kPhantomSizeRange.max);
 constexpr int kSeedPhantomSize = 256;
 
 // `size` is the largest dimension (0 = the seed's 256). The z count of ct/mr scales with it

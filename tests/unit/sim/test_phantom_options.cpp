@@ -113,7 +113,7 @@ TEST_CASE("bad phantom options are rejected with a message naming the problem", 
   o.size = 4;
   const auto r = generatePhantom(o);
   REQUIRE_FALSE(r.ok());
-  CHECK(mentions(r.error().message, "size 4"));
+  CHECK(mentions(r.error().message, "size: 4 is outside the valid range [16, 1024] voxels"));
 }
 
 TEST_CASE("the smallest size generates for every kind", "[sim][grid]") {
