@@ -133,14 +133,15 @@ void registerMprCommand(CLI::App& app) {
   cmd->add_option("--cursor", a->cursor, "world point X Y Z (mm) the planes pass through (default: the volume's centre)")->expected(3);
   cmd->add_option("--normal", a->normal, "oblique: viewing direction X Y Z")->expected(3);
   cmd->add_option("--up", a->up, "oblique: image up X Y Z")->expected(3);
-  cmd->add_option("--pixel-mm", a->pixelMm, "pixel spacing (default: the smallest voxel spacing)")->check(inRange({1e-3, 100.0, "mm"}));
+  cmd->add_option("--pixel-mm", a->pixelMm, "pixel spacing (default: the smallest voxel spacing)")
+      ->check(inRange(render::kMprPixelMmRange));
   cmd->add_option("--width", a->width, "image width (default: covers the volume)")->check(inRange(geometry::kCameraPxRange));
   cmd->add_option("--height", a->height, "image height (default: covers the volume)")->check(inRange(geometry::kCameraPxRange));
   cmd->add_option("--thickness-mm", a->thicknessMm, "thick slab across the plane, mm (default 0: the plane)")
-      ->check(inRange({0.0, 1000.0, "mm"}));
+      ->check(inRange(render::kMprSlabThicknessMmRange));
   cmd->add_option("--slab", a->slab, "thick slab: mip | minip | average (default mip)")->check(CLI::IsMember({"mip", "minip", "average"}));
   cmd->add_option("--step-mm", a->stepMm, "thick slab sample spacing (default: half the smallest voxel spacing)")
-      ->check(inRange({1e-3, 100.0, "mm"}));
+      ->check(inRange(render::kRayStepMmRange));
   cmd->add_option("--interpolation", a->interpolation, "nearest | linear | cubic (default linear)")
       ->check(CLI::IsMember({"nearest", "linear", "cubic"}));
   cmd->add_option("--window", a->window, "values shown black and white (default: the volume's range)")->expected(2);

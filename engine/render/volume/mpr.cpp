@@ -86,8 +86,8 @@ Result<MprView> standardMprView(MprOrientation o, const Vec3& cursor, const Volu
 Status validateMprView(const MprView& v) {
   auto bad = [](const std::string& m) { return makeError(ErrorCode::InvalidArgument, "MPR: " + m); };
   if (!allFinite(v.cursorMm)) return bad("the cursor must be finite");
-  if (!(v.thicknessMm >= 0.0 && v.thicknessMm <= 1000.0)) return bad("slab thickness must be in [0, 1000] mm");
-  if (!(v.stepMm >= 1e-3 && v.stepMm <= 100.0)) return bad("slab step must be in [0.001, 100] mm");
+  AF_TRY(checkRange(v.thicknessMm, kMprSlabThicknessMmRange, "MPR: slab thickness"));
+  AF_TRY(checkRange(v.stepMm, kRayStepMmRange, "MPR: slab step"));
   auto camera = geometry::OrthographicCamera::create(cameraParamsOf(v, 1.0));
   if (!camera.ok()) return camera.error().withContext("MPR");
   return {};

@@ -16,9 +16,11 @@
 #include <string>
 
 #include "core/image.h"
+#include "core/input_range.h"
 #include "core/parallel_projection.h"
 #include "core/volume.h"
 #include "geometry/camera.h"
+#include "render/volume/render_settings.h"
 #include "render/volume/volume_renderer.h"
 
 namespace af::render {
@@ -26,6 +28,13 @@ namespace af::render {
 enum class MprOrientation { Axial, Coronal, Sagittal, Oblique };
 Result<MprOrientation> mprOrientationFromName(const std::string& name);
 const char* mprOrientationName(MprOrientation orientation);
+
+// The ranges of what a user gives (docs/INPUT_RANGES.md; `mpr --pixel-mm`, `--thickness-mm`;
+// `--step-mm`, the thick slab's sample spacing, is a ray step: kRayStepMmRange).
+inline constexpr InputRange kMprPixelMmRange{1e-3, 100.0, "mm",
+                                             "a micrometre is finer than any voxel; at 100 mm a 16384 px image "
+                                             "spans over a kilometre"};
+inline constexpr InputRange kMprSlabThicknessMmRange{0.0, 1000.0, "mm", "0: the plane itself; a metre holds a whole body"};
 
 struct MprView {
   Vec3 cursorMm{0.0};
