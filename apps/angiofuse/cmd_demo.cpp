@@ -36,6 +36,10 @@ struct DemoArgs {
   int frames = 0;  // 0: 30 for seed size, 12 for small
 };
 
+// docs/INPUT_RANGES.md: `demo --frames`.
+constexpr InputRange kDemoFramesRange{1.0, 1000.0, "frames",
+                                      "the demo is a short tour: every frame is simulated, fused and timed", true};
+
 // Runs named stages, recording wall time per stage.
 class StageTimer {
  public:
@@ -85,7 +89,7 @@ void registerDemoCommand(CLI::App& app) {
   cmd->add_option("--out", a->out, "output folder (created)");
   cmd->add_option("--size", a->size, "small (128 grid, 256^2 detector) or seed (256^3 / 256x256x198, 512^2)")
       ->check(CLI::IsMember({"small", "seed"}));
-  cmd->add_option("--frames", a->frames, "fluoroscopy frames to fuse (default 12 small, 30 seed)")->check(inRange({1, 1000, "frames"}));
+  cmd->add_option("--frames", a->frames, "fluoroscopy frames to fuse (default 12 small, 30 seed)")->check(inRange(kDemoFramesRange));
   cmd->callback([a] {
     ensureDirectory(a->out);
     const std::string dir = a->out + "/";

@@ -53,6 +53,14 @@ struct EndoscopeArgs {
 };
 
 constexpr double kAdvanceMmPerFrame = 0.2;
+// The endoscope's own options (docs/INPUT_RANGES.md); the others are their modules' ranges.
+constexpr InputRange kEndoscopeFramesRange{1.0, 100000.0, "frames",
+                                           "the eye advances 0.2 mm a frame: 20 m of vessel, about an hour at 30 "
+                                           "frames/s",
+                                           true};
+constexpr InputRange kAdaptiveMaxStepFactorRange{1.0, 100.0, "",
+                                                 "the largest adaptive spacing in ray steps: 1 is uniform sampling"};
+constexpr InputRange kHqStepFactorRange{0.01, 1.0, "", "the region's step as a fraction of --step-mm: 1 is the same step"};
 
 render::VolumeRenderSettings makeSettings(const EndoscopeArgs& a, const Volume& volume, const render::TransferPreset& tf) {
   render::VolumeRenderSettings s = angioscopy::angioscopySettings(volume, tf);
@@ -269,30 +277,30 @@ void registerEndoscopeCommand(CLI::App& app) {
   cmd->add_option("--method", a->method, "raycast | slicing (default raycast)")->check(CLI::IsMember({"raycast", "slicing"}));
   cmd->add_option("--step-mm", a->stepMm, "sample spacing near the eye, mm (default: half the smallest voxel spacing)")
       ->expected(1)
-      ->check(inRange({0.001, 100.0, "mm"}));
+      ->check(inRange(render::kRayStepMmRange));
   cmd->add_option("--sampling", a->sampling,
                   "uniform | adaptive (spacing growing with the distance) | auto (default: uniform for raycast, adaptive "
                   "for slicing, the faster at equal error)")
       ->check(CLI::IsMember({"auto", "uniform", "adaptive"}));
   cmd->add_option("--adaptive-near-mm", a->adaptiveNearMm, "adaptive: full resolution up to this distance, mm (default 10)")
-      ->check(inRange({0.01, 1e5, "mm"}));
+      ->check(inRange(render::kAdaptiveFullResolutionMmRange));
   cmd->add_option("--adaptive-max-step", a->adaptiveMaxStepFactor, "adaptive: the largest spacing, in steps (default 4)")
-      ->check(inRange({1.0, 100.0, ""}));
+      ->check(inRange(kAdaptiveMaxStepFactorRange));
   cmd->add_flag("--shading", a->shading, "Blinn-Phong shading on gradient normals");
   cmd->add_option("--depth-shading", a->depthShading, "darken with distance by up to this fraction over 60 mm (default 0.5)")
-      ->check(inRange({0.0, 1.0, ""}));
+      ->check(inRange(render::kDepthShadingRange));
   cmd->add_option("--stereo", a->stereo, "sbs (side by side) | anaglyph (red-cyan)")->check(CLI::IsMember({"sbs", "anaglyph"}));
   cmd->add_option("--eye-separation-mm", a->eyeSeparationMm, "stereo: eye separation, mm (default 1)")
-      ->check(inRange({1e-3, 1000.0, "mm"}));
+      ->check(inRange(angioscopy::kEyeSeparationMmRange));
   cmd->add_option("--convergence-mm", a->convergenceMm, "stereo: zero-parallax distance, mm (default 15)")
-      ->check(inRange({1e-3, 1e6, "mm"}));
+      ->check(inRange(angioscopy::kConvergenceMmRange));
   cmd->add_option("--frames", a->frames, "render N frames, the eye advancing 0.2 mm per frame along --dir (default 1)")
-      ->check(inRange({1, 100000, "frames"}));
+      ->check(inRange(kEndoscopeFramesRange));
   cmd->add_flag("--interactive", a->interactive, "zoom rendering while moving, then the full-resolution still frame");
-  cmd->add_option("--target-fps", a->targetFps, "zoom rendering's target frame rate (default 30)")->check(inRange({0.1, 1000.0, "frames/s"}));
+  cmd->add_option("--target-fps", a->targetFps, "zoom rendering's target frame rate (default 30)")->check(inRange(angioscopy::kZoomTargetFpsRange));
   cmd->add_option("--hq-region", a->hqRegion, "a high-quality ray-cast rectangle X Y W H (pixels) over the frame")->expected(4);
   cmd->add_option("--hq-step-mm-factor", a->hqStepFactor, "the region's step, as a fraction of --step-mm (default 1/4)")
-      ->check(inRange({0.01, 1.0, ""}));
+      ->check(inRange(kHqStepFactorRange));
   cmd->add_flag("--reference", a->reference, "render with the CPU reference ray caster in double instead");
   cmd->add_option("--device", a->device, "Vulkan device name substring or index (default: $ANGIOFUSE_DEVICE, GPU, lavapipe)");
   cmd->callback([a]() { runEndoscope(*a); });

@@ -187,11 +187,11 @@ void registerFlyCommand(CLI::App& app) {
   cmd->add_option("--out", a->out, "output folder for frame_NNNNN.png (must not exist or be empty)")->required();
   cmd->add_option("--segments", a->segments, "segment ids of the path, joined at shared nodes (default: the longest)");
   cmd->add_option("--speed-mm-per-s", a->speedMmPerS, "speed along the path, mm/s; negative flies backwards (default 10)")
-      ->check(inRange({-1e4, 1e4, "mm/s"}));
-  cmd->add_option("--fps", a->fps, "frames per second of the flight (default 15)")->check(inRange({0.1, 1000.0, "frames/s"}));
-  cmd->add_option("--max-frames", a->maxFrames, "at most this many frames (default 100000)")->check(inRange({1, 100000, "frames"}));
+      ->check(inRange(angioscopy::kFlySpeedMmPerSRange));
+  cmd->add_option("--fps", a->fps, "frames per second of the flight (default 15)")->check(inRange(angioscopy::kFlyFpsRange));
+  cmd->add_option("--max-frames", a->maxFrames, "at most this many frames (default 100000)")->check(inRange(angioscopy::kFlyMaxFramesRange));
   cmd->add_option("--look-ahead-mm", a->lookAheadMm, "the view direction's chord half-length, mm (default 1)")
-      ->check(inRange({0.0, 1e4, "mm"}));
+      ->check(inRange(angioscopy::kLookAheadMmRange));
   cmd->add_option("--fov-deg", a->fovDeg, "vertical field of view, degrees (default 80)")
       ->check(inRange(geometry::kFovDegRange));
   cmd->add_option("--width", a->width, "frame width in pixels (default 256)")->check(inRange(geometry::kCameraPxRange));

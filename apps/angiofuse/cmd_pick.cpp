@@ -93,14 +93,14 @@ void registerPickCommand(CLI::App& app) {
   addAngioscopyTfOption(cmd, a->tf);
   cmd->add_option("--opacity-threshold", a->settings.opacityThreshold, "stop where the accumulated opacity exceeds this, (0, 1)")
       ->required()
-      ->check(inRange({1e-6, 1.0 - 1e-6, ""}));
+      ->check(inRange(angioscopy::kPickOpacityThresholdRange));
   cmd->add_option("--sample-threshold", a->settings.sampleOpacityThreshold,
                   "samples whose own opacity is below this count as zero, [0, 1) (default 0)")
-      ->check(inRange({0.0, 1.0 - 1e-6, ""}));
+      ->check(inRange(angioscopy::kPickSampleThresholdRange));
   cmd->add_option("--step-mm", a->settings.stepMm, "sample spacing, mm (default: an eighth of the smallest voxel spacing)")
-      ->check(inRange({1e-4, 10.0, "mm"}));
+      ->check(inRange(angioscopy::kPickStepMmRange));
   cmd->add_option("--max-distance-mm", a->settings.maxDistanceMm, "give up beyond this distance, mm (default 1e4)")
-      ->check(inRange({1e-3, 1e6, "mm"}));
+      ->check(inRange(angioscopy::kPickMaxDistanceMmRange));
   cmd->add_option("--ruler-dir", a->rulerDir, "a second ray X Y Z from the same eye: report the ruler between the two points")
       ->expected(3);
   cmd->callback([a]() { runPick(*a); });

@@ -42,6 +42,11 @@ struct VrArgs {
   bool reference = false;
 };
 
+// docs/INPUT_RANGES.md: `vr --frames`.
+constexpr InputRange kVrFramesRange{1.0, 100000.0, "frames",
+                                    "the camera turns 1 deg a frame: over 270 turns, about an hour at 30 frames/s",
+                                    true};
+
 double percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   const double pos = q * double(v.size() - 1);
@@ -172,7 +177,7 @@ void registerVrCommand(CLI::App& app) {
   addCameraOptions(cmd, a->camera);
   addRenderOptions(cmd, a->render);
   cmd->add_option("--frames", a->frames, "render N frames, the camera turning 1 degree per frame (default 1)")
-      ->check(inRange({1, 100000, "frames"}));
+      ->check(inRange(kVrFramesRange));
   cmd->add_flag("--reference", a->reference,
                 "render with the CPU reference ray caster in double instead (give a fine --step-mm: the ground truth)");
   cmd->add_option("--device", a->device, "Vulkan device name substring or index (default: $ANGIOFUSE_DEVICE, GPU, lavapipe)");

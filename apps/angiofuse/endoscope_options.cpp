@@ -30,7 +30,7 @@ void addEndoscopeCameraOptions(CLI::App* cmd, EndoscopeCameraArgs& a, bool withI
   cmd->add_option("--width", a.width, "image width in pixels (default 512)")->check(inRange(geometry::kCameraPxRange));
   cmd->add_option("--height", a.height, "image height in pixels (default 512)")->check(inRange(geometry::kCameraPxRange));
   cmd->add_option("--near-mm", a.nearMm, "near plane: rays start this far from the eye, mm (default 0.1)")
-      ->check(inRange({0.0, 1e5, "mm"}));
+      ->check(inRange(geometry::kNearMmRange));
 }
 
 geometry::PinholeParams makeEndoscopeParams(const std::string& command, const EndoscopeCameraArgs& a) {

@@ -6,8 +6,7 @@
 namespace af::angioscopy {
 
 Result<FlyThrough> FlyThrough::create(const std::vector<Vec3>& pts, const Vec3& initialUp, double lookAheadMm) {
-  if (!(lookAheadMm >= 0.0 && lookAheadMm <= 1e4))
-    return makeError(ErrorCode::InvalidArgument, "fly-through look-ahead must be in [0, 1e4] mm");
+  AF_TRY(checkRange(lookAheadMm, kLookAheadMmRange, "fly-through look-ahead"));
   if (!allFinite(initialUp)) return makeError(ErrorCode::InvalidArgument, "fly-through up vector must be finite");
   FlyThrough f;
   f.lookAheadMm_ = lookAheadMm;

@@ -12,6 +12,7 @@
 
 #include <vector>
 
+#include "core/input_range.h"
 #include "core/math.h"
 #include "core/result.h"
 #include "geometry/camera.h"
@@ -22,9 +23,22 @@ struct CameraPose {
   Vec3 positionMm{0.0}, forward{0.0, 1.0, 0.0}, up{0.0, 0.0, 1.0};
 };
 
+// The flight a user gives (docs/INPUT_RANGES.md; `fly --look-ahead-mm`, `--speed-mm-per-s`,
+// `--fps`, `--max-frames`).
+inline constexpr InputRange kLookAheadMmRange{0.0, 1e4, "mm",
+                                              "the view direction's chord half-length: 0 is the tangent, 10 m is "
+                                              "longer than any path"};
+inline constexpr InputRange kFlySpeedMmPerSRange{-1e4, 1e4, "mm/s",
+                                                 "negative flies backwards; 10 m/s crosses any vessel tree in a frame"};
+inline constexpr InputRange kFlyFpsRange{0.1, 1000.0, "frames/s", "a frame every 10 s to a thousand a second"};
+inline constexpr InputRange kFlyMaxFramesRange{1.0, 100000.0, "frames",
+                                               "each frame is a PNG in the output folder; about 2 hours at 15 "
+                                               "frames/s",
+                                               true};
+
 class FlyThrough {
  public:
-  // At least two distinct points, finite; lookAheadMm in [0, 1e4].
+  // At least two distinct points, finite; lookAheadMm in kLookAheadMmRange (below).
   static Result<FlyThrough> create(const std::vector<Vec3>& pointsMm, const Vec3& initialUp, double lookAheadMm = 1.0);
 
   double lengthMm() const { return arc_.back(); }

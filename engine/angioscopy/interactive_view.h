@@ -19,6 +19,11 @@
 
 namespace af::angioscopy {
 
+// The zoom rendering's target frame rate a user gives (docs/INPUT_RANGES.md; `endoscope
+// --target-fps`): 1000 / ZoomPolicy::targetFrameMs.
+inline constexpr InputRange kZoomTargetFpsRange{0.1, 1000.0, "frames/s",
+                                                "the frame time the zoom aims at, 1 ms to 10 s"};
+
 struct ZoomPolicy {
   double targetFrameMs = 1000.0 / 30.0;  // in [1, 10000]
   double minScale = 0.25;                // in [1/16, 1]

@@ -13,8 +13,7 @@ Status validatePickSettings(const PickSettings& s) {
     return bad("opacity threshold " + std::to_string(s.opacityThreshold) + " is outside (0, 1)");
   if (!(s.sampleOpacityThreshold >= 0.0 && s.sampleOpacityThreshold < 1.0))
     return bad("sample opacity threshold " + std::to_string(s.sampleOpacityThreshold) + " is outside [0, 1)");
-  if (!(s.stepMm == 0.0 || (s.stepMm >= 1e-4 && s.stepMm <= 10.0)))
-    return bad("pick step " + std::to_string(s.stepMm) + " mm is outside [0.0001, 10] mm");
+  if (s.stepMm != 0.0) AF_TRY(checkRange(s.stepMm, kPickStepMmRange, "pick step"));  // 0: the default
   if (!(s.maxDistanceMm > 0.0 && s.maxDistanceMm <= 1e6))
     return bad("pick distance " + std::to_string(s.maxDistanceMm) + " mm is outside (0, 1e6] mm");
   return {};

@@ -15,6 +15,7 @@
 #pragma once
 
 #include "angioscopy/opacity_field.h"
+#include "core/input_range.h"
 #include "core/math.h"
 
 namespace af::angioscopy {
@@ -25,7 +26,18 @@ struct PickSettings {
   double stepMm = 0.0;                  // > 0; 0: an eighth of the volume's smallest spacing
   double maxDistanceMm = 1e4;
 };
-// Ranges checked: thresholds as above, step in [1e-4, 10] mm (or 0), distance in (0, 1e6] mm.
+// The ranges a user gives (docs/INPUT_RANGES.md; `pick --opacity-threshold`, `--sample-threshold`,
+// `--step-mm`, `--max-distance-mm`).
+inline constexpr InputRange kPickOpacityThresholdRange{1e-6, 1.0 - 1e-6, "",
+                                                       "an accumulated opacity: 0 stops at the eye, 1 is never reached"};
+inline constexpr InputRange kPickSampleThresholdRange{0.0, 1.0 - 1e-6, "",
+                                                      "a sample's own opacity: 0 counts every sample, 1 none"};
+inline constexpr InputRange kPickStepMmRange{1e-4, 10.0, "mm",
+                                             "a tenth of a micrometre to a centimetre; the default is an eighth of a "
+                                             "voxel"};
+inline constexpr InputRange kPickMaxDistanceMmRange{1e-3, 1e6, "mm", "a micrometre to a kilometre along the ray"};
+// Ranges checked: thresholds in (0, 1) and [0, 1), step in kPickStepMmRange (or 0), distance in
+// (0, 1e6] mm.
 Status validatePickSettings(const PickSettings& settings);
 
 struct PickResult {

@@ -16,12 +16,19 @@
 #include <string>
 
 #include "core/image.h"
+#include "core/input_range.h"
 #include "geometry/camera.h"
 
 namespace af::angioscopy {
 
 enum class StereoLayout { SideBySide, Anaglyph };
 Result<StereoLayout> stereoLayoutFromName(const std::string& name);  // "sbs", "anaglyph"
+
+// The stereo geometry a user gives (docs/INPUT_RANGES.md; `endoscope --eye-separation-mm`,
+// `--convergence-mm`); makeStereoPair takes (0, 1000] and (0, 1e6] mm.
+inline constexpr InputRange kEyeSeparationMmRange{1e-3, 1000.0, "mm",
+                                                  "a micrometre inside a capillary to a metre across a body"};
+inline constexpr InputRange kConvergenceMmRange{1e-3, 1e6, "mm", "the zero-parallax distance; 1 km is at infinity"};
 
 struct StereoParams {
   double eyeSeparationMm = 2.0;  // in (0, 1000]

@@ -84,6 +84,9 @@ class CarmCamera final : public Camera {
 inline constexpr InputRange kCameraPxRange{1.0, 16384.0, "px",
                                            "the 2-D image limit Vulkan devices guarantee (maxImageDimension2D)", true};
 inline constexpr InputRange kFovDegRange{0.1, 170.0, "deg", "a pinhole view: 180 deg has no image plane"};
+// The near plane of the endoscopic camera as a user gives it (`endoscope`, `fly --near-mm`);
+// create() takes [0, 1e6) mm.
+inline constexpr InputRange kNearMmRange{0.0, 1e5, "mm", "rays start this far from the eye; 100 m is beyond any volume"};
 inline constexpr int kMaxCameraPx = int(kCameraPxRange.max);
 inline constexpr double kMinFovDeg = kFovDegRange.min, kMaxFovDeg = kFovDegRange.max;
 

@@ -47,9 +47,7 @@ void RayLattice::range(double t0, double t1, int64_t& kFirst, int64_t& kLast) co
 Status validateAdaptiveSampling(const AdaptiveSampling& s, double stepMm) {
   if (!s.enabled) return {};
   auto bad = [](const std::string& m) { return makeError(ErrorCode::InvalidArgument, m); };
-  if (!(s.fullResolutionMm >= 1e-2 && s.fullResolutionMm <= 1e5))
-    return bad("adaptive sampling: full-resolution distance " + std::to_string(s.fullResolutionMm) +
-               " mm is outside [0.01, 1e5] mm");
+  AF_TRY(checkRange(s.fullResolutionMm, kAdaptiveFullResolutionMmRange, "adaptive sampling: full-resolution distance"));
   if (!(s.maxStepMm >= stepMm && s.maxStepMm <= 100.0))
     return bad("adaptive sampling: largest step " + std::to_string(s.maxStepMm) + " mm is outside [step " +
                std::to_string(stepMm) + ", 100] mm");

@@ -19,9 +19,16 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/input_range.h"
 #include "core/result.h"
 
 namespace af::render {
+
+// The full-resolution distance a user gives (docs/INPUT_RANGES.md; `endoscope --adaptive-near-mm`,
+// a scene's volume_view.render.adaptive.full_resolution_mm), checked by validateAdaptiveSampling.
+inline constexpr InputRange kAdaptiveFullResolutionMmRange{0.01, 1e5, "mm",
+                                                           "the spacing stays the ray step this far from the eye; "
+                                                           "100 m is beyond any volume"};
 
 struct AdaptiveSampling {
   bool enabled = false;
