@@ -142,6 +142,9 @@ Result<RenderSpec> renderSpecFromJson(const nlohmann::json& j, const std::string
     s.adaptive.enabled = true;
     s.adaptive.maxStepMm = 4.0 * s.stepMm;
     if (ad.contains("full_resolution_mm")) { AF_ASSIGN(s.adaptive.fullResolutionMm, ju::getNumber(ad, "full_resolution_mm", w)); }
+    if (const Status r = checkRange(s.adaptive.fullResolutionMm, kAdaptiveFullResolutionMmRange, w + ".full_resolution_mm");
+        !r.ok())
+      return ju::fileError(r.error().message);
     if (ad.contains("max_step_mm")) { AF_ASSIGN(s.adaptive.maxStepMm, ju::getNumber(ad, "max_step_mm", w)); }
     if (ad.contains("opacity_correction")) { AF_ASSIGN(s.adaptive.opacityCorrection, getBool(ad, "opacity_correction", w)); }
   }
