@@ -37,10 +37,9 @@ Status validateDims(const Dims3& dims, const std::string& what) {
   int64_t product = 1;
   for (int a = 0; a < 3; ++a) {
     const int64_t n = dims[a];
-    if (n < 1 || n > kMaxVolumeAxis)
-      return makeError(ErrorCode::InvalidFile,
-                       what + ": dimension " + std::to_string(a) + " is " + std::to_string(n) +
-                           " (must be 1.." + std::to_string(kMaxVolumeAxis) + ")");
+    if (n < 1 || n > kMaxVolumeAxis)  // the value as an integer: a header's int64 may not fit a double
+      return makeError(ErrorCode::InvalidFile, what + ": dimension " + std::to_string(a) + ": " +
+                                                   outOfRangeProblem(std::to_string(n), kVolumeAxisVoxelsRange));
     product *= n;  // each factor <= 65535, so three factors stay below 2^48: no overflow
   }
   if (product > kMaxVolumeVoxels)
@@ -54,11 +53,8 @@ Status validateDims(const Dims3& dims, const std::string& what) {
 Status validateWorldFromVoxel(const Mat4& m, const std::string& what) {
   if (!allFinite(m)) return makeError(ErrorCode::InvalidFile, what + ": voxel-to-world matrix has NaN or inf");
   for (int a = 0; a < 3; ++a) {
-    const double len = glm::length(Vec3(m[a]));
-    if (!(len > 1e-6) || len > 1e6)
-      return makeError(ErrorCode::InvalidFile, what + ": voxel spacing along axis " +
-                                                   std::to_string(a) + " is " + std::to_string(len) +
-                                                   " mm (must be in (1e-6, 1e6])");
+    AF_TRY(checkRange(glm::length(Vec3(m[a])), kVoxelSpacingMmRange,
+                      what + ": voxel spacing along axis " + std::to_string(a), ErrorCode::InvalidFile));
   }
   const double det = glm::determinant(Mat3(m));
   const Vec3 s(glm::length(Vec3(m[0])), glm::length(Vec3(m[1])), glm::length(Vec3(m[2])));

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/input_range.h"
 #include "core/math.h"
 #include "core/result.h"
 
@@ -29,11 +30,22 @@ struct Dims3 {
 // far above any clinical volume, and keeps every index product inside int64 with margin.
 constexpr int64_t kMaxVolumeAxis = 65535;
 constexpr int64_t kMaxVolumeVoxels = int64_t(1) << 31;
+// The same limits as documented input ranges (docs/INPUT_RANGES.md): a raw sidecar's "dims" and
+// "spacing_mm" are checked against them where the sidecar is read, every header's grid and
+// voxel axes by validateDims and validateWorldFromVoxel.
+inline constexpr InputRange kVolumeAxisVoxelsRange{1.0, double(kMaxVolumeAxis), "voxels",
+                                                   "at most 2^31 voxels in all, 4 GiB of int16, refused before any "
+                                                   "voxel is allocated",
+                                                   true};
+inline constexpr InputRange kVoxelSpacingMmRange{1e-6, 1e6, "mm",
+                                                 "a nanometre to a kilometre: beyond either the file has the wrong "
+                                                 "unit, and world and voxel coordinates stop being invertible"};
 
-// Checks each axis is in [1, kMaxVolumeAxis] and the product within kMaxVolumeVoxels,
+// Checks each axis is in kVolumeAxisVoxelsRange and the product within kMaxVolumeVoxels,
 // computed without overflow. `what` names the source in the message.
 Status validateDims(const Dims3& dims, const std::string& what);
-// Checks that a worldFromVoxel is finite and invertible (non-zero spacing on every axis).
+// Checks that a worldFromVoxel is finite, affine and invertible, each voxel axis's length in
+// kVoxelSpacingMmRange.
 Status validateWorldFromVoxel(const Mat4& worldFromVoxel, const std::string& what);
 
 struct ValueRange {

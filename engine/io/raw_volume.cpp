@@ -104,9 +104,14 @@ Result<RawSidecar> parseRawSidecar(const json& j, const std::string& sidecarPath
   for (size_t a = 0; a < 3; ++a) {
     if (!dims[a].is_number_integer())
       return fieldError(sidecarPath, "dims[" + std::to_string(a) + "]", "must be an integer, not " + typeOf(dims[a]));
-    // Unsigned values above int64 would wrap; reading them as unsigned first keeps them huge.
-    if (dims[a].is_number_unsigned() && dims[a].get<uint64_t>() > uint64_t(kMaxVolumeAxis))
-      return fieldError(sidecarPath, "dims[" + std::to_string(a) + "]", "is " + dims[a].dump() + " (must be 1.." + std::to_string(kMaxVolumeAxis) + ")");
+    // Unsigned values above int64 would wrap, and above 2^53 lose digits as a double: the range is
+    // checked on the integer, the message quotes the file's text.
+    const bool inside = dims[a].is_number_unsigned() ? dims[a].get<uint64_t>() <= uint64_t(kMaxVolumeAxis) &&
+                                                           dims[a].get<uint64_t>() >= 1
+                                                     : inRange(double(dims[a].get<int64_t>()), kVolumeAxisVoxelsRange);
+    if (!inside)
+      return makeError(ErrorCode::InvalidFile, "'" + sidecarPath + "': dims[" + std::to_string(a) + "]: " +
+                                                   outOfRangeProblem(dims[a].dump(), kVolumeAxisVoxelsRange));
     d[a] = dims[a].get<int64_t>();
   }
   s.dims = Dims3{d[0], d[1], d[2]};
@@ -128,9 +133,8 @@ Result<RawSidecar> parseRawSidecar(const json& j, const std::string& sidecarPath
   } else {
     if (!j.contains("spacing_mm")) return fieldError(sidecarPath, "spacing_mm", "is missing (or give world_from_voxel)");
     AF_ASSIGN(const Vec3 spacing, vec3Field(j, sidecarPath, "spacing_mm"));
-    for (int a = 0; a < 3; ++a)
-      if (!(spacing[a] > 0.0))
-        return fieldError(sidecarPath, "spacing_mm[" + std::to_string(a) + "]", "is " + formatNumber(spacing[a]) + " (must be > 0)");
+    const double perAxis[3] = {spacing.x, spacing.y, spacing.z};
+    AF_TRY(checkEachInRange(perAxis, 3, kVoxelSpacingMmRange, "'" + sidecarPath + "': spacing_mm", ErrorCode::InvalidFile));
     Vec3 origin(0.0);
     if (j.contains("origin_mm")) {
       AF_ASSIGN(origin, vec3Field(j, sidecarPath, "origin_mm"));
