@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "geometry/carm_pose.h"
+
 namespace af::geometry {
 namespace {
 
@@ -20,11 +22,14 @@ Error invalid(const std::string& message) {
   return makeError(ErrorCode::InvalidArgument, "calibration table: " + message);
 }
 
+// The angles must lie inside the pose's range (kPrimaryDegRange, kSecondaryDegRange), to the grid
+// tolerance.
 Status checkGrid(const AngleGrid& g, const char* axis, double limitDeg, double maxSpanDeg) {
   if (g.count < 2)
     return invalid(std::string(axis) + " grid needs at least 2 angles, got " + std::to_string(g.count));
   if (!std::isfinite(g.startDeg) || !std::isfinite(g.stepDeg) || g.stepDeg <= 0.0)
-    return invalid(std::string(axis) + " grid needs a finite start and a positive step");
+    return invalid(std::string(axis) + " grid needs a finite start and a positive step, got start " +
+                   formatValue(g.startDeg) + " deg and step " + formatValue(g.stepDeg) + " deg");
   if (g.startDeg < -limitDeg - kAngleTolDeg || g.endDeg() > limitDeg + kAngleTolDeg)
     return invalid(std::string(axis) + " angles " + fmt(g.startDeg) + " .. " + fmt(g.endDeg()) +
                    " leave [-" + fmt(limitDeg) + ", " + fmt(limitDeg) + "]");
@@ -37,18 +42,10 @@ std::string where(const AngleGrid& p, const AngleGrid& s, int i, int j) {
   return "sample at primary " + fmt(p.angleDeg(i)) + " secondary " + fmt(s.angleDeg(j)) + " deg";
 }
 
-Status checkDeviation(const CalibrationDeviation& d, const std::string& at) {
-  const Vec3* parts[] = {&d.rotationDeg, &d.sourceOffsetMm, &d.detectorOffsetMm};
-  for (const Vec3* v : parts)
-    if (!allFinite(*v)) return invalid(at + " has a non-finite deviation");
-  if (glm::length(d.rotationDeg) > kMaxCalibrationRotationDeg)
-    return invalid(at + ": rotation deviation " + fmt(glm::length(d.rotationDeg)) +
-                   " deg exceeds " + fmt(kMaxCalibrationRotationDeg));
-  for (const Vec3* v : {&d.sourceOffsetMm, &d.detectorOffsetMm})
-    for (int k = 0; k < 3; ++k)
-      if (std::abs((*v)[k]) > kMaxCalibrationOffsetMm)
-        return invalid(at + ": offset " + fmt((*v)[k]) + " mm exceeds " + fmt(kMaxCalibrationOffsetMm));
-  return {};
+Status checkComponents(const Vec3& v, const InputRange& r, const std::string& field) {
+  const double components[3] = {v.x, v.y, v.z};
+  const Status s = checkEachInRange(components, 3, r, field);
+  return s.ok() ? s : Status(s.error().withContext("calibration table"));
 }
 
 bool sameDeviation(const CalibrationDeviation& a, const CalibrationDeviation& b) {
@@ -58,11 +55,22 @@ bool sameDeviation(const CalibrationDeviation& a, const CalibrationDeviation& b)
 
 }  // namespace
 
+Status validateCalibrationDeviation(const CalibrationDeviation& d, const std::string& at) {
+  AF_TRY(checkComponents(d.rotationDeg, kCalibrationRotationDegRange, at + ": rotation_deg"));
+  AF_TRY(checkComponents(d.sourceOffsetMm, kCalibrationOffsetMmRange, at + ": source_offset_mm"));
+  AF_TRY(checkComponents(d.detectorOffsetMm, kCalibrationOffsetMmRange, at + ": detector_offset_mm"));
+  if (glm::length(d.rotationDeg) > kMaxCalibrationRotationDeg)
+    return invalid(at + ": rotation_deg: the angle |" + formatValue(d.rotationDeg.x) + ", " +
+                   formatValue(d.rotationDeg.y) + ", " + formatValue(d.rotationDeg.z) + "| = " +
+                   fmt(glm::length(d.rotationDeg)) + " deg exceeds " + fmt(kMaxCalibrationRotationDeg) + " deg");
+  return {};
+}
+
 Result<CalibrationTable> CalibrationTable::create(const AngleGrid& primary, const AngleGrid& secondary,
                                                   std::vector<CalibrationDeviation> samples,
                                                   std::string description) {
-  AF_TRY(checkGrid(primary, "primary", 180.0, 360.0));
-  AF_TRY(checkGrid(secondary, "secondary", 90.0, 180.0));
+  AF_TRY(checkGrid(primary, "primary", kPrimaryDegRange.max, 360.0));
+  AF_TRY(checkGrid(secondary, "secondary", kSecondaryDegRange.max, 180.0));
   const size_t expected = static_cast<size_t>(primary.count) * secondary.count;
   if (samples.size() != expected)
     return invalid("expected " + std::to_string(expected) + " samples (" +
@@ -70,7 +78,7 @@ Result<CalibrationTable> CalibrationTable::create(const AngleGrid& primary, cons
                    " secondary angles), got " + std::to_string(samples.size()));
   for (int j = 0; j < secondary.count; ++j)
     for (int i = 0; i < primary.count; ++i)
-      AF_TRY(checkDeviation(samples[static_cast<size_t>(j) * primary.count + i],
+      AF_TRY(validateCalibrationDeviation(samples[static_cast<size_t>(j) * primary.count + i],
                             where(primary, secondary, i, j)));
 
   CalibrationTable table;

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "core/input_range.h"
 #include "core/math.h"
 #include "core/result.h"
 
@@ -26,9 +27,22 @@ struct CalibrationDeviation {
   Vec3 detectorOffsetMm{0.0};  // gantry frame; .y is the SID deviation
 };
 
-// Deviations beyond these are not calibration residuals but a wrong file or a broken machine.
-inline constexpr double kMaxCalibrationRotationDeg = 10.0;  // |rotation vector|
-inline constexpr double kMaxCalibrationOffsetMm = 100.0;    // per component
+// Deviations beyond these are not calibration residuals but a wrong file or a broken machine
+// (docs/INPUT_RANGES.md: a calibration file's rotation_deg, source_offset_mm, detector_offset_mm,
+// per component; the rotation's angle, |rotation vector|, is at most the same 10 deg).
+inline constexpr InputRange kCalibrationRotationDegRange{-10.0, 10.0, "deg",
+                                                         "the rotation's angle is at most 10 deg too: beyond is not a "
+                                                         "calibration residual but a wrong file or a broken machine"};
+inline constexpr InputRange kCalibrationOffsetMmRange{-100.0, 100.0, "mm",
+                                                      "beyond is not a calibration residual but a wrong file or a "
+                                                      "broken machine"};
+inline constexpr double kMaxCalibrationRotationDeg = kCalibrationRotationDegRange.max;  // |rotation vector|
+inline constexpr double kMaxCalibrationOffsetMm = kCalibrationOffsetMmRange.max;        // per component
+
+// Refuses a deviation with a component outside those ranges (NaN and inf included) or a rotation
+// angle above kMaxCalibrationRotationDeg; `at` names the sample in the message. The calibration
+// file's reader checks each sample with it as it is read, and create() every sample again.
+Status validateCalibrationDeviation(const CalibrationDeviation& deviation, const std::string& at);
 
 // Angles startDeg + i * stepDeg, i = 0 .. count-1.
 struct AngleGrid {
