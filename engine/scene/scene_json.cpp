@@ -1,4 +1,5 @@
 #include <filesystem>
+#include <tuple>
 
 #include "core/frame_source.h"
 #include "geometry/carm_pose_json.h"
@@ -158,6 +159,10 @@ Result<VolumeView> parseVolumeView(const nlohmann::json& o, const std::string& w
       if (b.contains("up")) { AF_ASSIGN(p.up, ju::getVec3(b, "up", we)); }
       if (b.contains("fov_deg")) { AF_ASSIGN(p.fovDeg, ju::getNumber(b, "fov_deg", we)); }
       if (b.contains("near_mm")) { AF_ASSIGN(p.nearMm, ju::getNumber(b, "near_mm", we)); }
+      // The options' ranges (endoscope --fov-deg, --near-mm), named by key.
+      for (const auto& [key, value, range] : {std::tuple{"fov_deg", p.fovDeg, geometry::kFovDegRange},
+                                              std::tuple{"near_mm", p.nearMm, geometry::kNearMmRange}})
+        if (const Status r = checkRange(value, range, we + "." + key); !r.ok()) return ju::fileError(r.error().message);
       auto check = geometry::PinholeCamera::create(p);
       if (!check.ok()) return ju::fileError(we + ": " + check.error().message);
       v.camera = ViewCamera::Endoscope;
