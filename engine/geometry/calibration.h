@@ -37,7 +37,6 @@ inline constexpr InputRange kCalibrationOffsetMmRange{-100.0, 100.0, "mm",
                                                       "beyond is not a calibration residual but a wrong file or a "
                                                       "broken machine"};
 inline constexpr double kMaxCalibrationRotationDeg = kCalibrationRotationDegRange.max;  // |rotation vector|
-inline constexpr double kMaxCalibrationOffsetMm = kCalibrationOffsetMmRange.max;        // per component
 
 // Refuses a deviation with a component outside those ranges (NaN and inf included) or a rotation
 // angle above kMaxCalibrationRotationDeg; `at` names the sample in the message. The calibration
