@@ -17,6 +17,7 @@
 #include "apps/angiofuse/json_output.h"
 #include "apps/cli/cli_values.h"
 #include "core/timing.h"
+#include "geometry/carm_pose.h"
 #include "io/mesh_io.h"
 #include "io/output_file.h"
 #include "io/volume_reader.h"
@@ -101,7 +102,9 @@ void registerAnalyzeCommand(CLI::App& app) {
   cmd->add_option("--mesh", a->mesh, "also write the wall mesh (half-maximum): .ply, .stl or .obj");
   cmd->add_option("--centrelines", a->centrelines, "also write the centreline graph (.json, angiofuse-centrelines v1)");
   cmd->add_option("--aneurysm-seed", a->seed, "measure the aneurysm whose sac holds this world point (mm) instead of "
-                                              "searching the tree")->expected(3);
+                                              "searching the tree")
+      ->expected(3)
+      ->check(inRange(geometry::kPositionMmRange));
   cmd->add_option("--threads", a->threads, "worker threads (0: all cores)")->check(inRange(seg::kWorkerThreadsRange));
   cmd->callback([a] { runAnalyze(*a); });
 }

@@ -203,7 +203,8 @@ void registerCarmCommand(CLI::App& app) {
   c.iso = c.cmd->add_option("--isocenter-mm", o.isocenterMm, "isocenter X Y Z (world), mm")->expected(3)
               ->check(inRange(kPositionMmRange));
   c.point = c.cmd->add_option("--point", o.pointsMm, "world point X Y Z, mm (repeatable)")->expected(3)
-                ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+                ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+                ->check(inRange(kPositionMmRange));
   c.calibration = c.cmd->add_option("--calibration", o.calibrationFile,
                                     "calibration table JSON (default: ideal geometry, or the pose file's)");
   c.savePose = c.cmd->add_option("--save-pose", o.savePoseFile, "also write the resulting pose as POSE.json");

@@ -10,6 +10,7 @@
 #include "apps/cli/cli_values.h"
 #include "apps/angiofuse/commands.h"
 #include "apps/angiofuse/json_output.h"
+#include "geometry/carm_pose.h"
 #include "io/image_io.h"
 #include "io/volume_reader.h"
 #include "render/volume/mpr.h"
@@ -130,7 +131,9 @@ void registerMprCommand(CLI::App& app) {
   cmd->add_option("--out", a->out, "output PNG (8-bit grey)")->required();
   cmd->add_option("--plane", a->plane, "axial | coronal | sagittal | oblique | all (default axial)")
       ->check(CLI::IsMember({"axial", "coronal", "sagittal", "oblique", "all"}));
-  cmd->add_option("--cursor", a->cursor, "world point X Y Z (mm) the planes pass through (default: the volume's centre)")->expected(3);
+  cmd->add_option("--cursor", a->cursor, "world point X Y Z (mm) the planes pass through (default: the volume's centre)")
+      ->expected(3)
+      ->check(inRange(geometry::kPositionMmRange));
   cmd->add_option("--normal", a->normal, "oblique: viewing direction X Y Z")->expected(3);
   cmd->add_option("--up", a->up, "oblique: image up X Y Z")->expected(3);
   cmd->add_option("--pixel-mm", a->pixelMm, "pixel spacing (default: the smallest voxel spacing)")

@@ -4,6 +4,7 @@
 #include "apps/angiofuse/commands.h"
 #include "apps/angiofuse/json_output.h"
 #include "apps/cli/cli_values.h"
+#include "geometry/carm_pose.h"
 #include "io/transform_json.h"
 #include "io/volume_reader.h"
 #include "sim/phantom.h"
@@ -31,7 +32,9 @@ void registerPhantomCommand(CLI::App& app) {
   cmd->add_option("--anatomy-seed", a->anatomySeed, "vessel-tree layout seed (same for a 3DRA and its CT/MR)");
   cmd->add_option("--moving-from-fixed", a->movingFromFixed,
                   "T.json: place the anatomy under this rigid movingFromFixed (registration ground truth)");
-  cmd->add_option("--origin-offset", a->originOffset, "grid centre in the phantom's own world, mm")->expected(3);
+  cmd->add_option("--origin-offset", a->originOffset, "grid centre in the phantom's own world, mm")
+      ->expected(3)
+      ->check(inRange(geometry::kPositionMmRange));
   cmd->add_option("--mask", a->maskOut, "angio only: also write the ground-truth vessel mask here");
   cmd->add_flag("--no-noise", a->noNoise, "noise-free volume");
   cmd->callback([a] {

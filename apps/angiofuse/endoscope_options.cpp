@@ -5,6 +5,7 @@
 #include "angioscopy/angioscopy_preset.h"
 #include "apps/angiofuse/commands.h"
 #include "apps/cli/cli_values.h"
+#include "geometry/carm_pose.h"
 
 namespace af::app {
 
@@ -21,7 +22,10 @@ Vec3 vectorOption(const std::string& command, const char* option, const std::vec
 }  // namespace
 
 void addEndoscopeCameraOptions(CLI::App* cmd, EndoscopeCameraArgs& a, bool withImage) {
-  cmd->add_option("--eye", a.eye, "eye position X Y Z, world mm (inside the lumen for angioscopy)")->expected(3)->required();
+  cmd->add_option("--eye", a.eye, "eye position X Y Z, world mm (inside the lumen for angioscopy)")
+      ->expected(3)
+      ->required()
+      ->check(inRange(geometry::kPositionMmRange));
   cmd->add_option("--dir", a.dir, "view direction X Y Z (need not be unit)")->expected(3)->required();
   cmd->add_option("--up", a.up, "up vector X Y Z (default 0 0 1; must not be parallel to --dir)")->expected(3);
   if (!withImage) return;

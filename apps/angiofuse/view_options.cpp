@@ -23,7 +23,9 @@ void addCameraOptions(CLI::App* cmd, CameraArgs& a) {
       ->check(inRange(geometry::kFovDegRange));
   cmd->add_option("--distance-mm", a.distanceMm, "orbit camera: eye distance from the centre (default: the volume fills the view)")
       ->check(inRange(geometry::kOrbitDistanceMmRange));
-  cmd->add_option("--center", a.center, "orbit camera: centre X Y Z in world mm (default: the volume's centre)")->expected(3);
+  cmd->add_option("--center", a.center, "orbit camera: centre X Y Z in world mm (default: the volume's centre)")
+      ->expected(3)
+      ->check(inRange(geometry::kPositionMmRange));
   cmd->add_flag("--ortho", a.ortho, "orbit camera: orthographic (parallel rays) instead of perspective");
   cmd->add_option("--width", a.width, "image width in pixels (default 512; --carm: the detector's)")
       ->check(inRange(geometry::kCameraPxRange));

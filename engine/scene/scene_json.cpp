@@ -20,6 +20,13 @@ std::string resolve(const std::string& baseDir, const std::string& file) {
   return (fs::path(baseDir) / file).string();
 }
 
+// A world position, per component against the pose's position range ("center_mm[0]: ...").
+Status checkPosition(const Vec3& v, const std::string& field) {
+  const double components[3] = {v.x, v.y, v.z};
+  const Status r = checkEachInRange(components, 3, geometry::kPositionMmRange, field);
+  return r.ok() ? r : Status(ju::fileError(r.error().message));
+}
+
 Result<std::string> getFile(const nlohmann::json& o, const char* key, const std::string& what, const std::string& baseDir) {
   AF_ASSIGN(const std::string name, ju::getFileName(o, key, what));
   return resolve(baseDir, name);
@@ -88,7 +95,10 @@ Result<SoftTissueLayer> parseSoftTissue(const nlohmann::json& o, const std::stri
     const std::string w = what + ".slab";
     if (!sl.is_object()) return ju::fileError(w + " must be an object");
     AF_TRY(ju::checkKeys(sl, {"center_mm", "normal", "thickness_mm"}, w));
-    if (sl.contains("center_mm")) { AF_ASSIGN(s.slab.centerMm, ju::getVec3(sl, "center_mm", w)); }
+    if (sl.contains("center_mm")) {
+      AF_ASSIGN(s.slab.centerMm, ju::getVec3(sl, "center_mm", w));
+      AF_TRY(checkPosition(s.slab.centerMm, w + ".center_mm"));
+    }
     if (sl.contains("normal")) { AF_ASSIGN(s.slab.normal, ju::getVec3(sl, "normal", w)); }
     if (sl.contains("thickness_mm")) { AF_ASSIGN(s.slab.thicknessMm, ju::getNumber(sl, "thickness_mm", w)); }
     auto valid = render::validateSlab(s.slab);
@@ -140,6 +150,7 @@ Result<VolumeView> parseVolumeView(const nlohmann::json& o, const std::string& w
       if (b.contains("distance_mm")) { AF_ASSIGN(p.distanceMm, ju::getNumber(b, "distance_mm", wo)); }
       if (b.contains("center_mm")) {
         AF_ASSIGN(p.centerMm, ju::getVec3(b, "center_mm", wo));
+        AF_TRY(checkPosition(p.centerMm, wo + ".center_mm"));
         v.orbitCentreGiven = true;
       }
       if (b.contains("orthographic")) {
@@ -155,6 +166,7 @@ Result<VolumeView> parseVolumeView(const nlohmann::json& o, const std::string& w
       if (!b.contains("eye_mm") || !b.contains("dir")) return ju::fileError(we + " needs \"eye_mm\" and \"dir\"");
       geometry::PinholeParams& p = v.endoscope;
       AF_ASSIGN(p.eyeMm, ju::getVec3(b, "eye_mm", we));
+      AF_TRY(checkPosition(p.eyeMm, we + ".eye_mm"));
       AF_ASSIGN(p.direction, ju::getVec3(b, "dir", we));
       if (b.contains("up")) { AF_ASSIGN(p.up, ju::getVec3(b, "up", we)); }
       if (b.contains("fov_deg")) { AF_ASSIGN(p.fovDeg, ju::getNumber(b, "fov_deg", we)); }
