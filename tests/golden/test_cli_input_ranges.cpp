@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <map>
 #include <set>
 #include <sstream>
@@ -103,10 +104,11 @@ json basePose() {
           {"detector_px", {64, 64}}, {"pixel_mm", 0.5}};
 }
 
+// The node at a dotted path; a number indexes an array ("samples.0.rotation_deg").
 json& at(json& j, const std::string& dotted) {
   json* node = &j;
   std::stringstream in(dotted);
-  for (std::string key; std::getline(in, key, '.');) node = &(*node)[key];
+  for (std::string key; std::getline(in, key, '.');) node = node->is_array() ? &(*node)[std::stoul(key)] : &(*node)[key];
   return *node;
 }
 
@@ -117,11 +119,37 @@ json baseScene() {
           {"volume_view", {{"file", "volume.nii.gz"}, {"camera", {{"orbit", json::object()}}}}}};
 }
 
+// A calibration file of four samples on a 10 deg grid, every deviation zero.
+json baseCalibration() {
+  json samples = json::array();
+  for (double secondary : {0.0, 10.0})
+    for (double primary : {0.0, 10.0})
+      samples.push_back({{"primary_deg", primary}, {"secondary_deg", secondary}, {"rotation_deg", {0, 0, 0}},
+                         {"source_offset_mm", {0, 0, 0}}, {"detector_offset_mm", {0, 0, 0}}});
+  return {{"format", "angiofuse-carm-calibration"}, {"version", 1}, {"samples", samples}};
+}
+
+// A raw volume's sidecar; its voxel file does not exist, so a valid sidecar fails there.
+json baseRawSidecar() {
+  return {{"file", "none.raw"}, {"dims", {4, 4, 4}}, {"voxel_type", "uint8"}, {"spacing_mm", {1, 1, 1}}};
+}
+
+// Probes of `command` + " " + option + " {v}", one per option, under "<name> <option>".
+void addOptions(std::map<std::string, Probe>& p, const std::string& name, const std::string& command,
+                std::initializer_list<const char*> options) {
+  for (const char* o : options) p[name + " " + o] = {test::cliPath(), command, std::string(o) + " {v}"};
+}
+
 std::map<std::string, Probe> optionProbes() {
   const std::string drr = "drr --in {tmp}/none.nii.gz --carm {tmp}/none.json --out {tmp}/drr.png";
   const std::string fluoro = "fluoro --carm {tmp}/none.json --out {tmp}/frames";
   const std::string motion = "motion-check --volume {tmp}/none.nii.gz --carm {tmp}/none.json --frame {tmp}/none.png";
   const std::string vr = "vr --in {tmp}/none.nii.gz --out {tmp}/vr.png";
+  const std::string mpr = "mpr --in {tmp}/none.nii.gz --out {tmp}/mpr.png";
+  const std::string analyze = "analyze --in {tmp}/none.nii.gz --out {tmp}/report.json";
+  // The transform file is read before the phantom is generated, so valid values stop there.
+  const std::string phantom = "phantom --kind angio --out {tmp}/p.nii.gz --moving-from-fixed {tmp}/none.json";
+  const std::string endoscope = "endoscope --in {tmp}/none.nii.gz --out {tmp}/e.png --dir 0 1 0";
   std::map<std::string, Probe> p;
   const std::pair<const char*, const char*> carm[] = {
       {"--primary", "{v}"}, {"--secondary", "{v}"}, {"--detector-rotation", "{v}"}, {"--sid", "{v}"},
@@ -130,20 +158,54 @@ std::map<std::string, Probe> optionProbes() {
   for (const auto& [option, values] : carm)
     p[std::string("carm ") + option] = {test::cliPath(), kCarmBase, std::string(option) + " " + values, true};
   p["carm --sod"].atMax = false;
-  for (const char* o : {"--step-mm", "--mu-water"}) p[std::string("drr ") + o] = {test::cliPath(), drr, std::string(o) + " {v}"};
-  for (const char* o : {"--step-mm", "--frames", "--dose", "--wire-speed", "--wire-start", "--sweep-primary-deg"})
-    p[std::string("fluoro ") + o] = {test::cliPath(), fluoro, std::string(o) + " {v}"};
-  for (const char* o : {"--check-size", "--threshold-mm", "--step-mm"})
-    p[std::string("motion-check ") + o] = {test::cliPath(), motion, std::string(o) + " {v}"};
-  for (const char* o : {"--width", "--height", "--fov-deg", "--azimuth-deg", "--elevation-deg", "--roll-deg",
-                        "--distance-mm", "--step-mm", "--early-termination", "--depth-shading"})
-    p[std::string("vr ") + o] = {test::cliPath(), vr, std::string(o) + " {v}"};
+  addOptions(p, "drr", drr, {"--step-mm", "--mu-water"});
+  addOptions(p, "fluoro", fluoro, {"--step-mm", "--frames", "--dose", "--wire-speed", "--wire-start", "--sweep-primary-deg"});
+  addOptions(p, "motion-check", motion, {"--check-size", "--threshold-mm", "--step-mm"});
+  addOptions(p, "vr", vr,
+             {"--width", "--height", "--fov-deg", "--azimuth-deg", "--elevation-deg", "--roll-deg", "--distance-mm",
+              "--step-mm", "--early-termination", "--depth-shading", "--frames"});
+  addOptions(p, "register", "register --fixed {tmp}/none.nii.gz --moving {tmp}/none.nii.gz --out {tmp}/t.json",
+             {"--bins", "--levels", "--samples", "--search-deg", "--search-mm"});
+  addOptions(p, "segment", "segment --in {tmp}/none.nii.gz --out {tmp}/v.ply",
+             {"--min-component", "--smooth", "--max-triangles", "--threads"});
+  addOptions(p, "analyze", analyze, {"--threads"});
+  addOptions(p, "phantom", phantom, {"--size"});
+  addOptions(p, "mpr", mpr, {"--pixel-mm", "--thickness-mm", "--step-mm"});
+  addOptions(p, "endoscope", endoscope + " --eye 0 0 0",
+             {"--fov-deg", "--near-mm", "--step-mm", "--adaptive-near-mm", "--adaptive-max-step", "--depth-shading",
+              "--eye-separation-mm", "--convergence-mm", "--frames", "--target-fps", "--hq-step-mm-factor"});
+  addOptions(p, "fly", "fly --in {tmp}/none.nii.gz --centrelines {tmp}/none.json --out {tmp}/fly",
+             {"--speed-mm-per-s", "--fps", "--max-frames", "--look-ahead-mm"});
+  // --opacity-threshold is required: the other pick options' runs give it (a command of their own).
+  const std::string pick = "pick --in {tmp}/none.nii.gz --eye 0 0 0 --dir 0 1 0";
+  addOptions(p, "pick", pick, {"--opacity-threshold"});
+  addOptions(p, "pick", pick + " --opacity-threshold 0.5", {"--sample-threshold", "--step-mm", "--max-distance-mm"});
+  // World positions, one component probed.
+  p["carm --point"] = {test::cliPath(), kCarmBase, "--point {v} 0 0", true};
+  p["vr --center"] = {test::cliPath(), vr, "--center 0 {v} 0"};
+  p["mpr --cursor"] = {test::cliPath(), mpr, "--cursor 0 0 {v}"};
+  p["analyze --aneurysm-seed"] = {test::cliPath(), analyze, "--aneurysm-seed {v} 0 0"};
+  p["phantom --origin-offset"] = {test::cliPath(), phantom, "--origin-offset 0 {v} 0"};
+  p["endoscope --eye"] = {test::cliPath(), endoscope, "--eye {v} 0 0"};  // a command of its own: the others give --eye
+  // The output folder cannot be made where a file lies, so a valid count stops before the demo runs.
+  addOptions(p, "demo", "demo --out {tmp}/base.json", {"--frames"});
   // The live programs would start on valid values: only the refusals are run.
   for (const char* o : {"--moving-samples-per-voxel", "--width", "--frames", "--soak-minutes"})
     p[std::string("angiofuse-trace ") + o] = {test::tracePath(), "--out {tmp}/trace", std::string(o) + " {v}", false, false, false};
   for (const char* o : {"--height", "--frames", "--motion-check-period"})
     p[std::string("angiofuse-viewer ") + o] = {test::viewerPath(), "", std::string(o) + " {v}", false, false, false};
   return p;
+}
+
+// A probe writing `file` with the value at the dotted `key` (its slot: the value, or a vector
+// holding it).
+Probe jsonProbe(const std::string& command, const json& file, const std::string& key, const json& slot = "@V@",
+                bool acceptsBounds = false) {
+  Probe probe{test::cliPath(), command, "", acceptsBounds};
+  probe.file = file;
+  probe.key = key;
+  probe.slot = slot;
+  return probe;
 }
 
 std::map<std::string, Probe> jsonProbes() {
@@ -154,25 +216,47 @@ std::map<std::string, Probe> jsonProbes() {
       {"principal_point_offset_mm", {0, "@V@"}}, {"table_offset_mm", {"@V@", 0, 0}},
       {"isocenter_mm", {0, "@V@", 0}}, {"clip_near_mm", "@V@"}, {"clip_far_mm", "@V@"}};
   for (const auto& [key, slot] : pose) {
-    Probe probe{test::cliPath(), "carm --carm {tmp}/in.json --save-pose {tmp}/saved.json", "", true};
-    probe.file = basePose();
-    probe.key = key;
-    probe.slot = slot;
+    Probe probe = jsonProbe("carm --carm {tmp}/in.json --save-pose {tmp}/saved.json", basePose(), key, slot, true);
     probe.atMax = key != "sod_mm" && key != "clip_near_mm";  // SOD < SID <= 5000; near < far <= 1e5
     probe.atMin = key != "clip_far_mm" && key != "sid_mm";   // far > near = 50 by default; SID > SOD = 800
     p["pose: " + key] = probe;
   }
-  for (const char* key : {"fluoro.fps", "volume_view.width", "volume_view.height", "volume_view.camera.orbit.fov_deg",
-                          "volume_view.camera.orbit.azimuth_deg", "volume_view.camera.orbit.elevation_deg",
-                          "volume_view.camera.orbit.roll_deg", "volume_view.camera.orbit.distance_mm",
-                          "volume_view.render.step_mm", "volume_view.render.early_termination",
-                          "volume_view.render.depth_shading", "soft_tissue.slab.thickness_mm",
-                          "soft_tissue.samples_per_voxel"}) {
-    Probe probe{test::cliPath(), "render --scene {tmp}/in.json --out {tmp}/render.png"};
-    probe.file = baseScene();
-    probe.key = key;
-    p[std::string("scene: ") + key] = probe;
+  const std::map<std::string, json> scene = {
+      {"fluoro.fps", "@V@"}, {"volume_view.width", "@V@"}, {"volume_view.height", "@V@"},
+      {"volume_view.camera.orbit.fov_deg", "@V@"}, {"volume_view.camera.orbit.azimuth_deg", "@V@"},
+      {"volume_view.camera.orbit.elevation_deg", "@V@"}, {"volume_view.camera.orbit.roll_deg", "@V@"},
+      {"volume_view.camera.orbit.distance_mm", "@V@"}, {"volume_view.camera.orbit.center_mm", {"@V@", 0, 0}},
+      {"volume_view.render.step_mm", "@V@"}, {"volume_view.render.early_termination", "@V@"},
+      {"volume_view.render.depth_shading", "@V@"}, {"volume_view.render.adaptive.full_resolution_mm", "@V@"},
+      {"soft_tissue.slab.thickness_mm", "@V@"}, {"soft_tissue.slab.center_mm", {0, "@V@", 0}},
+      {"soft_tissue.samples_per_voxel", "@V@"}};
+  for (const auto& [key, slot] : scene)
+    p["scene: " + key] = jsonProbe("render --scene {tmp}/in.json --out {tmp}/render.png", baseScene(), key, slot);
+  // A scene whose volume view looks through the endoscopic camera (a command of its own, so that
+  // its bounds go into a file of its own).
+  json endoscopeScene = baseScene();
+  at(endoscopeScene, "volume_view.camera") = {{"endoscope", {{"eye_mm", {0, 0, 0}}, {"dir", {0, 1, 0}}}}};
+  const std::map<std::string, json> endoscope = {{"volume_view.camera.endoscope.fov_deg", "@V@"},
+                                                  {"volume_view.camera.endoscope.near_mm", "@V@"},
+                                                  {"volume_view.camera.endoscope.eye_mm", {0, 0, "@V@"}}};
+  for (const auto& [key, slot] : endoscope)
+    p["scene: " + key] =
+        jsonProbe("render --scene {tmp}/in.json --out {tmp}/render.png --view volume", endoscopeScene, key, slot);
+  // Calibration files: the value goes into the first sample. A deviation at its bound is a valid
+  // table (carm runs); an angle at its bound leaves the grid uneven, refused later (and without
+  // --save-pose: a command of its own).
+  const std::map<std::string, json> calibration = {
+      {"primary_deg", "@V@"}, {"secondary_deg", "@V@"}, {"rotation_deg", {"@V@", 0, 0}},
+      {"source_offset_mm", {0, "@V@", 0}}, {"detector_offset_mm", {0, 0, "@V@"}}};
+  for (const auto& [key, slot] : calibration) {
+    const bool angle = key == "primary_deg" || key == "secondary_deg";
+    const std::string command = std::string("carm --carm {tmp}/base.json --calibration {tmp}/in.json") +
+                                (angle ? "" : " --save-pose {tmp}/saved.json");
+    p["calibration: samples[]." + key] = jsonProbe(command, baseCalibration(), "samples.0." + key, slot, !angle);
   }
+  // Raw volume sidecars, read by info.
+  for (const auto& [key, slot] : std::map<std::string, json>{{"dims", {"@V@", 4, 4}}, {"spacing_mm", {1, "@V@", 1}}})
+    p["raw: " + key] = jsonProbe("info --in {tmp}/in.json", baseRawSidecar(), key, slot);
   return p;
 }
 
@@ -209,7 +293,10 @@ Outcome run(const std::vector<std::pair<const Probe*, std::string>>& values) {
     for (const auto& [sentinel, value] : texts) text = replaceAll(text, sentinel, value);
     std::ofstream(dir + "/in.json") << text;
   }
-  for (const auto& [probe, value] : values) args += " " + replaceAll(probe->part, "{v}", value);
+  for (const auto& [probe, value] : values) {  // piecewise: " " + std::string trips GCC 12's false -Wrestrict
+    args += ' ';
+    args += replaceAll(probe->part, "{v}", value);
+  }
   // exec without a shell (no paths here hold spaces): a third of the time of sh + timeout + program.
   std::vector<std::string> argv;
   std::stringstream words(replaceAll(args, "{tmp}", dir));
