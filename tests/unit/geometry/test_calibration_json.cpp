@@ -144,10 +144,10 @@ TEST_CASE("crafted bad calibration tables are rejected with a reason", "[geometr
   expectRejected(j.dump(), "duplicate");
   j = smallTable();
   j["samples"][0]["detector_offset_mm"][0] = 500.0;
-  expectRejected(j.dump(), "exceeds");
+  expectRejected(j.dump(), "detector_offset_mm[0]: 500 is outside the valid range [-100, 100] mm");
   j = smallTable();
   for (auto& s : j["samples"]) s["secondary_deg"] = s["secondary_deg"].get<double>() * 10.0;  // -100, 100
-  expectRejected(j.dump(), "secondary angles");
+  expectRejected(j.dump(), "secondary_deg: -100 is outside the valid range [-90, 90] deg");
   j = smallTable();
   j["samples"][5]["primary_deg"] = 20.5;  // off the grid
   expectRejected(j.dump(), "primary");

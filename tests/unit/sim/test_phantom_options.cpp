@@ -75,9 +75,9 @@ TEST_CASE("bad phantom options are rejected with a message naming the problem", 
   const double nan = std::numeric_limits<double>::quiet_NaN();
   PhantomOptions o;
   o.size = 8;
-  CHECK(mentions(rejection(o), "size 8"));
+  CHECK(mentions(rejection(o), "size: 8 is outside the valid range [16, 1024]"));
   o.size = 2000;
-  CHECK(mentions(rejection(o), "size 2000"));
+  CHECK(mentions(rejection(o), "size: 2000 is outside the valid range [16, 1024]"));
   o.size = -1;
   CHECK(mentions(rejection(o), "size"));
 
