@@ -8,11 +8,22 @@
 #include <vector>
 
 #include "core/image.h"
+#include "core/input_range.h"
 
 namespace af {
 
 // Stencil labels written by the fusion pass.
 enum class FusionRegion : uint8_t { Background = 0, Vessel = 1, Slab = 2 };
+
+// The blend's ranges (docs/INPUT_RANGES.md: a scene's "blend"), checked where the scene is read and
+// again when the fused frame is set up. The temporal weight is in (0, 1], open at 0.
+inline constexpr InputRange kRegionBlendWeightRange{-10.0, 10.0, "",
+                                                    "a gain on the layer or the fluoroscopy; negative subtracts; "
+                                                    "beyond 10 every pixel saturates"};
+inline constexpr InputRange kSharpenAmountRange{0.0, 20.0, "",
+                                                "the unsharp-mask gain: 0 is none; beyond 20 the noise is all that "
+                                                "shows"};
+inline constexpr InputRange kFluoroTintRange{0.0, 10.0, "", "a gain on one colour channel of the fluoroscopy"};
 
 // Weights of one region: out = layerWeight * layer + fluoroWeight * fluoro * tint.
 struct RegionBlend {

@@ -16,14 +16,12 @@ namespace {
 Status validateBlend(const FluoroBlendSettings& b) {
   if (!(b.temporalWeight > 0.0 && b.temporalWeight <= 1.0))
     return makeError(ErrorCode::InvalidArgument, "temporal filter weight must be in (0, 1]");
-  if (!(b.sharpenAmount >= 0.0 && b.sharpenAmount <= 20.0))
-    return makeError(ErrorCode::InvalidArgument, "sharpening amount must be in [0, 20]");
-  for (const RegionBlend& r : b.regions)
-    if (!std::isfinite(r.layerWeight) || !std::isfinite(r.fluoroWeight) || std::abs(r.layerWeight) > 10 ||
-        std::abs(r.fluoroWeight) > 10)
-      return makeError(ErrorCode::InvalidArgument, "region blend weights must be finite and within [-10, 10]");
-  for (double t : b.tint)
-    if (!(t >= 0.0 && t <= 10.0)) return makeError(ErrorCode::InvalidArgument, "fluoroscopy tint must be in [0, 10]");
+  AF_TRY(checkRange(b.sharpenAmount, kSharpenAmountRange, "sharpening amount"));
+  for (const RegionBlend& r : b.regions) {
+    AF_TRY(checkRange(r.layerWeight, kRegionBlendWeightRange, "region layer weight"));
+    AF_TRY(checkRange(r.fluoroWeight, kRegionBlendWeightRange, "region fluoroscopy weight"));
+  }
+  AF_TRY(checkEachInRange(b.tint.data(), 3, kFluoroTintRange, "fluoroscopy tint"));
   return {};
 }
 }  // namespace

@@ -38,6 +38,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/fluoro_reference.h"
+#include "core/input_range.h"
 #include "core/math.h"
 #include "core/result.h"
 #include "geometry/carm_pose.h"
@@ -46,6 +47,10 @@
 #include "render/volume/render_spec.h"
 
 namespace af::scene {
+
+// The mesh's colour a scene gives (docs/INPUT_RANGES.md: "mesh" "rgb", "ambient").
+inline constexpr InputRange kMeshColourRange{0.0, 1.0, "", "a colour channel, 0 dark to 1 full"};
+inline constexpr InputRange kMeshAmbientRange{0.0, 1.0, "", "the fraction of the colour lit without shading"};
 
 struct MeshLayer {
   std::string file;

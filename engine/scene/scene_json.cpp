@@ -1,5 +1,6 @@
 #include <filesystem>
 #include <tuple>
+#include <utility>
 
 #include "core/frame_source.h"
 #include "geometry/carm_pose_json.h"
@@ -36,6 +37,9 @@ Result<RegionBlend> parseRegion(const nlohmann::json& o, const std::string& what
   AF_TRY(ju::checkKeys(o, {"layer_weight", "fluoro_weight", "processed"}, what));
   if (o.contains("layer_weight")) { AF_ASSIGN(r.layerWeight, ju::getNumber(o, "layer_weight", what)); }
   if (o.contains("fluoro_weight")) { AF_ASSIGN(r.fluoroWeight, ju::getNumber(o, "fluoro_weight", what)); }
+  for (const auto& [key, value] : {std::pair{"layer_weight", r.layerWeight}, std::pair{"fluoro_weight", r.fluoroWeight}})
+    if (const Status s = checkRange(value, kRegionBlendWeightRange, what + "." + key); !s.ok())
+      return ju::fileError(s.error().message);
   if (o.contains("processed")) {
     if (!o["processed"].is_boolean()) return ju::fileError(what + ": \"processed\" must be true or false");
     r.useProcessed = o["processed"].get<bool>();
@@ -56,7 +60,10 @@ Result<FluoroBlendSettings> parseBlend(const nlohmann::json& o, const std::strin
   if (o.contains("sharpen")) { AF_ASSIGN(b.sharpenAmount, ju::getNumber(o, "sharpen", what)); }
   if (o.contains("tint")) AF_TRY(ju::getNumbers(o, "tint", b.tint.data(), 3, what));
   if (!(b.temporalWeight > 0.0 && b.temporalWeight <= 1.0)) return ju::fileError(what + ".temporal_weight must be in (0, 1]");
-  if (!(b.sharpenAmount >= 0.0 && b.sharpenAmount <= 20.0)) return ju::fileError(what + ".sharpen must be in [0, 20]");
+  if (const Status s = checkRange(b.sharpenAmount, kSharpenAmountRange, what + ".sharpen"); !s.ok())
+    return ju::fileError(s.error().message);
+  if (const Status s = checkEachInRange(b.tint.data(), 3, kFluoroTintRange, what + ".tint"); !s.ok())
+    return ju::fileError(s.error().message);
   return b;
 }
 
@@ -224,9 +231,10 @@ Result<Scene> sceneFromJson(const nlohmann::json& j, const std::string& src, con
     AF_ASSIGN(layer.file, getFile(m, "file", what, baseDir));
     if (m.contains("rgb")) AF_TRY(ju::getNumbers(m, "rgb", layer.rgb.data(), 3, what));
     if (m.contains("ambient")) { AF_ASSIGN(layer.ambient, ju::getNumber(m, "ambient", what)); }
-    for (double c : layer.rgb)
-      if (c < 0.0 || c > 1.0) return ju::fileError(what + ".rgb must be in [0, 1]");
-    if (layer.ambient < 0.0 || layer.ambient > 1.0) return ju::fileError(what + ".ambient must be in [0, 1]");
+    if (const Status r = checkEachInRange(layer.rgb.data(), 3, kMeshColourRange, what + ".rgb"); !r.ok())
+      return ju::fileError(r.error().message);
+    if (const Status r = checkRange(layer.ambient, kMeshAmbientRange, what + ".ambient"); !r.ok())
+      return ju::fileError(r.error().message);
     s.mesh = layer;
   }
   if (j.contains("soft_tissue")) {
