@@ -114,6 +114,7 @@ json& at(json& j, const std::string& dotted) {
 
 json baseScene() {
   return {{"carm", basePose()},
+          {"mesh", {{"file", "mesh.ply"}}},
           {"soft_tissue", {{"file", "ct.nii.gz"}}},
           {"fluoro", {{"file", "frames"}}},
           {"volume_view", {{"file", "volume.nii.gz"}, {"camera", {{"orbit", json::object()}}}}}};
@@ -229,7 +230,9 @@ std::map<std::string, Probe> jsonProbes() {
       {"volume_view.render.step_mm", "@V@"}, {"volume_view.render.early_termination", "@V@"},
       {"volume_view.render.depth_shading", "@V@"}, {"volume_view.render.adaptive.full_resolution_mm", "@V@"},
       {"soft_tissue.slab.thickness_mm", "@V@"}, {"soft_tissue.slab.center_mm", {0, "@V@", 0}},
-      {"soft_tissue.samples_per_voxel", "@V@"}};
+      {"soft_tissue.samples_per_voxel", "@V@"}, {"blend.vessel.layer_weight", "@V@"},
+      {"blend.vessel.fluoro_weight", "@V@"}, {"blend.sharpen", "@V@"}, {"blend.tint", {1, "@V@", 1}},
+      {"mesh.rgb", {0.5, 0.5, "@V@"}}, {"mesh.ambient", "@V@"}};
   for (const auto& [key, slot] : scene)
     p["scene: " + key] = jsonProbe("render --scene {tmp}/in.json --out {tmp}/render.png", baseScene(), key, slot);
   // A scene whose volume view looks through the endoscopic camera (a command of its own, so that
