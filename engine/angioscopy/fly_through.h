@@ -38,7 +38,7 @@ inline constexpr InputRange kFlyMaxFramesRange{1.0, 100000.0, "frames",
 
 class FlyThrough {
  public:
-  // At least two distinct points, finite; lookAheadMm in kLookAheadMmRange (below).
+  // At least two distinct points, finite; lookAheadMm in kLookAheadMmRange (above).
   static Result<FlyThrough> create(const std::vector<Vec3>& pointsMm, const Vec3& initialUp, double lookAheadMm = 1.0);
 
   double lengthMm() const { return arc_.back(); }

@@ -39,12 +39,12 @@ Result<RawSample> parseSample(const nlohmann::json& j, size_t index) {
   // Each value where it is read, against the ranges the pose and the table use.
   for (const auto& [key, value, range] : {std::tuple{"primary_deg", s.primaryDeg, kPrimaryDegRange},
                                           std::tuple{"secondary_deg", s.secondaryDeg, kSecondaryDegRange}})
-    if (const Status r = checkRange(value, range, what + ": " + key); !r.ok()) return fileError(r.error().message);
+    AF_TRY(json_util::asFileError(checkRange(value, range, what + ": " + key)));
   const std::string at = what + " (primary " + fmt(s.primaryDeg) + ", secondary " + fmt(s.secondaryDeg) + ")";
   AF_ASSIGN(s.deviation.rotationDeg, json_util::getVec3(j, "rotation_deg", at));
   AF_ASSIGN(s.deviation.sourceOffsetMm, json_util::getVec3(j, "source_offset_mm", at));
   AF_ASSIGN(s.deviation.detectorOffsetMm, json_util::getVec3(j, "detector_offset_mm", at));
-  if (const Status r = validateCalibrationDeviation(s.deviation, at); !r.ok()) return fileError(r.error().message);
+  AF_TRY(json_util::asFileError(validateCalibrationDeviation(s.deviation, at)));
   return s;
 }
 

@@ -15,6 +15,9 @@ namespace af::geometry::json_util {
 inline Error fileError(const std::string& message) {
   return makeError(ErrorCode::InvalidFile, message);
 }
+// A check's refusal as a file error, for a reader checking a key's value where it parses it:
+// AF_TRY(asFileError(checkRange(value, range, what + ".key"))).
+inline Status asFileError(const Status& s) { return s.ok() ? s : Status(fileError(s.error().message)); }
 
 // Rejects keys of `object` outside `allowed` (a typo must not fall back to a default).
 Status checkKeys(const nlohmann::json& object, std::initializer_list<const char*> allowed,

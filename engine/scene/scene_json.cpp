@@ -24,8 +24,7 @@ std::string resolve(const std::string& baseDir, const std::string& file) {
 // A world position, per component against the pose's position range ("center_mm[0]: ...").
 Status checkPosition(const Vec3& v, const std::string& field) {
   const double components[3] = {v.x, v.y, v.z};
-  const Status r = checkEachInRange(components, 3, geometry::kPositionMmRange, field);
-  return r.ok() ? r : Status(ju::fileError(r.error().message));
+  return ju::asFileError(checkEachInRange(components, 3, geometry::kPositionMmRange, field));
 }
 
 Result<std::string> getFile(const nlohmann::json& o, const char* key, const std::string& what, const std::string& baseDir) {
@@ -38,8 +37,7 @@ Result<RegionBlend> parseRegion(const nlohmann::json& o, const std::string& what
   if (o.contains("layer_weight")) { AF_ASSIGN(r.layerWeight, ju::getNumber(o, "layer_weight", what)); }
   if (o.contains("fluoro_weight")) { AF_ASSIGN(r.fluoroWeight, ju::getNumber(o, "fluoro_weight", what)); }
   for (const auto& [key, value] : {std::pair{"layer_weight", r.layerWeight}, std::pair{"fluoro_weight", r.fluoroWeight}})
-    if (const Status s = checkRange(value, kRegionBlendWeightRange, what + "." + key); !s.ok())
-      return ju::fileError(s.error().message);
+    AF_TRY(ju::asFileError(checkRange(value, kRegionBlendWeightRange, what + "." + key)));
   if (o.contains("processed")) {
     if (!o["processed"].is_boolean()) return ju::fileError(what + ": \"processed\" must be true or false");
     r.useProcessed = o["processed"].get<bool>();
@@ -60,10 +58,8 @@ Result<FluoroBlendSettings> parseBlend(const nlohmann::json& o, const std::strin
   if (o.contains("sharpen")) { AF_ASSIGN(b.sharpenAmount, ju::getNumber(o, "sharpen", what)); }
   if (o.contains("tint")) AF_TRY(ju::getNumbers(o, "tint", b.tint.data(), 3, what));
   if (!(b.temporalWeight > 0.0 && b.temporalWeight <= 1.0)) return ju::fileError(what + ".temporal_weight must be in (0, 1]");
-  if (const Status s = checkRange(b.sharpenAmount, kSharpenAmountRange, what + ".sharpen"); !s.ok())
-    return ju::fileError(s.error().message);
-  if (const Status s = checkEachInRange(b.tint.data(), 3, kFluoroTintRange, what + ".tint"); !s.ok())
-    return ju::fileError(s.error().message);
+  AF_TRY(ju::asFileError(checkRange(b.sharpenAmount, kSharpenAmountRange, what + ".sharpen")));
+  AF_TRY(ju::asFileError(checkEachInRange(b.tint.data(), 3, kFluoroTintRange, what + ".tint")));
   return b;
 }
 
@@ -112,8 +108,7 @@ Result<SoftTissueLayer> parseSoftTissue(const nlohmann::json& o, const std::stri
     if (!valid.ok()) return ju::fileError(w + ": " + valid.error().message);
   }
   if (o.contains("samples_per_voxel")) { AF_ASSIGN(s.samplesPerVoxel, ju::getNumber(o, "samples_per_voxel", what)); }
-  if (const Status r = checkRange(s.samplesPerVoxel, render::kSlabSamplesPerVoxelRange, what + ".samples_per_voxel"); !r.ok())
-    return ju::fileError(r.error().message);
+  AF_TRY(ju::asFileError(checkRange(s.samplesPerVoxel, render::kSlabSamplesPerVoxelRange, what + ".samples_per_voxel")));
   if (o.contains("cull_transparent_slices")) {
     if (!o["cull_transparent_slices"].is_boolean()) return ju::fileError(what + ".cull_transparent_slices must be a boolean");
     s.cullTransparentSlices = o["cull_transparent_slices"].get<bool>();
@@ -133,9 +128,8 @@ Result<VolumeView> parseVolumeView(const nlohmann::json& o, const std::string& w
   int width = 512, height = 512;
   if (o.contains("width")) { AF_ASSIGN(width, ju::getInt(o["width"], what + ".width")); }
   if (o.contains("height")) { AF_ASSIGN(height, ju::getInt(o["height"], what + ".height")); }
-  if (const Status s = checkRange(width, geometry::kCameraPxRange, what + ".width"); !s.ok()) return ju::fileError(s.error().message);
-  if (const Status s = checkRange(height, geometry::kCameraPxRange, what + ".height"); !s.ok())
-    return ju::fileError(s.error().message);
+  AF_TRY(ju::asFileError(checkRange(width, geometry::kCameraPxRange, what + ".width")));
+  AF_TRY(ju::asFileError(checkRange(height, geometry::kCameraPxRange, what + ".height")));
   v.orbit.width = v.endoscope.width = width;
   v.orbit.height = v.endoscope.height = height;
   if (o.contains("camera")) {
@@ -181,7 +175,7 @@ Result<VolumeView> parseVolumeView(const nlohmann::json& o, const std::string& w
       // The options' ranges (endoscope --fov-deg, --near-mm), named by key.
       for (const auto& [key, value, range] : {std::tuple{"fov_deg", p.fovDeg, geometry::kFovDegRange},
                                               std::tuple{"near_mm", p.nearMm, geometry::kNearMmRange}})
-        if (const Status r = checkRange(value, range, we + "." + key); !r.ok()) return ju::fileError(r.error().message);
+        AF_TRY(ju::asFileError(checkRange(value, range, we + "." + key)));
       auto check = geometry::PinholeCamera::create(p);
       if (!check.ok()) return ju::fileError(we + ": " + check.error().message);
       v.camera = ViewCamera::Endoscope;
@@ -231,10 +225,8 @@ Result<Scene> sceneFromJson(const nlohmann::json& j, const std::string& src, con
     AF_ASSIGN(layer.file, getFile(m, "file", what, baseDir));
     if (m.contains("rgb")) AF_TRY(ju::getNumbers(m, "rgb", layer.rgb.data(), 3, what));
     if (m.contains("ambient")) { AF_ASSIGN(layer.ambient, ju::getNumber(m, "ambient", what)); }
-    if (const Status r = checkEachInRange(layer.rgb.data(), 3, kMeshColourRange, what + ".rgb"); !r.ok())
-      return ju::fileError(r.error().message);
-    if (const Status r = checkRange(layer.ambient, kMeshAmbientRange, what + ".ambient"); !r.ok())
-      return ju::fileError(r.error().message);
+    AF_TRY(ju::asFileError(checkEachInRange(layer.rgb.data(), 3, kMeshColourRange, what + ".rgb")));
+    AF_TRY(ju::asFileError(checkRange(layer.ambient, kMeshAmbientRange, what + ".ambient")));
     s.mesh = layer;
   }
   if (j.contains("soft_tissue")) {
@@ -250,8 +242,7 @@ Result<Scene> sceneFromJson(const nlohmann::json& j, const std::string& src, con
     FluoroLayer layer;
     AF_ASSIGN(layer.file, getFile(f, "file", what, baseDir));
     if (f.contains("fps")) { AF_ASSIGN(layer.framesPerSecond, ju::getNumber(f, "fps", what)); }
-    if (const Status r = checkRange(layer.framesPerSecond, kFramesPerSecondRange, what + ".fps"); !r.ok())
-      return ju::fileError(r.error().message);
+    AF_TRY(ju::asFileError(checkRange(layer.framesPerSecond, kFramesPerSecondRange, what + ".fps")));
     s.fluoro = layer;
   }
   if (j.contains("blend")) {

@@ -124,7 +124,7 @@ Result<RenderSpec> renderSpecFromJson(const nlohmann::json& j, const std::string
   for (const auto& [key, value, range] : {std::tuple{"step_mm", s.stepMm, kRayStepMmRange},
                                           std::tuple{"early_termination", s.earlyTermination, kEarlyTerminationRange},
                                           std::tuple{"depth_shading", s.depthShading, kDepthShadingRange}})
-    if (const Status r = checkRange(value, range, what + "." + key); !r.ok()) return ju::fileError(r.error().message);
+    AF_TRY(ju::asFileError(checkRange(value, range, what + "." + key)));
   if (j.contains("shading")) { AF_ASSIGN(s.shading, getBool(j, "shading", what)); }
   if (j.contains("skipping")) { AF_ASSIGN(s.skipping, getBool(j, "skipping", what)); }
   if (j.contains("window")) {
@@ -142,9 +142,7 @@ Result<RenderSpec> renderSpecFromJson(const nlohmann::json& j, const std::string
     s.adaptive.enabled = true;
     s.adaptive.maxStepMm = 4.0 * s.stepMm;
     if (ad.contains("full_resolution_mm")) { AF_ASSIGN(s.adaptive.fullResolutionMm, ju::getNumber(ad, "full_resolution_mm", w)); }
-    if (const Status r = checkRange(s.adaptive.fullResolutionMm, kAdaptiveFullResolutionMmRange, w + ".full_resolution_mm");
-        !r.ok())
-      return ju::fileError(r.error().message);
+    AF_TRY(ju::asFileError(checkRange(s.adaptive.fullResolutionMm, kAdaptiveFullResolutionMmRange, w + ".full_resolution_mm")));
     if (ad.contains("max_step_mm")) { AF_ASSIGN(s.adaptive.maxStepMm, ju::getNumber(ad, "max_step_mm", w)); }
     if (ad.contains("opacity_correction")) { AF_ASSIGN(s.adaptive.opacityCorrection, getBool(ad, "opacity_correction", w)); }
   }
