@@ -3,6 +3,8 @@
 
 #include "apps/angiofuse/commands.h"
 #include "apps/angiofuse/json_output.h"
+#include "apps/cli/cli_values.h"
+#include "geometry/carm_pose.h"
 #include "io/transform_json.h"
 #include "io/volume_reader.h"
 #include "sim/phantom.h"
@@ -24,12 +26,15 @@ void registerPhantomCommand(CLI::App& app) {
   auto a = std::make_shared<PhantomArgs>();
   cmd->add_option("--kind", a->kind, "angio (3DRA-like), ct or mr")->required()->check(CLI::IsMember({"angio", "ct", "mr"}));
   cmd->add_option("--out", a->out, "output volume (.nii, .nii.gz)")->required();
-  cmd->add_option("--size", a->size, "largest grid dimension (16..1024; default: the seed's 256)");
+  cmd->add_option("--size", a->size, "largest grid dimension (16..1024; default: the seed's 256)")
+      ->check(inRange(sim::kPhantomSizeRange));
   cmd->add_option("--seed", a->seed, "noise seed");
   cmd->add_option("--anatomy-seed", a->anatomySeed, "vessel-tree layout seed (same for a 3DRA and its CT/MR)");
   cmd->add_option("--moving-from-fixed", a->movingFromFixed,
                   "T.json: place the anatomy under this rigid movingFromFixed (registration ground truth)");
-  cmd->add_option("--origin-offset", a->originOffset, "grid centre in the phantom's own world, mm")->expected(3);
+  cmd->add_option("--origin-offset", a->originOffset, "grid centre in the phantom's own world, mm")
+      ->expected(3)
+      ->check(inRange(geometry::kPositionMmRange));
   cmd->add_option("--mask", a->maskOut, "angio only: also write the ground-truth vessel mask here");
   cmd->add_flag("--no-noise", a->noNoise, "noise-free volume");
   cmd->callback([a] {

@@ -75,9 +75,9 @@ TEST_CASE("bad phantom options are rejected with a message naming the problem", 
   const double nan = std::numeric_limits<double>::quiet_NaN();
   PhantomOptions o;
   o.size = 8;
-  CHECK(mentions(rejection(o), "size 8"));
+  CHECK(mentions(rejection(o), "size: 8 is outside the valid range [16, 1024]"));
   o.size = 2000;
-  CHECK(mentions(rejection(o), "size 2000"));
+  CHECK(mentions(rejection(o), "size: 2000 is outside the valid range [16, 1024]"));
   o.size = -1;
   CHECK(mentions(rejection(o), "size"));
 
@@ -113,7 +113,7 @@ TEST_CASE("bad phantom options are rejected with a message naming the problem", 
   o.size = 4;
   const auto r = generatePhantom(o);
   REQUIRE_FALSE(r.ok());
-  CHECK(mentions(r.error().message, "size 4"));
+  CHECK(mentions(r.error().message, "size: 4 is outside the valid range [16, 1024] voxels"));
 }
 
 TEST_CASE("the smallest size generates for every kind", "[sim][grid]") {
