@@ -7,7 +7,7 @@
 namespace af::app {
 
 namespace {
-constexpr VkClearColorValue kBackground{{0.08f, 0.08f, 0.09f, 1.0f}};
+constexpr VkClearColorValue kBackground{{kWindowBackgroundRgb[0], kWindowBackgroundRgb[1], kWindowBackgroundRgb[2], 1.0f}};
 }  // namespace
 
 ViewBlit viewBlitOf(const render::RenderTarget* t, const Rect& cell) {

@@ -30,6 +30,9 @@ struct ViewCell {
 
 inline constexpr int kPanelWidthPx = 360;
 inline constexpr int kMinWindowHeightPx = 600;  // the panels need the room even beside a small view
+// The window's background behind the cells (RGB in [0, 1]): the composer's clear colour, and
+// what the CPU draws while the window has no device (window_screen.h).
+inline constexpr float kWindowBackgroundRgb[3] = {0.08f, 0.08f, 0.09f};
 
 // The cells of a view area of width x height pixels (at the window's top left).
 std::vector<ViewCell> layoutViews(ViewMode mode, int width, int height);

@@ -1,8 +1,6 @@
 #include "apps/viewer/window_device.h"
 
 #include <algorithm>
-#include <cmath>
-#include <cstdio>
 #include <exception>
 
 #include "apps/session/rebuild_worker.h"
@@ -62,21 +60,23 @@ WindowDevice::~WindowDevice() {
 }
 
 Status WindowDevice::primeViews(const std::vector<ViewCell>& cells) {
+  std::vector<ViewBlit> blits;
   for (const ViewCell& c : cells) {
     bool moving = false;
     Result<bool> drawn = true;
-    if (c.kind == ViewKind::Volume && volumes_) drawn = volumes_->renderVolume({}, c.rect.width, c.rect.height, moving);
-    else if (c.kind == ViewKind::Mpr && volumes_) drawn = volumes_->renderMpr({}, c.rect.width, c.rect.height);
-    else if (c.kind == ViewKind::Angioscopy && angioscopy_) drawn = angioscopy_->render({}, 0.0, c.rect.width, c.rect.height, moving);
+    const render::RenderTarget* target = nullptr;
+    if (c.kind == ViewKind::Volume && volumes_) {
+      drawn = volumes_->renderVolume({}, c.rect.width, c.rect.height, moving);
+      target = volumes_->vrTarget();
+    } else if (c.kind == ViewKind::Mpr && volumes_) {
+      drawn = volumes_->renderMpr({}, c.rect.width, c.rect.height);
+      target = volumes_->mprTarget();
+    } else if (c.kind == ViewKind::Angioscopy && angioscopy_) {
+      drawn = angioscopy_->render({}, 0.0, c.rect.width, c.rect.height, moving);
+      target = angioscopy_->target();
+    }
     if (!drawn.ok()) return drawn.error();
-  }
-  std::vector<ViewBlit> blits;
-  for (const ViewCell& c : cells) {
-    const render::RenderTarget* t = nullptr;
-    if (c.kind == ViewKind::Volume && volumes_) t = volumes_->vrTarget();
-    else if (c.kind == ViewKind::Mpr && volumes_) t = volumes_->mprTarget();
-    else if (c.kind == ViewKind::Angioscopy && angioscopy_) t = angioscopy_->target();
-    blits.push_back(viewBlitOf(t, c.rect));
+    blits.push_back(viewBlitOf(target, c.rect));
   }
   return FrameComposer::warmUp(*ctx_, swapchain_->format(), swapchain_->extent(), blits);
 }

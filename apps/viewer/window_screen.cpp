@@ -7,10 +7,6 @@
 
 namespace af::app {
 
-namespace {
-constexpr float kBackground[3] = {0.08f, 0.08f, 0.09f};  // the composer's clear colour
-}  // namespace
-
 std::string windowDownText(const std::string& failureKind, int attempt) {
   std::string kind = failureKind;
   for (char& c : kind) c = c == '_' ? ' ' : char(std::toupper(static_cast<unsigned char>(c)));
@@ -19,11 +15,11 @@ std::string windowDownText(const std::string& failureKind, int attempt) {
 
 Image windowBackdrop(int width, int height, int panelX, const std::string& bannerText) {
   Image out(width, height, 3);
-  for (size_t i = 0; i < out.pixels.size(); ++i) out.pixels[i] = kBackground[i % 3];
+  for (size_t i = 0; i < out.pixels.size(); ++i) out.pixels[i] = kWindowBackgroundRgb[i % 3];
   panelX = std::clamp(panelX, 0, width);
   if (panelX < width) {
     Image column(width - panelX, height, 3);
-    for (size_t i = 0; i < column.pixels.size(); ++i) column.pixels[i] = kBackground[i % 3];
+    for (size_t i = 0; i < column.pixels.size(); ++i) column.pixels[i] = kWindowBackgroundRgb[i % 3];
     drawStatusBanner(column, bannerText, kBannerRed);
     for (int y = 0; y < height; ++y)
       for (int x = panelX; x < width; ++x)
