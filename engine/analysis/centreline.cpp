@@ -136,7 +136,8 @@ class PieceTracer {
     dist[size_t(root)] = 0.0;
     heap.push({0.0, root});
     while (!heap.empty()) {
-      const auto [d, c] = heap.top();
+      const double d = heap.top().first;  // not a structured binding: clang 14 cannot capture one
+      const int32_t c = heap.top().second;
       heap.pop();
       if (d > dist[size_t(c)]) continue;
       forNeighbours(vox_[size_t(c)], [&](int32_t nb, double lengthMm) {
