@@ -15,6 +15,7 @@ render::VolumeRenderSettings angioscopySettings(const Volume& volume, const rend
   s.interpolation = render::Interpolation::Linear;
   s.transferFunction = preset.transferFunction;
   s.gradientOpacity = preset.gradientOpacity;
+  s.widgets = preset.widgets;
   const Vec3 sp = volume.spacingMm();
   s.stepMm = std::clamp(0.5 * std::min({sp.x, sp.y, sp.z}), 1e-3, 100.0);
   // Adaptive sampling pays for texture slicing (2.7x faster at equal error inside a vessel of

@@ -4,6 +4,7 @@ add_library(af_render STATIC
   drr_renderer.cpp
   drr_geometry.cpp
   transfer_function.cpp
+  transfer_widgets.cpp
   table_texture.cpp
   preintegration.cpp
   slab_slices.cpp

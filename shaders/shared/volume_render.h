@@ -36,7 +36,8 @@ struct VolumeRenderUniforms {
   vec4 background;       // rgb; w: early-termination transmittance
   vec4 xray;             // x: mu per value, y: mu offset, z: pre-integration segment length (mm), w: iso value
   vec4 surface;          // rgb: iso-surface colour; w: bisection steps
-  vec4 gradientTf;       // x: 1 / |gradient| per mm of the factor table's last entry (first: 0)
+  vec4 gradientTf;       // x: 1 / |gradient| per mm of the factor table's last entry (first: 0);
+                         // widgets: y the table's first value, z 1 / its value range, w 1 / its largest |gradient|
   vec4 clipPlanes[6];    // world n . x <= w
   vec4 lattice;          // adaptive sampling: x: step h, y: full-resolution distance a, z: largest step, w: opacity correction (1/0)
   ivec4 counts;          // x: clip planes, y: target width, z: target height, w: unused

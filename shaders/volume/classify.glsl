@@ -30,6 +30,15 @@ vec4 tableLookup(sampler2D table, float u) {
   return mix(texelFetch(table, ivec2(i0, 0), 0), texelFetch(table, ivec2(i1, 0), 0), x - float(i0));
 }
 
+// The 2-D widget table (render/transfer_widgets.h: premultiplied (tau rgb, tau), columns over the
+// value, rows over |gradient|) at coordinates uv in [0, 1]^2, bilinear; zero outside the table's
+// domain, where no widget reaches.
+vec4 widgetLookup(sampler2D table, vec2 uv) {
+  if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0)))) return vec4(0.0);
+  const vec2 n = vec2(textureSize(table, 0));
+  return textureLod(table, (uv * (n - 1.0) + 0.5) / n, 0.0);
+}
+
 // Pre-integrated segment of the table's length D (premultiplied rgb, alpha), at front/back tf
 // coordinates (column = front, row = back; entry i at u = i / (n - 1)), bilinear, corrected to
 // length ds: alpha' = 1 - (1 - alpha)^(ds / D), colour following the opacity. A fully opaque

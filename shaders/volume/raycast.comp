@@ -19,7 +19,9 @@ layout(constant_id = 2) const int kInterpolation = kInterpLinear;
 layout(constant_id = 3) const int kShading = 0;           // Blinn-Phong on gradients (Dvr; Iso always)
 layout(constant_id = 4) const int kSobel = 0;             // gradient operator: 0 central differences
 layout(constant_id = 5) const int kSkipping = 1;          // empty-space and result-bound skipping
-layout(constant_id = 6) const int kGradientOpacity = 0;   // 2-D transfer function (value x |gradient|)
+// 2-D transfer function (value x |gradient|, post-classification): bit 0 the gradient factor of
+// the extinction, bit 1 the widgets (render/transfer_widgets.h).
+layout(constant_id = 6) const int kGradientTf = 0;
 layout(constant_id = 7) const int kAdaptive = 0;          // adaptive lattice (ray.glsl) instead of t_k = k h
 
 layout(binding = 0) uniform sampler3D volumeTex;
@@ -30,6 +32,7 @@ layout(binding = 4, std430) readonly buffer Bricks { Brick bricks[]; };
 layout(binding = 5, rgba32f) uniform writeonly image2D target;
 layout(binding = 6, std430) writeonly buffer Stats { uvec2 pixelSamples[]; };  // (taken, skipped) per pixel
 layout(binding = 7, std140) uniform Frame { VolumeRenderUniforms u; };
+layout(binding = 8) uniform sampler2D widgetTable;    // 2-D widgets: (tau rgb, tau) over value x |gradient|
 
 float physical(float texel) { return texel * u.valueMap.x + u.valueMap.y; }
 float tfCoord(float value) { return (value - u.valueMap.z) * u.valueMap.w; }
@@ -176,8 +179,15 @@ void main() {
         const float value = fieldAt(voxel, invDims);
         if (kMode == kModeDvr && kClassification == kClassPost) {
           vec4 e = tableLookup(tfTable, tfCoord(value));
-          if (kGradientOpacity == 1 && e.a > 0.0)
-            e.a *= tableLookup(auxTable, length(worldGradient(voxel, invDims)) * u.gradientTf.x).r;
+          if (kGradientTf != 0) {
+            const float g = length(worldGradient(voxel, invDims));
+            if ((kGradientTf & 1) != 0 && e.a > 0.0) e.a *= tableLookup(auxTable, g * u.gradientTf.x).r;
+            if ((kGradientTf & 2) != 0) {
+              const vec4 w = widgetLookup(widgetTable, vec2((value - u.gradientTf.y) * u.gradientTf.z, g * u.gradientTf.w));
+              const float tau = e.a + w.a;
+              if (w.a > 0.0) e = vec4((e.rgb * e.a + w.rgb) / tau, tau);
+            }
+          }
           const float alpha = oneMinusExpNeg(e.a * hk);
           if (alpha > 0.0) overAdd(acc, shadeSample(e.rgb, voxel, invDims, dir, t, kShading == 1), alpha, e.a * hk);
         } else if (kMode == kModeDvr) {  // pre-integrated: the segment from the previous sample to this one

@@ -83,6 +83,17 @@ TEST_CASE("cli: vr renders every mode and method with its JSON summary", "[golde
   }
   CHECK(vr("--tf " + dir + "/tf.json --width 24 --height 24 --out " + dir + "/t.png").exitCode == 0);
   CHECK(vr("--tf bone --width 24 --height 24 --out " + dir + "/b.png").exitCode == 0);
+  // A 2-D function of widgets alone, on the GPU and by the reference.
+  {
+    std::ofstream tf(dir + "/widgets.json");
+    tf << R"({"units": "physical", "widgets": [{"kind": "triangle", "value": 1500, "half_width": 1000,
+              "gradient_per_mm": [0, 2000], "rgb": [1, 0.8, 0.2], "extinction_per_mm": 1.0}]})";
+  }
+  for (const char* how : {"", "--reference --step-mm 0.5 "}) {
+    const auto w = vr(std::string(how) + "--tf " + dir + "/widgets.json --width 24 --height 24 --out " + dir + "/w.png");
+    INFO(w.err);
+    CHECK(w.exitCode == 0);
+  }
 }
 
 TEST_CASE("cli: vr refuses bad input with a message and writes nothing", "[golden][cli][vr]") {
@@ -105,6 +116,12 @@ TEST_CASE("cli: vr refuses bad input with a message and writes nothing", "[golde
   requireRefused(vr("--tf " + dir + "/unsorted.json --out " + out), "increase", out);
   requireRefused(vr("--tf " + dir + "/unknown_key.json --out " + out), "opacity", out);
   requireRefused(vr("--tf " + dir + "/negative.json --out " + out), "extinction", out);
+  std::ofstream(dir + "/bad_widget.json") << R"({"widgets": [{"kind": "box", "value": [5, 1], "gradient_per_mm": [0, 1],
+                                                  "rgb": [1, 1, 1], "extinction_per_mm": 1}]})";
+  requireRefused(vr("--tf " + dir + "/bad_widget.json --out " + out), "widget 0", out);
+  std::ofstream(dir + "/widget.json") << R"({"widgets": [{"kind": "box", "value": [1, 5], "gradient_per_mm": [0, 1],
+                                              "rgb": [1, 1, 1], "extinction_per_mm": 1}]})";
+  requireRefused(vr("--tf " + dir + "/widget.json --classification preintegrated --out " + out), "post-classification", out);
   requireRefused(vr("--classification pre --interpolation cubic --out " + out), "pre-classification", out);
   requireRefused(vr("--method slicing --mode mip --out " + out), "slicing", out);
   requireRefused(vr("--reference --frames 2 --out " + out), "--reference", out);

@@ -93,9 +93,17 @@ std::array<double, 4> marchDvr(const MarchContext& ctx, const RaySpan& ray, int6
       const double value = ctx.value(p);
       const std::array<double, 4> e = evaluateTransferFunction(s.transferFunction, value);
       double tau = e[3];
-      if (!s.gradientOpacity.empty() && tau > 0.0)
-        tau *= gradientOpacityFactor(s.gradientOpacity, glm::length(ctx.gradientWorld(p)));
-      if (tau > 0.0) add(ctx.shadeSample({e[0], e[1], e[2]}, p, ray.direction, t, s.shading), tau * h);
+      std::array<double, 3> rgb{e[0], e[1], e[2]};
+      if (!s.gradientOpacity.empty() || !s.widgets.empty()) {
+        const double g = glm::length(ctx.gradientWorld(p));
+        if (!s.gradientOpacity.empty() && tau > 0.0) tau *= gradientOpacityFactor(s.gradientOpacity, g);
+        const std::array<double, 4> w = s.widgets.evaluate(value, g);  // premultiplied
+        if (w[3] > 0.0) {
+          for (size_t c = 0; c < 3; ++c) rgb[c] = (rgb[c] * tau + w[c]) / (tau + w[3]);
+          tau += w[3];
+        }
+      }
+      if (tau > 0.0) add(ctx.shadeSample(rgb, p, ray.direction, t, s.shading), tau * h);
     } else {
       // Pre-integrated: the segment from the previous sample (front) to this one (back), shaded
       // with the gradient here and depth-shaded at t_k, as raycast.comp does.

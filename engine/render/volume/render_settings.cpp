@@ -93,9 +93,10 @@ Status validateRenderSettings(const VolumeRenderSettings& s) {
   if (s.method == RenderMethod::Slicing) {
     if (s.mode != CompositeMode::Dvr) return bad("texture slicing renders dvr only (ray casting does every mode)");
     if (s.classification == Classification::Pre) return bad("texture slicing classifies post or preintegrated, not pre");
-    if (!s.gradientOpacity.empty()) return bad("texture slicing has no gradient (2-D) transfer function");
+    if (!s.gradientOpacity.empty() || !s.widgets.empty())
+      return bad("texture slicing has no gradient (2-D) transfer function");
   }
-  if (!s.gradientOpacity.empty() && s.classification != Classification::Post)
+  if ((!s.gradientOpacity.empty() || !s.widgets.empty()) && s.classification != Classification::Post)
     return bad("a gradient (2-D) transfer function needs post-classification");
   if (s.adaptive.enabled) {
     if (auto st = validateAdaptiveSampling(s.adaptive, s.stepMm); !st.ok()) return st;

@@ -27,7 +27,11 @@
 //               earlyTerminationTransmittance (0: never). Output rgb = C + T background,
 //               alpha = 1 - T. Classification:
 //                 post            tau, rgb of the transfer function at v_k (and |gradient| for a
-//                                 2-D function);
+//                                 2-D function: tau times the gradient factor, then the
+//                                 widgets' medium at (v_k, |gradient|) added, tau = tau_1 +
+//                                 tau_w, tau rgb = tau_1 rgb_1 + (tau rgb)_w; the reference
+//                                 evaluates the widgets exactly, the GPU through their 512 x 256
+//                                 table, render/transfer_widgets.h);
 //                 pre             the transfer function applied to the voxels first, as
 //                                 (tau rgb, tau), and that field interpolated (nearest or
 //                                 linear): tau_k, rgb_k = (tau rgb)_k / tau_k; shading uses the
@@ -69,6 +73,7 @@
 #include "core/perspective_projection.h"
 #include "render/slab_slices.h"
 #include "render/transfer_function.h"
+#include "render/transfer_widgets.h"
 #include "render/volume/ray_lattice.h"
 
 namespace af::render {
@@ -116,7 +121,8 @@ struct VolumeRenderSettings {
 
   // Dvr
   TransferFunction transferFunction = TransferFunction::ctSoftTissuePreset();
-  std::vector<GradientOpacityPoint> gradientOpacity;  // empty: 1-D transfer function
+  std::vector<GradientOpacityPoint> gradientOpacity;  // empty: no gradient factor
+  TransferWidgets widgets;                            // empty: no 2-D widgets
   double earlyTerminationTransmittance = 1.0 / 1024.0;
   bool shading = false;
   ShadingParams shade;

@@ -43,6 +43,7 @@ Result<ResolvedRender> resolveRenderSpec(const RenderSpec& a, const Volume& volu
     if (!preset.ok()) return field("tf", preset.error());
     s.transferFunction = preset->transferFunction;
     s.gradientOpacity = preset->gradientOpacity;
+    s.widgets = preset->widgets;
     r.tfName = a.inlineTf.is_null() ? preset->name : "inline";
   }
   const ValueRange range = volume.valueRange();

@@ -48,9 +48,15 @@ Result<TransferPreset> transferPresetFromJson(const nlohmann::json& json, const 
   preset.units = "physical";
   nlohmann::json points = json;
   if (json.is_object()) {
-    AF_TRY(ju::checkKeys(json, {"name", "description", "units", "points", "gradient_opacity"}, what));
-    if (!json.contains("points")) return ju::fileError(what + ": needs \"points\"");
-    points = json["points"];
+    AF_TRY(ju::checkKeys(json, {"name", "description", "units", "points", "gradient_opacity", "widgets"}, what));
+    if (json.contains("widgets")) {
+      AF_ASSIGN(preset.widgets, TransferWidgets::fromJson(json["widgets"], what));
+    }
+    if (!json.contains("points") && preset.widgets.empty()) return ju::fileError(what + ": needs \"points\" or \"widgets\"");
+    // Widgets alone: the 1-D function is transparent over their value range.
+    points = json.contains("points") ? json["points"]
+                                     : nlohmann::json::array({{{"value", preset.widgets.valueMin()}},
+                                                              {{"value", preset.widgets.valueMax()}}});
     if (json.contains("units")) {
       if (!json["units"].is_string()) return ju::fileError(what + ": \"units\" must be a string");
       preset.units = json["units"].get<std::string>();
@@ -66,6 +72,9 @@ Result<TransferPreset> transferPresetFromJson(const nlohmann::json& json, const 
   auto tf = TransferFunction::fromJson(points);
   if (!tf.ok()) return tf.error().withContext(what);
   if (preset.units == "vessel" || preset.units == "contrast") {
+    if (!preset.widgets.empty())
+      return ju::fileError(what + ": widgets are in physical units (value and |gradient| per mm): give \"units\": \"hu\" or \"physical\", not '" +
+                           preset.units + "'");
     auto thresholds = seg::automaticThresholds(volume);
     if (!thresholds.ok())
       return makeError(ErrorCode::InvalidArgument, what + ": relative (" + preset.units + ") units need the volume's vessel and background modes: " +

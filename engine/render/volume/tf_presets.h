@@ -11,7 +11,9 @@
 //
 // A transfer-function file (--tf TF.json) is either a bare array of points (DESIGN.md, "Volume
 // rendering model") or an object like the presets: {"points": [...], "units": "hu"|"physical"|
-// "vessel"|"contrast", "gradient_opacity": [{"gradient_per_mm", "factor"}...]}; unknown keys are errors.
+// "vessel"|"contrast", "gradient_opacity": [{"gradient_per_mm", "factor"}...], "widgets": [...]};
+// unknown keys are errors. "widgets" (render/transfer_widgets.h) make it a 2-D function; they are in
+// physical units only, and without "points" the 1-D function is transparent over their range.
 #pragma once
 
 #include <string>
@@ -25,6 +27,7 @@ namespace af::render {
 struct TransferPreset {
   TransferFunction transferFunction;
   std::vector<GradientOpacityPoint> gradientOpacity;
+  TransferWidgets widgets;
   std::string name;    // preset name, or the file path
   std::string units;   // "hu", "physical", "vessel" or "contrast"
   double backgroundValue = 0.0, wallValue = 0.5, vesselValue = 1.0;  // the volume's, when units are relative

@@ -54,6 +54,27 @@ std::vector<uint32_t> visibilityPrefix(const std::vector<float>& table) {
   return prefix;
 }
 
+std::vector<uint32_t> visibilityPrefix(const std::vector<float>& table, const TransferFunction& tf,
+                                       const TransferWidgets& widgets) {
+  std::vector<float> marked = table;
+  const size_t n = table.size() / 4;
+  const double lo = tf.valueMin(), hi = tf.valueMax(), d1 = (hi - lo) / double(n - 1);
+  const double d2 = widgets.empty() ? 0.0 : (widgets.valueMax() - widgets.valueMin()) / double(TransferWidgets::kTableValues - 1);
+  const double reach = d1 + d2;
+  for (const TransferWidget& w : widgets.widgets()) {
+    if (!(w.extinctionPerMm > 0.0)) continue;
+    const double a = w.supportLow() - reach, b = w.supportHigh() + reach;
+    if (b < lo || a > hi) {
+      marked[(b < lo ? 0 : n - 1) * 4 + 3] = 1.0f;
+      continue;
+    }
+    const size_t first = size_t(std::clamp(std::floor((a - lo) / d1), 0.0, double(n - 1)));
+    const size_t last = size_t(std::clamp(std::ceil((b - lo) / d1), 0.0, double(n - 1)));
+    for (size_t i = first; i <= last; ++i) marked[i * 4 + 3] = 1.0f;
+  }
+  return visibilityPrefix(marked);
+}
+
 bool anyVisible(const std::vector<uint32_t>& prefix, double uLow, double uHigh) {
   const int n = int(prefix.size());
   // One entry of slack per side, as shaders/volume/brick_visibility.comp (float rounding).

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "render/transfer_function.h"
+#include "render/transfer_widgets.h"
 #include "render/volume/render_settings.h"
 
 namespace af::render {
@@ -27,6 +28,14 @@ std::array<double, 4> interpolateTable(const std::vector<float>& table, double u
 // entries, so the function is positive somewhere on the coordinate range [a, b] exactly when an
 // entry in [floor(a (n-1)), ceil(b (n-1))] is: one subtraction per brick on the GPU.
 std::vector<uint32_t> visibilityPrefix(const std::vector<float>& table);
+// The same with a 2-D function's widgets (render/transfer_widgets.h) added, on the 1-D table's
+// value axis over [tf.valueMin(), tf.valueMax()]: entry i (value v_i, entry spacing d1) counts as
+// visible also when [v_i - d1 - d2, v_i + d1 + d2] meets a widget's value support, d2 being the
+// widget table's column spacing over which its bilinear filter spreads a support (so a brick
+// whose range meets a support always sees a marked entry), and an end entry when a support
+// reaches beyond that end (values beyond the range clamp to the end entries).
+std::vector<uint32_t> visibilityPrefix(const std::vector<float>& table, const TransferFunction& tf,
+                                       const TransferWidgets& widgets);
 bool anyVisible(const std::vector<uint32_t>& prefix, double uLow, double uHigh);
 
 // Factor table of the gradient opacity points over |gradient| in [0, gradientMax], entries

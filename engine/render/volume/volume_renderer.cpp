@@ -27,13 +27,14 @@ VariantKey variantOf(const VolumeRenderSettings& s) {
   const bool dvr = s.mode == CompositeMode::Dvr;
   return {int(s.mode), dvr ? int(s.classification) : int(Classification::Post), int(s.interpolation),
           (dvr && s.shading) ? 1 : 0, s.gradient == GradientOperator::Sobel ? 1 : 0, s.emptySpaceSkipping ? 1 : 0,
-          (dvr && !s.gradientOpacity.empty()) ? 1 : 0, s.adaptive.enabled ? 1 : 0};
+          dvr ? (s.gradientOpacity.empty() ? 0 : 1) | (s.widgets.empty() ? 0 : 2) : 0, s.adaptive.enabled ? 1 : 0};
 }
 
 ClassificationKey keyOf(const VolumeRenderSettings& s) {
   ClassificationKey k;
   k.tf = s.transferFunction.toJson();
   for (const auto& p : s.gradientOpacity) k.gradientOpacity.emplace_back(p.gradientPerMm, p.factor);
+  k.widgets = s.widgets.toJson();
   k.classification = s.classification;
   k.stepMm = s.classification == Classification::Preintegrated ? s.stepMm : 0.0;
   return k;
@@ -104,14 +105,14 @@ Status VolumeRenderer::Impl::ensureKernel(const VariantKey& key) {
   if (kernels.count(key)) return {};
   try {
     using B = vk::BindingType;
-    const auto& [mode, cls, interp, shade, sobel, skip, gradOpacity, adaptive] = key;
+    const auto& [mode, cls, interp, shade, sobel, skip, gradientTf, adaptive] = key;
     const vk::KernelDesc d = vk::describeKernel(
         "raycast", k_raycast_comp_spv,
         {B::CombinedImageSampler, B::CombinedImageSampler, B::CombinedImageSampler, B::CombinedImageSampler,
-         B::StorageBuffer, B::StorageImage, B::StorageBuffer, B::UniformBuffer},
+         B::StorageBuffer, B::StorageImage, B::StorageBuffer, B::UniformBuffer, B::CombinedImageSampler},
         0,
         {uint32_t(mode), uint32_t(cls), uint32_t(interp), uint32_t(shade), uint32_t(sobel), uint32_t(skip),
-         uint32_t(gradOpacity), uint32_t(adaptive)});
+         uint32_t(gradientTf), uint32_t(adaptive)});
     kernels.emplace(key, vk::Kernel(*ctx, d));
   } catch (const vk::VulkanError& e) {
     return makeError(ErrorCode::DeviceLost, std::string("creating a ray-cast pipeline failed: ") + e.what());
@@ -128,13 +129,17 @@ void VolumeRenderer::Impl::prepareClassification(VkCommandBuffer cmd, const Volu
   const std::vector<float> table = transferTable(tf, AF_TF_TABLE_SIZE);
   frame.retire(std::move(tfTable));
   tfTable = uploadTransferTable(*ctx, table, AF_TF_TABLE_SIZE, 1);
-  grid->setVisibilityPrefix(visibilityPrefix(table));
+  grid->setVisibilityPrefix(s.widgets.empty() ? visibilityPrefix(table) : visibilityPrefix(table, tf, s.widgets));
   gridCriterion.reset();  // the transfer function's visibility changed
 
   double gradientMax = 1.0;
   frame.retire(std::move(gradientTable));
   gradientTable = uploadTransferTable(*ctx, gradientFactorTable(s.gradientOpacity, kGradientTableSize, gradientMax),
                                       kGradientTableSize, 1);
+  frame.retire(std::move(widgetTable));
+  widgetTable = s.widgets.empty() ? uploadTransferTable(*ctx, std::vector<float>(4, 0.0f), 1, 1)
+                                  : uploadTransferTable(*ctx, s.widgets.table(), TransferWidgets::kTableValues,
+                                                        TransferWidgets::kTableGradients);
 
   const gpu::vec4 valueMap = v4(texture->valueScale, texture->valueOffset, tf.valueMin(), 1.0 / (tf.valueMax() - tf.valueMin()));
   frame.retire(std::move(preintegrated));
@@ -193,7 +198,8 @@ void VolumeRenderer::Impl::fillUniforms(const geometry::RayGrid& g, const Volume
   u.surface = v4(s.surfaceRgb[0], s.surfaceRgb[1], s.surfaceRgb[2], double(s.bisectionSteps));
   double gradientMax = 1.0;
   if (!s.gradientOpacity.empty()) gradientMax = std::max(s.gradientOpacity.back().gradientPerMm, 1e-12);
-  u.gradientTf = v4(1.0 / gradientMax, 0.0, 0.0, 0.0);
+  const TransferWidgets& w = s.widgets;
+  u.gradientTf = v4(1.0 / gradientMax, w.valueMin(), 1.0 / (w.valueMax() - w.valueMin()), 1.0 / w.gradientMax());
   for (size_t i = 0; i < s.clipPlanes.size(); ++i) u.clipPlanes[i] = v4(s.clipPlanes[i].normal, s.clipPlanes[i].offset);
   u.lattice = v4(s.stepMm, s.adaptive.fullResolutionMm, s.adaptive.maxStepMm, s.adaptive.opacityCorrection ? 1.0 : 0.0);
   u.counts = {int32_t(s.clipPlanes.size()), width, height, 0};
@@ -244,7 +250,8 @@ void VolumeRenderer::Impl::recordRaycast(VkCommandBuffer cmd, const geometry::Ra
                             vk::DescriptorRef::sampledImage(classifiedView, linear.handle(), classifiedLayout),
                             vk::DescriptorRef::storageBuffer(grid->buffer()),
                             vk::DescriptorRef::storageImage(target.image().view()),
-                            vk::DescriptorRef::storageBuffer(groupStats), vk::DescriptorRef::uniformBuffer(uniforms)},
+                            vk::DescriptorRef::storageBuffer(groupStats), vk::DescriptorRef::uniformBuffer(uniforms),
+                            vk::DescriptorRef::sampledImage(widgetTable.view(), linear.handle())},
                            nullptr, groupsX, groupsY);
   target.recordEndWrite(cmd);
   vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,

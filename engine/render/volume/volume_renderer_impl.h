@@ -41,6 +41,7 @@ using SliceVariantKey = std::tuple<int, int, int>;
 struct ClassificationKey {
   nlohmann::json tf;
   std::vector<std::pair<double, double>> gradientOpacity;
+  nlohmann::json widgets;
   Classification classification = Classification::Post;
   double stepMm = 0.0;
   bool operator==(const ClassificationKey&) const = default;
@@ -64,7 +65,7 @@ struct VolumeRenderer::Impl {
   std::optional<BrickCriterion> gridCriterion;  // what the grid's visibility was computed for
   // Classification resources.
   std::optional<volume_detail::ClassificationKey> built;
-  vk::Image tfTable, gradientTable, preintegrated, classified;
+  vk::Image tfTable, gradientTable, widgetTable, preintegrated, classified;
   vk::Buffer uniforms, groupStats;
   vk::Buffer sliceUniforms, sliceVertices;
   vk::TimestampQueries queries;

@@ -117,6 +117,35 @@ TEST_CASE("skipping empty space and bounded bricks changes no pixel beyond float
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
 
+TEST_CASE("skipping keeps every brick a 2-D widget can reach, also where the 1-D function is transparent",
+          "[gpu][volume][widgets]") {
+  AF_REQUIRE_GPU();
+  auto rcOwner = raycasterFor(vessels());
+  for (bool oneD : {true, false}) {
+    render::VolumeRenderSettings s = test::vesselDvrSettings();
+    s.widgets = test::vesselWidgets();
+    // Without the 1-D function every visible brick is one the widgets mark.
+    if (!oneD) s.transferFunction = render::TransferFunction::create({{0.0, {0, 0, 0}, 0.0}, {400.0, {0, 0, 0}, 0.0}}).value();
+    auto camera = test::orbitCamera(vessels(), 30, 20, 48, 40);
+    s.emptySpaceSkipping = true;
+    auto on = rcOwner->renderImage(*camera, s, 48, 40);
+    s.emptySpaceSkipping = false;
+    auto off = rcOwner->renderImage(*camera, s, 48, 40);
+    REQUIRE(on.ok());
+    REQUIRE(off.ok());
+    double opacity = 0.0;
+    for (int y = 0; y < 40; ++y)
+      for (int x = 0; x < 48; ++x) opacity += off->rgba.at(x, y, 3) / (48.0 * 40.0);
+    INFO((oneD ? "with" : "without") << " the 1-D function: max difference " << test::maxAbsDifference(on->rgba, off->rgba)
+                                     << ", skipped " << on->stats.samplesSkipped << " of " << off->stats.samplesTaken
+                                     << ", mean opacity " << opacity);
+    CHECK(opacity > 0.01);  // the vessels cover a few per cent of the view
+    CHECK(test::maxAbsDifference(on->rgba, off->rgba) <= 1e-6);
+    CHECK(double(on->stats.samplesSkipped) > 0.25 * double(off->stats.samplesTaken));
+  }
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}
+
 TEST_CASE("early ray termination changes a pixel by at most the transmittance it stops at", "[gpu][volume]") {
   AF_REQUIRE_GPU();
   auto rcOwner = raycasterFor(vessels());
@@ -220,6 +249,14 @@ TEST_CASE("bad render input is refused with a message", "[gpu][volume]") {
   s.gradientOpacity = {{0.0, 0.0}, {10.0, 1.0}};
   s.classification = Classification::Preintegrated;
   expectRefused(s, "post-classification");
+  s = test::vesselDvrSettings();
+  s.widgets = test::vesselWidgets();
+  s.classification = Classification::Pre;
+  expectRefused(s, "post-classification");
+  s = test::vesselDvrSettings();
+  s.widgets = test::vesselWidgets();
+  s.method = render::RenderMethod::Slicing;
+  expectRefused(s, "slicing");
   CHECK_FALSE(render::TransferFunction::create({}).ok());
   CHECK_FALSE(render::TransferFunction::create({{10.0, {1, 1, 1}, 1.0}, {5.0, {1, 1, 1}, 1.0}}).ok());
   CHECK_FALSE(render::RenderTarget::create(test::gpu(), 0, 10).ok());

@@ -124,6 +124,44 @@ TEST_CASE("GPU DVR matches the reference for every classification, interpolation
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
 
+TEST_CASE("GPU 2-D transfer functions (gradient factor, widgets) match the reference", "[gpu][volume][reference][widgets]") {
+  AF_REQUIRE_GPU();
+  Fixture f(vessels());
+  // Beyond the 1-D case's errors, the |gradient| of the classification carries the sampler's
+  // error (2 x 1/512 of a neighbour difference over a 2-voxel baseline: about 0.5 per mm at the
+  // walls), and the widgets go through their 512 x 256 table: bilinear between exact entries,
+  // whose error is largest where the triangle is narrow (low |g|, where it is 0.7 value units
+  // wide per table row) and at the box's ramps; both are a fraction of the 1-D bounds.
+  struct Case {
+    const char* name;
+    bool factor, widgets, oneD, shading, orthographic, sobel;
+  };
+  const Case cases[] = {{"gradient factor", true, false, true, false, false, false},
+                        {"widgets over the 1-D function", false, true, true, false, false, false},
+                        {"widgets and factor, shaded, Sobel, orthographic", true, true, true, true, true, true},
+                        {"widgets alone, shaded", false, true, false, true, false, false}};
+  for (const Case& c : cases) {
+    render::VolumeRenderSettings s = test::vesselDvrSettings();
+    if (c.factor) s.gradientOpacity = {{0.0, 0.1}, {150.0, 1.0}};
+    if (c.widgets) s.widgets = test::vesselWidgets();
+    if (!c.oneD) s.transferFunction = render::TransferFunction::create({{0.0, {0, 0, 0}, 0.0}, {400.0, {0, 0, 0}, 0.0}}).value();
+    s.shading = c.shading;
+    s.gradient = c.sobel ? render::GradientOperator::Sobel : render::GradientOperator::CentralDifference;
+    s.earlyTerminationTransmittance = 0.0;
+    auto camera = test::orbitCamera(vessels(), 35, 15, 40, 32, c.orthographic);
+    const auto [gpu, cpu] = f.both(vessels(), *camera, s, 40, 32);
+    const Difference d = compare(gpu, cpu, 0, 4);
+    double opacity = 0.0;
+    for (int y = 0; y < 32; ++y)
+      for (int x = 0; x < 40; ++x) opacity += cpu.at(x, y, 3) / (40.0 * 32.0);
+    INFO(c.name << ": max " << d.max << " mean " << d.mean << ", mean opacity " << opacity);
+    CHECK(opacity > 0.01);  // the function shows something (the vessels cover a few per cent of the view)
+    CHECK(d.max <= 0.03);
+    CHECK(d.mean <= 2e-3);
+  }
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}
+
 TEST_CASE("GPU pre-integrated DVR matches the exactly integrated reference", "[gpu][volume][reference]") {
   AF_REQUIRE_GPU();
   Fixture f(vessels());

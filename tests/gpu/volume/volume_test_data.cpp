@@ -70,6 +70,27 @@ render::VolumeRenderSettings vesselDvrSettings() {
   return s;
 }
 
+render::TransferWidgets vesselWidgets() {
+  render::TransferWidget wall;
+  wall.kind = render::WidgetKind::Triangle;
+  wall.valueCentre = 200.0;
+  wall.halfWidth = 120.0;
+  wall.gradientLow = 0.0;
+  wall.gradientHigh = 400.0;
+  wall.rgb = {0.2, 0.9, 0.3};
+  wall.extinctionPerMm = 0.8;
+  render::TransferWidget core;
+  core.valueLow = 300.0;
+  core.valueHigh = 420.0;
+  core.gradientLow = 0.0;
+  core.gradientHigh = 150.0;
+  core.valueRamp = 30.0;
+  core.gradientRamp = 40.0;
+  core.rgb = {0.3, 0.3, 1.0};
+  core.extinctionPerMm = 1.2;
+  return render::TransferWidgets::create({wall, core}).value();
+}
+
 std::unique_ptr<geometry::Camera> angioscopyCamera(const Volume& volume, int width, int height) {
   const double n = double(volume.dims().x);
   geometry::PinholeParams p;

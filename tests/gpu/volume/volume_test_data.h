@@ -20,6 +20,9 @@ std::unique_ptr<geometry::Camera> orbitCamera(const Volume& volume, double azimu
 
 // DVR settings for makeVesselVolume: transparent background, opaque lumen.
 render::VolumeRenderSettings vesselDvrSettings();
+// 2-D widgets for makeVesselVolume (gradients up to about 300 per mm at the walls): Levoy's
+// triangle on the wall value 200, and a box on the lumen's low-gradient core.
+render::TransferWidgets vesselWidgets();
 
 // Angioscopy: an endoscopic camera inside the straight tube of makeVesselVolume, a quarter of the
 // way along it, looking along its axis (fov 90 degrees), and settings that make the bright lumen
