@@ -44,10 +44,13 @@ vec3 worldGradient(vec3 voxel, vec3 invDims) {
   return mat3(u.worldGradientFromVoxelGradient) * (g * u.valueMap.x);
 }
 
-vec3 shadeSample(vec3 rgb, vec3 voxel, vec3 invDims, vec3 dir, float t, bool lit) {
-  if (lit) rgb = blinnPhong(rgb, worldGradient(voxel, invDims), dir, u.shading, u.shading2.x);
+vec3 shadeWithGradient(vec3 rgb, vec3 gradient, vec3 dir, float t, bool lit) {
+  if (lit) rgb = blinnPhong(rgb, gradient, dir, u.shading, u.shading2.x);
   if (u.shading2.y > 0.0) rgb = depthShade(rgb, t, u.shading2.y, u.shading2.z, u.shading2.w);
   return rgb;
+}
+vec3 shadeSample(vec3 rgb, vec3 voxel, vec3 invDims, vec3 dir, float t, bool lit) {
+  return shadeWithGradient(rgb, lit ? worldGradient(voxel, invDims) : vec3(0.0), dir, t, lit);
 }
 
 // Whether brick br can change the result given the state so far (exact: see empty_space.glsl).
@@ -179,8 +182,10 @@ void main() {
         const float value = fieldAt(voxel, invDims);
         if (kMode == kModeDvr && kClassification == kClassPost) {
           vec4 e = tableLookup(tfTable, tfCoord(value));
+          // A 2-D function reads the gradient anyway: shading reuses it.
+          const vec3 gradient = kGradientTf != 0 ? worldGradient(voxel, invDims) : vec3(0.0);
           if (kGradientTf != 0) {
-            const float g = length(worldGradient(voxel, invDims));
+            const float g = length(gradient);
             if ((kGradientTf & 1) != 0 && e.a > 0.0) e.a *= tableLookup(auxTable, g * u.gradientTf.x).r;
             if ((kGradientTf & 2) != 0) {
               const vec4 w = widgetLookup(widgetTable, vec2((value - u.gradientTf.y) * u.gradientTf.z, g * u.gradientTf.w));
@@ -189,7 +194,11 @@ void main() {
             }
           }
           const float alpha = oneMinusExpNeg(e.a * hk);
-          if (alpha > 0.0) overAdd(acc, shadeSample(e.rgb, voxel, invDims, dir, t, kShading == 1), alpha, e.a * hk);
+          if (alpha > 0.0) {
+            const vec3 rgb = kGradientTf != 0 ? shadeWithGradient(e.rgb, gradient, dir, t, kShading == 1)
+                                              : shadeSample(e.rgb, voxel, invDims, dir, t, kShading == 1);
+            overAdd(acc, rgb, alpha, e.a * hk);
+          }
         } else if (kMode == kModeDvr) {  // pre-integrated: the segment from the previous sample to this one
           const float back = tfCoord(value);
           if (haveFront) {

@@ -8,7 +8,10 @@
 //   OUT/reference_<mode>.png, OUT/<mode>_<setting>.png, OUT/tf.json (the transfer function used,
 //   for the VTK peer: tools/bench/vtk_volume_render.py --tf OUT/tf.json)
 //   build/tools/bench/bench_volume_render --in VOLUME --out DIR [--label NAME] [--width 512]
-//       [--height 512] [--frames 10] [--reference-step-mm 0.05] [--modes dvr,mip,iso] [--quick]
+//       [--height 512] [--frames 10] [--reference-step-mm 0.05] [--modes dvr,mip,iso,dvr2d] [--quick]
+//       [--widgets TF.json] [--tf PRESET|TF.json] [--steps 0.25,0.5,1,2]
+// Mode dvr2d is DVR with the 2-D transfer function of --widgets (render/transfer_widgets.h; its
+// 1-D part and widgets, shaded, post-classification: the only classification widgets take).
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -65,6 +68,7 @@ int main(int argc, char** argv) {
   int width = 512, height = 512, frames = 10;
   double referenceStep = 0.05;
   bool quick = false;
+  std::string widgetsFile, tfName = "auto", stepsText;
   app.add_option("--in", in, "volume")->required();
   app.add_option("--out", out, "output folder")->required();
   app.add_option("--label", label, "name of the volume in the results");
@@ -74,6 +78,9 @@ int main(int argc, char** argv) {
   app.add_option("--reference-step-mm", referenceStep, "step of the CPU reference")->check(CLI::Range(0.005, 1.0));
   app.add_option("--modes", modesText, "comma-separated: dvr, mip, iso");
   app.add_flag("--quick", quick, "fewer settings (a smoke run)");
+  app.add_option("--tf", tfName, "transfer function of mode dvr: a preset or TF.json (default auto)");
+  app.add_option("--steps", stepsText, "comma-separated steps in mm (default 0.25,0.5,1,2; --quick 0.5)");
+  app.add_option("--widgets", widgetsFile, "2-D transfer function (a TF file with \"widgets\") for mode dvr2d");
   CLI11_PARSE(app, argc, argv);
   std::filesystem::create_directories(out);
 
@@ -106,7 +113,12 @@ int main(int argc, char** argv) {
 
   // The clinical defaults for a 3DRA: the automatic 3dra preset, shaded; MIP through the
   // volume's range; the iso-surface at the automatic wall threshold.
-  const render::TransferPreset preset = render::loadTransferPreset("auto", *volume).value();
+  auto loaded = render::loadTransferPreset(tfName, *volume);
+  if (!loaded.ok()) {
+    std::cerr << "bench_volume_render: --tf: " << loaded.error().message << "\n";
+    return 1;
+  }
+  const render::TransferPreset preset = std::move(loaded).value();
   {
     std::ofstream tf(out + "/tf.json");
     tf << preset.transferFunction.toJson().dump(1);
@@ -115,6 +127,8 @@ int main(int argc, char** argv) {
   const ValueRange range = volume->valueRange();
   render::VolumeRenderSettings base;
   base.transferFunction = preset.transferFunction;
+  base.gradientOpacity = preset.gradientOpacity;
+  base.widgets = preset.widgets;
   base.windowLow = range.min;
   base.windowHigh = range.max;
   base.isoValue = thresholds.ok() ? thresholds->lower : 0.5 * (range.min + range.max);
@@ -130,11 +144,41 @@ int main(int argc, char** argv) {
   std::ofstream csv(out + "/time_error.csv");
   csv << "label,group,ms_per_frame,psnr_db,rmse\n";
   nlohmann::json rows = nlohmann::json::array();
-  const std::vector<double> steps = quick ? std::vector<double>{0.5} : std::vector<double>{0.25, 0.5, 1.0, 2.0};
+  std::vector<double> steps = quick ? std::vector<double>{0.5} : std::vector<double>{0.25, 0.5, 1.0, 2.0};
+  if (!stepsText.empty()) {
+    steps.clear();
+    for (std::stringstream ss(stepsText); ss.good();) {
+      std::string t;
+      std::getline(ss, t, ',');
+      char* end = nullptr;
+      const double h = std::strtod(t.c_str(), &end);
+      if (t.empty() || *end != '\0' || !(h >= 0.01 && h <= 20.0)) {
+        std::cerr << "bench_volume_render: --steps: '" << t << "' is not a step in [0.01, 20] mm\n";
+        return 1;
+      }
+      steps.push_back(h);
+    }
+  }
 
   for (const std::string& modeName : modes) {
     render::VolumeRenderSettings ref = base;
-    ref.mode = render::compositeModeFromName(modeName).value();
+    const bool twoD = modeName == "dvr2d";
+    if (twoD) {
+      auto widgets = render::loadTransferPreset(widgetsFile.empty() ? "(--widgets not given)" : widgetsFile, *volume);
+      if (!widgets.ok()) {
+        std::cerr << "bench_volume_render: dvr2d: " << widgets.error().message << "\n";
+        return 1;
+      }
+      ref.transferFunction = widgets->transferFunction;
+      ref.gradientOpacity = widgets->gradientOpacity;
+      ref.widgets = widgets->widgets;
+    }
+    auto mode = render::compositeModeFromName(twoD ? "dvr" : modeName);
+    if (!mode.ok()) {
+      std::cerr << "bench_volume_render: --modes: " << mode.error().message << "\n";
+      return 1;
+    }
+    ref.mode = *mode;
     ref.stepMm = referenceStep;
     ref.earlyTerminationTransmittance = 1e-6;
     const auto refStart = std::chrono::steady_clock::now();
@@ -152,7 +196,9 @@ int main(int argc, char** argv) {
       render::VolumeRenderSettings s = ref;
       s.stepMm = h;
       s.earlyTerminationTransmittance = 1.0 / 1024.0;
-      if (ref.mode == CompositeMode::Dvr) {
+      if (twoD) {
+        add("raycast post", "step " + fmt(h), s);
+      } else if (ref.mode == CompositeMode::Dvr) {
         for (Classification c : {Classification::Post, Classification::Preintegrated, Classification::Pre}) {
           s.classification = c;
           add(std::string("raycast ") + render::classificationName(c), "step " + fmt(h), s);
@@ -166,7 +212,14 @@ int main(int argc, char** argv) {
         add(std::string("raycast ") + modeName, "step " + fmt(h), s);
       }
     }
-    if (!quick) {
+    if (!quick && twoD) {
+      render::VolumeRenderSettings s = ref;
+      s.stepMm = 0.5;
+      s.earlyTerminationTransmittance = 1.0 / 1024.0;
+      s.emptySpaceSkipping = false;
+      add("no skipping", "step 0.5", s);
+    }
+    if (!quick && !twoD) {
       render::VolumeRenderSettings s = ref;
       s.stepMm = 0.5;
       s.earlyTerminationTransmittance = 1.0 / 1024.0;
@@ -184,7 +237,7 @@ int main(int argc, char** argv) {
         add("no early termination", "step 0.5", s);
       }
     }
-    {
+    if (!twoD) {
       // Zoom rendering (render/volume/target_ops.h): the interactive frame at a reduced
       // resolution, enlarged bicubically on the GPU, scored at full size like every other row.
       render::VolumeRenderSettings s = ref;

@@ -54,6 +54,23 @@ std::vector<uint32_t> visibilityPrefix(const std::vector<float>& table) {
   return prefix;
 }
 
+TransferFunction coveringWidgets(const TransferFunction& tf, const TransferWidgets& widgets) {
+  if (widgets.empty()) return tf;
+  const double margin = (widgets.valueMax() - widgets.valueMin()) / 16.0;
+  std::vector<TransferPoint> points = tf.points();
+  if (widgets.valueMin() - margin < points.front().value) {
+    TransferPoint first = points.front();
+    first.value = widgets.valueMin() - margin;
+    points.insert(points.begin(), first);
+  }
+  if (widgets.valueMax() + margin > points.back().value) {
+    TransferPoint last = points.back();
+    last.value = widgets.valueMax() + margin;
+    points.push_back(last);
+  }
+  return TransferFunction::create(std::move(points)).value();  // still sorted, values finite
+}
+
 std::vector<uint32_t> visibilityPrefix(const std::vector<float>& table, const TransferFunction& tf,
                                        const TransferWidgets& widgets) {
   std::vector<float> marked = table;

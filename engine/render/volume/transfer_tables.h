@@ -28,6 +28,13 @@ std::array<double, 4> interpolateTable(const std::vector<float>& table, double u
 // entries, so the function is positive somewhere on the coordinate range [a, b] exactly when an
 // entry in [floor(a (n-1)), ceil(b (n-1))] is: one subtraction per brick on the GPU.
 std::vector<uint32_t> visibilityPrefix(const std::vector<float>& table);
+// The 1-D function the GPU classifies with when there are widgets: the same function (constant
+// beyond its ends), its range widened to hold every widget's value support plus a margin of 1/16
+// of the widgets' range on each side, so that values beyond the table's ends (which clamp to its
+// end entries) lie beyond every widget's reach and the visibility below can leave them hidden.
+// The function itself is unchanged: points are added only beyond its ends, with the end values.
+TransferFunction coveringWidgets(const TransferFunction& tf, const TransferWidgets& widgets);
+
 // The same with a 2-D function's widgets (render/transfer_widgets.h) added, on the 1-D table's
 // value axis over [tf.valueMin(), tf.valueMax()]: entry i (value v_i, entry spacing d1) counts as
 // visible also when [v_i - d1 - d2, v_i + d1 + d2] meets a widget's value support, d2 being the

@@ -45,8 +45,9 @@ BrickCriterion criterionOf(const VolumeRenderSettings& s) {
   BrickCriterion c;
   if (s.mode == CompositeMode::Dvr) {
     c.kind = BrickCriterion::TransferFunction;
-    c.tfValueMin = s.transferFunction.valueMin();
-    c.tfValueMax = s.transferFunction.valueMax();
+    const TransferFunction tf = coveringWidgets(s.transferFunction, s.widgets);
+    c.tfValueMin = tf.valueMin();
+    c.tfValueMax = tf.valueMax();
   } else if (s.mode == CompositeMode::Iso) {
     c.kind = BrickCriterion::IsoValue;
     c.a = s.isoValue;
@@ -125,7 +126,7 @@ void VolumeRenderer::Impl::prepareClassification(VkCommandBuffer cmd, const Volu
   rebuilt = false;
   if (built && *built == key) return;
   rebuilt = true;
-  const TransferFunction& tf = s.transferFunction;
+  const TransferFunction tf = coveringWidgets(s.transferFunction, s.widgets);
   const std::vector<float> table = transferTable(tf, AF_TF_TABLE_SIZE);
   frame.retire(std::move(tfTable));
   tfTable = uploadTransferTable(*ctx, table, AF_TF_TABLE_SIZE, 1);
@@ -178,7 +179,7 @@ void VolumeRenderer::Impl::prepareClassification(VkCommandBuffer cmd, const Volu
 void VolumeRenderer::Impl::fillUniforms(const geometry::RayGrid& g, const VolumeRenderSettings& s, int width,
                                          int height, gpu::VolumeRenderUniforms& u) const {
   const vk::VolumeTexture& tex = *texture;
-  const TransferFunction& tf = s.transferFunction;
+  const TransferFunction tf = coveringWidgets(s.transferFunction, s.widgets);
   const Mat4 voxelFromWorld = glm::inverse(vk::textureFromVoxel(tex.dims)) * tex.textureFromWorld;
   u.origin00 = v4(g.origin00, g.nearMm);
   u.originDi = v4(g.originDi);

@@ -144,6 +144,22 @@ TEST_CASE("the empty-space visibility sees every brick a widget can reach, on th
   CHECK_FALSE(anyVisible(plain, u(600.0), u(700.0)));
   CHECK(anyVisible(marked, u(600.0), u(700.0)));      // beyond the range: clamps to the marked end
   CHECK(anyVisible(marked, u(310.0), u(320.0)));      // the 1-D function's own visibility stays
+  // Widgets alone (a TF file without points): the 1-D function is transparent over exactly the
+  // widgets' range, so its end entries lie on their supports; widened, values beyond the range
+  // (the background, which clamps to an end entry) stay hidden, and the function is unchanged.
+  const TransferFunction bare = TransferFunction::create({{w.valueMin(), {0, 0, 0}, 0.0}, {w.valueMax(), {0, 0, 0}, 0.0}}).value();
+  const TransferFunction covered = coveringWidgets(bare, w);
+  CHECK(covered.valueMin() < w.valueMin());
+  CHECK(covered.valueMax() > w.valueMax());
+  const std::vector<uint32_t> alone = visibilityPrefix(transferTable(covered, 4096), covered, w);
+  auto uc = [&](double v) { return (v - covered.valueMin()) / (covered.valueMax() - covered.valueMin()); };
+  CHECK_FALSE(anyVisible(alone, uc(-500.0), uc(50.0)));
+  CHECK(anyVisible(alone, uc(-500.0), uc(120.0)));
+  CHECK_FALSE(anyVisible(alone, uc(700.0), uc(900.0)));
+  // Not widened, a background brick (clamped to the first entry, on the box's support) would show.
+  CHECK(anyVisible(visibilityPrefix(transferTable(bare, 4096), bare, w), 0.0, 0.0));
+  for (double v : {-1000.0, 0.0, 120.0, 333.0, 2000.0})
+    CHECK(evaluateTransferFunction(covered, v) == evaluateTransferFunction(bare, v));
   // A zero-extinction widget adds nothing.
   const TransferWidgets clear = widgetsOf({box(100.0, 150.0, 0.0, 10.0, 0.0, 0.0, 0.0)});
   CHECK(visibilityPrefix(table, tf, clear) == plain);
