@@ -30,7 +30,9 @@ value), xray (mean value), xraysum (attenuation line integral, bright = little a
 The camera orbits the volume (--azimuth-deg, --elevation-deg, --fov-deg, --ortho) or is the
 C-arm (--carm POSE.json). --frames N renders N frames while the camera turns 1 degree per frame
 (as an interacting user would, so no cache hides the work) and reports p50_ms and p95_ms; the
-image written is the first. Definitions: engine/render/volume/render_settings.h. Prints
+image written is the first. Without --classification or --step-mm, dvr takes the preset's
+defaults (the fastest settings at 40 dB or more on that kind of data; "defaults" in the output says
+which were applied). Definitions: engine/render/volume/render_settings.h. Prints
 {"out", "mode", "width", "height", "gpu_ms", "total_ms", "samples_taken", "samples_skipped",
 "step_mm", "classification", "interpolation", "tf", "device", ...}.)";
 
@@ -79,6 +81,7 @@ void runReference(const VrArgs& a, const Volume& volume, const ResolvedRender& r
   if (settings.mode == render::CompositeMode::Dvr) {
     result["classification"] = render::classificationName(settings.classification);
     result["tf"] = resolved.tfName;
+    if (!resolved.defaultsApplied.empty()) result["defaults"] = resolved.defaultsApplied;
   }
   result["device"] = "cpu (double precision)";
   printResult(nlohmann::json(result));
@@ -108,6 +111,7 @@ void runVr(const VrArgs& a) {
   render::VolumeRenderStats firstStats;
   std::vector<double> frameMs;
   uint64_t taken = 0, skipped = 0;
+  int boundPausedFrames = 0;
   for (int f = 0; f < a.frames; ++f) {
     const auto camera = f == 0 ? std::move(firstCamera) : makeCamera("vr", a.camera, *volume, double(f));
     const auto started = std::chrono::steady_clock::now();
@@ -116,6 +120,7 @@ void runVr(const VrArgs& a) {
     frameMs.push_back(millisecondsSince(started));
     taken += frame->stats.samplesTaken;
     skipped += frame->stats.samplesSkipped;
+    boundPausedFrames += frame->stats.resultBoundPaused ? 1 : 0;
     if (f == 0) {
       first = std::move(frame->rgba);
       firstStats = frame->stats;
@@ -145,12 +150,16 @@ void runVr(const VrArgs& a) {
   if (settings.mode == render::CompositeMode::Dvr) {
     result["classification"] = render::classificationName(settings.classification);
     result["tf"] = resolved.tfName;
+    if (!resolved.defaultsApplied.empty()) result["defaults"] = resolved.defaultsApplied;
     result["shading"] = settings.shading;
     result["early_termination"] = settings.earlyTerminationTransmittance;
   } else if (settings.mode == render::CompositeMode::Iso) {
     result["iso"] = settings.isoValue;
   } else {
     if (settings.mode == render::CompositeMode::Cvp) result["cvp_threshold"] = settings.cvpThreshold;
+    // Frames the adaptive result bound ran without skipping (render_settings.h adaptiveResultBound).
+    if (settings.mode != render::CompositeMode::XrayAverage && settings.mode != render::CompositeMode::XraySum)
+      result["result_bound_paused_frames"] = boundPausedFrames;
     result["window"] = {settings.windowLow, settings.windowHigh};
   }
   if (a.frames > 1) {

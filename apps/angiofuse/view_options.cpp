@@ -66,13 +66,14 @@ void addRenderOptions(CLI::App* cmd, RenderArgs& a) {
   cmd->add_option("--method", a.method, "raycast (every mode) | slicing (view-aligned texture slicing, dvr) (default raycast)")
       ->check(CLI::IsMember({"raycast", "slicing"}));
   cmd->add_option("--tf", a.tf, "transfer function: a preset (3dra, cta, bone, soft_tissue, mra, auto) or TF.json (default auto)");
-  cmd->add_option("--classification", a.classification, "pre | post | preintegrated (default post)")
+  cmd->add_option("--classification", a.classification, "pre | post | preintegrated (default: the preset's, else post)")
       ->check(CLI::IsMember({"pre", "post", "preintegrated"}));
   cmd->add_option("--interpolation", a.interpolation, "nearest | linear | cubic (B-spline) (default linear)")
       ->check(CLI::IsMember({"nearest", "linear", "cubic"}));
   cmd->add_option("--gradient", a.gradient, "gradient operator for shading: central | sobel (default central)")
       ->check(CLI::IsMember({"central", "sobel"}));
-  cmd->add_option("--step-mm", a.stepMm, "sample spacing along each ray, mm (default 0.5)")->check(inRange(render::kRayStepMmRange));
+  cmd->add_option("--step-mm", a.stepMm, "sample spacing along each ray, mm (default: the preset's, else 0.5)")
+      ->check(inRange(render::kRayStepMmRange));
   cmd->add_option("--early-termination", a.earlyTermination,
                   "dvr: stop a ray when its transmittance falls below this (default 1/1024; 0: never)")
       ->check(inRange(render::kEarlyTerminationRange));
@@ -93,10 +94,10 @@ ResolvedRender makeRenderSettings(const std::string& command, const RenderArgs& 
   spec.mode = a.mode;
   spec.method = a.method;
   spec.tf = a.tf;
-  spec.classification = a.classification;
+  if (!a.classification.empty()) spec.classification = a.classification;
   spec.interpolation = a.interpolation;
   spec.gradient = a.gradient;
-  spec.stepMm = a.stepMm;
+  if (a.stepMm > 0.0) spec.stepMm = a.stepMm;
   spec.earlyTermination = a.earlyTermination;
   spec.depthShading = a.depthShading;
   spec.shading = a.shading;

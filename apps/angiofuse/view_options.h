@@ -31,8 +31,10 @@ std::unique_ptr<geometry::Camera> makeCamera(const std::string& command, const C
                                              double frameTurnDeg = 0.0);
 
 struct RenderArgs {
-  std::string mode = "dvr", method = "raycast", tf = "auto", classification = "post", interpolation = "linear", gradient = "central";
-  double stepMm = 0.5, earlyTermination = 1.0 / 1024.0, depthShading = 0.0;
+  std::string mode = "dvr", method = "raycast", tf = "auto", interpolation = "linear", gradient = "central";
+  std::string classification;  // empty: not given (the preset's default, else post)
+  double stepMm = 0.0;         // 0: not given (the preset's default, else 0.5); --step-mm refuses 0
+  double earlyTermination = 1.0 / 1024.0, depthShading = 0.0;
   std::vector<double> window;
   std::vector<double> iso, cvpThreshold;  // optional single values
   bool shading = false, noSkipping = false;

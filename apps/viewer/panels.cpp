@@ -116,9 +116,12 @@ void volumePanel(PanelState& st, VolumeViews& v) {
   render::RenderSpec spec = v.vr().spec;
   bool changed = comboOf("mode", spec.mode, {"dvr", "mip", "minip", "xray", "xraysum", "cvp", "iso"});
   changed |= comboOf("method", spec.method, {"raycast", "slicing"});
-  changed |= comboOf("classification", spec.classification, {"post", "pre", "preintegrated"});
+  // Classification and step show what is in use (the preset's defaults until the user picks).
+  const render::VolumeRenderSettings& inUse = v.vr().resolved.settings;
+  std::string classification = spec.classification.value_or(render::classificationName(inUse.classification));
+  if (comboOf("classification", classification, {"post", "pre", "preintegrated"})) spec.classification = classification, changed = true;
   changed |= comboOf("interpolation", spec.interpolation, {"nearest", "linear", "cubic"});
-  float step = float(spec.stepMm);
+  float step = float(spec.stepMm.value_or(inUse.stepMm));
   if (ImGui::SliderFloat("step mm", &step, 0.05f, 4.0f, "%.2f", ImGuiSliderFlags_Logarithmic)) spec.stepMm = step, changed = true;
   changed |= ImGui::Checkbox("shading", &spec.shading);
   ImGui::SameLine();

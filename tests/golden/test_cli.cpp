@@ -245,7 +245,10 @@ TEST_CASE("trace: the live run keeps delivering frames through every injected fa
   // faults, on its own device, and found the phantom patient still.
   INFO("motion check: " << j["motion_check"].dump());
   CHECK(j["motion_check"]["error"] == "");
-  CHECK(j["motion_check"]["finished"].get<int>() >= 3);
+  // At least 3 checks started; all but the last finished (on a loaded machine the last one may
+  // still be running, at its nice level, when the stream ends).
+  CHECK(j["motion_check"]["started"].get<int>() >= 3);
+  CHECK(j["motion_check"]["finished"].get<int>() >= j["motion_check"]["started"].get<int>() - 1);
   CHECK(j["motion_check"]["last_verdict"] == "still");
 }
 

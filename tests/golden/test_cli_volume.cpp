@@ -83,6 +83,20 @@ TEST_CASE("cli: vr renders every mode and method with its JSON summary", "[golde
   }
   CHECK(vr("--tf " + dir + "/tf.json --width 24 --height 24 --out " + dir + "/t.png").exitCode == 0);
   CHECK(vr("--tf bone --width 24 --height 24 --out " + dir + "/b.png").exitCode == 0);
+  // The preset's measured defaults where no step or classification is given (3dra, the auto
+  // preset: post-classification at 0.7 mm), and none where both are.
+  {
+    const auto d = vr("--width 24 --height 24 --out " + dir + "/d.png");
+    REQUIRE(d.exitCode == 0);
+    CHECK(d.json()["step_mm"] == 0.7);
+    CHECK(d.json()["classification"] == "post");
+    CHECK(d.json()["defaults"].get<std::string>().find("preset auto: step_mm 0.7, classification post") != std::string::npos);
+    const auto given = vr("--step-mm 0.5 --classification preintegrated --width 24 --height 24 --out " + dir + "/g.png");
+    REQUIRE(given.exitCode == 0);
+    CHECK(given.json()["step_mm"] == 0.5);
+    CHECK(given.json()["classification"] == "preintegrated");
+    CHECK_FALSE(given.json().contains("defaults"));
+  }
   // A 2-D function of widgets alone, on the GPU and by the reference.
   {
     std::ofstream tf(dir + "/widgets.json");

@@ -9,7 +9,9 @@
 //   for the VTK peer: tools/bench/vtk_volume_render.py --tf OUT/tf.json)
 //   build/tools/bench/bench_volume_render --in VOLUME --out DIR [--label NAME] [--width 512]
 //       [--height 512] [--frames 10] [--reference-step-mm 0.05] [--modes dvr,mip,iso,dvr2d] [--quick]
-//       [--widgets TF.json] [--tf PRESET|TF.json] [--steps 0.25,0.5,1,2]
+//       [--widgets TF.json] [--tf PRESET|TF.json] [--steps 0.25,0.5,1,2] [--sweep]
+// --sweep renders only the ray caster's post- and pre-integrated rows at each step (DVR) or the
+// ray caster at each step (other modes): the rows that choose a preset's default settings.
 // Mode dvr2d is DVR with the 2-D transfer function of --widgets (render/transfer_widgets.h; its
 // 1-D part and widgets, shaded, post-classification: the only classification widgets take).
 #include <CLI/CLI.hpp>
@@ -67,7 +69,7 @@ int main(int argc, char** argv) {
   std::string in, out, label = "volume", modesText = "dvr,mip,iso";
   int width = 512, height = 512, frames = 10;
   double referenceStep = 0.05;
-  bool quick = false;
+  bool quick = false, sweep = false;
   std::string widgetsFile, tfName = "auto", stepsText;
   app.add_option("--in", in, "volume")->required();
   app.add_option("--out", out, "output folder")->required();
@@ -78,6 +80,7 @@ int main(int argc, char** argv) {
   app.add_option("--reference-step-mm", referenceStep, "step of the CPU reference")->check(CLI::Range(0.005, 1.0));
   app.add_option("--modes", modesText, "comma-separated: dvr, mip, iso");
   app.add_flag("--quick", quick, "fewer settings (a smoke run)");
+  app.add_flag("--sweep", sweep, "only the ray caster's rows per step (choosing preset defaults)");
   app.add_option("--tf", tfName, "transfer function of mode dvr: a preset or TF.json (default auto)");
   app.add_option("--steps", stepsText, "comma-separated steps in mm (default 0.25,0.5,1,2; --quick 0.5)");
   app.add_option("--widgets", widgetsFile, "2-D transfer function (a TF file with \"widgets\") for mode dvr2d");
@@ -200,9 +203,11 @@ int main(int argc, char** argv) {
         add("raycast post", "step " + fmt(h), s);
       } else if (ref.mode == CompositeMode::Dvr) {
         for (Classification c : {Classification::Post, Classification::Preintegrated, Classification::Pre}) {
+          if (sweep && c == Classification::Pre) continue;
           s.classification = c;
           add(std::string("raycast ") + render::classificationName(c), "step " + fmt(h), s);
         }
+        if (sweep) continue;
         s.classification = Classification::Post;
         s.method = render::RenderMethod::Slicing;
         if (h >= 0.5) add("slicing post", "step " + fmt(h), s);
@@ -212,14 +217,14 @@ int main(int argc, char** argv) {
         add(std::string("raycast ") + modeName, "step " + fmt(h), s);
       }
     }
-    if (!quick && twoD) {
+    if (!quick && !sweep && twoD) {
       render::VolumeRenderSettings s = ref;
       s.stepMm = 0.5;
       s.earlyTerminationTransmittance = 1.0 / 1024.0;
       s.emptySpaceSkipping = false;
       add("no skipping", "step 0.5", s);
     }
-    if (!quick && !twoD) {
+    if (!quick && !sweep && !twoD) {
       render::VolumeRenderSettings s = ref;
       s.stepMm = 0.5;
       s.earlyTerminationTransmittance = 1.0 / 1024.0;
@@ -229,6 +234,11 @@ int main(int argc, char** argv) {
         add("interpolation", std::string(render::interpolationName(i)) + " step 0.5", s);
       }
       s.interpolation = Interpolation::Linear;
+      if (ref.mode == CompositeMode::Mip) {
+        s.adaptiveResultBound = true;  // what vr and the viewer use: the bound paused where it does not pay
+        add("adaptive bound", "step 0.5", s);
+        s.adaptiveResultBound = false;
+      }
       s.emptySpaceSkipping = false;
       add("no skipping", "step 0.5", s);
       if (ref.mode == CompositeMode::Dvr) {
@@ -237,7 +247,7 @@ int main(int argc, char** argv) {
         add("no early termination", "step 0.5", s);
       }
     }
-    if (!twoD) {
+    if (!twoD && !sweep) {
       // Zoom rendering (render/volume/target_ops.h): the interactive frame at a reduced
       // resolution, enlarged bicubically on the GPU, scored at full size like every other row.
       render::VolumeRenderSettings s = ref;

@@ -145,7 +145,17 @@ struct VolumeRenderSettings {
   // Empty-space skipping and, for Mip/MinIp, the skipping of bricks that cannot change the
   // ray's result. Exact for the samples it keeps (they sit on the same lattice).
   bool emptySpaceSkipping = true;
+  // Mip, MinIp and Cvp with skipping on: let the renderer pause the result bound where it does
+  // not pay. Where a ray's running maximum stays below most bricks' maxima (a noisy background:
+  // the seed phantom's head) the per-brick test costs more than the few bricks it skips save, and
+  // a frame that skips less than kResultBoundBreakEven of its samples pauses the bound for the
+  // next kResultBoundPauseFrames frames of that mode, after which a frame probes it again. The
+  // image is the same either way (skipping is exact); VolumeRenderStats says when it was paused.
+  bool adaptiveResultBound = false;
 };
+
+inline constexpr double kResultBoundBreakEven = 0.5;  // between the measured 26 % (a loss) and 83 % (a gain)
+inline constexpr int kResultBoundPauseFrames = 30;     // a second at 30 frames/s
 
 // Ranges: step in [1e-3, 100] mm, window low < high (finite), termination in [0, 1), bisection
 // steps in [0, 40], depth shading in [0, 1], gradient opacity points valid and increasing.

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <tuple>
 
 #include "geometry/json_util.h"
@@ -22,7 +23,7 @@ Result<ResolvedRender> resolveRenderSpec(const RenderSpec& a, const Volume& volu
   if (a.method != "raycast" && a.method != "slicing")
     return makeError(ErrorCode::InvalidArgument, "method: unknown method '" + a.method + "' (one of raycast, slicing)");
   s.method = a.method == "slicing" ? RenderMethod::Slicing : RenderMethod::RayCast;
-  auto cls = classificationFromName(a.classification);
+  auto cls = classificationFromName(a.classification.value_or("post"));
   if (!cls.ok()) return field("classification", cls.error());
   s.classification = *cls;
   auto interp = interpolationFromName(a.interpolation);
@@ -31,11 +32,12 @@ Result<ResolvedRender> resolveRenderSpec(const RenderSpec& a, const Volume& volu
   if (a.gradient != "central" && a.gradient != "sobel")
     return makeError(ErrorCode::InvalidArgument, "gradient: unknown operator '" + a.gradient + "' (one of central, sobel)");
   s.gradient = a.gradient == "sobel" ? GradientOperator::Sobel : GradientOperator::CentralDifference;
-  s.stepMm = a.stepMm;
+  s.stepMm = a.stepMm.value_or(kDefaultStepMm);
   s.earlyTerminationTransmittance = a.earlyTermination;
   s.shading = a.shading;
   s.depthShading = a.depthShading;
   s.emptySpaceSkipping = a.skipping;
+  s.adaptiveResultBound = a.skipping;
   s.adaptive = a.adaptive;
   s.clipPlanes = a.clipPlanes;
   if (s.mode == CompositeMode::Dvr) {
@@ -45,6 +47,19 @@ Result<ResolvedRender> resolveRenderSpec(const RenderSpec& a, const Volume& volu
     s.gradientOpacity = preset->gradientOpacity;
     s.widgets = preset->widgets;
     r.tfName = a.inlineTf.is_null() ? preset->name : "inline";
+    const PresetDefaults& d = preset->defaults;
+    std::string applied;
+    if (!a.stepMm && d.stepMm) {
+      s.stepMm = *d.stepMm;
+      std::ostringstream text;
+      text << "step_mm " << s.stepMm;
+      applied = text.str();
+    }
+    if (!a.classification && d.classification) {
+      s.classification = *d.classification;
+      applied += std::string(applied.empty() ? "" : ", ") + "classification " + classificationName(s.classification);
+    }
+    if (!applied.empty()) r.defaultsApplied = "preset " + r.tfName + ": " + applied;
   }
   const ValueRange range = volume.valueRange();
   if (a.window) {
@@ -100,7 +115,10 @@ Result<RenderSpec> renderSpecFromJson(const nlohmann::json& j, const std::string
   RenderSpec s;
   if (j.contains("mode")) { AF_ASSIGN(s.mode, getString(j, "mode", what)); }
   if (j.contains("method")) { AF_ASSIGN(s.method, getString(j, "method", what)); }
-  if (j.contains("classification")) { AF_ASSIGN(s.classification, getString(j, "classification", what)); }
+  if (j.contains("classification")) {
+    AF_ASSIGN(std::string c, getString(j, "classification", what));
+    s.classification = c;
+  }
   if (j.contains("interpolation")) { AF_ASSIGN(s.interpolation, getString(j, "interpolation", what)); }
   if (j.contains("gradient")) { AF_ASSIGN(s.gradient, getString(j, "gradient", what)); }
   if (j.contains("tf")) {
@@ -118,11 +136,14 @@ Result<RenderSpec> renderSpecFromJson(const nlohmann::json& j, const std::string
       return ju::fileError(what + ".tf must be a preset name, a file name, an array of points or a preset object");
     }
   }
-  if (j.contains("step_mm")) { AF_ASSIGN(s.stepMm, ju::getNumber(j, "step_mm", what)); }
+  if (j.contains("step_mm")) {
+    AF_ASSIGN(const double step, ju::getNumber(j, "step_mm", what));
+    s.stepMm = step;
+  }
   if (j.contains("early_termination")) { AF_ASSIGN(s.earlyTermination, ju::getNumber(j, "early_termination", what)); }
   if (j.contains("depth_shading")) { AF_ASSIGN(s.depthShading, ju::getNumber(j, "depth_shading", what)); }
   // The ranges at the file, not only once the volume is read (validateRenderSettings again).
-  for (const auto& [key, value, range] : {std::tuple{"step_mm", s.stepMm, kRayStepMmRange},
+  for (const auto& [key, value, range] : {std::tuple{"step_mm", s.stepMm.value_or(kDefaultStepMm), kRayStepMmRange},
                                           std::tuple{"early_termination", s.earlyTermination, kEarlyTerminationRange},
                                           std::tuple{"depth_shading", s.depthShading, kDepthShadingRange}})
     AF_TRY(ju::asFileError(checkRange(value, range, what + "." + key)));
@@ -141,7 +162,7 @@ Result<RenderSpec> renderSpecFromJson(const nlohmann::json& j, const std::string
     if (!ad.is_object()) return ju::fileError(w + " must be an object");
     AF_TRY(ju::checkKeys(ad, {"full_resolution_mm", "max_step_mm", "opacity_correction"}, w));
     s.adaptive.enabled = true;
-    s.adaptive.maxStepMm = 4.0 * s.stepMm;
+    s.adaptive.maxStepMm = 4.0 * s.stepMm.value_or(kDefaultStepMm);
     if (ad.contains("full_resolution_mm")) { AF_ASSIGN(s.adaptive.fullResolutionMm, ju::getNumber(ad, "full_resolution_mm", w)); }
     AF_TRY(ju::asFileError(checkRange(s.adaptive.fullResolutionMm, kAdaptiveFullResolutionMmRange, w + ".full_resolution_mm")));
     if (ad.contains("max_step_mm")) { AF_ASSIGN(s.adaptive.maxStepMm, ju::getNumber(ad, "max_step_mm", w)); }
@@ -167,15 +188,15 @@ Result<RenderSpec> renderSpecFromJson(const nlohmann::json& j, const std::string
 nlohmann::json renderSpecToJson(const RenderSpec& s) {
   nlohmann::json j = {{"mode", s.mode},
                       {"method", s.method},
-                      {"classification", s.classification},
                       {"interpolation", s.interpolation},
                       {"gradient", s.gradient},
-                      {"step_mm", s.stepMm},
                       {"early_termination", s.earlyTermination},
                       {"shading", s.shading},
                       {"depth_shading", s.depthShading},
                       {"skipping", s.skipping}};
   j["tf"] = s.inlineTf.is_null() ? nlohmann::json(s.tf) : s.inlineTf;
+  if (s.classification) j["classification"] = *s.classification;
+  if (s.stepMm) j["step_mm"] = *s.stepMm;
   if (s.window) j["window"] = {(*s.window)[0], (*s.window)[1]};
   if (s.iso) j["iso"] = *s.iso;
   if (s.cvpThreshold) j["cvp_threshold"] = *s.cvpThreshold;

@@ -8,11 +8,14 @@
 //   {"mode": "dvr"|"mip"|"minip"|"xray"|"xraysum"|"cvp"|"iso", "method": "raycast"|"slicing",
 //    "tf": "auto" | a preset name | a TF file (relative to the scene's folder) | [points] | {preset object},
 //    "classification": "pre"|"post"|"preintegrated", "interpolation": "nearest"|"linear"|"cubic",
-//    "gradient": "central"|"sobel", "step_mm": 0.5, "early_termination": 0.0009765625,
+//    "gradient": "central"|"sobel", "step_mm": S, "early_termination": 0.0009765625,
 //    "shading": false, "depth_shading": 0.0, "skipping": true, "window": [low, high],
 //    "iso": value, "cvp_threshold": value,
 //    "adaptive": {"full_resolution_mm": 10, "max_step_mm": 2, "opacity_correction": true},
 //    "clip_planes": [{"normal": [x, y, z], "offset": c}, ...]}     (n . x <= c keeps x)
+// Without "classification" or "step_mm", DVR takes its preset's defaults (tf_presets.h,
+// PresetDefaults: the fastest settings at 40 dB or more on that kind of data), every other mode,
+// and a preset without defaults, post-classification and kDefaultStepMm.
 #pragma once
 
 #include <array>
@@ -27,11 +30,14 @@
 
 namespace af::render {
 
+inline constexpr double kDefaultStepMm = 0.5;
+
 struct RenderSpec {
-  std::string mode = "dvr", method = "raycast", tf = "auto", classification = "post", interpolation = "linear",
-              gradient = "central";
+  std::string mode = "dvr", method = "raycast", tf = "auto", interpolation = "linear", gradient = "central";
+  std::optional<std::string> classification;  // absent: the preset's default, else post
   nlohmann::json inlineTf;  // a transfer function given inline (null: `tf` names a preset or a file)
-  double stepMm = 0.5, earlyTermination = 1.0 / 1024.0, depthShading = 0.0;
+  std::optional<double> stepMm;  // absent: the preset's default, else kDefaultStepMm
+  double earlyTermination = 1.0 / 1024.0, depthShading = 0.0;
   std::optional<std::array<double, 2>> window;
   std::optional<double> iso, cvpThreshold;
   bool shading = false, skipping = true;
@@ -43,6 +49,9 @@ struct ResolvedRender {
   VolumeRenderSettings settings;
   std::string tfName;
   bool windowGiven = false;
+  // What the preset's defaults set ("preset 3dra: step_mm 0.5, classification post"); empty when
+  // none applied (every setting given, or a preset without defaults).
+  std::string defaultsApplied;
 };
 // Errors name the field ("mode", "tf", "window", ...).
 Result<ResolvedRender> resolveRenderSpec(const RenderSpec& spec, const Volume& volume);

@@ -26,6 +26,26 @@ Result<std::vector<GradientOpacityPoint>> gradientPointsFromJson(const nlohmann:
   return out;
 }
 
+Result<PresetDefaults> defaultsFromJson(const nlohmann::json& j, const std::string& what) {
+  const std::string where = what + ": defaults";
+  if (!j.is_object()) return ju::fileError(where + " must be an object");
+  AF_TRY(ju::checkKeys(j, {"classification", "step_mm", "measured"}, where));
+  PresetDefaults d;
+  if (j.contains("classification")) {
+    if (!j["classification"].is_string()) return ju::fileError(where + ".classification must be a string");
+    auto c = classificationFromName(j["classification"].get<std::string>());
+    if (!c.ok()) return ju::fileError(where + ".classification: " + c.error().message);
+    d.classification = *c;
+  }
+  if (j.contains("step_mm")) {
+    AF_ASSIGN(const double step, ju::getNumber(j, "step_mm", where));
+    AF_TRY(ju::asFileError(checkRange(step, kRayStepMmRange, where + ".step_mm")));
+    d.stepMm = step;
+  }
+  if (j.contains("measured") && !j["measured"].is_string()) return ju::fileError(where + ".measured must be a string");
+  return d;
+}
+
 }  // namespace
 
 double placeRelativeValue(double r, const TransferPreset& p) {
@@ -48,7 +68,10 @@ Result<TransferPreset> transferPresetFromJson(const nlohmann::json& json, const 
   preset.units = "physical";
   nlohmann::json points = json;
   if (json.is_object()) {
-    AF_TRY(ju::checkKeys(json, {"name", "description", "units", "points", "gradient_opacity", "widgets"}, what));
+    AF_TRY(ju::checkKeys(json, {"name", "description", "units", "points", "gradient_opacity", "widgets", "defaults"}, what));
+    if (json.contains("defaults")) {
+      AF_ASSIGN(preset.defaults, defaultsFromJson(json["defaults"], what));
+    }
     if (json.contains("widgets")) {
       AF_ASSIGN(preset.widgets, TransferWidgets::fromJson(json["widgets"], what));
     }

@@ -16,6 +16,7 @@
 // physical units only, and without "points" the 1-D function is transparent over their range.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,10 +25,21 @@
 
 namespace af::render {
 
+// The DVR settings a preset's data render best with: the fastest ray-cast settings at 40 dB or
+// more against the reference on a volume of that kind (docs/BENCHMARKS.md, "Preset defaults"),
+// used wherever the user gives none (render_spec.h). JSON: "defaults": {"classification":
+// "post"|"preintegrated"|"pre", "step_mm": S, "measured": "where the figures come from"}.
+struct PresetDefaults {
+  std::optional<Classification> classification;
+  std::optional<double> stepMm;
+  bool empty() const { return !classification && !stepMm; }
+};
+
 struct TransferPreset {
   TransferFunction transferFunction;
   std::vector<GradientOpacityPoint> gradientOpacity;
   TransferWidgets widgets;
+  PresetDefaults defaults;
   std::string name;    // preset name, or the file path
   std::string units;   // "hu", "physical", "vessel" or "contrast"
   double backgroundValue = 0.0, wallValue = 0.5, vesselValue = 1.0;  // the volume's, when units are relative

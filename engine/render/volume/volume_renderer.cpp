@@ -99,6 +99,7 @@ Status VolumeRenderer::setVolume(const Volume& volume) {
   m.gridNeedsBuild = true;
   m.gridCriterion.reset();
   m.built.reset();  // the pre-classified volume depends on the voxels
+  m.boundPauseFrames = 0;  // a new volume: probe the result bound again
   return {};
 }
 
@@ -272,7 +273,17 @@ Result<VolumeFrame> VolumeRenderer::render(const geometry::Camera& camera, const
     return makeError(ErrorCode::InvalidArgument, "adaptive sampling grows with the distance from an eye: it needs a perspective camera");
   const bool slicing = s.method == RenderMethod::Slicing;
   if (slicing && region) return makeError(ErrorCode::InvalidArgument, "texture slicing draws the whole view (no region)");
-  if (!slicing) AF_TRY(m.ensureKernel(variantOf(s)));
+  const bool boundMode = s.mode == CompositeMode::Mip || s.mode == CompositeMode::MinIp || s.mode == CompositeMode::Cvp;
+  const bool adaptiveBound = s.adaptiveResultBound && s.emptySpaceSkipping && boundMode;
+  const bool boundPaused = adaptiveBound && m.boundPauseMode == s.mode && m.boundPauseFrames > 0;
+  VolumeRenderSettings unbounded;
+  if (boundPaused) {
+    unbounded = s;
+    unbounded.emptySpaceSkipping = false;
+    --m.boundPauseFrames;
+  }
+  const VolumeRenderSettings& run = boundPaused ? unbounded : s;
+  if (!slicing) AF_TRY(m.ensureKernel(variantOf(run)));
   VolumeFrame out;
   try {
     VkCommandBuffer cmd = m.frame.begin();
@@ -310,7 +321,7 @@ Result<VolumeFrame> VolumeRenderer::render(const geometry::Camera& camera, const
     } else {
       const geometry::RayGrid rays = region ? geometry::resampleRayGrid(camera.rayGrid(), *region, target.width(), target.height())
                                             : camera.rayGridForTarget(target.width(), target.height());
-      m.recordRaycast(cmd, rays, s, target);
+      m.recordRaycast(cmd, rays, run, target);
     }
     m.queries.write(cmd, 2, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
     if (readBack) target.recordReadback(cmd);
@@ -327,6 +338,12 @@ Result<VolumeFrame> VolumeRenderer::render(const geometry::Camera& camera, const
       for (size_t g = 0; g < size_t(target.width()) * target.height(); ++g) {
         out.stats.samplesTaken += counts[2 * g];
         out.stats.samplesSkipped += counts[2 * g + 1];
+      }
+      out.stats.resultBoundPaused = boundPaused;
+      const double all = double(out.stats.samplesTaken + out.stats.samplesSkipped);
+      if (adaptiveBound && !boundPaused && all > 0.0 && double(out.stats.samplesSkipped) < kResultBoundBreakEven * all) {
+        m.boundPauseFrames = kResultBoundPauseFrames;
+        m.boundPauseMode = s.mode;
       }
     }
     if (readBack) out.rgba = target.readback();

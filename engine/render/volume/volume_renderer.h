@@ -31,6 +31,7 @@ struct VolumeRenderStats {
   uint64_t samplesTaken = 0, samplesSkipped = 0;  // ray casting
   int slicesDrawn = 0;                              // texture slicing
   bool classificationRebuilt = false;
+  bool resultBoundPaused = false;  // adaptiveResultBound paused the bound for this frame
 };
 
 struct VolumeFrame {

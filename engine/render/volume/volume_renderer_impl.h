@@ -69,6 +69,9 @@ struct VolumeRenderer::Impl {
   vk::Buffer uniforms, groupStats;
   vk::Buffer sliceUniforms, sliceVertices;
   vk::TimestampQueries queries;
+  // adaptiveResultBound (render_settings.h): frames left with the bound paused, for this mode.
+  int boundPauseFrames = 0;
+  CompositeMode boundPauseMode = CompositeMode::Mip;
 
   Status ensureKernel(const volume_detail::VariantKey& key);
   void prepareClassification(VkCommandBuffer cmd, const VolumeRenderSettings& s, bool& rebuilt);

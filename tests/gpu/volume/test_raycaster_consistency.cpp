@@ -146,6 +146,38 @@ TEST_CASE("skipping keeps every brick a 2-D widget can reach, also where the 1-D
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
 
+TEST_CASE("the adaptive result bound pauses where it skips little, probes again, and changes no pixel", "[gpu][volume]") {
+  AF_REQUIRE_GPU();
+  for (CompositeMode mode : {CompositeMode::Mip, CompositeMode::MinIp}) {
+    auto rcOwner = raycasterFor(vessels());  // fresh: no pause carried over
+    render::VolumeRenderSettings s = test::vesselDvrSettings();
+    s.mode = mode;
+    s.adaptiveResultBound = true;
+    auto camera = test::orbitCamera(vessels(), 30, 20, 48, 40);
+    auto probe = rcOwner->renderImage(*camera, s, 48, 40);
+    REQUIRE(probe.ok());
+    const double skippedFraction =
+        double(probe->stats.samplesSkipped) / double(probe->stats.samplesTaken + probe->stats.samplesSkipped);
+    INFO(render::compositeModeName(mode) << ": the probe frame skipped " << skippedFraction);
+    CHECK_FALSE(probe->stats.resultBoundPaused);
+    // The noisy background keeps MIP's running maximum below most bricks' maxima: little is skipped.
+    if (mode == CompositeMode::Mip) REQUIRE(skippedFraction < render::kResultBoundBreakEven);
+    const bool pauses = skippedFraction < render::kResultBoundBreakEven;
+    for (int f = 0; f < render::kResultBoundPauseFrames; ++f) {
+      auto frame = rcOwner->renderImage(*camera, s, 48, 40);
+      REQUIRE(frame.ok());
+      CHECK(frame->stats.resultBoundPaused == pauses);
+      if (pauses) CHECK(frame->stats.samplesSkipped == 0);
+      if (f == 0) CHECK(test::maxAbsDifference(frame->rgba, probe->rgba) <= 1e-6);
+    }
+    auto again = rcOwner->renderImage(*camera, s, 48, 40);
+    REQUIRE(again.ok());
+    CHECK_FALSE(again->stats.resultBoundPaused);  // the bound is probed again
+    CHECK(again->stats.samplesSkipped == probe->stats.samplesSkipped);
+  }
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}
+
 TEST_CASE("early ray termination changes a pixel by at most the transmittance it stops at", "[gpu][volume]") {
   AF_REQUIRE_GPU();
   auto rcOwner = raycasterFor(vessels());
