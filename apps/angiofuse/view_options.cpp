@@ -81,6 +81,8 @@ void addRenderOptions(CLI::App* cmd, RenderArgs& a) {
   cmd->add_option("--depth-shading", a.depthShading, "darken with depth by up to this fraction, 0..1 (default 0)")
       ->check(inRange(render::kDepthShadingRange));
   cmd->add_flag("--no-skipping", a.noSkipping, "turn empty-space and result-bound skipping off (for comparison)");
+  cmd->add_flag("--always-bound", a.alwaysBound,
+                "mip, minip, cvp: keep the result bound on every frame, also where it skips too little to pay (for comparison)");
   cmd->add_option("--window", a.window, "scalar modes: values shown black and white (default: the volume's range)")->expected(2);
   cmd->add_option("--iso", a.iso, "iso: surface value (default: the automatic vessel wall threshold)")->expected(1);
   cmd->add_option("--cvp-threshold", a.cvpThreshold, "cvp: vessel threshold (default: the automatic vessel wall threshold)")
@@ -102,6 +104,7 @@ ResolvedRender makeRenderSettings(const std::string& command, const RenderArgs& 
   spec.depthShading = a.depthShading;
   spec.shading = a.shading;
   spec.skipping = !a.noSkipping;
+  spec.adaptiveBound = !a.alwaysBound;
   if (a.window.size() == 2) spec.window = std::array<double, 2>{a.window[0], a.window[1]};
   if (!a.iso.empty()) spec.iso = a.iso[0];
   if (!a.cvpThreshold.empty()) spec.cvpThreshold = a.cvpThreshold[0];

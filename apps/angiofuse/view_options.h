@@ -37,7 +37,7 @@ struct RenderArgs {
   double earlyTermination = 1.0 / 1024.0, depthShading = 0.0;
   std::vector<double> window;
   std::vector<double> iso, cvpThreshold;  // optional single values
-  bool shading = false, noSkipping = false;
+  bool shading = false, noSkipping = false, alwaysBound = false;
 };
 void addRenderOptions(CLI::App* cmd, RenderArgs& a);
 using render::ResolvedRender;

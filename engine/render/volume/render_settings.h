@@ -145,17 +145,19 @@ struct VolumeRenderSettings {
   // Empty-space skipping and, for Mip/MinIp, the skipping of bricks that cannot change the
   // ray's result. Exact for the samples it keeps (they sit on the same lattice).
   bool emptySpaceSkipping = true;
-  // Mip, MinIp and Cvp with skipping on: let the renderer pause the result bound where it does
-  // not pay. Where a ray's running maximum stays below most bricks' maxima (a noisy background:
-  // the seed phantom's head) the per-brick test costs more than the few bricks it skips save, and
-  // a frame that skips less than kResultBoundBreakEven of its samples pauses the bound for the
-  // next kResultBoundPauseFrames frames of that mode, after which a frame probes it again. The
-  // image is the same either way (skipping is exact); VolumeRenderStats says when it was paused.
+  // Mip, MinIp and Cvp with skipping on: let the renderer turn the result bound off where it does
+  // not pay. Whether it pays depends on the data and the device: on lavapipe a vector of 8 rays
+  // waits for its busiest lane, so the per-brick test costs about what the skipped bricks save
+  // (avm_angio, 83 % of the samples skipped: no faster) or more (the seed phantom's noisy head,
+  // 26 % skipped: 1.4x slower). So it is measured: one frame with the bound, the next without, and
+  // the next kResultBoundHoldFrames frames of that mode use the bound only if its frame took less
+  // than kResultBoundKeepRatio of the other's GPU time; then it probes again. The image is the
+  // same either way (skipping is exact); VolumeRenderStats says when the bound was off.
   bool adaptiveResultBound = false;
 };
 
-inline constexpr double kResultBoundBreakEven = 0.5;  // between the measured 26 % (a loss) and 83 % (a gain)
-inline constexpr int kResultBoundPauseFrames = 30;     // a second at 30 frames/s
+inline constexpr double kResultBoundKeepRatio = 0.95;  // the bound must save 5 % to be kept
+inline constexpr int kResultBoundHoldFrames = 30;      // a second at 30 frames/s
 
 // Ranges: step in [1e-3, 100] mm, window low < high (finite), termination in [0, 1), bisection
 // steps in [0, 40], depth shading in [0, 1], gradient opacity points valid and increasing.

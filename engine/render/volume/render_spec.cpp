@@ -37,7 +37,7 @@ Result<ResolvedRender> resolveRenderSpec(const RenderSpec& a, const Volume& volu
   s.shading = a.shading;
   s.depthShading = a.depthShading;
   s.emptySpaceSkipping = a.skipping;
-  s.adaptiveResultBound = a.skipping;
+  s.adaptiveResultBound = a.skipping && a.adaptiveBound;
   s.adaptive = a.adaptive;
   s.clipPlanes = a.clipPlanes;
   if (s.mode == CompositeMode::Dvr) {
@@ -109,7 +109,7 @@ Result<bool> getBool(const nlohmann::json& o, const char* key, const std::string
 Result<RenderSpec> renderSpecFromJson(const nlohmann::json& j, const std::string& what, const std::string& baseDir) {
   if (!j.is_object()) return ju::fileError(what + " must be an object");
   AF_TRY(ju::checkKeys(j, {"mode", "method", "tf", "classification", "interpolation", "gradient", "step_mm",
-                           "early_termination", "shading", "depth_shading", "skipping", "window", "iso",
+                           "early_termination", "shading", "depth_shading", "skipping", "adaptive_bound", "window", "iso",
                            "cvp_threshold", "adaptive", "clip_planes"},
                        what));
   RenderSpec s;
@@ -149,6 +149,7 @@ Result<RenderSpec> renderSpecFromJson(const nlohmann::json& j, const std::string
     AF_TRY(ju::asFileError(checkRange(value, range, what + "." + key)));
   if (j.contains("shading")) { AF_ASSIGN(s.shading, getBool(j, "shading", what)); }
   if (j.contains("skipping")) { AF_ASSIGN(s.skipping, getBool(j, "skipping", what)); }
+  if (j.contains("adaptive_bound")) { AF_ASSIGN(s.adaptiveBound, getBool(j, "adaptive_bound", what)); }
   if (j.contains("window")) {
     std::array<double, 2> w{};
     AF_TRY(ju::getNumbers(j, "window", w.data(), 2, what));
@@ -193,7 +194,8 @@ nlohmann::json renderSpecToJson(const RenderSpec& s) {
                       {"early_termination", s.earlyTermination},
                       {"shading", s.shading},
                       {"depth_shading", s.depthShading},
-                      {"skipping", s.skipping}};
+                      {"skipping", s.skipping},
+                      {"adaptive_bound", s.adaptiveBound}};
   j["tf"] = s.inlineTf.is_null() ? nlohmann::json(s.tf) : s.inlineTf;
   if (s.classification) j["classification"] = *s.classification;
   if (s.stepMm) j["step_mm"] = *s.stepMm;

@@ -9,7 +9,7 @@
 //    "tf": "auto" | a preset name | a TF file (relative to the scene's folder) | [points] | {preset object},
 //    "classification": "pre"|"post"|"preintegrated", "interpolation": "nearest"|"linear"|"cubic",
 //    "gradient": "central"|"sobel", "step_mm": S, "early_termination": 0.0009765625,
-//    "shading": false, "depth_shading": 0.0, "skipping": true, "window": [low, high],
+//    "shading": false, "depth_shading": 0.0, "skipping": true, "adaptive_bound": true, "window": [low, high],
 //    "iso": value, "cvp_threshold": value,
 //    "adaptive": {"full_resolution_mm": 10, "max_step_mm": 2, "opacity_correction": true},
 //    "clip_planes": [{"normal": [x, y, z], "offset": c}, ...]}     (n . x <= c keeps x)
@@ -41,6 +41,7 @@ struct RenderSpec {
   std::optional<std::array<double, 2>> window;
   std::optional<double> iso, cvpThreshold;
   bool shading = false, skipping = true;
+  bool adaptiveBound = true;  // with skipping: VolumeRenderSettings::adaptiveResultBound
   AdaptiveSampling adaptive;
   std::vector<HalfSpace> clipPlanes;
 };

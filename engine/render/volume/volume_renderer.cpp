@@ -99,7 +99,7 @@ Status VolumeRenderer::setVolume(const Volume& volume) {
   m.gridNeedsBuild = true;
   m.gridCriterion.reset();
   m.built.reset();  // the pre-classified volume depends on the voxels
-  m.boundPauseFrames = 0;  // a new volume: probe the result bound again
+  m.bound = {};  // a new volume: measure the result bound again
   return {};
 }
 
@@ -275,12 +275,14 @@ Result<VolumeFrame> VolumeRenderer::render(const geometry::Camera& camera, const
   if (slicing && region) return makeError(ErrorCode::InvalidArgument, "texture slicing draws the whole view (no region)");
   const bool boundMode = s.mode == CompositeMode::Mip || s.mode == CompositeMode::MinIp || s.mode == CompositeMode::Cvp;
   const bool adaptiveBound = s.adaptiveResultBound && s.emptySpaceSkipping && boundMode;
-  const bool boundPaused = adaptiveBound && m.boundPauseMode == s.mode && m.boundPauseFrames > 0;
+  using Phase = Impl::BoundChoice::Phase;
+  if (adaptiveBound && m.bound.mode != s.mode) m.bound = {Phase::ProbeWith, s.mode};
+  const bool boundPaused = adaptiveBound && (m.bound.phase == Phase::ProbeWithout ||
+                                             (m.bound.phase == Phase::Hold && !m.bound.useBound));
   VolumeRenderSettings unbounded;
   if (boundPaused) {
     unbounded = s;
     unbounded.emptySpaceSkipping = false;
-    --m.boundPauseFrames;
   }
   const VolumeRenderSettings& run = boundPaused ? unbounded : s;
   if (!slicing) AF_TRY(m.ensureKernel(variantOf(run)));
@@ -340,10 +342,18 @@ Result<VolumeFrame> VolumeRenderer::render(const geometry::Camera& camera, const
         out.stats.samplesSkipped += counts[2 * g + 1];
       }
       out.stats.resultBoundPaused = boundPaused;
-      const double all = double(out.stats.samplesTaken + out.stats.samplesSkipped);
-      if (adaptiveBound && !boundPaused && all > 0.0 && double(out.stats.samplesSkipped) < kResultBoundBreakEven * all) {
-        m.boundPauseFrames = kResultBoundPauseFrames;
-        m.boundPauseMode = s.mode;
+      if (adaptiveBound) {
+        Impl::BoundChoice& b = m.bound;
+        if (b.phase == Phase::ProbeWith) {
+          b.withMs = out.stats.gpuMs;
+          b.phase = Phase::ProbeWithout;
+        } else if (b.phase == Phase::ProbeWithout) {
+          b.useBound = b.withMs < kResultBoundKeepRatio * out.stats.gpuMs;
+          b.holdLeft = kResultBoundHoldFrames;
+          b.phase = Phase::Hold;
+        } else if (--b.holdLeft <= 0) {
+          b.phase = Phase::ProbeWith;
+        }
       }
     }
     if (readBack) out.rgba = target.readback();

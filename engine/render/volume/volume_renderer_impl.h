@@ -69,9 +69,14 @@ struct VolumeRenderer::Impl {
   vk::Buffer uniforms, groupStats;
   vk::Buffer sliceUniforms, sliceVertices;
   vk::TimestampQueries queries;
-  // adaptiveResultBound (render_settings.h): frames left with the bound paused, for this mode.
-  int boundPauseFrames = 0;
-  CompositeMode boundPauseMode = CompositeMode::Mip;
+  // adaptiveResultBound (render_settings.h): probe with the bound, probe without, hold the choice.
+  struct BoundChoice {
+    enum class Phase { ProbeWith, ProbeWithout, Hold } phase = Phase::ProbeWith;
+    CompositeMode mode = CompositeMode::Mip;
+    double withMs = 0.0;
+    bool useBound = true;
+    int holdLeft = 0;
+  } bound;
 
   Status ensureKernel(const volume_detail::VariantKey& key);
   void prepareClassification(VkCommandBuffer cmd, const VolumeRenderSettings& s, bool& rebuilt);

@@ -146,34 +146,36 @@ TEST_CASE("skipping keeps every brick a 2-D widget can reach, also where the 1-D
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
 
-TEST_CASE("the adaptive result bound pauses where it skips little, probes again, and changes no pixel", "[gpu][volume]") {
+TEST_CASE("the adaptive result bound measures a frame with and one without it, holds the faster, and changes no pixel",
+          "[gpu][volume]") {
   AF_REQUIRE_GPU();
-  for (CompositeMode mode : {CompositeMode::Mip, CompositeMode::MinIp}) {
-    auto rcOwner = raycasterFor(vessels());  // fresh: no pause carried over
+  for (CompositeMode mode : {CompositeMode::Mip, CompositeMode::MinIp, CompositeMode::Cvp}) {
+    auto rcOwner = raycasterFor(vessels());  // fresh: nothing measured yet
     render::VolumeRenderSettings s = test::vesselDvrSettings();
     s.mode = mode;
     s.adaptiveResultBound = true;
     auto camera = test::orbitCamera(vessels(), 30, 20, 48, 40);
-    auto probe = rcOwner->renderImage(*camera, s, 48, 40);
-    REQUIRE(probe.ok());
-    const double skippedFraction =
-        double(probe->stats.samplesSkipped) / double(probe->stats.samplesTaken + probe->stats.samplesSkipped);
-    INFO(render::compositeModeName(mode) << ": the probe frame skipped " << skippedFraction);
-    CHECK_FALSE(probe->stats.resultBoundPaused);
-    // The noisy background keeps MIP's running maximum below most bricks' maxima: little is skipped.
-    if (mode == CompositeMode::Mip) REQUIRE(skippedFraction < render::kResultBoundBreakEven);
-    const bool pauses = skippedFraction < render::kResultBoundBreakEven;
-    for (int f = 0; f < render::kResultBoundPauseFrames; ++f) {
+    auto with = rcOwner->renderImage(*camera, s, 48, 40);
+    auto without = rcOwner->renderImage(*camera, s, 48, 40);
+    REQUIRE(with.ok());
+    REQUIRE(without.ok());
+    INFO(render::compositeModeName(mode) << ": with the bound " << with->stats.gpuMs << " ms, " << with->stats.samplesSkipped
+                                         << " samples skipped; without " << without->stats.gpuMs << " ms");
+    CHECK_FALSE(with->stats.resultBoundPaused);
+    CHECK(without->stats.resultBoundPaused);
+    CHECK(without->stats.samplesSkipped == 0);
+    CHECK(test::maxAbsDifference(with->rgba, without->rgba) <= 1e-6);
+    const bool keep = with->stats.gpuMs < render::kResultBoundKeepRatio * without->stats.gpuMs;
+    for (int f = 0; f < render::kResultBoundHoldFrames; ++f) {
       auto frame = rcOwner->renderImage(*camera, s, 48, 40);
       REQUIRE(frame.ok());
-      CHECK(frame->stats.resultBoundPaused == pauses);
-      if (pauses) CHECK(frame->stats.samplesSkipped == 0);
-      if (f == 0) CHECK(test::maxAbsDifference(frame->rgba, probe->rgba) <= 1e-6);
+      CHECK(frame->stats.resultBoundPaused == !keep);
+      CHECK(frame->stats.samplesSkipped == (keep ? with->stats.samplesSkipped : 0u));
     }
     auto again = rcOwner->renderImage(*camera, s, 48, 40);
     REQUIRE(again.ok());
-    CHECK_FALSE(again->stats.resultBoundPaused);  // the bound is probed again
-    CHECK(again->stats.samplesSkipped == probe->stats.samplesSkipped);
+    CHECK_FALSE(again->stats.resultBoundPaused);  // measured again
+    CHECK(again->stats.samplesSkipped == with->stats.samplesSkipped);
   }
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
