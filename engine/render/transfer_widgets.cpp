@@ -80,6 +80,35 @@ Result<TransferWidget> widgetFromJson(const nlohmann::json& j, const std::string
 
 }  // namespace
 
+TransferWidget TransferWidget::box(double valueLow, double valueHigh, double gradientLow, double gradientHigh,
+                                   double valueRamp, double gradientRamp, const std::array<double, 3>& rgb,
+                                   double extinctionPerMm) {
+  TransferWidget w;
+  w.kind = WidgetKind::Box;
+  w.valueLow = valueLow;
+  w.valueHigh = valueHigh;
+  w.gradientLow = gradientLow;
+  w.gradientHigh = gradientHigh;
+  w.valueRamp = valueRamp;
+  w.gradientRamp = gradientRamp;
+  w.rgb = rgb;
+  w.extinctionPerMm = extinctionPerMm;
+  return w;
+}
+
+TransferWidget TransferWidget::triangle(double valueCentre, double halfWidth, double gradientLow, double gradientHigh,
+                                        const std::array<double, 3>& rgb, double extinctionPerMm) {
+  TransferWidget w;
+  w.kind = WidgetKind::Triangle;
+  w.valueCentre = valueCentre;
+  w.halfWidth = halfWidth;
+  w.gradientLow = gradientLow;
+  w.gradientHigh = gradientHigh;
+  w.rgb = rgb;
+  w.extinctionPerMm = extinctionPerMm;
+  return w;
+}
+
 double TransferWidget::extinction(double v, double g) const {
   if (kind == WidgetKind::Box) return extinctionPerMm * ramp(v, valueLow, valueHigh, valueRamp) * ramp(g, gradientLow, gradientHigh, gradientRamp);
   if (!(g >= gradientLow && g <= gradientHigh)) return 0.0;

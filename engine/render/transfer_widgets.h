@@ -47,6 +47,11 @@ struct TransferWidget {
   std::array<double, 3> rgb{1, 1, 1};
   double extinctionPerMm = 1.0;
 
+  static TransferWidget box(double valueLow, double valueHigh, double gradientLow, double gradientHigh, double valueRamp,
+                            double gradientRamp, const std::array<double, 3>& rgb, double extinctionPerMm);
+  static TransferWidget triangle(double valueCentre, double halfWidth, double gradientLow, double gradientHigh,
+                                 const std::array<double, 3>& rgb, double extinctionPerMm);
+
   // The value interval outside which the widget is zero.
   double supportLow() const { return kind == WidgetKind::Box ? valueLow : valueCentre - halfWidth; }
   double supportHigh() const { return kind == WidgetKind::Box ? valueHigh : valueCentre + halfWidth; }

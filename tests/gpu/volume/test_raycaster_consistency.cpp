@@ -29,6 +29,19 @@ const Volume& vessels() {
   return v;
 }
 
+// The same view rendered with skipping on and off.
+std::pair<render::VolumeFrame, render::VolumeFrame> withAndWithoutSkipping(render::VolumeRenderer& rc,
+                                                                           const geometry::Camera& camera,
+                                                                           render::VolumeRenderSettings s) {
+  s.emptySpaceSkipping = true;
+  auto on = rc.renderImage(camera, s, camera.width(), camera.height());
+  s.emptySpaceSkipping = false;
+  auto off = rc.renderImage(camera, s, camera.width(), camera.height());
+  REQUIRE(on.ok());
+  REQUIRE(off.ok());
+  return {std::move(on).value(), std::move(off).value()};
+}
+
 }  // namespace
 
 TEST_CASE("the empty-space grid built on the GPU equals the CPU's brick ranges", "[gpu][volume]") {
@@ -99,20 +112,15 @@ TEST_CASE("skipping empty space and bounded bricks changes no pixel beyond float
       s.classification = c.classification;
       s.shading = c.mode == CompositeMode::Dvr;
       auto camera = test::orbitCamera(vessels(), 30, 20, 48, 40, ortho);
-      s.emptySpaceSkipping = true;
-      auto on = rcOwner->renderImage(*camera, s, 48, 40);
-      s.emptySpaceSkipping = false;
-      auto off = rcOwner->renderImage(*camera, s, 48, 40);
-      REQUIRE(on.ok());
-      REQUIRE(off.ok());
-      const double error = test::maxAbsDifference(on->rgba, off->rgba);
+      const auto [on, off] = withAndWithoutSkipping(*rcOwner, *camera, s);
+      const double error = test::maxAbsDifference(on.rgba, off.rgba);
       INFO("mode " << render::compositeModeName(c.mode) << " " << render::classificationName(c.classification)
                    << (ortho ? " orthographic" : " perspective") << ": max difference " << error << ", skipped "
-                   << on->stats.samplesSkipped << " of " << off->stats.samplesTaken);
+                   << on.stats.samplesSkipped << " of " << off.stats.samplesTaken);
       CHECK(error <= c.tolerance * (c.mode == CompositeMode::XrayAverage ? 400.0 : 1.0));
-      CHECK(off->stats.samplesSkipped == 0);
-      CHECK(on->stats.samplesTaken + on->stats.samplesSkipped >= off->stats.samplesTaken / 2);
-      if (c.mustSkip > 0.0) CHECK(double(on->stats.samplesSkipped) > c.mustSkip * double(off->stats.samplesTaken));
+      CHECK(off.stats.samplesSkipped == 0);
+      CHECK(on.stats.samplesTaken + on.stats.samplesSkipped >= off.stats.samplesTaken / 2);
+      if (c.mustSkip > 0.0) CHECK(double(on.stats.samplesSkipped) > c.mustSkip * double(off.stats.samplesTaken));
     }
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
@@ -125,23 +133,16 @@ TEST_CASE("skipping keeps every brick a 2-D widget can reach, also where the 1-D
     render::VolumeRenderSettings s = test::vesselDvrSettings();
     s.widgets = test::vesselWidgets();
     // Without the 1-D function every visible brick is one the widgets mark.
-    if (!oneD) s.transferFunction = render::TransferFunction::create({{0.0, {0, 0, 0}, 0.0}, {400.0, {0, 0, 0}, 0.0}}).value();
+    if (!oneD) s.transferFunction = test::transparentTf(0.0, 400.0);
     auto camera = test::orbitCamera(vessels(), 30, 20, 48, 40);
-    s.emptySpaceSkipping = true;
-    auto on = rcOwner->renderImage(*camera, s, 48, 40);
-    s.emptySpaceSkipping = false;
-    auto off = rcOwner->renderImage(*camera, s, 48, 40);
-    REQUIRE(on.ok());
-    REQUIRE(off.ok());
-    double opacity = 0.0;
-    for (int y = 0; y < 40; ++y)
-      for (int x = 0; x < 48; ++x) opacity += off->rgba.at(x, y, 3) / (48.0 * 40.0);
-    INFO((oneD ? "with" : "without") << " the 1-D function: max difference " << test::maxAbsDifference(on->rgba, off->rgba)
-                                     << ", skipped " << on->stats.samplesSkipped << " of " << off->stats.samplesTaken
+    const auto [on, off] = withAndWithoutSkipping(*rcOwner, *camera, s);
+    const double opacity = test::meanAlpha(off.rgba);
+    INFO((oneD ? "with" : "without") << " the 1-D function: max difference " << test::maxAbsDifference(on.rgba, off.rgba)
+                                     << ", skipped " << on.stats.samplesSkipped << " of " << off.stats.samplesTaken
                                      << ", mean opacity " << opacity);
     CHECK(opacity > 0.01);  // the vessels cover a few per cent of the view
-    CHECK(test::maxAbsDifference(on->rgba, off->rgba) <= 1e-6);
-    CHECK(double(on->stats.samplesSkipped) > 0.25 * double(off->stats.samplesTaken));
+    CHECK(test::maxAbsDifference(on.rgba, off.rgba) <= 1e-6);
+    CHECK(double(on.stats.samplesSkipped) > 0.25 * double(off.stats.samplesTaken));
   }
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }

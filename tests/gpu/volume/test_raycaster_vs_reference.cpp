@@ -144,16 +144,14 @@ TEST_CASE("GPU 2-D transfer functions (gradient factor, widgets) match the refer
     render::VolumeRenderSettings s = test::vesselDvrSettings();
     if (c.factor) s.gradientOpacity = {{0.0, 0.1}, {150.0, 1.0}};
     if (c.widgets) s.widgets = test::vesselWidgets();
-    if (!c.oneD) s.transferFunction = render::TransferFunction::create({{0.0, {0, 0, 0}, 0.0}, {400.0, {0, 0, 0}, 0.0}}).value();
+    if (!c.oneD) s.transferFunction = test::transparentTf(0.0, 400.0);
     s.shading = c.shading;
     s.gradient = c.sobel ? render::GradientOperator::Sobel : render::GradientOperator::CentralDifference;
     s.earlyTerminationTransmittance = 0.0;
     auto camera = test::orbitCamera(vessels(), 35, 15, 40, 32, c.orthographic);
     const auto [gpu, cpu] = f.both(vessels(), *camera, s, 40, 32);
     const Difference d = compare(gpu, cpu, 0, 4);
-    double opacity = 0.0;
-    for (int y = 0; y < 32; ++y)
-      for (int x = 0; x < 40; ++x) opacity += cpu.at(x, y, 3) / (40.0 * 32.0);
+    const double opacity = test::meanAlpha(cpu);
     INFO(c.name << ": max " << d.max << " mean " << d.mean << ", mean opacity " << opacity);
     CHECK(opacity > 0.01);  // the function shows something (the vessels cover a few per cent of the view)
     CHECK(d.max <= 0.03);

@@ -71,24 +71,10 @@ render::VolumeRenderSettings vesselDvrSettings() {
 }
 
 render::TransferWidgets vesselWidgets() {
-  render::TransferWidget wall;
-  wall.kind = render::WidgetKind::Triangle;
-  wall.valueCentre = 200.0;
-  wall.halfWidth = 120.0;
-  wall.gradientLow = 0.0;
-  wall.gradientHigh = 400.0;
-  wall.rgb = {0.2, 0.9, 0.3};
-  wall.extinctionPerMm = 0.8;
-  render::TransferWidget core;
-  core.valueLow = 300.0;
-  core.valueHigh = 420.0;
-  core.gradientLow = 0.0;
-  core.gradientHigh = 150.0;
-  core.valueRamp = 30.0;
-  core.gradientRamp = 40.0;
-  core.rgb = {0.3, 0.3, 1.0};
-  core.extinctionPerMm = 1.2;
-  return render::TransferWidgets::create({wall, core}).value();
+  using W = render::TransferWidget;
+  return render::TransferWidgets::create({W::triangle(200.0, 120.0, 0.0, 400.0, {0.2, 0.9, 0.3}, 0.8),
+                                          W::box(300.0, 420.0, 0.0, 150.0, 30.0, 40.0, {0.3, 0.3, 1.0}, 1.2)})
+      .value();
 }
 
 std::unique_ptr<geometry::Camera> angioscopyCamera(const Volume& volume, int width, int height) {
@@ -124,6 +110,17 @@ double maxAbsDifference(const Image& a, const Image& b, int channels) {
     for (int x = 0; x < a.width; ++x)
       for (int c = 0; c < channels; ++c) e = std::max(e, std::abs(double(a.at(x, y, c)) - double(b.at(x, y, c))));
   return e;
+}
+
+double meanAlpha(const Image& rgba) {
+  double sum = 0.0;
+  for (int y = 0; y < rgba.height; ++y)
+    for (int x = 0; x < rgba.width; ++x) sum += rgba.at(x, y, 3);
+  return sum / (double(rgba.width) * double(rgba.height));
+}
+
+render::TransferFunction transparentTf(double low, double high) {
+  return render::TransferFunction::create({{low, {0, 0, 0}, 0.0}, {high, {0, 0, 0}, 0.0}}).value();
 }
 
 }  // namespace af::test

@@ -31,5 +31,9 @@ std::unique_ptr<geometry::Camera> angioscopyCamera(const Volume& volume, int wid
 render::VolumeRenderSettings angioscopySettings();
 
 double maxAbsDifference(const Image& a, const Image& b, int channels = 4);
+// The mean of channel 3 (opacity) over the image.
+double meanAlpha(const Image& rgba);
+// A 1-D transfer function transparent over [low, high]: with widgets, the 2-D part alone.
+render::TransferFunction transparentTf(double low, double high);
 
 }  // namespace af::test

@@ -20,30 +20,12 @@ namespace {
 
 TransferWidget box(double v0, double v1, double g0, double g1, double rv, double rg, double tau,
                    std::array<double, 3> rgb = {1.0, 0.5, 0.25}) {
-  TransferWidget w;
-  w.kind = WidgetKind::Box;
-  w.valueLow = v0;
-  w.valueHigh = v1;
-  w.gradientLow = g0;
-  w.gradientHigh = g1;
-  w.valueRamp = rv;
-  w.gradientRamp = rg;
-  w.extinctionPerMm = tau;
-  w.rgb = rgb;
-  return w;
+  return TransferWidget::box(v0, v1, g0, g1, rv, rg, rgb, tau);
 }
 
 TransferWidget triangle(double centre, double halfWidth, double g0, double g1, double tau,
                         std::array<double, 3> rgb = {0.9, 0.9, 0.2}) {
-  TransferWidget w;
-  w.kind = WidgetKind::Triangle;
-  w.valueCentre = centre;
-  w.halfWidth = halfWidth;
-  w.gradientLow = g0;
-  w.gradientHigh = g1;
-  w.extinctionPerMm = tau;
-  w.rgb = rgb;
-  return w;
+  return TransferWidget::triangle(centre, halfWidth, g0, g1, rgb, tau);
 }
 
 TransferWidgets widgetsOf(std::vector<TransferWidget> w) {
