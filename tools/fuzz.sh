@@ -10,7 +10,7 @@
 #                   finding). libFuzzer measures wall time, so a run niced under other work can
 #                   see a false timeout when it is starved; long background runs use a larger
 #                   value and judge per-input time by stat::slowest_unit_time_sec instead.
-#     targets       nifti dicom dicom_walk dicom_layout dicom_answer raw scene calibration pose transform frames ply
+#     targets       nifti dicom dicom_walk dicom_layout dicom_answer raw scene calibration pose transform frames ply tf
 #                   (default: all)
 # Each run uses -rss_limit_mb=2500. Crashes, leaks, timeouts and OOMs land in
 # build-fuzz/findings/<target>/; corpora grow in build-fuzz/corpus/. Targets that read files
@@ -36,7 +36,7 @@ while [[ $# -gt 0 ]]; do
     *) targets+=("$1"); shift ;;
   esac
 done
-[[ ${#targets[@]} -eq 0 ]] && targets=(nifti dicom dicom_walk dicom_layout dicom_answer raw scene calibration pose transform frames ply)
+[[ ${#targets[@]} -eq 0 ]] && targets=(nifti dicom dicom_walk dicom_layout dicom_answer raw scene calibration pose transform frames ply tf)
 
 if [[ ! -f "$build/build.ninja" ]]; then
   CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -90,6 +90,7 @@ seed pose "$root"/assets/**/*pose*.json "$root"/tests/**/*pose*.json
 seed transform "$root"/tests/**/*transform*.json "$root"/assets/**/*transform*.json
 seed frames "$root"/assets/**/*.png "$root"/tests/**/*.png "$root"/tests/**/*.tif "$root"/tests/**/*.tiff
 seed ply "$root"/tests/**/*.ply "$root"/assets/**/*.ply
+seed tf "$root"/assets/tf/*.json "$root"/docs/examples/*.json
 # raw: <uint16 sidecar length><sidecar><data>, one per sidecar of the bad corpus (with the data
 # file it names when present) plus a valid 4x4x4 uint16 volume.
 mkdir -p "$build/corpus/raw"

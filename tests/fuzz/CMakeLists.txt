@@ -1,7 +1,7 @@
 # libFuzzer targets, one per reader (AF_FUZZ=ON, clang only; see tools/fuzz.sh). The engine
 # libraries are compiled with -fsanitize=fuzzer-no-link,address,undefined by the top-level
 # AF_FUZZ block; each target links the fuzzer runtime.
-set(AF_FUZZ_TARGETS nifti dicom dicom_walk dicom_layout dicom_answer raw scene calibration pose transform frames ply)
+set(AF_FUZZ_TARGETS nifti dicom dicom_walk dicom_layout dicom_answer raw scene calibration pose transform frames ply tf)
 add_custom_target(af_fuzz_all)
 foreach(name ${AF_FUZZ_TARGETS})
   add_executable(fuzz_${name} fuzz_${name}.cpp)
@@ -21,3 +21,4 @@ target_link_libraries(fuzz_ply PRIVATE af_io)
 target_link_libraries(fuzz_calibration PRIVATE af_geometry)
 target_link_libraries(fuzz_pose PRIVATE af_geometry)
 target_link_libraries(fuzz_scene PRIVATE af_scene)
+target_link_libraries(fuzz_tf PRIVATE af_render)
