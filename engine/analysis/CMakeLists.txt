@@ -4,6 +4,7 @@
 add_library(af_analysis STATIC
   distance_transform.cpp
   centreline.cpp
+  thin_vessels.cpp
   blurred_disk.cpp
   cross_section.cpp
   stenosis.cpp

@@ -25,9 +25,19 @@ Result<VesselAnalysis> analyzeVessels(const Volume& volume, const VesselAnalysis
   a.segmentationMs = a.segmentation.totalMs;
 
   auto t = Clock::now();
+  if (o.thinVessels) {
+    ThinVesselOptions to = o.thin;
+    to.threads = o.threads;
+    AF_ASSIGN(a.thin, addThinVessels(a.segmentation.wallField, a.segmentation.hysteresis.labels, to));
+  } else {
+    a.thin.labels = a.segmentation.hysteresis.labels;
+  }
+  a.thinVesselMs = millisecondsSince(t);
+
+  t = Clock::now();
   CentrelineOptions co = o.centrelines;
   co.threads = o.threads;
-  AF_ASSIGN(a.graph, extractCentrelines(a.segmentation.hysteresis.labels, co));
+  AF_ASSIGN(a.graph, extractCentrelines(a.thin.labels, co));
   a.centrelineMs = millisecondsSince(t);
 
   t = Clock::now();
