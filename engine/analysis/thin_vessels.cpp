@@ -64,9 +64,9 @@ double patchAt(const double r[3][3][3], const Vec3& offset) {
 template <typename T>
 class RidgeTest {
  public:
-  RidgeTest(const Volume& field, double threshold, double tubeRatio)
+  RidgeTest(const Volume& field, double threshold, const ThinVesselOptions& o)
       : d_(field.dims()), data_(field.data<T>()), slope_(field.rescaleSlope()), intercept_(field.rescaleIntercept()),
-        threshold_(threshold), tubeRatio_(tubeRatio) {}
+        threshold_(threshold), tubeRatio_(o.tubeRatio), axisRatio_(o.axisRatio) {}
 
   // The binomial-smoothed field at a voxel (edges clamped).
   double smoothedAt(int64_t v) const {
@@ -114,6 +114,7 @@ class RidgeTest {
     double l[3];
     symmetricEigenvalues(h, l);
     if (!(l[2] < 0.0 && l[1] <= tubeRatio_ * l[2])) return false;
+    if (l[0] > axisRatio_ * -l[2]) return false;
     // The core of the ridge only: a maximum across the tube (in the plane normal to the
     // eigenvector of l1, its axis), in four directions one voxel either side, so that two
     // thin vessels side by side stay two lines instead of one broad blob.
@@ -149,7 +150,7 @@ class RidgeTest {
 
   Dims3 d_;
   const T* data_;
-  double slope_, intercept_, threshold_, tubeRatio_;
+  double slope_, intercept_, threshold_, tubeRatio_, axisRatio_;
 };
 
 // Median and robust sigma (1.4826 median absolute deviation) of the smoothed field over the
@@ -157,7 +158,7 @@ class RidgeTest {
 template <typename T>
 void backgroundNoise(const Volume& field, const uint8_t* labels, int threads, double& median, double& sigma) {
   const FieldSampler f(field);
-  const RidgeTest<T> smoother(field, 0.0, 0.0);
+  const RidgeTest<T> smoother(field, 0.0, ThinVesselOptions{});
   const int64_t samples = (field.voxelCount() + kNoiseStride - 1) / kNoiseStride, chunk = 1 << 14;
   std::vector<std::vector<double>> parts(size_t((samples + chunk - 1) / chunk));
   seg::parallelChunks(samples, chunk, threads, [&](int64_t begin, int64_t end) {
@@ -188,7 +189,7 @@ void growThinVessels(const Volume& field, uint8_t* state, const ThinVesselOption
   double median = 0.0;
   backgroundNoise<T>(field, state, threads, median, t.noiseSigma);
   t.threshold = std::max(median + o.noiseSigmas * t.noiseSigma, o.minContrast);
-  const RidgeTest<T> ridge(field, t.threshold, o.tubeRatio);
+  const RidgeTest<T> ridge(field, t.threshold, o);
   // The 26 neighbours of v that are open (inside the grid, not yet queued or decided) join the
   // next wave of candidates.
   std::vector<int64_t> candidates, tested;
@@ -245,8 +246,10 @@ Result<ThinVessels> addThinVessels(const Volume& field, const Volume& labels, co
   const Dims3& d = field.dims();
   if (labels.dims().x != d.x || labels.dims().y != d.y || labels.dims().z != d.z)
     return makeError(ErrorCode::InvalidArgument, "thin vessels: the label map and the wall field have different grids");
-  if (!(o.noiseSigmas > 0.0) || !(o.minContrast >= 0.0 && o.minContrast < 1.0) || !(o.tubeRatio > 0.0 && o.tubeRatio <= 1.0))
-    return makeError(ErrorCode::InvalidArgument, "thin vessels: the significance must be positive and the tube ratio in (0, 1]");
+  if (!(o.noiseSigmas > 0.0) || !(o.minContrast >= 0.0 && o.minContrast < 1.0) || !(o.tubeRatio > 0.0 && o.tubeRatio <= 1.0) ||
+      !(o.axisRatio >= 0.0))
+    return makeError(ErrorCode::InvalidArgument, "thin vessels: the significance must be positive, the contrast floor in [0, 1), "
+                                                 "the tube ratio in (0, 1] and the axis ratio not negative");
   const int threads = seg::resolveThreads(o.threads);
   ThinVessels t;
   t.labels = labels;

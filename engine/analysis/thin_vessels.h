@@ -19,10 +19,16 @@
 //     one voxel's diameter shows at a point spread of one voxel (12 % peak, 8 % smoothed); the
 //     0.8-voxel-radius tube at that point spread reaches R = 0.16-0.18;
 //  2. a line ridge: the eigenvalues l1 >= l2 >= l3 of R's Hessian (central differences) have
-//     l3 < 0 and l2 <= tubeRatio * l3, two curvatures across a tube. The partial-volume halo
-//     of a large vessel has at most one (around its circumference, l2 ~ 0 along its axis), a
-//     plate (the skull) one;
-//  3. hysteresis: only ridge voxels 26-connected to the labels through ridge voxels are added,
+//     l3 < 0 and l2 <= tubeRatio * l3, two curvatures across a tube (0.35: the seeded
+//     phantom's thin tubes, sampled obliquely, show ratios down to 0.45). The partial-volume
+//     halo of a large vessel has at most one (around its circumference, l2 ~ 0 along its
+//     axis), a plate (the skull) one. And l1 <= axisRatio * -l3: the foot of a large vessel's
+//     end cap curves two ways around it too, but far more strongly up towards the lumen (at
+//     0.5 the junction of the 0.8-voxel branch with its trunk fails, and the branch with it);
+//  3. the core: a maximum across the tube (the plane normal to l1's eigenvector), compared
+//     with the trilinear field one voxel away in four directions either side, so that two
+//     thin vessels side by side stay two lines, not one broad blob;
+//  4. hysteresis: only ridge voxels 26-connected to the labels through ridge voxels are added,
 //     so an isolated noise ridge in the background never is.
 // The wall, the mesh and the aneurysm sacs stay on the selection's labels: only the centreline
 // graph reads these. Candidates are tested in waves outwards from the labels, each wave in
@@ -41,6 +47,7 @@ struct ThinVesselOptions {
   double noiseSigmas = 6.0;  // significance of the smoothed field above the background
   double minContrast = 0.1;  // and at least this share of the lumen contrast
   double tubeRatio = 0.35;   // the middle Hessian eigenvalue at most this share of the lowest
+  double axisRatio = 1.0;    // the highest at most this share of minus the lowest
   int threads = 0;
 };
 
