@@ -18,6 +18,8 @@ nlohmann::json reportJson(const VesselAnalysis& a) {
   r["thresholds"] = {{"lower", s.lower}, {"upper", s.upper},
                      {"background", s.automatic ? s.automatic->backgroundValue : 0.0},
                      {"lumen", s.automatic ? s.automatic->vesselValue : 0.0}};
+  r["thin_vessels"] = {{"added_voxels", a.thin.addedVoxels}, {"threshold", a.thin.threshold},
+                       {"noise_sigma", a.thin.noiseSigma}};
   nlohmann::json segments = nlohmann::json::array();
   for (size_t i = 0; i < a.graph.segments.size(); ++i) {
     const CentrelineSegment& seg = a.graph.segments[i];
@@ -48,7 +50,8 @@ nlohmann::json reportJson(const VesselAnalysis& a) {
                          {"neck_width_mm", m.neckWidthMm}, {"aspect_ratio", m.aspectRatio}, {"volume_mm3", m.volumeMm3},
                          {"neck_centre_mm", point(m.neckCentreMm)}, {"neck_normal", point(m.neckNormal)}});
   r["aneurysms"] = aneurysms;
-  r["timings_ms"] = {{"segmentation", a.segmentationMs}, {"wall_field", s.backgroundMs}, {"centrelines", a.centrelineMs},
+  r["timings_ms"] = {{"segmentation", a.segmentationMs}, {"wall_field", s.backgroundMs},
+                     {"thin_vessels", a.thinVesselMs}, {"centrelines", a.centrelineMs},
                      {"cross_sections", a.crossSectionMs}, {"stenoses", a.stenosisMs}, {"aneurysms", a.aneurysmMs},
                      {"total", a.totalMs}};
   return r;

@@ -4,6 +4,7 @@
 //    "volume_mm3": V,                       // lumen volume enclosed by the half-maximum wall mesh
 //    "psf_sigma_mm": s,                     // estimated point spread used for the blur correction (0: none)
 //    "thresholds": {"lower", "upper", "background", "lumen"},
+//    "thin_vessels": {"added_voxels", "threshold", "noise_sigma"},  // thin_vessels.h (field units)
 //    "segments": [{"id", "from_node", "to_node", "length_mm",
 //                  "points_mm": [[x, y, z], ...],
 //                  "diameter_mm": [...],        // mean diameter in the normal plane at each point
