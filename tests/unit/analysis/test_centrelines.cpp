@@ -1,8 +1,11 @@
 // Centreline graphs against ground truth: the seeded 3DRA phantom of engine/sim (its vessel
-// tree's centrelines), a straight tube, and the same graph for any thread count.
+// tree's centrelines: distance, every branch found, none invented), the tree phantoms of the
+// diameter tests (every branch found, the thinnest at a point spread of 1 voxel included), a
+// straight tube, and the same graph for any thread count.
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <string>
 
 #include "analysis/centreline_json.h"
 #include "analysis/report_json.h"
@@ -33,25 +36,107 @@ std::string resultText(const analysis::VesselAnalysis& a) {
   return r.dump() + analysis::centrelinesJson(a.graph).dump();
 }
 
+// The sac and the nidus tangle have no single true centreline: points inside them are left out.
+bool inBlob(const sim::VesselTree& tree, double voxel, const Vec3& p) {
+  return glm::length(p - tree.aneurysm.centerMm) < tree.aneurysm.radiusMm + voxel ||
+         glm::length(p - tree.nidus.centerMm) < tree.nidus.radiusMm + voxel;
+}
+
+// Whether a measured centreline (a polyline: its points are about a voxel apart) passes within
+// reach of p.
+bool covered(const analysis::CentrelineGraph& graph, const Vec3& p, double reach) {
+  for (const analysis::CentrelineSegment& s : graph.segments)
+    if (distanceToPolyline(s.pointsMm, p) <= reach) return true;
+  return false;
+}
+
+struct BranchCount {
+  int thick = 0, thickFound = 0, thin = 0, thinFound = 0;  // thin: mean radius under a voxel
+  std::string missed;                                      // one line per branch not found
+};
+
+// A true branch is found when 80 % of its points outside the blobs and past its parent's lumen
+// (+ 2 voxels) lie within max(its radius, a voxel) of a measured centreline.
+BranchCount countFoundBranches(const analysis::VesselAnalysis& a, const sim::VesselTree& tree, double voxel) {
+  BranchCount n;
+  for (size_t i = 0; i < tree.segments.size(); ++i) {
+    const sim::VesselSegment& g = tree.segments[i];
+    if (g.kind == sim::VesselKind::Nidus) continue;
+    const double parentRadius = g.parent >= 0 ? tree.segments[size_t(g.parent)].radiiMm[size_t(g.parentPointIndex)] : 0.0;
+    int considered = 0, hits = 0;
+    for (size_t p = 0; p < g.pointsMm.size(); ++p) {
+      const Vec3 q = g.pointsMm[p];
+      if (inBlob(tree, voxel, q) || glm::length(q - g.pointsMm.front()) < parentRadius + 2.0 * voxel) continue;
+      ++considered;
+      hits += covered(a.graph, q, std::max(g.radiiMm[p], voxel));
+    }
+    if (considered < 3) continue;
+    double meanRadius = 0.0;
+    for (double r : g.radiiMm) meanRadius += r / double(g.radiiMm.size());
+    const bool found = double(hits) >= 0.8 * double(considered);
+    if (!found)
+      n.missed += "true segment " + std::to_string(i) + " (generation " + std::to_string(g.generation) + ", mean radius " +
+                  std::to_string(meanRadius) + " mm): " + std::to_string(hits) + " of " + std::to_string(considered) +
+                  " points covered\n";
+    (meanRadius < voxel ? n.thin : n.thick) += 1;
+    (meanRadius < voxel ? n.thinFound : n.thickFound) += found;
+  }
+  return n;
+}
+
+struct FalseBranches {
+  int segments = 0;     // measured segments with a point more than 2 voxels outside every true lumen
+  double worstMm = 0.0; // the farthest such distance (outside the blobs)
+};
+
+FalseBranches falseBranches(const analysis::VesselAnalysis& a, const sim::VesselTree& tree, double voxel) {
+  FalseBranches f;
+  for (const analysis::CentrelineSegment& s : a.graph.segments) {
+    bool astray = false;
+    for (const Vec3& p : s.pointsMm) {
+      if (inBlob(tree, voxel, p)) continue;
+      double outside = 1e30;
+      for (const sim::VesselSegment& g : tree.segments)
+        for (size_t q = 0; q < g.pointsMm.size(); ++q) outside = std::min(outside, glm::length(p - g.pointsMm[q]) - g.radiiMm[q]);
+      f.worstMm = std::max(f.worstMm, outside);
+      astray = astray || outside > 2.0 * voxel;
+    }
+    f.segments += astray;
+  }
+  return f;
+}
+
+// Share of tree branch b's axis points inside the grid and past the trunk's lumen (+ 2 voxels)
+// within max(its radius, a voxel) of a measured centreline (the curved branches run out of
+// the grid).
+double treeBranchCoverage(const TreePhantom& t, size_t b, const analysis::CentrelineGraph& graph) {
+  const double h = t.spec.spacingMm, r = t.branchRadiiMm[b];
+  const Vec3 extent = Vec3(double(t.spec.dims.x - 1), double(t.spec.dims.y - 1), double(t.spec.dims.z - 1)) * h;
+  int considered = 0, hits = 0;
+  for (const Vec3& q : t.branches[b]) {
+    if (glm::any(glm::greaterThan(q, extent)) || glm::any(glm::lessThan(q, Vec3(0.0)))) continue;
+    if (std::abs(q.y - t.trunkY) < t.trunkRadiusMm + 2.0 * h) continue;
+    ++considered;
+    hits += covered(graph, q, std::max(r, h));
+  }
+  REQUIRE(considered > 40);
+  return double(hits) / double(considered);
+}
+
 }  // namespace
 
-TEST_CASE("on the 3DRA phantom the centrelines lie within half a voxel of the true ones and find every branch",
+TEST_CASE("on the 3DRA phantom the centrelines lie within half a voxel of the true ones, find every branch and invent none",
           "[analysis][centrelines][phantom]") {
   const sim::Phantom& ph = angioPhantom();
   auto a = analysis::analyzeVessels(ph.volume, {});
   REQUIRE(a.ok());
   const double voxel = ph.volume.spacingMm().x;
   const sim::VesselTree& tree = ph.anatomy.vessels;
-  // The sac and the nidus tangle have no single true centreline: points inside them are left out.
-  auto inBlob = [&](const Vec3& p) {
-    return glm::length(p - tree.aneurysm.centerMm) < tree.aneurysm.radiusMm + voxel ||
-           glm::length(p - tree.nidus.centerMm) < tree.nidus.radiusMm + voxel;
-  };
   double sum = 0.0;
   int64_t count = 0;
   for (const analysis::CentrelineSegment& s : a->graph.segments)
     for (const Vec3& p : s.pointsMm) {
-      if (inBlob(p)) continue;
+      if (inBlob(tree, voxel, p)) continue;
       double best = 1e30;
       for (const sim::VesselSegment& g : tree.segments) best = std::min(best, distanceToPolyline(g.pointsMm, p));
       sum += best;
@@ -63,50 +148,85 @@ TEST_CASE("on the 3DRA phantom the centrelines lie within half a voxel of the tr
   CHECK(count > 500);
   CHECK(mean < 0.5 * voxel);
 
-  // Every true branch of 2 voxels' diameter or more outside the blobs is found: 80 % of its
-  // points (past its parent's lumen) have a measured centreline point within max(its radius, a
-  // voxel). Thinner branches (the phantom's 0.5-0.8 mm radii at 0.8 mm voxels) are counted and
-  // reported; most are found.
-  int branches = 0, thin = 0, thinFound = 0;
-  for (size_t i = 0; i < tree.segments.size(); ++i) {
-    const sim::VesselSegment& g = tree.segments[i];
-    if (g.kind == sim::VesselKind::Nidus) continue;
-    const double parentRadius = g.parent >= 0 ? tree.segments[size_t(g.parent)].radiiMm[size_t(g.parentPointIndex)] : 0.0;
-    int considered = 0, covered = 0;
-    for (size_t p = 0; p < g.pointsMm.size(); ++p) {
-      const Vec3 q = g.pointsMm[p];
-      if (inBlob(q) || glm::length(q - g.pointsMm.front()) < parentRadius + 2.0 * voxel) continue;
-      ++considered;
-      const double reach = std::max(g.radiiMm[p], voxel);
-      bool hit = false;
-      for (const analysis::CentrelineSegment& s : a->graph.segments) {
-        for (const Vec3& m : s.pointsMm)
-          if (glm::length(m - q) <= reach) {
-            hit = true;
-            break;
-          }
-        if (hit) break;
+  // Every true branch outside the blobs is found: 80 % of its points (past its parent's lumen)
+  // lie within max(its radius, a voxel) of a measured centreline. That includes the thinner
+  // ones (the phantom's 0.5-0.8 mm radii at 0.8 mm voxels), which break into pieces under the
+  // phantom's bone-guard selection (58 % of the contrast) and are followed along their ridges
+  // (analysis/thin_vessels.h): 122 of 140 were found before, 138 now. The two left: one runs
+  // within 1-1.5 voxels (wall to wall) of two other thin vessels, the other closes a loop with
+  // a vessel it touches; TEASAR's balls (2 dt + 1 voxel, 3 voxels for these) give their voxels
+  // to the neighbour's path (centreline.h). At most those two may be missed.
+  const BranchCount found = countFoundBranches(*a, tree, voxel);
+  WARN("branches of 2 voxels and more: " << found.thick << ", all found: " << (found.thickFound == found.thick)
+                                         << "; thinner: " << found.thinFound << " of " << found.thin << " found");
+  INFO(found.missed);
+  CHECK(found.thick > 20);
+  CHECK(found.thickFound == found.thick);
+  CHECK(found.thin > 100);
+  CHECK(found.thinFound >= found.thin - 2);
+
+  // No false branch: every measured point outside the blobs lies within 2 voxels of a true
+  // lumen (a branch invented in the noise or the background would lie farther).
+  const FalseBranches f = falseBranches(*a, tree, voxel);
+  INFO(f.segments << " segments with points more than 2 voxels outside every true vessel; the farthest point "
+                  << f.worstMm << " mm outside");
+  CHECK(f.segments == 0);
+}
+
+TEST_CASE("the false-branch check sees the branches a ridge detector without its significance test invents",
+          "[analysis][centrelines][phantom]") {
+  // The check above could pass vacuously if nothing ever strayed: with the significance of the
+  // thin-vessel step at 1 noise sigma and no contrast floor, the ridges of the noise join the
+  // tree and show as segments outside every vessel.
+  const sim::Phantom& ph = angioPhantom();
+  analysis::VesselAnalysisOptions o;
+  o.thin.noiseSigmas = 1.0;
+  o.thin.minContrast = 0.0;
+  auto a = analysis::analyzeVessels(ph.volume, o);
+  REQUIRE(a.ok());
+  const FalseBranches f = falseBranches(*a, ph.anatomy.vessels, ph.volume.spacingMm().x);
+  INFO(f.segments << " false segments, the farthest point " << f.worstMm << " mm outside");
+  CHECK(f.segments > 0);
+}
+
+TEST_CASE("on the tree phantoms every branch has a centreline, the 0.8 mm one at a point spread of 1 voxel included, "
+          "and none lies outside the tubes",
+          "[analysis][centrelines]") {
+  for (bool curved : {false, true})
+    for (double psf : {0.5, 1.0}) {
+      const TreePhantom t = diameterTreePhantom(curved, psf, 11);
+      const Volume v = makeTubePhantom(t.spec);
+      auto a = analysis::analyzeVessels(v, {});
+      REQUIRE(a.ok());
+      const double h = t.spec.spacingMm;
+      INFO("curved " << curved << ", point spread " << psf << " voxel: " << a->graph.segments.size() << " segments");
+      for (size_t b = 0; b < t.branches.size(); ++b) {
+        const double coverage = treeBranchCoverage(t, b, a->graph);
+        INFO("branch of radius " << t.branchRadiiMm[b] << " mm: " << coverage << " of its points covered");
+        CHECK(coverage >= 0.8);
       }
-      covered += hit;
+      // The smallest branch peaks at 27 % of the contrast at PSF 1, under the 30 % selection:
+      // without the thin-vessel step it has no centreline, so this case tests that step.
+      if (psf == 1.0) {
+        analysis::VesselAnalysisOptions o;
+        o.thinVessels = false;
+        auto without = analysis::analyzeVessels(v, o);
+        REQUIRE(without.ok());
+        CHECK(treeBranchCoverage(t, t.branches.size() - 1, without->graph) < 0.2);
+      }
+      int astray = 0;
+      for (const analysis::CentrelineSegment& s : a->graph.segments) {
+        bool out = false;
+        for (const Vec3& p : s.pointsMm) {
+          double outside = distanceToPolyline(t.trunk, p) - t.trunkRadiusMm;
+          for (size_t b = 0; b < t.branches.size(); ++b)
+            outside = std::min(outside, distanceToPolyline(t.branches[b], p) - t.branchRadiiMm[b]);
+          out = out || outside > 2.0 * h;
+        }
+        astray += out;
+      }
+      CHECK(astray == 0);
     }
-    if (considered < 3) continue;
-    double meanRadius = 0.0;
-    for (double r : g.radiiMm) meanRadius += r / double(g.radiiMm.size());
-    const bool found = double(covered) >= 0.8 * double(considered);
-    if (meanRadius < voxel) {
-      ++thin;
-      thinFound += found;
-      continue;
-    }
-    ++branches;
-    INFO("true segment " << i << " (generation " << g.generation << ", mean radius " << meanRadius << " mm): " << covered
-                         << " of " << considered << " points covered");
-    CHECK(found);
-  }
-  WARN("branches of 2 voxels and more: " << branches << " (all must be found); thinner: " << thinFound << " of " << thin
-                                         << " found");
-  CHECK(branches > 20);
-  CHECK(thinFound >= 0.75 * thin);
 }
 
 TEST_CASE("a straight tube gives one segment between two ends on its axis", "[analysis][centrelines]") {
