@@ -63,17 +63,15 @@ class Sampler {
     // direction e through a grid of spacings h_a, sum_a (e_a h_a)^2 / 6, averaged over the rays.
     double interpolationVariance = 0.0;
     const Vec3 sp = field_.spacingMm();
+    std::vector<Vec3> dirs(static_cast<size_t>(k));  // the rays' directions, once per point
     for (int i = 0; i < k; ++i) {
       const double angle = 2.0 * kPi * double(i) / double(k);
-      const Vec3 e = std::cos(angle) * u + std::sin(angle) * w;
+      const Vec3 e = dirs[size_t(i)] = std::cos(angle) * u + std::sin(angle) * w;
       interpolationVariance += (e.x * e.x * sp.x * sp.x + e.y * e.y * sp.y * sp.y + e.z * e.z * sp.z * sp.z) / 6.0;
     }
     interpolationVariance /= double(k);
     for (int iteration = 0; iteration < (recentre ? 3 : 1); ++iteration) {
-      for (int i = 0; i < k; ++i) {
-        const double angle = 2.0 * kPi * double(i) / double(k);
-        ray(centreMm, std::cos(angle) * u + std::sin(angle) * w, &r[size_t(i) * 3]);
-      }
+      for (int i = 0; i < k; ++i) ray(centreMm, dirs[size_t(i)], &r[size_t(i) * 3]);
       std::vector<double> diameters;
       Vec3 shift(0.0);
       int pairs = 0;
@@ -81,8 +79,7 @@ class Sampler {
         const double ra = r[size_t(i) * 3 + 1], rb = r[size_t(i + half) * 3 + 1];
         if (ra < 0.0 || rb < 0.0) continue;
         diameters.push_back(ra + rb);
-        const double angle = 2.0 * kPi * double(i) / double(k);
-        shift += 0.5 * (ra - rb) * (std::cos(angle) * u + std::sin(angle) * w);
+        shift += 0.5 * (ra - rb) * dirs[size_t(i)];
         ++pairs;
       }
       out = RawSection{};
@@ -108,8 +105,7 @@ class Sampler {
         sum += ra + rb;
         rsum += ra + rb;
         ++used;
-        const double angle = 2.0 * kPi * double(i) / double(k);
-        inlierShift += 0.5 * (ra - rb) * (std::cos(angle) * u + std::sin(angle) * w);
+        inlierShift += 0.5 * (ra - rb) * dirs[size_t(i)];
         for (int j : {i, i + half}) {
           if (r[size_t(j) * 3 + 2] >= 0.0) r25 += r[size_t(j) * 3 + 2], ++r25n;
           if (r[size_t(j) * 3 + 0] >= 0.0) r75 += r[size_t(j) * 3 + 0], ++r75n;
@@ -133,12 +129,14 @@ class Sampler {
 
   // A vessel below half contrast has no wall to centre on: the contrast-weighted centroid of
   // the normal plane within 2.5 voxels (weights f - 0.1 above 0.1, so that background noise
-  // does not pull it), twice.
+  // does not pull it), twice, on a grid of half a voxel (such a vessel's profile is more than a
+  // voxel wide; a quarter-voxel grid cost four times as much for the same diameters within
+  // 0.6 %).
   void peakCentre(Vec3& centreMm, const Vec3& u, const Vec3& w) const {
     for (int iteration = 0; iteration < 2; ++iteration) {
       Vec3 sum(0.0);
       double weight = 0.0;
-      const double reach = 2.5 * minSpacing_, h = 0.25 * minSpacing_;
+      const double reach = 2.5 * minSpacing_, h = 0.5 * minSpacing_;
       for (double a = -reach; a <= reach; a += h)
         for (double b = -reach; b <= reach; b += h) {
           if (a * a + b * b > reach * reach) continue;

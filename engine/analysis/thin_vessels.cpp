@@ -111,6 +111,9 @@ class RidgeTest {
     h[0][1] = h[1][0] = 0.25 * (r[1][2][2] - r[1][0][2] - r[1][2][0] + r[1][0][0]);
     h[0][2] = h[2][0] = 0.25 * (r[2][1][2] - r[0][1][2] - r[2][1][0] + r[0][1][0]);
     h[1][2] = h[2][1] = 0.25 * (r[2][2][1] - r[0][2][1] - r[2][0][1] + r[0][0][1]);
+    // The trace is l1 + l2 + l3 <= (1 + tubeRatio - axisRatio) l3: where that factor is
+    // positive a ridge needs a negative trace (the partial-volume edge, convex, has not).
+    if (1.0 + tubeRatio_ - axisRatio_ > 0.0 && h[0][0] + h[1][1] + h[2][2] >= 0.0) return false;
     double l[3];
     symmetricEigenvalues(h, l);
     if (!(l[2] < 0.0 && l[1] <= tubeRatio_ * l[2])) return false;

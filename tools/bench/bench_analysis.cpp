@@ -4,8 +4,10 @@
 // phantoms and their truth to OUT so that tools/bench/skimage_vessels.py measures the
 // scikit-image peer (skeletonize + distance transform) on the same volumes at the same threshold.
 //
-//   bench_analysis --avm PATH --out DIR [--repeats 5] [--threads 2]
+//   bench_analysis --avm PATH --out DIR [--repeats 5] [--threads 2] [--thin-vessels 1|0]
 //
+// --thin-vessels 0 runs the analysis without its thin-vessel step (analysis/thin_vessels.h), as
+// before it, for a comparison on the same machine.
 // Prints one JSON object: per step the min and median milliseconds over the repeats (after one
 // warm-up run), and per phantom branch the true and measured mean diameters.
 #include <algorithm>
@@ -31,10 +33,11 @@ namespace {
 
 using bench::Stat;
 
-nlohmann::json benchAvm(const Volume& volume, int repeats, int threads) {
+nlohmann::json benchAvm(const Volume& volume, int repeats, int threads, bool thinVessels) {
   analysis::VesselAnalysisOptions o;
   o.threads = threads;
-  Stat seg, wall, mesh, centre, cross, sten, aneu, total, segOnly;
+  o.thinVessels = thinVessels;
+  Stat seg, wall, mesh, thin, centre, cross, sten, aneu, total, segOnly;
   nlohmann::json out;
   for (int r = 0; r <= repeats; ++r) {
     auto a = analysis::analyzeVessels(volume, o);
@@ -49,7 +52,8 @@ nlohmann::json benchAvm(const Volume& volume, int repeats, int threads) {
       size_t points = 0;
       for (const auto& sgm : a->graph.segments) points += sgm.pointsMm.size();
       out = {{"segments", a->graph.segments.size()}, {"branch_points", branches}, {"centreline_points", points},
-             {"vessel_voxels", a->segmentation.hysteresis.vesselVoxels}, {"lower", a->segmentation.lower},
+             {"vessel_voxels", a->segmentation.hysteresis.vesselVoxels}, {"thin_vessel_voxels", a->thin.addedVoxels},
+             {"thin_vessel_threshold", a->thin.threshold}, {"lower", a->segmentation.lower},
              {"psf_sigma_mm", a->measures.psfSigmaMm}, {"stenoses", a->stenoses.size()}, {"aneurysms", a->aneurysms.size()},
              {"volume_mm3", a->volumeMm3}, {"triangles", a->segmentation.mesh.triangleCount()},
              {"uniform_background", a->segmentation.uniformBackground},
@@ -59,6 +63,7 @@ nlohmann::json benchAvm(const Volume& volume, int repeats, int threads) {
     seg.v.push_back(a->segmentationMs);
     wall.v.push_back(a->segmentation.backgroundMs);
     mesh.v.push_back(a->segmentation.meshMs);
+    thin.v.push_back(a->thinVesselMs);
     centre.v.push_back(a->centrelineMs);
     cross.v.push_back(a->crossSectionMs);
     sten.v.push_back(a->stenosisMs);
@@ -69,6 +74,7 @@ nlohmann::json benchAvm(const Volume& volume, int repeats, int threads) {
   out["segmentation"] = seg.json();
   out["wall_field"] = wall.json();
   out["mesh"] = mesh.json();
+  out["thin_vessels"] = thin.json();
   out["centrelines"] = centre.json();
   out["cross_sections"] = cross.json();
   out["stenoses_step"] = sten.json();
@@ -79,7 +85,7 @@ nlohmann::json benchAvm(const Volume& volume, int repeats, int threads) {
   return out;
 }
 
-nlohmann::json benchPhantoms(const std::string& dir, int threads) {
+nlohmann::json benchPhantoms(const std::string& dir, int threads, bool thinVessels) {
   nlohmann::json cases = nlohmann::json::array();
   for (bool curved : {false, true})
     for (double psf : {0.5, 1.0}) {
@@ -90,6 +96,7 @@ nlohmann::json benchPhantoms(const std::string& dir, int threads) {
       if (auto w = io::writeNifti(v, path); !w.ok()) return {{"error", w.error().message}};
       analysis::VesselAnalysisOptions o;
       o.threads = threads;
+      o.thinVessels = thinVessels;
       auto a = analysis::analyzeVessels(v, o);
       if (!a.ok()) return {{"error", a.error().message}};
       nlohmann::json branches = nlohmann::json::array();
@@ -121,11 +128,13 @@ nlohmann::json benchPhantoms(const std::string& dir, int threads) {
 int main(int argc, char** argv) {
   std::string avm, out = ".";
   int repeats = 5, threads = 2;
+  bool thinVessels = true;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--avm")) avm = argv[i + 1];
     else if (!std::strcmp(argv[i], "--out")) out = argv[i + 1];
     else if (!std::strcmp(argv[i], "--repeats")) repeats = std::max(1, std::atoi(argv[i + 1]));
     else if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--thin-vessels")) thinVessels = std::atoi(argv[i + 1]) != 0;
     else {
       std::fprintf(stderr, "bench_analysis: unknown option %s\n", argv[i]);
       return 2;
@@ -138,9 +147,10 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "bench_analysis: %s\n", v.error().message.c_str());
       return 1;
     }
-    r["avm_angio"] = benchAvm(*v, repeats, threads);
+    r["avm_angio"] = benchAvm(*v, repeats, threads, thinVessels);
   }
-  r["phantoms"] = benchPhantoms(out, threads);
+  r["thin_vessels"] = thinVessels;
+  r["phantoms"] = benchPhantoms(out, threads, thinVessels);
   std::cout << r.dump(2) << std::endl;
   return 0;
 }
