@@ -54,3 +54,32 @@ TEST_CASE("avm_angio: the whole vessel analysis runs end to end", "[analysis][sh
   REQUIRE(back.ok());
   CHECK(analysis::centrelinesJson(*back).dump() == analysis::centrelinesJson(a->graph).dump());
 }
+
+TEST_CASE("avm_angio: the thin-vessel step adds vessel-long branches, not a flood of noise", "[analysis][shared_data][thin]") {
+  AF_REQUIRE_SHARED_DATA();
+  auto volume = io::readVolume(af::test::sharedDataFile("avm_angio.nii.gz"));
+  REQUIRE(volume.ok());
+  analysis::VesselAnalysisOptions without;
+  without.thinVessels = false;
+  auto before = analysis::analyzeVessels(*volume, without);
+  auto after = analysis::analyzeVessels(*volume, {});
+  REQUIRE(before.ok());
+  REQUIRE(after.ok());
+  // Measured (thin-branches): 7699 voxels added to 262432 selected, 1329 segments become 1745
+  // (about 250 new branches, 6 mm long in the median, and the segments they split), those under
+  // 2 mm 211 -> 272. A flood of noise ridges would add voxels by the ten thousand and segments a
+  // few voxels long: at most a tenth more voxels, half more segments, a quarter of them short.
+  const int64_t selected = after->segmentation.hysteresis.vesselVoxels;
+  auto shortSegments = [](const analysis::CentrelineGraph& g) {
+    int n = 0;
+    for (const auto& s : g.segments) n += analysis::segmentLengthMm(s) < 2.0;
+    return n;
+  };
+  INFO(after->thin.addedVoxels << " voxels added to " << selected << "; segments " << before->graph.segments.size() << " -> "
+                               << after->graph.segments.size() << ", under 2 mm " << shortSegments(before->graph) << " -> "
+                               << shortSegments(after->graph) << "; threshold " << after->thin.threshold);
+  CHECK(after->thin.addedVoxels > 0);
+  CHECK(after->thin.addedVoxels < selected / 10);
+  CHECK(after->graph.segments.size() < before->graph.segments.size() * 3 / 2);
+  CHECK(shortSegments(after->graph) < shortSegments(before->graph) + int(after->graph.segments.size() - before->graph.segments.size()) / 4);
+}

@@ -152,13 +152,15 @@ TEST_CASE("on the 3DRA phantom the centrelines lie within half a voxel of the tr
   // lie within max(its radius, a voxel) of a measured centreline. That includes the thinner
   // ones (the phantom's 0.5-0.8 mm radii at 0.8 mm voxels), which break into pieces under the
   // phantom's bone-guard selection (58 % of the contrast) and are followed along their ridges
-  // (analysis/thin_vessels.h): 122 of 140 were found before, 138 now. The two left: one runs
+  // (analysis/thin_vessels.h): 123 of 140 were found before (122 counting the distance to the
+  // measured points instead of the polylines), 138 now. The two left: one runs
   // within 1-1.5 voxels (wall to wall) of two other thin vessels, the other closes a loop with
   // a vessel it touches; TEASAR's balls (2 dt + 1 voxel, 3 voxels for these) give their voxels
   // to the neighbour's path (centreline.h). At most those two may be missed.
   const BranchCount found = countFoundBranches(*a, tree, voxel);
-  WARN("branches of 2 voxels and more: " << found.thick << ", all found: " << (found.thickFound == found.thick)
-                                         << "; thinner: " << found.thinFound << " of " << found.thin << " found");
+  WARN("mean distance " << mean << " mm; branches of 2 voxels and more: " << found.thick << ", all found: "
+                        << (found.thickFound == found.thick) << "; thinner: " << found.thinFound << " of " << found.thin
+                        << " found");
   INFO(found.missed);
   CHECK(found.thick > 20);
   CHECK(found.thickFound == found.thick);
@@ -192,41 +194,40 @@ TEST_CASE("the false-branch check sees the branches a ridge detector without its
 TEST_CASE("on the tree phantoms every branch has a centreline, the 0.8 mm one at a point spread of 1 voxel included, "
           "and none lies outside the tubes",
           "[analysis][centrelines]") {
-  for (bool curved : {false, true})
-    for (double psf : {0.5, 1.0}) {
-      const TreePhantom t = diameterTreePhantom(curved, psf, 11);
-      const Volume v = makeTubePhantom(t.spec);
-      auto a = analysis::analyzeVessels(v, {});
-      REQUIRE(a.ok());
-      const double h = t.spec.spacingMm;
-      INFO("curved " << curved << ", point spread " << psf << " voxel: " << a->graph.segments.size() << " segments");
-      for (size_t b = 0; b < t.branches.size(); ++b) {
-        const double coverage = treeBranchCoverage(t, b, a->graph);
-        INFO("branch of radius " << t.branchRadiiMm[b] << " mm: " << coverage << " of its points covered");
-        CHECK(coverage >= 0.8);
-      }
-      // The smallest branch peaks at 27 % of the contrast at PSF 1, under the 30 % selection:
-      // without the thin-vessel step it has no centreline, so this case tests that step.
-      if (psf == 1.0) {
-        analysis::VesselAnalysisOptions o;
-        o.thinVessels = false;
-        auto without = analysis::analyzeVessels(v, o);
-        REQUIRE(without.ok());
-        CHECK(treeBranchCoverage(t, t.branches.size() - 1, without->graph) < 0.2);
-      }
-      int astray = 0;
-      for (const analysis::CentrelineSegment& s : a->graph.segments) {
-        bool out = false;
-        for (const Vec3& p : s.pointsMm) {
-          double outside = distanceToPolyline(t.trunk, p) - t.trunkRadiusMm;
-          for (size_t b = 0; b < t.branches.size(); ++b)
-            outside = std::min(outside, distanceToPolyline(t.branches[b], p) - t.branchRadiiMm[b]);
-          out = out || outside > 2.0 * h;
-        }
-        astray += out;
-      }
-      CHECK(astray == 0);
+  for (const TreeCase& c : treeCases()) {
+    const TreePhantom& t = c.tree;
+    INFO(c.error);
+    REQUIRE(c.error.empty());
+    const analysis::CentrelineGraph& graph = c.analysis.graph;
+    const double h = t.spec.spacingMm;
+    INFO("curved " << c.curved << ", point spread " << c.psfVoxels << " voxel: " << graph.segments.size() << " segments");
+    for (size_t b = 0; b < t.branches.size(); ++b) {
+      const double coverage = treeBranchCoverage(t, b, graph);
+      INFO("branch of radius " << t.branchRadiiMm[b] << " mm: " << coverage << " of its points covered");
+      CHECK(coverage >= 0.8);
     }
+    // The smallest branch peaks at 27 % of the contrast at PSF 1, under the 30 % selection:
+    // without the thin-vessel step it has no centreline, so this case tests that step.
+    if (c.psfVoxels == 1.0) {
+      analysis::VesselAnalysisOptions o;
+      o.thinVessels = false;
+      auto without = analysis::analyzeVessels(c.volume, o);
+      REQUIRE(without.ok());
+      CHECK(treeBranchCoverage(t, t.branches.size() - 1, without->graph) < 0.2);
+    }
+    int astray = 0;
+    for (const analysis::CentrelineSegment& s : graph.segments) {
+      bool out = false;
+      for (const Vec3& p : s.pointsMm) {
+        double outside = distanceToPolyline(t.trunk, p) - t.trunkRadiusMm;
+        for (size_t b = 0; b < t.branches.size(); ++b)
+          outside = std::min(outside, distanceToPolyline(t.branches[b], p) - t.branchRadiiMm[b]);
+        out = out || outside > 2.0 * h;
+      }
+      astray += out;
+    }
+    CHECK(astray == 0);
+  }
 }
 
 TEST_CASE("a straight tube gives one segment between two ends on its axis", "[analysis][centrelines]") {
