@@ -131,7 +131,7 @@ class Sampler {
   // the normal plane within 2.5 voxels (weights f - 0.1 above 0.1, so that background noise
   // does not pull it), twice, on a grid of half a voxel (such a vessel's profile is more than a
   // voxel wide; a quarter-voxel grid cost four times as much for the same diameters within
-  // 0.6 %).
+  // 0.7 % on the tree phantoms' sub-2-voxel branches).
   void peakCentre(Vec3& centreMm, const Vec3& u, const Vec3& w) const {
     for (int iteration = 0; iteration < 2; ++iteration) {
       Vec3 sum(0.0);
