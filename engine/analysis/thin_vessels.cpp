@@ -196,16 +196,26 @@ void growThinVessels(const Volume& field, uint8_t* state, const ThinVesselOption
   // The 26 neighbours of v that are open (inside the grid, not yet queued or decided) join the
   // next wave of candidates.
   std::vector<int64_t> candidates, tested;
+  std::vector<int64_t> offsets;  // the 26 neighbours in grid order, for voxels off the grid's edge
+  for (int64_t c = -1; c <= 1; ++c)
+    for (int64_t b = -1; b <= 1; ++b)
+      for (int64_t a = -1; a <= 1; ++a)
+        if (a || b || c) offsets.push_back(a + d.x * (b + d.y * c));
+  auto queue = [&](int64_t nb) {
+    if (state[nb] != kOpen) return;
+    state[nb] = kQueued;
+    candidates.push_back(nb);
+  };
   auto queueNeighbours = [&](int64_t v) {
     const int64_t i = v % d.x, j = v / d.x % d.y, k = v / (d.x * d.y);
+    if (i > 0 && j > 0 && k > 0 && i + 1 < d.x && j + 1 < d.y && k + 1 < d.z) {
+      for (int64_t off : offsets) queue(v + off);
+      return;
+    }
     for (int64_t c = std::max<int64_t>(0, k - 1); c <= std::min(d.z - 1, k + 1); ++c)
       for (int64_t b = std::max<int64_t>(0, j - 1); b <= std::min(d.y - 1, j + 1); ++b)
-        for (int64_t a = std::max<int64_t>(0, i - 1); a <= std::min(d.x - 1, i + 1); ++a) {
-          const int64_t nb = a + d.x * (b + d.y * c);
-          if (state[nb] != kOpen) continue;
-          state[nb] = kQueued;
-          candidates.push_back(nb);
-        }
+        for (int64_t a = std::max<int64_t>(0, i - 1); a <= std::min(d.x - 1, i + 1); ++a)
+          if (a != i || b != j || c != k) queue(a + d.x * (b + d.y * c));
   };
   for (int64_t v = 0; v < n; ++v) {
     if (v % 8 == 0 && v + 8 <= n) {  // labels are sparse: skip empty 8-byte words
@@ -257,7 +267,15 @@ Result<ThinVessels> addThinVessels(const Volume& field, const Volume& labels, co
   ThinVessels t;
   t.labels = labels;
   uint8_t* state = t.labels.data<uint8_t>();
-  for (int64_t v = 0; v < labels.voxelCount(); ++v) state[v] = state[v] ? kVessel : kOpen;
+  // Labels as 0/1 (any non-zero is vessel); they are sparse: only non-zero 8-byte words are looked into.
+  seg::parallelChunks(labels.voxelCount(), 1 << 20, threads, [&](int64_t begin, int64_t end) {
+    for (int64_t v = begin; v < end; v += 8) {
+      uint64_t word = 0;
+      std::memcpy(&word, state + v, size_t(std::min<int64_t>(8, end - v)));
+      if (word == 0) continue;
+      for (int64_t x = v; x < std::min(end, v + 8); ++x) state[x] = state[x] ? kVessel : kOpen;
+    }
+  });
   switch (field.type()) {
     case VoxelType::UInt8: growThinVessels<uint8_t>(field, state, o, threads, t); break;
     case VoxelType::Int16: growThinVessels<int16_t>(field, state, o, threads, t); break;
