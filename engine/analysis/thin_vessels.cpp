@@ -87,10 +87,10 @@ class RidgeTest {
   }
 
   bool passes(int64_t v) const {
-    // The field over 5^3 voxels, smoothed separably onto the 3^3 around v.
     // Below the threshold at v itself (most candidates: the partial-volume edge of the lumen
     // the selection has already): no need for the rest.
     if (!(smoothedAt(v) > threshold_)) return false;
+    // The field over 5^3 voxels, smoothed separably onto the 3^3 around v.
     double p[5][5][5], sx[5][5][3], sy[5][3][3], r[3][3][3];
     loadPatch(v, p);
     for (int c = 0; c < 5; ++c)
