@@ -40,12 +40,12 @@ ClassificationKey keyOf(const VolumeRenderSettings& s) {
   return k;
 }
 
-// The state-independent skipping criterion of the mode (brick_visibility.comp).
-BrickCriterion criterionOf(const VolumeRenderSettings& s) {
+// The state-independent skipping criterion of the mode (brick_visibility.comp); tf: the 1-D
+// function DVR classifies with (Impl::classifiedTf).
+BrickCriterion criterionOf(const VolumeRenderSettings& s, const TransferFunction& tf) {
   BrickCriterion c;
   if (s.mode == CompositeMode::Dvr) {
     c.kind = BrickCriterion::TransferFunction;
-    const TransferFunction tf = coveringWidgets(s.transferFunction, s.widgets);
     c.tfValueMin = tf.valueMin();
     c.tfValueMax = tf.valueMax();
   } else if (s.mode == CompositeMode::Iso) {
@@ -127,11 +127,12 @@ void VolumeRenderer::Impl::prepareClassification(VkCommandBuffer cmd, const Volu
   rebuilt = false;
   if (built && *built == key) return;
   rebuilt = true;
-  const TransferFunction tf = coveringWidgets(s.transferFunction, s.widgets);
+  classifiedTf = coveringWidgets(s.transferFunction, s.widgets);
+  const TransferFunction& tf = *classifiedTf;
   const std::vector<float> table = transferTable(tf, AF_TF_TABLE_SIZE);
   frame.retire(std::move(tfTable));
   tfTable = uploadTransferTable(*ctx, table, AF_TF_TABLE_SIZE, 1);
-  grid->setVisibilityPrefix(s.widgets.empty() ? visibilityPrefix(table) : visibilityPrefix(table, tf, s.widgets));
+  grid->setVisibilityPrefix(visibilityPrefix(table, tf, s.widgets));
   gridCriterion.reset();  // the transfer function's visibility changed
 
   double gradientMax = 1.0;
@@ -180,7 +181,7 @@ void VolumeRenderer::Impl::prepareClassification(VkCommandBuffer cmd, const Volu
 void VolumeRenderer::Impl::fillUniforms(const geometry::RayGrid& g, const VolumeRenderSettings& s, int width,
                                          int height, gpu::VolumeRenderUniforms& u) const {
   const vk::VolumeTexture& tex = *texture;
-  const TransferFunction tf = coveringWidgets(s.transferFunction, s.widgets);
+  const TransferFunction& tf = *classifiedTf;  // recordPreparation built it
   const Mat4 voxelFromWorld = glm::inverse(vk::textureFromVoxel(tex.dims)) * tex.textureFromWorld;
   u.origin00 = v4(g.origin00, g.nearMm);
   u.originDi = v4(g.originDi);
@@ -220,7 +221,7 @@ bool VolumeRenderer::Impl::recordPreparation(VkCommandBuffer cmd, const VolumeRe
   }
   rebuilt = false;
   if (s.mode == CompositeMode::Dvr || !built) prepareClassification(cmd, s, rebuilt);
-  const BrickCriterion criterion = criterionOf(s);
+  const BrickCriterion criterion = criterionOf(s, *classifiedTf);
   if (!gridCriterion || !(*gridCriterion == criterion)) {
     grid->recordClassify(cmd, criterion);
     gridCriterion = criterion;
@@ -279,12 +280,12 @@ Result<VolumeFrame> VolumeRenderer::render(const geometry::Camera& camera, const
   if (adaptiveBound && m.bound.mode != s.mode) m.bound = {Phase::ProbeWith, s.mode};
   const bool boundPaused = adaptiveBound && (m.bound.phase == Phase::ProbeWithout ||
                                              (m.bound.phase == Phase::Hold && !m.bound.useBound));
-  VolumeRenderSettings unbounded;
+  std::optional<VolumeRenderSettings> unbounded;  // a copy only on the frames that run without the bound
   if (boundPaused) {
-    unbounded = s;
-    unbounded.emptySpaceSkipping = false;
+    unbounded.emplace(s);
+    unbounded->emptySpaceSkipping = false;
   }
-  const VolumeRenderSettings& run = boundPaused ? unbounded : s;
+  const VolumeRenderSettings& run = boundPaused ? *unbounded : s;
   if (!slicing) AF_TRY(m.ensureKernel(variantOf(run)));
   VolumeFrame out;
   try {

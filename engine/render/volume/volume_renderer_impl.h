@@ -65,6 +65,9 @@ struct VolumeRenderer::Impl {
   std::optional<BrickCriterion> gridCriterion;  // what the grid's visibility was computed for
   // Classification resources.
   std::optional<volume_detail::ClassificationKey> built;
+  // The 1-D function of the last build (the settings' own, widened past any widgets:
+  // transfer_tables.h coveringWidgets): the GPU table's axis, its uniforms and the grid's criterion.
+  std::optional<TransferFunction> classifiedTf;
   vk::Image tfTable, gradientTable, widgetTable, preintegrated, classified;
   vk::Buffer uniforms, groupStats;
   vk::Buffer sliceUniforms, sliceVertices;
