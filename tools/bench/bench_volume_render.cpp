@@ -56,6 +56,17 @@ struct Config {
   double zoomScale = 1.0;  // < 1: rendered at this fraction of W x H, enlarged bicubically (zoom rendering)
 };
 
+// The comma-separated items of a list option, empty ones included (each option decides on those).
+std::vector<std::string> listItems(const std::string& text) {
+  std::vector<std::string> items;
+  for (std::stringstream ss(text); ss.good();) {
+    std::string item;
+    std::getline(ss, item, ',');
+    items.push_back(item);
+  }
+  return items;
+}
+
 std::string fmt(double v) {
   std::ostringstream s;
   s << v;
@@ -138,11 +149,8 @@ int main(int argc, char** argv) {
   base.shading = true;
 
   std::vector<std::string> modes;
-  for (std::stringstream ss(modesText); ss.good();) {
-    std::string m;
-    std::getline(ss, m, ',');
+  for (const std::string& m : listItems(modesText))
     if (!m.empty()) modes.push_back(m);
-  }
 
   std::ofstream csv(out + "/time_error.csv");
   csv << "label,group,ms_per_frame,psnr_db,rmse\n";
@@ -150,9 +158,7 @@ int main(int argc, char** argv) {
   std::vector<double> steps = quick ? std::vector<double>{0.5} : std::vector<double>{0.25, 0.5, 1.0, 2.0};
   if (!stepsText.empty()) {
     steps.clear();
-    for (std::stringstream ss(stepsText); ss.good();) {
-      std::string t;
-      std::getline(ss, t, ',');
+    for (const std::string& t : listItems(stepsText)) {
       char* end = nullptr;
       const double h = std::strtod(t.c_str(), &end);
       if (t.empty() || *end != '\0' || !(h >= 0.01 && h <= 20.0)) {
