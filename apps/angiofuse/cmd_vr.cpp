@@ -26,7 +26,8 @@ constexpr const char* kVrHelp = R"(Renders VOLUME by GPU ray casting into an 8-b
 with a transfer function, front to back, early termination), mip / minip (largest / smallest
 value), xray (mean value), xraysum (attenuation line integral, bright = little attenuation), cvp
 (closest-vessel projection: the first local maximum above --cvp-threshold), iso (first hit of the
---iso surface, refined by bisection, shaded). Scalar modes show their value through --window.
+--iso surface, also searched between samples at --iso-refine-mm where a surface may lie, refined
+by bisection, shaded). Scalar modes show their value through --window.
 The camera orbits the volume (--azimuth-deg, --elevation-deg, --fov-deg, --ortho) or is the
 C-arm (--carm POSE.json). --frames N renders N frames while the camera turns 1 degree per frame
 (as an interacting user would, so no cache hides the work) and reports p50_ms and p95_ms; the
@@ -155,6 +156,7 @@ void runVr(const VrArgs& a) {
     result["early_termination"] = settings.earlyTerminationTransmittance;
   } else if (settings.mode == render::CompositeMode::Iso) {
     result["iso"] = settings.isoValue;
+    result["iso_refine_mm"] = settings.isoRefineStepMm;
   } else {
     if (settings.mode == render::CompositeMode::Cvp) result["cvp_threshold"] = settings.cvpThreshold;
     // Frames the adaptive result bound ran without skipping (render_settings.h adaptiveResultBound).

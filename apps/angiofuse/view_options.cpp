@@ -85,6 +85,9 @@ void addRenderOptions(CLI::App* cmd, RenderArgs& a) {
                 "mip, minip, cvp: keep the result bound on every frame, also where it skips too little to pay (for comparison)");
   cmd->add_option("--window", a.window, "scalar modes: values shown black and white (default: the volume's range)")->expected(2);
   cmd->add_option("--iso", a.iso, "iso: surface value (default: the automatic vessel wall threshold)")->expected(1);
+  cmd->add_option("--iso-refine-mm", a.isoRefineMm,
+                  "iso: also search between samples at this sub-step where a surface may lie, mm (default 0.05; 0: off)")
+      ->check(inRange(render::kIsoRefineStepMmRange));
   cmd->add_option("--cvp-threshold", a.cvpThreshold, "cvp: vessel threshold (default: the automatic vessel wall threshold)")
       ->expected(1);
 }
@@ -102,6 +105,7 @@ ResolvedRender makeRenderSettings(const std::string& command, const RenderArgs& 
   if (a.stepMm > 0.0) spec.stepMm = a.stepMm;
   spec.earlyTermination = a.earlyTermination;
   spec.depthShading = a.depthShading;
+  spec.isoRefineMm = a.isoRefineMm;
   spec.shading = a.shading;
   spec.skipping = !a.noSkipping;
   spec.adaptiveBound = !a.alwaysBound;

@@ -35,6 +35,7 @@ struct RenderArgs {
   std::string classification;  // empty: not given (the preset's default, else post)
   double stepMm = 0.0;         // 0: not given (the preset's default, else 0.5); --step-mm refuses 0
   double earlyTermination = 1.0 / 1024.0, depthShading = 0.0;
+  double isoRefineMm = render::kDefaultIsoRefineMm;
   std::vector<double> window;
   std::vector<double> iso, cvpThreshold;  // optional single values
   bool shading = false, noSkipping = false, alwaysBound = false;

@@ -27,7 +27,7 @@ af_add_shaders(af_render render
   project.comp drr.comp
   mesh.vert mesh.frag slice.vert slice.frag fullscreen.vert fluoro_blend.frag)
 af_add_shaders(af_render volume
-  raycast.comp block_range.comp brick_range.comp brick_visibility.comp brick_distance.comp preintegrate.comp preclassify.comp
+  raycast.comp block_range.comp block_gradient.comp surface_bound.comp brick_range.comp brick_visibility.comp brick_distance.comp preintegrate.comp preclassify.comp
   slice_volume.vert slice_volume.frag upscale.comp)
 target_include_directories(af_render PUBLIC ${PROJECT_SOURCE_DIR}/engine ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(af_render PUBLIC af_core af_vk af_geometry af_segmentation nlohmann_json::nlohmann_json)

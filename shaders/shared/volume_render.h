@@ -42,6 +42,8 @@ struct VolumeRenderUniforms {
   vec4 lattice;          // adaptive sampling: x: step h, y: full-resolution distance a, z: largest step, w: opacity correction (1/0)
   ivec4 counts;          // x: clip planes, y: target width, z: target height, w: unused
   ivec4 bricks;          // xyz: bricks per axis; w: unused
+  vec4 iso;              // x: the search between samples: shortest interval (mm), 0: off; y: what the
+                         // bounds cover: 0 linear (value and slope), 1 nearest (value), 2 cubic (none)
 };
 AF_NAMESPACE_END
 #endif

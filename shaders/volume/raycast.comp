@@ -33,6 +33,9 @@ layout(binding = 5, rgba32f) uniform writeonly image2D target;
 layout(binding = 6, std430) writeonly buffer Stats { uvec2 pixelSamples[]; };  // (taken, skipped) per pixel
 layout(binding = 7, std140) uniform Frame { VolumeRenderUniforms u; };
 layout(binding = 8) uniform sampler2D widgetTable;    // 2-D widgets: (tau rgb, tau) over value x |gradient|
+// The iso search: per block of AF_BRICK_MARGIN^3 voxels, over it and its 26 neighbours, the
+// largest value and the largest neighbour difference (surface_bound.comp).
+layout(binding = 9, std430) readonly buffer SurfaceBound { vec2 surfaceBound[]; };
 
 float physical(float texel) { return texel * u.valueMap.x + u.valueMap.y; }
 float tfCoord(float value) { return (value - u.valueMap.z) * u.valueMap.w; }
@@ -61,6 +64,82 @@ bool brickIsSkippable(Brick br, float current, bool cvpPending) {
   if (kMode == kModeCvp) return br.maxValue < u.window.w && br.maxValue <= current && !cvpPending;
   if (kMode == kModeXraySum) return br.visible < 0.5 || br.minValue == br.maxValue;
   return br.minValue == br.maxValue;  // XrayAverage: a constant brick adds its value per sample
+}
+
+// The iso search's bounds of the ray between lo and hi (distances from the first sample): x the
+// largest value the field can take there, y how fast it can rise along the ray (physical per
+// mm), z the per-voxel slope behind y. The segment is cut into pieces spanning at most a voxel on
+// every axis; a point of a piece lies within half a voxel of its midpoint m, so every voxel its
+// trilinear or nearest value reads lies in floor(m) - 1 .. floor(m) + 2 on each axis, inside the
+// block of floor(m) and its neighbours, whose bounds surfaceBound holds. Along axis i the
+// trilinear slope is an interpolation of neighbour differences (at most z per voxel), so the
+// slope along the ray is at most z times the voxels it crosses per mm on each axis, summed.
+vec3 segmentBound(vec3 voxelFirst, vec3 voxelDir, float lo, float hi, vec3 dims) {
+  const vec3 span = abs(voxelDir) * (hi - lo);
+  const int pieces = max(1, int(ceil(max(span.x, max(span.y, span.z)))));
+  const ivec3 blocks = (ivec3(dims) + AF_BRICK_MARGIN - 1) / AF_BRICK_MARGIN;
+  vec2 b = vec2(-3.4e38, 0.0);
+  for (int i = 0; i < pieces; ++i) {
+    const vec3 m = voxelFirst + (lo + (float(i) + 0.5) * (hi - lo) / float(pieces)) * voxelDir;
+    const ivec3 c = clamp(ivec3(floor(floor(m) / float(AF_BRICK_MARGIN))), ivec3(0), blocks - 1);
+    b = max(b, surfaceBound[c.x + blocks.x * (c.y + blocks.y * c.z)]);
+  }
+  const float perMm = abs(voxelDir.x) + abs(voxelDir.y) + abs(voxelDir.z);
+  // Nearest values jump (no slope bound); the cubic B-spline reads past the blocks (no bound).
+  // Without skipping nothing is dropped: the whole search, to compare with.
+  if (u.iso.y > 1.5 || kSkipping == 0) return vec3(3.4e38, 3.4e38, 0.0);
+  return vec3(b.x, u.iso.y > 0.5 ? 3.4e38 : b.y * perMm, b.y);
+}
+
+const int kIsoSearchDepth = 18;  // intervals halve at most 16 times (render_settings.h)
+
+// The iso search of the ray between lo and hi (distances from the first sample), whose end
+// values va, vb lie below the iso value (-3.4e38: not taken yet, read when needed): halving front
+// to back, dropping every part where the bounds say the field cannot reach the iso value. True
+// when a midpoint reaches it: bracket = (front, midpoint, value at the front).
+bool isoSearch(vec3 voxelFirst, vec3 voxelDir, vec3 dims, vec3 invDims, float lo, float va, float hi, float vb,
+               inout uint taken, out vec3 bracket) {
+  bracket = vec3(0.0);
+  const vec3 bound = segmentBound(voxelFirst, voxelDir, lo, hi, dims);
+  if (bound.x < u.xray.w) return false;
+  const float shortest = max(u.iso.x, (hi - lo) / 65536.0);
+  // The sampler's 8-bit filter weights may move a value by 1/256 of a neighbour difference per
+  // axis from the exact trilinear field, at the ends and inside: a margin of 3 % of the slope
+  // (2 x 3 / 256 = 2.3 %).
+  const float slack = 0.03 * bound.z;
+  if (va < -3.0e38) {
+    va = fieldAt(voxelFirst + lo * voxelDir, invDims);
+    taken += 1u;
+  }
+  if (vb < -3.0e38) {
+    vb = fieldAt(voxelFirst + hi * voxelDir, invDims);
+    taken += 1u;
+  }
+  float a = lo;
+  float ends[kIsoSearchDepth], endValues[kIsoSearchDepth];  // right ends, front to back
+  ends[0] = hi;
+  endValues[0] = vb;
+  int top = 1;
+  while (top > 0) {
+    const float b = ends[top - 1], vEnd = endValues[top - 1];
+    const bool possible = 0.5 * (va + vEnd + bound.y * (b - a)) + slack >= u.xray.w;
+    if (!possible || b - a <= shortest || top == kIsoSearchDepth) {
+      a = b;
+      va = vEnd;
+      --top;
+      continue;
+    }
+    const float m = 0.5 * (a + b), vm = fieldAt(voxelFirst + m * voxelDir, invDims);
+    taken += 1u;
+    if (vm >= u.xray.w) {
+      bracket = vec3(a, m, va);
+      return true;
+    }
+    ends[top] = m;
+    endValues[top] = vm;
+    ++top;
+  }
+  return false;
 }
 
 // Sample k's distance from the first sample kFirst (at tFirst), and the first sample at or past
@@ -109,6 +188,9 @@ void main() {
     const vec3 voxelFirst = voxelOrigin + tFirst * voxelDir;
     int k = kFirst;
     int hitK = -1;  // iso: the first sample at or above the iso value
+    // iso: the bracket of the crossing (distances from the first sample) and the value at its
+    // front (-3.4e38: not taken); with refinement it may be a sub-interval of [t_k-1, t_k].
+    float hitLo = 0.0, hitHi = 0.0, hitVLo = -3.4e38;
     int brickLast = kFirst - 1;  // last sample of the visible brick the ray is in (none yet)
     bool sampleInvisible = false;  // the current sample lies in a brick the mode hides
     // One loop, one jump or one sample per pass: in a vector of lanes (llvmpipe's 8, a GPU's
@@ -222,9 +304,36 @@ void main() {
         } else if (kMode == kModeCvp) {
           cvpAdd(cvp, value, u.window.w);
           done = cvp.found;
-        } else if (kMode == kModeIso && value >= u.xray.w) {
-          hitK = k;
-          done = true;
+        } else if (kMode == kModeIso) {
+          // The search between samples starts at the ray's entry: a point of its own, before
+          // sample kFirst (render_settings.h).
+          const bool search = u.iso.x > 0.0;
+          const float entry = t0 - tFirst;
+          bool entryHit = false;
+          if (search && k == kFirst) {
+            previous = fieldAt(voxelFirst + entry * voxelDir, invDims);
+            taken += 1u;
+            entryHit = previous >= u.xray.w;
+          }
+          const float lo = k > kFirst ? offsetOf(k - 1, kFirst, tFirst, lat) : (search ? entry : dt);
+          vec3 bracket;
+          if (entryHit) {
+            hitK = k;
+            hitLo = hitHi = entry;
+            done = true;
+          } else if (value >= u.xray.w) {
+            hitK = k;
+            hitLo = lo;
+            hitHi = dt;
+            hitVLo = previous;
+            done = true;
+          } else if (search && isoSearch(voxelFirst, voxelDir, dims, invDims, lo, previous, dt, value, taken, bracket)) {
+            hitK = k;
+            hitLo = bracket.x;
+            hitHi = bracket.y;
+            hitVLo = bracket.z;
+            done = true;
+          }
         }
         if (!done) previous = value;
       }
@@ -233,14 +342,34 @@ void main() {
       ++k;
     }
 
+    if (kMode == kModeIso && hitK < 0 && u.iso.x > 0.0 && kFirst <= kLast) {
+      // The search's last piece: from the last sample to the ray's exit, a point of its own.
+      const float last = offsetOf(kLast, kFirst, tFirst, lat), exit = t1 - tFirst;
+      if (segmentBound(voxelFirst, voxelDir, last, exit, dims).x >= u.xray.w) {
+        const float vExit = fieldAt(voxelFirst + exit * voxelDir, invDims);
+        taken += 1u;
+        vec3 bracket;
+        if (vExit >= u.xray.w) {
+          hitK = kLast;
+          hitLo = last;
+          hitHi = exit;
+          hitVLo = previous;
+        } else if (isoSearch(voxelFirst, voxelDir, dims, invDims, last, previous, exit, vExit, taken, bracket)) {
+          hitK = kLast;
+          hitLo = bracket.x;
+          hitHi = bracket.y;
+          hitVLo = bracket.z;
+        }
+      }
+    }
+
     if (kMode == kModeIso && hitK >= 0) {
-      // The crossing: bisection of [t_k-1, t_k], then the secant through the bracket's ends.
-      // After a skipped brick the previous sample was not taken: evaluate it.
-      const float dt = offsetOf(hitK, kFirst, tFirst, lat);
-      float hitFromFirst = dt;
-      if (hitK > kFirst) {
-        float lo = offsetOf(hitK - 1, kFirst, tFirst, lat), hi = dt, vHi = fieldAt(voxelFirst + dt * voxelDir, invDims);
-        float vLo = previous > -3.0e38 ? previous : fieldAt(voxelFirst + lo * voxelDir, invDims);
+      // The crossing: bisection of the bracket, then the secant through its ends. After a
+      // skipped brick the front sample was not taken: evaluate it.
+      float hitFromFirst = hitHi;
+      if (hitHi > hitLo) {
+        float lo = hitLo, hi = hitHi, vHi = fieldAt(voxelFirst + hi * voxelDir, invDims);
+        float vLo = hitVLo > -3.0e38 ? hitVLo : fieldAt(voxelFirst + lo * voxelDir, invDims);
         for (int i = 0; i < int(u.surface.w); ++i) {
           const float mid = 0.5 * (lo + hi);
           const float vm = fieldAt(voxelFirst + mid * voxelDir, invDims);

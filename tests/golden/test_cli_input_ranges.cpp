@@ -164,7 +164,7 @@ std::map<std::string, Probe> optionProbes() {
   addOptions(p, "motion-check", motion, {"--check-size", "--threshold-mm", "--step-mm"});
   addOptions(p, "vr", vr,
              {"--width", "--height", "--fov-deg", "--azimuth-deg", "--elevation-deg", "--roll-deg", "--distance-mm",
-              "--step-mm", "--early-termination", "--depth-shading", "--frames"});
+              "--step-mm", "--early-termination", "--depth-shading", "--iso-refine-mm", "--frames"});
   addOptions(p, "register", "register --fixed {tmp}/none.nii.gz --moving {tmp}/none.nii.gz --out {tmp}/t.json",
              {"--bins", "--levels", "--samples", "--search-deg", "--search-mm"});
   addOptions(p, "segment", "segment --in {tmp}/none.nii.gz --out {tmp}/v.ply",
@@ -228,7 +228,8 @@ std::map<std::string, Probe> jsonProbes() {
       {"volume_view.camera.orbit.elevation_deg", "@V@"}, {"volume_view.camera.orbit.roll_deg", "@V@"},
       {"volume_view.camera.orbit.distance_mm", "@V@"}, {"volume_view.camera.orbit.center_mm", {"@V@", 0, 0}},
       {"volume_view.render.step_mm", "@V@"}, {"volume_view.render.early_termination", "@V@"},
-      {"volume_view.render.depth_shading", "@V@"}, {"volume_view.render.adaptive.full_resolution_mm", "@V@"},
+      {"volume_view.render.depth_shading", "@V@"}, {"volume_view.render.iso_refine_mm", "@V@"},
+      {"volume_view.render.adaptive.full_resolution_mm", "@V@"},
       {"soft_tissue.slab.thickness_mm", "@V@"}, {"soft_tissue.slab.center_mm", {0, "@V@", 0}},
       {"soft_tissue.samples_per_voxel", "@V@"}, {"blend.vessel.layer_weight", "@V@"},
       {"blend.vessel.fluoro_weight", "@V@"}, {"blend.sharpen", "@V@"}, {"blend.tint", {1, "@V@", 1}},

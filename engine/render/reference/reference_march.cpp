@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <utility>
+#include <vector>
 
 #include "render/reference/reference_classify.h"
 #include "render/volume/transfer_tables.h"
@@ -52,6 +55,8 @@ RaySpan clipRay(const Dims3& dims, const Mat4& voxelFromWorld, const std::vector
             t0, t1);
   for (const HalfSpace& h : clipPlanes) clipToHalfSpace(originMm, unitDirection, h, t0, t1);
   if (!(t0 <= t1)) return r;
+  r.tEnter = t0;
+  r.tExit = t1;
   lattice.range(t0, t1, r.kFirst, r.kLast);
   return r;
 }
@@ -127,33 +132,80 @@ std::array<double, 4> marchDvr(const MarchContext& ctx, const RaySpan& ray, int6
           opacityOf(depth)};
 }
 
+namespace {
+
+// The bracket of an iso crossing: [lo, hi] with v(lo) below the iso value and v(hi) at or above.
+struct IsoBracket {
+  double lo = 0.0, hi = 0.0, vLo = 0.0, vHi = 0.0;
+};
+
+// The search between two points a < b whose values lie below the iso value (render_settings.h):
+// halving front to back down to max(r, (b - a) / kIsoSearchSplit); the first midpoint at or
+// above the iso value ends the bracket. Every part is searched (the GPU drops those its bounds
+// rule out, which contain no such midpoint).
+std::optional<IsoBracket> searchIso(const MarchContext& ctx, const RaySpan& ray, double a, double va, double b, double vb) {
+  const double iso = ctx.settings.isoValue;
+  const double shortest = std::max(ctx.settings.isoRefineStepMm, (b - a) / kIsoSearchSplit);
+  std::vector<std::pair<double, double>> ends{{b, vb}};  // right ends and values, front to back
+  while (!ends.empty()) {
+    const auto [end, vEnd] = ends.back();
+    if (end - a <= shortest) {
+      a = end;
+      va = vEnd;
+      ends.pop_back();
+      continue;
+    }
+    const double m = 0.5 * (a + end), vm = ctx.value(ray.voxelAt(m));
+    if (vm >= iso) return IsoBracket{a, m, va, vm};
+    ends.emplace_back(m, vm);
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::array<double, 4> marchIso(const MarchContext& ctx, const RaySpan& ray, int64_t& samples) {
   const VolumeRenderSettings& s = ctx.settings;
   const double iso = s.isoValue;
   const int steps = ctx.options.convergedIso ? kConvergedBisectionSteps : s.bisectionSteps;
+  const bool search = s.isoRefineStepMm > 0.0 && !ray.empty();
+  // The points in order: with the search the ray's entry, the lattice samples, with the search
+  // its exit. The first at or above the iso value is the hit, bisected against the point before
+  // it; with the search, the pair before it (both below) is searched first.
+  std::vector<double> points;
+  if (search) points.push_back(ray.tEnter);
+  for (int64_t k = ray.kFirst; k <= ray.kLast; ++k) points.push_back(ray.lattice.position(k));
+  if (search) points.push_back(ray.tExit);
   double previous = 0.0;
-  for (int64_t k = ray.kFirst; k <= ray.kLast; ++k) {
-    const double t = ray.lattice.position(k);
+  for (size_t i = 0; i < points.size(); ++i) {
+    const double t = points[i];
     const double value = ctx.value(ray.voxelAt(t));
     ++samples;
+    std::optional<IsoBracket> bracket;
     if (value >= iso) {
-      double tHit = t;
-      if (k > ray.kFirst) {
-        // Bisection of [t_k-1, t_k], then the secant through the bracket's end values.
-        double lo = ray.lattice.position(k - 1), hi = t, vLo = previous, vHi = value;
-        for (int i = 0; i < steps; ++i) {
-          const double mid = 0.5 * (lo + hi);
-          const double vm = ctx.value(ray.voxelAt(mid));
-          if (vm >= iso) {
-            hi = mid;
-            vHi = vm;
-          } else {
-            lo = mid;
-            vLo = vm;
-          }
-        }
-        tHit = vHi > vLo ? lo + (hi - lo) * std::clamp((iso - vLo) / (vHi - vLo), 0.0, 1.0) : hi;
+      if (i == 0) {  // the first point: the hit itself
+        const std::array<double, 3> rgb = ctx.shadeSample(s.surfaceRgb, ray.voxelAt(t), ray.direction, t, true);
+        return {rgb[0], rgb[1], rgb[2], 1.0};
       }
+      bracket = IsoBracket{points[i - 1], t, previous, value};
+    } else if (search && i > 0) {
+      bracket = searchIso(ctx, ray, points[i - 1], previous, t, value);
+    }
+    if (bracket) {
+      // Bisection of the bracket, then the secant through its end values.
+      double lo = bracket->lo, hi = bracket->hi, vLo = bracket->vLo, vHi = bracket->vHi;
+      for (int b = 0; b < steps; ++b) {
+        const double mid = 0.5 * (lo + hi);
+        const double vm = ctx.value(ray.voxelAt(mid));
+        if (vm >= iso) {
+          hi = mid;
+          vHi = vm;
+        } else {
+          lo = mid;
+          vLo = vm;
+        }
+      }
+      const double tHit = vHi > vLo ? lo + (hi - lo) * std::clamp((iso - vLo) / (vHi - vLo), 0.0, 1.0) : hi;
       const std::array<double, 3> rgb = ctx.shadeSample(s.surfaceRgb, ray.voxelAt(tHit), ray.direction, tHit, true);
       return {rgb[0], rgb[1], rgb[2], 1.0};
     }

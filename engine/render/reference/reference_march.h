@@ -23,6 +23,7 @@ struct RaySpan {
   Vec3 voxelOrigin{0.0}, voxelDirection{0.0};    // voxel coordinates; voxels per mm along the ray
   RayLattice lattice;
   int64_t kFirst = 0, kLast = -1;
+  double tEnter = 0.0, tExit = -1.0;  // the clipped interval (tEnter > tExit: none)
 
   bool empty() const { return kFirst > kLast; }
   Vec3 voxelAt(double tMm) const { return voxelOrigin + tMm * voxelDirection; }

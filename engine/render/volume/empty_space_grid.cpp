@@ -13,13 +13,17 @@
 #include "volume/block_range.comp.h"
 #include "volume/brick_distance.comp.h"
 #include "volume/brick_visibility.comp.h"
+#include "volume/block_gradient.comp.h"
+#include "volume/surface_bound.comp.h"
 
 namespace af::render {
 
 static_assert(sizeof(BrickRecord) == 16, "BrickRecord must match the std430 GLSL struct Brick");
+static_assert(sizeof(SurfaceBoundRecord) == 8, "SurfaceBoundRecord must match the std430 vec2 of raycast.comp");
 
 namespace {
 static_assert(AF_BRICK_SIZE % AF_BRICK_MARGIN == 0, "blocks of the margin's size must tile a brick");
+static_assert(AF_BRICK_MARGIN >= 2, "the surface bound of a block and its neighbours covers the trilinear support of points within a voxel of it only for blocks of 2 voxels or more");
 struct BlockPush {
   int32_t blockCount[4];
 };
@@ -31,6 +35,10 @@ struct RangePush {
 struct VisibilityPush {
   float tfMap[4];
   float criterion[4];
+};
+struct SurfaceBoundPush {
+  int32_t blockCount[4];
+  float valueMap[4];
 };
 struct DistancePush {
   int32_t brickCount[4];  // w: axis
@@ -48,6 +56,38 @@ constexpr VkBufferUsageFlags kBrickUsage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | 
 Dims3 brickCountFor(const Dims3& d) {
   const int64_t b = AF_BRICK_SIZE;
   return {(d.x + b - 1) / b, (d.y + b - 1) / b, (d.z + b - 1) / b};
+}
+
+Dims3 blockCountFor(const Dims3& d) {
+  const int64_t b = AF_BRICK_MARGIN;
+  return {(d.x + b - 1) / b, (d.y + b - 1) / b, (d.z + b - 1) / b};
+}
+
+std::vector<SurfaceBoundRecord> referenceSurfaceBound(const Volume& volume) {
+  const Dims3 d = volume.dims(), n = blockCountFor(d);
+  std::vector<SurfaceBoundRecord> out(size_t(n.count()));
+  for (int64_t bz = 0; bz < n.z; ++bz)
+    for (int64_t by = 0; by < n.y; ++by)
+      for (int64_t bx = 0; bx < n.x; ++bx) {
+        const int64_t b[3] = {bx, by, bz};
+        int64_t first[3], last[3];
+        for (int a = 0; a < 3; ++a) {
+          first[a] = std::max<int64_t>((b[a] - 1) * AF_BRICK_MARGIN, 0);
+          last[a] = std::min<int64_t>((b[a] + 2) * AF_BRICK_MARGIN - 1, d[a] - 1);
+        }
+        double hi = -std::numeric_limits<double>::infinity(), slope = 0.0;
+        for (int64_t z = first[2]; z <= last[2]; ++z)
+          for (int64_t y = first[1]; y <= last[1]; ++y)
+            for (int64_t x = first[0]; x <= last[0]; ++x) {
+              const double v = volume.valueAt(x, y, z);
+              hi = std::max(hi, v);
+              if (x + 1 < d.x) slope = std::max(slope, std::abs(volume.valueAt(x + 1, y, z) - v));
+              if (y + 1 < d.y) slope = std::max(slope, std::abs(volume.valueAt(x, y + 1, z) - v));
+              if (z + 1 < d.z) slope = std::max(slope, std::abs(volume.valueAt(x, y, z + 1) - v));
+            }
+        out[size_t(bx + n.x * (by + n.y * bz))] = {float(hi), float(slope)};
+      }
+  return out;
 }
 
 BrickRange coarsenBrickRanges(const std::vector<BrickRecord>& bricks, const Dims3& n, int factor) {
@@ -121,6 +161,11 @@ Result<EmptySpaceGrid> EmptySpaceGrid::create(const vk::Context& ctx) {
                                                         {B::StorageBuffer, B::StorageBuffer}, sizeof(RangePush)));
     g.visibilityKernel_ = vk::Kernel(ctx, vk::describeKernel("brick_visibility", k_brick_visibility_comp_spv,
                                                              {B::StorageBuffer, B::StorageBuffer}, sizeof(VisibilityPush)));
+    g.blockGradientKernel_ = vk::Kernel(ctx, vk::describeKernel("block_gradient", k_block_gradient_comp_spv,
+                                                                {B::CombinedImageSampler, B::StorageBuffer}, sizeof(BlockPush)));
+    g.surfaceBoundKernel_ = vk::Kernel(ctx, vk::describeKernel("surface_bound", k_surface_bound_comp_spv,
+                                                               {B::StorageBuffer, B::StorageBuffer, B::StorageBuffer},
+                                                               sizeof(SurfaceBoundPush)));
     g.distanceKernel_ = vk::Kernel(ctx, vk::describeKernel("brick_distance", k_brick_distance_comp_spv,
                                                            {B::StorageBuffer, B::StorageBuffer}, sizeof(DistancePush)));
     g.nearest_ = vk::Sampler::clampToEdge(ctx, VK_FILTER_NEAREST);
@@ -138,8 +183,9 @@ void EmptySpaceGrid::recordBuild(VkCommandBuffer cmd, const vk::VolumeTexture& t
     bricks_ = vk::Buffer(*ctx_, bytes, kBrickUsage, vk::MemoryUse::Readback);
     scratch_ = vk::Buffer(*ctx_, bytes, kBrickUsage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUse::DeviceLocal);
   }
-  const Dims3 blocks{(tex.dims.x + AF_BRICK_MARGIN - 1) / AF_BRICK_MARGIN, (tex.dims.y + AF_BRICK_MARGIN - 1) / AF_BRICK_MARGIN,
-                     (tex.dims.z + AF_BRICK_MARGIN - 1) / AF_BRICK_MARGIN};
+  const Dims3 blocks = blockCountFor(tex.dims);
+  blockCount_ = blocks;
+  surfaceBoundBuilt_ = false;  // of the previous volume
   const VkDeviceSize blockBytes = VkDeviceSize(blocks.count()) * 2 * sizeof(float);
   if (blocks_.size() != blockBytes) blocks_ = vk::Buffer(*ctx_, blockBytes, kBrickUsage, vk::MemoryUse::DeviceLocal);
   const BlockPush bp{{int32_t(blocks.x), int32_t(blocks.y), int32_t(blocks.z), 0}};
@@ -154,6 +200,37 @@ void EmptySpaceGrid::recordBuild(VkCommandBuffer cmd, const vk::VolumeTexture& t
   rangeKernel_.dispatch(cmd, {vk::DescriptorRef::storageBuffer(blocks_), vk::DescriptorRef::storageBuffer(bricks_)}, &push,
                         uint32_t((count_.x + 3) / 4), uint32_t((count_.y + 3) / 4), uint32_t((count_.z + 3) / 4));
   computeBarrier(cmd);
+}
+
+void EmptySpaceGrid::recordSurfaceBound(VkCommandBuffer cmd, const vk::VolumeTexture& tex) {
+  const Dims3& n = blockCount_;
+  const VkDeviceSize bytes = VkDeviceSize(n.count()) * sizeof(SurfaceBoundRecord);
+  // Host-visible so tests can read it, as the bricks.
+  if (surfaceBound_.size() != bytes) {
+    surfaceBound_ = vk::Buffer(*ctx_, bytes, kBrickUsage, vk::MemoryUse::Readback);
+    blockGradients_ = vk::Buffer(*ctx_, bytes / 2, kBrickUsage, vk::MemoryUse::DeviceLocal);
+  }
+  const uint32_t gx = uint32_t((n.x + 3) / 4), gy = uint32_t((n.y + 3) / 4), gz = uint32_t((n.z + 3) / 4);
+  const BlockPush bp{{int32_t(n.x), int32_t(n.y), int32_t(n.z), 0}};
+  blockGradientKernel_.dispatch(cmd,
+                                {vk::DescriptorRef::sampledImage(tex.image.view(), nearest_.handle()),
+                                 vk::DescriptorRef::storageBuffer(blockGradients_)},
+                                &bp, gx, gy, gz);
+  computeBarrier(cmd);
+  const SurfaceBoundPush push{{int32_t(n.x), int32_t(n.y), int32_t(n.z), 0}, {float(tex.valueScale), float(tex.valueOffset), 0.0f, 0.0f}};
+  surfaceBoundKernel_.dispatch(cmd,
+                               {vk::DescriptorRef::storageBuffer(blocks_), vk::DescriptorRef::storageBuffer(blockGradients_),
+                                vk::DescriptorRef::storageBuffer(surfaceBound_)},
+                               &push, gx, gy, gz);
+  computeBarrier(cmd);
+  surfaceBoundBuilt_ = true;
+}
+
+std::vector<SurfaceBoundRecord> EmptySpaceGrid::readSurfaceBound() const {
+  surfaceBound_.invalidate();
+  std::vector<SurfaceBoundRecord> out(size_t(blockCount_.count()));
+  std::memcpy(out.data(), surfaceBound_.mapped(), out.size() * sizeof(SurfaceBoundRecord));
+  return out;
 }
 
 void EmptySpaceGrid::setVisibilityPrefix(const std::vector<uint32_t>& prefix) {

@@ -36,6 +36,17 @@ struct BrickCriterion {
 inline constexpr int kDistanceRadius = 15;
 
 Dims3 brickCountFor(const Dims3& volumeDims);
+// Blocks of AF_BRICK_MARGIN^3 voxels (block_range.comp): the grid's finest level.
+Dims3 blockCountFor(const Dims3& volumeDims);
+
+// The iso search's bounds (surface_bound.comp) per block of AF_BRICK_MARGIN^3 voxels, over the
+// block and its 26 neighbours (clamped to the grid): the largest physical value, and the largest
+// |v(x + e_i) - v(x)| (physical) of a voxel x there and an axis i (x + e_i inside the grid).
+struct SurfaceBoundRecord {  // the GLSL vec2 of raycast.comp's SurfaceBound
+  float maxValue = 0.0f, slope = 0.0f;
+};
+// The same in double on the CPU, for tests.
+std::vector<SurfaceBoundRecord> referenceSurfaceBound(const Volume& volume);
 
 // The ranges in double on the CPU, for tests: same bricks, same margin, physical values.
 std::vector<BrickRecord> referenceBrickRanges(const Volume& volume);
@@ -60,8 +71,17 @@ class EmptySpaceGrid {
   void setVisibilityPrefix(const std::vector<uint32_t>& prefix);
   void recordClassify(VkCommandBuffer cmd, const BrickCriterion& criterion);
 
+  // The iso search's bounds (surface_bound.comp, referenceSurfaceBound) of the texture of the
+  // last recordBuild, for the iso ray caster's search between samples (render_settings.h,
+  // isoRefineStepMm). Built only when asked, once per volume.
+  void recordSurfaceBound(VkCommandBuffer cmd, const vk::VolumeTexture& texture);
+  bool hasSurfaceBound() const { return surfaceBoundBuilt_; }
+  const vk::Buffer& surfaceBound() const { return surfaceBound_; }
+  std::vector<SurfaceBoundRecord> readSurfaceBound() const;  // after the frame that built it
+
   const vk::Buffer& buffer() const { return bricks_; }
   const Dims3& brickCount() const { return count_; }
+  const Dims3& blockCount() const { return blockCount_; }
   // The bricks as last written (host-visible buffer), after the frame that wrote them.
   std::vector<BrickRecord> read() const;
   // Builds the ranges of a texture in a submission of its own and reads them back, merged
@@ -70,8 +90,10 @@ class EmptySpaceGrid {
 
  private:
   const vk::Context* ctx_ = nullptr;
-  vk::Kernel blockKernel_, rangeKernel_, visibilityKernel_, distanceKernel_;
-  vk::Buffer bricks_, scratch_, blocks_;
+  vk::Kernel blockKernel_, rangeKernel_, visibilityKernel_, distanceKernel_, blockGradientKernel_, surfaceBoundKernel_;
+  vk::Buffer bricks_, scratch_, blocks_, blockGradients_, surfaceBound_;
+  Dims3 blockCount_{0, 0, 0};
+  bool surfaceBoundBuilt_ = false;
   vk::Buffer prefix_;
   uint32_t prefixEntries_ = 0;
   Dims3 count_{0, 0, 0};

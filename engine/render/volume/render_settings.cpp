@@ -70,6 +70,7 @@ Status validateRenderSettings(const VolumeRenderSettings& s) {
   AF_TRY(checkRange(s.earlyTerminationTransmittance, kEarlyTerminationRange, "early_termination"));
   if (!(s.bisectionSteps >= 0 && s.bisectionSteps <= 40)) return bad("bisection steps must be in [0, 40]");
   AF_TRY(checkRange(s.depthShading, kDepthShadingRange, "depth_shading"));
+  AF_TRY(checkRange(s.isoRefineStepMm, kIsoRefineStepMmRange, "iso_refine_mm"));
   if (!finite(s.depthNearMm) || !finite(s.depthFarMm) || !(s.depthNearMm < s.depthFarMm))
     return bad("depth shading needs finite near < far");
   if (!finite(s.missValue) || !finite(s.cvpThreshold) || !finite(s.isoValue)) return bad("thresholds must be finite");

@@ -53,7 +53,19 @@
 //               refined by bisectionSteps bisections of [t_k-1, t_k] on the interpolated field,
 //               then the secant through the bracket's ends (the reference also converges fully);
 //               the hit is shaded (Blinn-Phong, headlight) in surfaceRgb with alpha 1. Rays without
-//               a hit show the background with alpha 0.
+//               a hit show the background with alpha 0. With isoRefineStepMm = r > 0 the
+//               ray's entry tEnter and exit tExit join the samples as points of their own (a
+//               ray with no lattice sample stays a miss): the first point at or above the iso
+//               value is the hit (at tEnter itself when that is the first), and before it each
+//               interval [a, b] between consecutive points, both below the iso value, is searched
+//               by halving, front to back: an interval longer than max(r, (b - a) / 65536) is
+//               split at its midpoint m; if v(m) reaches the iso value, [a, m] is the bracket
+//               that is bisected, else [a, m] is searched, then [m, b]. So a surface the lattice
+//               steps over (a vessel thinner than h, or one just inside a face) is found where r
+//               resolves it. The GPU drops every part its bounds rule out (empty_space_grid.h,
+//               recordSurfaceBound: the largest value near the part, and for linear
+//               interpolation how fast the field can rise there), which finds the same bracket;
+//               the reference searches them all.
 // Scalar modes (all but Dvr and Iso) output the value in alpha and a grey
 // g = clamp((value - windowLow) / (windowHigh - windowLow), 0, 1) in rgb (XraySum inverted:
 // bright = little attenuation, as on a fluoroscopy monitor); rays that miss give g = 0 and
@@ -139,6 +151,7 @@ struct VolumeRenderSettings {
   double isoValue = 0.0;
   std::array<double, 3> surfaceRgb{0.93, 0.86, 0.75};
   int bisectionSteps = 6;                   // the reference refines to convergence
+  double isoRefineStepMm = 0.0;             // sub-step between samples (mm); 0: off
 
   std::vector<HalfSpace> clipPlanes;        // world n . x <= c
   std::array<double, 3> background{0.0, 0.0, 0.0};
@@ -156,6 +169,7 @@ struct VolumeRenderSettings {
   bool adaptiveResultBound = false;
 };
 
+inline constexpr double kIsoSearchSplit = 65536.0;    // the iso search's intervals: at least h / this
 inline constexpr double kResultBoundKeepRatio = 0.95;  // the bound must save 5 % to be kept
 inline constexpr int kResultBoundHoldFrames = 30;      // a second at 30 frames/s
 
@@ -167,6 +181,8 @@ inline constexpr InputRange kRayStepMmRange{1e-3, 100.0, "mm",
                                             "a micrometre is far finer than any voxel; 100 mm skips whole heads"};
 inline constexpr InputRange kEarlyTerminationRange{0.0, 0.5, "",
                                                    "a transmittance: beyond 0.5 rays stop while half the light still passes"};
+inline constexpr InputRange kIsoRefineStepMmRange{0.0, 10.0, "mm",
+                                                  "0 turns the search between samples off; 10 mm finds nothing a step would miss"};
 inline constexpr InputRange kDepthShadingRange{0.0, 1.0, "", "a fraction of the brightness"};
 Status validateRenderSettings(const VolumeRenderSettings& settings);
 

@@ -85,6 +85,7 @@ Result<ResolvedRender> resolveRenderSpec(const RenderSpec& a, const Volume& volu
     s.isoValue = s.cvpThreshold = t->lower;
   }
   if (a.iso) s.isoValue = *a.iso;
+  s.isoRefineStepMm = a.isoRefineMm;
   if (a.cvpThreshold) s.cvpThreshold = *a.cvpThreshold;
   if (!std::isfinite(s.isoValue) || !std::isfinite(s.cvpThreshold))
     return makeError(ErrorCode::InvalidArgument, "iso and cvp_threshold must be finite");
@@ -110,7 +111,7 @@ Result<RenderSpec> renderSpecFromJson(const nlohmann::json& j, const std::string
   if (!j.is_object()) return ju::fileError(what + " must be an object");
   AF_TRY(ju::checkKeys(j, {"mode", "method", "tf", "classification", "interpolation", "gradient", "step_mm",
                            "early_termination", "shading", "depth_shading", "skipping", "adaptive_bound", "window", "iso",
-                           "cvp_threshold", "adaptive", "clip_planes"},
+                           "iso_refine_mm", "cvp_threshold", "adaptive", "clip_planes"},
                        what));
   RenderSpec s;
   if (j.contains("mode")) { AF_ASSIGN(s.mode, getString(j, "mode", what)); }
@@ -140,12 +141,14 @@ Result<RenderSpec> renderSpecFromJson(const nlohmann::json& j, const std::string
     AF_ASSIGN(const double step, ju::getNumber(j, "step_mm", what));
     s.stepMm = step;
   }
+  if (j.contains("iso_refine_mm")) { AF_ASSIGN(s.isoRefineMm, ju::getNumber(j, "iso_refine_mm", what)); }
   if (j.contains("early_termination")) { AF_ASSIGN(s.earlyTermination, ju::getNumber(j, "early_termination", what)); }
   if (j.contains("depth_shading")) { AF_ASSIGN(s.depthShading, ju::getNumber(j, "depth_shading", what)); }
   // The ranges at the file, not only once the volume is read (validateRenderSettings again).
   for (const auto& [key, value, range] : {std::tuple{"step_mm", s.stepMm.value_or(kDefaultStepMm), kRayStepMmRange},
                                           std::tuple{"early_termination", s.earlyTermination, kEarlyTerminationRange},
-                                          std::tuple{"depth_shading", s.depthShading, kDepthShadingRange}})
+                                          std::tuple{"depth_shading", s.depthShading, kDepthShadingRange},
+                                          std::tuple{"iso_refine_mm", s.isoRefineMm, kIsoRefineStepMmRange}})
     AF_TRY(ju::asFileError(checkRange(value, range, what + "." + key)));
   if (j.contains("shading")) { AF_ASSIGN(s.shading, getBool(j, "shading", what)); }
   if (j.contains("skipping")) { AF_ASSIGN(s.skipping, getBool(j, "skipping", what)); }
@@ -195,7 +198,8 @@ nlohmann::json renderSpecToJson(const RenderSpec& s) {
                       {"shading", s.shading},
                       {"depth_shading", s.depthShading},
                       {"skipping", s.skipping},
-                      {"adaptive_bound", s.adaptiveBound}};
+                      {"adaptive_bound", s.adaptiveBound},
+                      {"iso_refine_mm", s.isoRefineMm}};
   j["tf"] = s.inlineTf.is_null() ? nlohmann::json(s.tf) : s.inlineTf;
   if (s.classification) j["classification"] = *s.classification;
   if (s.stepMm) j["step_mm"] = *s.stepMm;

@@ -10,7 +10,7 @@
 //    "classification": "pre"|"post"|"preintegrated", "interpolation": "nearest"|"linear"|"cubic",
 //    "gradient": "central"|"sobel", "step_mm": S, "early_termination": 0.0009765625,
 //    "shading": false, "depth_shading": 0.0, "skipping": true, "adaptive_bound": true, "window": [low, high],
-//    "iso": value, "cvp_threshold": value,
+//    "iso": value, "iso_refine_mm": 0.05, "cvp_threshold": value,
 //    "adaptive": {"full_resolution_mm": 10, "max_step_mm": 2, "opacity_correction": true},
 //    "clip_planes": [{"normal": [x, y, z], "offset": c}, ...]}     (n . x <= c keeps x)
 // Without "classification" or "step_mm", DVR takes its preset's defaults (tf_presets.h,
@@ -31,6 +31,9 @@
 namespace af::render {
 
 inline constexpr double kDefaultStepMm = 0.5;
+// Iso: the search between samples (render_settings.h, isoRefineStepMm) on by default, at the
+// reference's own step, so a surface thinner than the step is found (docs/BENCHMARKS.md).
+inline constexpr double kDefaultIsoRefineMm = 0.05;
 
 struct RenderSpec {
   std::string mode = "dvr", method = "raycast", tf = "auto", interpolation = "linear", gradient = "central";
@@ -40,6 +43,7 @@ struct RenderSpec {
   double earlyTermination = 1.0 / 1024.0, depthShading = 0.0;
   std::optional<std::array<double, 2>> window;
   std::optional<double> iso, cvpThreshold;
+  double isoRefineMm = kDefaultIsoRefineMm;  // 0: off
   bool shading = false, skipping = true;
   bool adaptiveBound = true;  // with skipping: VolumeRenderSettings::adaptiveResultBound
   AdaptiveSampling adaptive;

@@ -111,7 +111,8 @@ Status VolumeRenderer::Impl::ensureKernel(const VariantKey& key) {
     const vk::KernelDesc d = vk::describeKernel(
         "raycast", k_raycast_comp_spv,
         {B::CombinedImageSampler, B::CombinedImageSampler, B::CombinedImageSampler, B::CombinedImageSampler,
-         B::StorageBuffer, B::StorageImage, B::StorageBuffer, B::UniformBuffer, B::CombinedImageSampler},
+         B::StorageBuffer, B::StorageImage, B::StorageBuffer, B::UniformBuffer, B::CombinedImageSampler,
+         B::StorageBuffer},
         0,
         {uint32_t(mode), uint32_t(cls), uint32_t(interp), uint32_t(shade), uint32_t(sobel), uint32_t(skip),
          uint32_t(gradientTf), uint32_t(adaptive)});
@@ -208,6 +209,9 @@ void VolumeRenderer::Impl::fillUniforms(const geometry::RayGrid& g, const Volume
   u.counts = {int32_t(s.clipPlanes.size()), width, height, 0};
   const Dims3 b = grid->brickCount();
   u.bricks = {int32_t(b.x), int32_t(b.y), int32_t(b.z), 0};
+  const bool refine = s.mode == CompositeMode::Iso && s.isoRefineStepMm > 0.0;
+  const double covered = s.interpolation == Interpolation::Linear ? 0.0 : s.interpolation == Interpolation::Nearest ? 1.0 : 2.0;
+  u.iso = v4(refine ? s.isoRefineStepMm : 0.0, covered, 0.0, 0.0);
 }
 
 // Records what the volume and the settings need before any frame can use them: the grid's
@@ -221,6 +225,7 @@ bool VolumeRenderer::Impl::recordPreparation(VkCommandBuffer cmd, const VolumeRe
   }
   rebuilt = false;
   if (s.mode == CompositeMode::Dvr || !built) prepareClassification(cmd, s, rebuilt);
+  if (s.mode == CompositeMode::Iso && s.isoRefineStepMm > 0.0 && !grid->hasSurfaceBound()) grid->recordSurfaceBound(cmd, *texture);
   const BrickCriterion criterion = criterionOf(s, *classifiedTf);
   if (!gridCriterion || !(*gridCriterion == criterion)) {
     grid->recordClassify(cmd, criterion);
@@ -254,7 +259,9 @@ void VolumeRenderer::Impl::recordRaycast(VkCommandBuffer cmd, const geometry::Ra
                             vk::DescriptorRef::storageBuffer(grid->buffer()),
                             vk::DescriptorRef::storageImage(target.image().view()),
                             vk::DescriptorRef::storageBuffer(groupStats), vk::DescriptorRef::uniformBuffer(uniforms),
-                            vk::DescriptorRef::sampledImage(widgetTable.view(), linear.handle())},
+                            vk::DescriptorRef::sampledImage(widgetTable.view(), linear.handle()),
+                            // Read only by iso with refinement; otherwise any buffer fills the binding.
+                            vk::DescriptorRef::storageBuffer(grid->hasSurfaceBound() ? grid->surfaceBound() : grid->buffer())},
                            nullptr, groupsX, groupsY);
   target.recordEndWrite(cmd);
   vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,

@@ -6,6 +6,7 @@ add_executable(test_gpu_volume
   volume_test_data.cpp
   test_raycaster_consistency.cpp
   test_raycaster_vs_reference.cpp
+  test_iso_search.cpp
   test_mpr.cpp
   test_adaptive_sampling.cpp
   test_interactive_view.cpp
