@@ -10,6 +10,11 @@
 //   build/tools/bench/bench_volume_render --in VOLUME --out DIR [--label NAME] [--width 512]
 //       [--height 512] [--frames 10] [--reference-step-mm 0.05] [--modes dvr,mip,iso,dvr2d] [--quick]
 //       [--widgets TF.json] [--tf PRESET|TF.json] [--steps 0.25,0.5,1,2] [--sweep]
+//       [--iso-reference-step-mm 0.02] [--iso-search 0.05,0.2]
+// Iso is scored against a reference of its own step: at 0.05 mm the plain lattice still steps
+// over the chords of rays grazing thin vessels (46.4 dB from the 0.02 mm reference on
+// avm_angio). Each iso step renders plain and with the search between samples at every
+// --iso-search value (render_settings.h, isoRefineStepMm).
 // --sweep renders only the ray caster's post- and pre-integrated rows at each step (DVR) or the
 // ray caster at each step (other modes): the rows that choose a preset's default settings.
 // Mode dvr2d is DVR with the 2-D transfer function of --widgets (render/transfer_widgets.h; its
@@ -79,7 +84,8 @@ int main(int argc, char** argv) {
   CLI::App app{"volume renderer: run time against error"};
   std::string in, out, label = "volume", modesText = "dvr,mip,iso";
   int width = 512, height = 512, frames = 10;
-  double referenceStep = 0.05;
+  double referenceStep = 0.05, isoReferenceStep = 0.02;
+  std::string isoSearchText = "0.05,0.2";
   bool quick = false, sweep = false;
   std::string widgetsFile, tfName = "auto", stepsText;
   app.add_option("--in", in, "volume")->required();
@@ -89,6 +95,8 @@ int main(int argc, char** argv) {
   app.add_option("--height", height)->check(CLI::Range(8, 4096));
   app.add_option("--frames", frames, "frames per setting (1 degree per frame)")->check(CLI::Range(1, 1000));
   app.add_option("--reference-step-mm", referenceStep, "step of the CPU reference")->check(CLI::Range(0.005, 1.0));
+  app.add_option("--iso-reference-step-mm", isoReferenceStep, "step of the iso reference")->check(CLI::Range(0.005, 1.0));
+  app.add_option("--iso-search", isoSearchText, "comma-separated shortest intervals of the iso search, mm (rows per step)");
   app.add_option("--modes", modesText, "comma-separated: dvr, mip, iso");
   app.add_flag("--quick", quick, "fewer settings (a smoke run)");
   app.add_flag("--sweep", sweep, "only the ray caster's rows per step (choosing preset defaults)");
@@ -169,6 +177,17 @@ int main(int argc, char** argv) {
     }
   }
 
+  std::vector<double> isoSearches;
+  for (const std::string& t : listItems(isoSearchText)) {
+    char* end = nullptr;
+    const double r = std::strtod(t.c_str(), &end);
+    if (t.empty() || *end != '\0' || !(r > 0.0 && r <= 10.0)) {
+      std::cerr << "bench_volume_render: --iso-search: '" << t << "' is not an interval in (0, 10] mm\n";
+      return 1;
+    }
+    isoSearches.push_back(r);
+  }
+
   for (const std::string& modeName : modes) {
     render::VolumeRenderSettings ref = base;
     const bool twoD = modeName == "dvr2d";
@@ -188,7 +207,7 @@ int main(int argc, char** argv) {
       return 1;
     }
     ref.mode = *mode;
-    ref.stepMm = referenceStep;
+    ref.stepMm = ref.mode == CompositeMode::Iso ? isoReferenceStep : referenceStep;
     ref.earlyTerminationTransmittance = 1e-6;
     const auto refStart = std::chrono::steady_clock::now();
     render::reference::ReferenceStats refStats;
@@ -221,6 +240,11 @@ int main(int argc, char** argv) {
         if (h >= 0.5) add("slicing preintegrated", "step " + fmt(h), s);
       } else {
         add(std::string("raycast ") + modeName, "step " + fmt(h), s);
+        if (ref.mode == CompositeMode::Iso)
+          for (double r : isoSearches) {
+            s.isoRefineStepMm = r;
+            add("raycast iso, search " + fmt(r), "step " + fmt(h), s);
+          }
       }
     }
     if (!quick && !sweep && twoD) {

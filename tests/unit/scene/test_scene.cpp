@@ -213,7 +213,7 @@ TEST_CASE("a scene's volume view selects every method of the volume renderer and
     "file": "angio.nii.gz", "width": 64, "height": 48,
     "camera": {"orbit": {"azimuth_deg": 30, "elevation_deg": 10, "fov_deg": 25, "center_mm": [1, 2, 3]}},
     "render": {"mode": "dvr", "method": "slicing", "classification": "preintegrated", "interpolation": "cubic",
-               "tf": "tf/vessels.json", "step_mm": 0.8, "shading": true, "depth_shading": 0.3,
+               "tf": "tf/vessels.json", "step_mm": 0.8, "shading": true, "depth_shading": 0.3, "iso_refine_mm": 0.2,
                "clip_planes": [{"normal": [0, 0, 1], "offset": 5}]}
   })");
   const std::string dir = test::makeTempDir("scene-volume-view");
@@ -229,6 +229,7 @@ TEST_CASE("a scene's volume view selects every method of the volume renderer and
   CHECK(v.render.method == "slicing");
   CHECK(v.render.classification == "preintegrated");
   CHECK(v.render.tf == dir + "/tf/vessels.json");  // a TF file, relative to the scene's folder
+  CHECK(v.render.isoRefineMm == 0.2);
   REQUIRE(v.render.clipPlanes.size() == 1);
   CHECK(v.render.clipPlanes[0].offset == 5.0);
   REQUIRE(scene::saveScene(*s, dir + "/scene.json").ok());
@@ -265,6 +266,7 @@ TEST_CASE("bad volume views are refused naming the field", "[scene][volume-view]
   expectError(R"({"file": "a.nii", "render": {"mode": 3}})", "mode");
   expectError(R"({"file": "a.nii", "render": {"glow": true}})", "glow");
   expectError(R"({"file": "a.nii", "render": {"step_mm": "fine"}})", "step_mm");
+  expectError(R"({"file": "a.nii", "render": {"iso_refine_mm": -0.1}})", "iso_refine_mm");
   expectError(R"({"file": "a.nii", "render": {"tf": 7}})", "tf");
   expectError(R"({"file": "a.nii", "render": {"clip_planes": [{"normal": [0, 0, 1]}]}})", "offset");
   expectError(R"({"file": "a.nii", "render": {"adaptive": {"near": 2}}})", "near");
