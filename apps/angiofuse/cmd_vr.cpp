@@ -33,7 +33,7 @@ C-arm (--carm POSE.json). --frames N renders N frames while the camera turns 1 d
 (as an interacting user would, so no cache hides the work) and reports p50_ms and p95_ms; the
 image written is the first. Without --classification or --step-mm, dvr takes the preset's
 defaults (the fastest settings at 40 dB or more on that kind of data; "defaults" in the output says
-which were applied). Definitions: engine/render/volume/render_settings.h. Prints
+which were applied); iso, with its search between samples on, a 1 mm step. Definitions: engine/render/volume/render_settings.h. Prints
 {"out", "mode", "width", "height", "gpu_ms", "total_ms", "samples_taken", "samples_skipped",
 "step_mm", "classification", "interpolation", "tf", "device", ...}.)";
 
@@ -157,6 +157,7 @@ void runVr(const VrArgs& a) {
   } else if (settings.mode == render::CompositeMode::Iso) {
     result["iso"] = settings.isoValue;
     result["iso_refine_mm"] = settings.isoRefineStepMm;
+    if (!resolved.defaultsApplied.empty()) result["defaults"] = resolved.defaultsApplied;
   } else {
     if (settings.mode == render::CompositeMode::Cvp) result["cvp_threshold"] = settings.cvpThreshold;
     // Frames the adaptive result bound ran without skipping (render_settings.h adaptiveResultBound).

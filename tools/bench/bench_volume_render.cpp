@@ -344,7 +344,7 @@ int main(int argc, char** argv) {
                       {"image", file}});
       std::cerr << modeName << " " << c.group << " " << c.label << ": " << p50 << " ms, " << e.psnrDb << " dB\n";
     }
-    rows.push_back({{"volume", label}, {"mode", modeName}, {"group", "reference"}, {"step_mm", referenceStep},
+    rows.push_back({{"volume", label}, {"mode", modeName}, {"group", "reference"}, {"step_mm", ref.stepMm},
                     {"cpu_ms", refMs}, {"samples", refStats.samples}});
   }
   nlohmann::json result = {{"volume", label},
@@ -354,6 +354,7 @@ int main(int argc, char** argv) {
                            {"frames", frames},
                            {"device", (*ctx)->deviceName()},
                            {"reference_step_mm", referenceStep},
+                           {"iso_reference_step_mm", isoReferenceStep},
                            {"iso_value", base.isoValue},
                            {"window", {base.windowLow, base.windowHigh}},
                            {"rows", rows}};

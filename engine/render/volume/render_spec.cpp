@@ -86,6 +86,12 @@ Result<ResolvedRender> resolveRenderSpec(const RenderSpec& a, const Volume& volu
   }
   if (a.iso) s.isoValue = *a.iso;
   s.isoRefineStepMm = a.isoRefineMm;
+  if (s.mode == CompositeMode::Iso && !a.stepMm && s.isoRefineStepMm > 0.0) {
+    s.stepMm = kDefaultIsoStepMm;
+    std::ostringstream text;
+    text << "iso with the search between samples: step_mm " << s.stepMm;
+    r.defaultsApplied = text.str();
+  }
   if (a.cvpThreshold) s.cvpThreshold = *a.cvpThreshold;
   if (!std::isfinite(s.isoValue) || !std::isfinite(s.cvpThreshold))
     return makeError(ErrorCode::InvalidArgument, "iso and cvp_threshold must be finite");

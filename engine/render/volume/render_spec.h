@@ -15,7 +15,8 @@
 //    "clip_planes": [{"normal": [x, y, z], "offset": c}, ...]}     (n . x <= c keeps x)
 // Without "classification" or "step_mm", DVR takes its preset's defaults (tf_presets.h,
 // PresetDefaults: the fastest settings at 40 dB or more on that kind of data), every other mode,
-// and a preset without defaults, post-classification and kDefaultStepMm.
+// and a preset without defaults, post-classification and kDefaultStepMm (iso with its search on:
+// kDefaultIsoStepMm).
 #pragma once
 
 #include <array>
@@ -31,9 +32,12 @@
 namespace af::render {
 
 inline constexpr double kDefaultStepMm = 0.5;
-// Iso: the search between samples (render_settings.h, isoRefineStepMm) on by default, at the
-// reference's own step, so a surface thinner than the step is found (docs/BENCHMARKS.md).
+// Iso: the search between samples (render_settings.h, isoRefineStepMm) on by default down to
+// 0.05 mm, so a surface thinner than the step is found, and without "step_mm" a 1 mm step: on
+// avm_angio 50 dB against the 0.02 mm reference for about the time the plain 0.5 mm lattice
+// took at 35 dB (docs/BENCHMARKS.md, "Iso search between samples").
 inline constexpr double kDefaultIsoRefineMm = 0.05;
+inline constexpr double kDefaultIsoStepMm = 1.0;
 
 struct RenderSpec {
   std::string mode = "dvr", method = "raycast", tf = "auto", interpolation = "linear", gradient = "central";

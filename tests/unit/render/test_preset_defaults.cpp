@@ -69,6 +69,29 @@ TEST_CASE("a render description takes the preset's defaults where it gives none,
   CHECK(r->settings.stepMm == kDefaultStepMm);
   CHECK(r->defaultsApplied.empty());
 
+  // Iso with its search between samples (on by default) takes a coarser step of its own; with
+  // the search off, or a step given, the global default or the given step.
+  RenderSpec iso;
+  iso.mode = "iso";
+  iso.iso = 100.0;
+  r = resolveRenderSpec(iso, ctVolume());
+  REQUIRE(r.ok());
+  CHECK(r->settings.stepMm == kDefaultIsoStepMm);
+  CHECK(r->settings.isoRefineStepMm == kDefaultIsoRefineMm);
+  CHECK_THAT(r->defaultsApplied, Catch::Contains("iso") && Catch::Contains("step_mm 1"));
+  iso.isoRefineMm = 0.0;
+  r = resolveRenderSpec(iso, ctVolume());
+  REQUIRE(r.ok());
+  CHECK(r->settings.stepMm == kDefaultStepMm);
+  CHECK(r->settings.isoRefineStepMm == 0.0);
+  CHECK(r->defaultsApplied.empty());
+  iso.isoRefineMm = 0.1;
+  iso.stepMm = 0.3;
+  r = resolveRenderSpec(iso, ctVolume());
+  REQUIRE(r.ok());
+  CHECK(r->settings.stepMm == 0.3);
+  CHECK(r->defaultsApplied.empty());
+
   // An inline function without defaults: the global defaults.
   RenderSpec inlineTf;
   inlineTf.inlineTf = nlohmann::json::parse(R"([{"value": 0, "extinction_per_mm": 0}, {"value": 500, "extinction_per_mm": 1}])");

@@ -98,3 +98,33 @@ TEST_CASE("iso hit is shaded with the gradient there, then depth-shaded by t", "
     CHECK(miss == std::array<double, 4>{0.2, 0.3, 0.4, 0.0});
   }
 }
+
+TEST_CASE("the search between samples finds a surface the lattice steps over, at its exact crossing",
+          "[render][reference][iso]") {
+  // On the grid line through the centre the field is 6 - |y - c.y| (linear between voxel
+  // centres, peak 6 at the centre voxel): iso 5.9 is a ball of radius 0.1 mm. From 29.5 mm away
+  // at a 3 mm step the samples fall 2.5 mm before and 0.5 mm past the centre (3.5 and 5.5), so
+  // the lattice misses it; the search hits it at 29.4 mm (a linear bracket: exact).
+  VolumeRenderSettings s = isoSettings(3.0);
+  s.isoValue = 5.9;
+  const Vec3 eye = kCentre - Vec3(0.0, 29.5, 0.0);
+  CHECK(castOne(sphere(), s, eye, {0, 1, 0})[3] == 0.0);
+  s.isoRefineStepMm = 0.05;
+  CHECK(hitDistance(s, eye, {0, 1, 0}, true) == Approx(29.4).margin(1e-6));
+  // Coarser than the ball's chord (0.2 mm), halving stops before reaching it.
+  s.isoRefineStepMm = 0.5;
+  CHECK(castOne(sphere(), s, eye, {0, 1, 0})[3] == 0.0);
+}
+
+TEST_CASE("with the search, a ray entering inside the surface hits at its entry, not at the first sample",
+          "[render][reference][iso]") {
+  // A clip plane 3 mm before the centre (-y <= -(c.y - 3)) starts the ray inside the sphere
+  // (field 3 there). The plain lattice at 0.4 mm hits at its first sample, t = 27.2; the search
+  // counts the entry t = 27 as a point of its own.
+  VolumeRenderSettings s = isoSettings(0.4);
+  s.clipPlanes = {HalfSpace{Vec3(0.0, -1.0, 0.0), -(kCentre.y - 3.0)}};
+  const Vec3 eye = kCentre - Vec3(0.0, 30.0, 0.0);
+  CHECK(hitDistance(s, eye, {0, 1, 0}, true) == Approx(27.2).margin(1e-6));
+  s.isoRefineStepMm = 0.05;
+  CHECK(hitDistance(s, eye, {0, 1, 0}, true) == Approx(27.0).margin(1e-6));
+}
