@@ -136,6 +136,10 @@ void volumePanel(PanelState& st, VolumeViews& v) {
   if (spec.mode == "iso") {
     float iso = float(v.vr().resolved.settings.isoValue);
     if (ImGui::SliderFloat("iso value", &iso, float(r.min), float(r.max))) spec.iso = iso, changed = true;
+    // The search between samples for surfaces the step misses (render_settings.h); 0: off.
+    float refine = float(spec.isoRefineMm);
+    if (ImGui::SliderFloat("search between samples mm", &refine, 0.0f, 1.0f, "%.2f"))
+      spec.isoRefineMm = refine, changed = true;
   }
   std::vector<std::string> presets = render::transferPresetNames();
   const bool presetChanged = comboOf("TF preset", st.tfPreset, presets);
