@@ -1,6 +1,7 @@
 #include "render/reference/reference_march.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -146,18 +147,22 @@ struct IsoBracket {
 std::optional<IsoBracket> searchIso(const MarchContext& ctx, const RaySpan& ray, double a, double va, double b, double vb) {
   const double iso = ctx.settings.isoValue;
   const double shortest = std::max(ctx.settings.isoRefineStepMm, (b - a) / kIsoSearchSplit);
-  std::vector<std::pair<double, double>> ends{{b, vb}};  // right ends and values, front to back
-  while (!ends.empty()) {
-    const auto [end, vEnd] = ends.back();
-    if (end - a <= shortest) {
+  // Right ends and values, front to back: halving at most 16 times keeps at most 17 (the
+  // GPU's stack, raycast.comp kIsoSearchDepth).
+  std::array<std::pair<double, double>, 18> ends;
+  ends[0] = {b, vb};
+  size_t top = 1;
+  while (top > 0) {
+    const auto [end, vEnd] = ends[top - 1];
+    if (end - a <= shortest || top == ends.size()) {
       a = end;
       va = vEnd;
-      ends.pop_back();
+      --top;
       continue;
     }
     const double m = 0.5 * (a + end), vm = ctx.value(ray.voxelAt(m));
     if (vm >= iso) return IsoBracket{a, m, va, vm};
-    ends.emplace_back(m, vm);
+    ends[top++] = {m, vm};
   }
   return std::nullopt;
 }
