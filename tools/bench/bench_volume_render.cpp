@@ -243,7 +243,7 @@ int main(int argc, char** argv) {
         if (ref.mode == CompositeMode::Iso)
           for (double r : isoSearches) {
             s.isoRefineStepMm = r;
-            add("raycast iso, search " + fmt(r), "step " + fmt(h), s);
+            add("raycast iso search " + fmt(r), "step " + fmt(h), s);
           }
       }
     }
