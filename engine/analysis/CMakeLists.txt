@@ -3,6 +3,7 @@
 # JSON) and segmentation (the wall field, the parallel helper), not on render.
 add_library(af_analysis STATIC
   distance_transform.cpp
+  nearest_voxel.cpp
   centreline.cpp
   thin_vessels.cpp
   blurred_disk.cpp

@@ -7,6 +7,7 @@
 #include <queue>
 
 #include "analysis/distance_transform.h"
+#include "analysis/nearest_voxel.h"
 #include "segmentation/parallel.h"
 
 namespace af::analysis {
@@ -20,6 +21,14 @@ double segmentLengthMm(const CentrelineSegment& s) {
 }
 
 namespace {
+
+// The rescue pass (step 5 of centreline.h) trusts its line-of-sight test only beside skeleton
+// points less deep than this, in voxels: across a lumen under 2 voxels deep, background on the
+// straight line to the axis means a vessel of its own; beside a wide lumen the line also leaves
+// it across a bend, a bifurcation's crotch or a lobulated sac, where it proves nothing. (The
+// phantom's hidden branches lie beside points 1 voxel deep; on avm_angio 95 paths pass the
+// test without this bound, 64 with it.)
+constexpr double kRescueMaxDtVoxels = 2.0;
 
 struct Grid {
   Dims3 dims;
@@ -57,9 +66,10 @@ class PieceTracer {
       return hops[size_t(a)] != hops[size_t(b)] ? hops[size_t(a)] > hops[size_t(b)] : a < b;
     });
     valid_.assign(size_t(n), 1);
+    near_.assign(size_t(n), 0);
     onSkeleton_.assign(size_t(n), 0);
     onSkeleton_[size_t(root)] = 1;
-    invalidate(root);
+    invalidate(root, true);
     std::vector<std::vector<int32_t>> paths;
     for (int32_t t : targets) {
       if (!valid_[size_t(t)]) continue;
@@ -73,18 +83,13 @@ class PieceTracer {
       }
       const double junctionDt = dtOf(path.back());
       const bool keep = lengthMm >= junctionDt + double(o_.minBranchVoxels) * g_.minSpacing;
-      // Consecutive balls overlap almost wholly: one every dt (in voxels) along the path, and
-      // the path's ends, remove the same voxels for a fraction of the work.
-      for (size_t i = 0, next = 0; i < path.size(); ++i) {
-        if (i != next && i + 1 != path.size()) continue;
-        invalidate(path[i]);
-        next = i + std::max<size_t>(1, size_t(dtOf(path[i]) / g_.minSpacing));
-      }
+      invalidateAlong(path, keep);
       valid_[size_t(t)] = 0;
       if (!keep) continue;
       for (int32_t v : path) onSkeleton_[size_t(v)] = 1;
       paths.push_back(std::move(path));
     }
+    rescueHiddenBranches(targets, paths);
     buildGraph(root, paths, graph);
     for (int64_t v : vox_) local_[size_t(index_[size_t(v)])] = -1;
   }
@@ -151,26 +156,109 @@ class PieceTracer {
     }
   }
 
-  void invalidate(int32_t l) {
-    const int64_t v = vox_[size_t(l)];
+  // Consecutive balls overlap almost wholly: one every dt (in voxels) along the path, and
+  // the path's ends, remove the same voxels for a fraction of the work.
+  void invalidateAlong(const std::vector<int32_t>& path, bool near, bool remove = true) {
+    for (size_t i = 0, next = 0; i < path.size(); ++i) {
+      if (i != next && i + 1 != path.size()) continue;
+      invalidate(path[i], near, remove);
+      next = i + std::max<size_t>(1, size_t(dtOf(path[i]) / g_.minSpacing));
+    }
+  }
+
+  // Removes the candidates within invalidationScale dt + invalidationMm of voxel l and, for a
+  // point of the skeleton (near), marks those within dt + a voxel as near it (the lumen and a
+  // voxel's margin: rescueHiddenBranches looks for branches outside that).
+  void invalidate(int32_t l, bool near, bool remove = true) {
     const double inval = o_.invalidationMm > 0.0 ? o_.invalidationMm : g_.minSpacing;
-    const double r = o_.invalidationScale * dtOf(l) + inval;
+    const double r = remove ? o_.invalidationScale * dtOf(l) + inval : -1.0, rNear = near ? dtOf(l) + g_.minSpacing : -1.0;
+    const double outer = std::max(r, rNear);
+    const int64_t v = vox_[size_t(l)];
     const int64_t x = v % g_.dims.x, y = v / g_.dims.x % g_.dims.y, z = v / (g_.dims.x * g_.dims.y);
-    const int64_t ey = int64_t(r / g_.spacing.y), ez = int64_t(r / g_.spacing.z);
+    const int64_t ey = int64_t(outer / g_.spacing.y), ez = int64_t(outer / g_.spacing.z);
     for (int64_t k = std::max<int64_t>(0, z - ez); k <= std::min(g_.dims.z - 1, z + ez); ++k) {
       const double dz = double(k - z) * g_.spacing.z;
       for (int64_t j = std::max<int64_t>(0, y - ey); j <= std::min(g_.dims.y - 1, y + ey); ++j) {
         const double dy = double(j - y) * g_.spacing.y;
-        const double rest = r * r - dz * dz - dy * dy;
-        if (rest < 0.0) continue;
-        const int64_t span = int64_t(std::sqrt(rest) / g_.spacing.x);
+        const double rest = r * r - dz * dz - dy * dy, restNear = rNear * rNear - dz * dz - dy * dy;
+        const int64_t span = rest < 0.0 ? -1 : int64_t(std::sqrt(rest) / g_.spacing.x);
+        const int64_t spanNear = near && restNear >= 0.0 ? int64_t(std::sqrt(restNear) / g_.spacing.x) : -1;
+        const int64_t reach = std::max(span, spanNear);
+        if (reach < 0) continue;
         const int64_t row = g_.dims.x * (j + g_.dims.y * k);
-        for (int64_t i = std::max<int64_t>(0, x - span); i <= std::min(g_.dims.x - 1, x + span); ++i) {
+        for (int64_t i = std::max<int64_t>(0, x - reach); i <= std::min(g_.dims.x - 1, x + reach); ++i) {
           const int32_t li = index_[size_t(row + i)];
-          if (li >= 0 && piece_[size_t(li)] == id_) valid_[size_t(local_[size_t(li)])] = 0;
+          if (li < 0 || piece_[size_t(li)] != id_) continue;
+          const int32_t loc = local_[size_t(li)];
+          const int64_t off = std::abs(i - x);
+          if (off <= span) valid_[size_t(loc)] = 0;
+          if (off <= spanNear) near_[size_t(loc)] = 1;
         }
       }
     }
+  }
+
+  // Step 5 of centreline.h: branches hidden in the balls of a neighbour's path. Candidates are
+  // the voxels outside every skeleton point's near zone, farthest (in hops from the root) first;
+  // each is traced back to the skeleton as in the main loop and kept when that path is no spur
+  // and lies beside the skeleton, not in its lumen.
+  void rescueHiddenBranches(const std::vector<int32_t>& targets, std::vector<std::vector<int32_t>>& paths) {
+    if (paths.empty() || !o_.rescueHidden) return;
+    NearestVoxel skeleton(g_.spacing);
+    for (size_t l = 0; l < vox_.size(); ++l)
+      if (onSkeleton_[l]) addToIndex(skeleton, int32_t(l));
+    for (int32_t t : targets) {
+      if (near_[size_t(t)]) continue;
+      std::vector<int32_t> path{t};
+      double lengthMm = 0.0;
+      for (int32_t cur = t; !onSkeleton_[size_t(cur)];) {
+        const int32_t p = parent_[size_t(cur)];
+        lengthMm += glm::length(positionMm(p) - positionMm(cur));
+        path.push_back(p);
+        cur = p;
+      }
+      const bool keep = lengthMm >= dtOf(path.back()) + double(o_.minBranchVoxels) * g_.minSpacing &&
+                        besideSkeleton(path, skeleton) >= std::max(1, o_.minBranchVoxels);
+      // Kept or not, its voxels are tried once, as a spur's are in the main loop.
+      invalidateAlong(path, true, false);
+      if (!keep) continue;
+      for (int32_t v : path)
+        if (!onSkeleton_[size_t(v)]) {
+          onSkeleton_[size_t(v)] = 1;
+          addToIndex(skeleton, v);
+        }
+      paths.push_back(std::move(path));
+    }
+  }
+
+  void addToIndex(NearestVoxel& index, int32_t l) const {
+    const Vec3 p = position(l);
+    index.add(l, int64_t(p.x), int64_t(p.y), int64_t(p.z));
+  }
+
+  // How many of the path's voxels off the skeleton (up to minBranchVoxels) see the nearest
+  // skeleton voxel across the background: a vessel of their own beside the traced one, not a
+  // bulge of its lumen (a straight line from a bulge to the axis stays in the lumen).
+  int besideSkeleton(const std::vector<int32_t>& path, const NearestVoxel& skeleton) const {
+    const int needed = std::max(1, o_.minBranchVoxels);
+    int count = 0;
+    for (size_t i = 0; i + 1 < path.size() && count < needed; ++i) {
+      const Vec3 a = position(path[i]);
+      const NearestVoxel::Hit h = skeleton.nearest(int64_t(a.x), int64_t(a.y), int64_t(a.z));
+      if (dtOf(h.id) >= kRescueMaxDtVoxels * g_.minSpacing) continue;
+      const Vec3 b(double(h.x), double(h.y), double(h.z));
+      const int steps = int(std::ceil(2.0 * glm::length(b - a)));  // half-voxel steps
+      for (int k = 1; k < steps; ++k) {
+        const Vec3 q = a + (b - a) * (double(k) / double(steps));
+        const int64_t v = int64_t(std::lround(q.x)) + g_.dims.x * (int64_t(std::lround(q.y)) + g_.dims.y * int64_t(std::lround(q.z)));
+        const int32_t li = index_[size_t(v)];
+        if (li < 0 || piece_[size_t(li)] != id_) {
+          ++count;
+          break;
+        }
+      }
+    }
+    return count;
   }
 
   void buildGraph(int32_t root, const std::vector<std::vector<int32_t>>& paths, CentrelineGraph& graph) const {
@@ -260,7 +348,7 @@ class PieceTracer {
   std::vector<int64_t> vox_;
   std::vector<int32_t> parent_;
   std::vector<double> weight_;  // 1 / dt^2 (dt in voxels) per piece voxel
-  std::vector<uint8_t> valid_, onSkeleton_;
+  std::vector<uint8_t> valid_, onSkeleton_, near_;
 };
 
 }  // namespace

@@ -13,7 +13,19 @@
 //     a blob is swallowed by the balls of the one path that enters it instead of sprouting a
 //     spur per bump. A path shorter than the junction's dt + minBranchVoxels voxels is a spur of
 //     the wall and is dropped (its voxels still removed);
-//  5. the union of the paths is a tree; nodes where its degree is not 2, segments the chains
+//  5. the rescue of hidden branches: a thin vessel that runs within a few voxels of another
+//     (wall to wall 1-1.5 voxels, or closing a loop with one it touches) lies inside that one's
+//     balls, whose 2 dt + 1 voxel reach past its lumen, and gets no path of its own. So the
+//     voxels farther than dt + 1 voxel from every skeleton point (outside its lumen and a
+//     voxel's margin) are candidates, farthest from the root first; each is traced back to the
+//     skeleton along the same tree and kept when the path is no spur (as in 4) and at least
+//     minBranchVoxels of its voxels see their nearest skeleton voxel, one less than 2 voxels
+//     deep, across the background on the straight line between them: a vessel beside the traced
+//     one, not a bulge of its lumen (the line from a bulge to the axis stays inside). The kept
+//     path joins the skeleton with a branch point; kept or not, its near zone is marked, so that
+//     each candidate region is tried once. A loop-closing vessel is joined at one end (the graph
+//     stays a tree; its other end is an end point beside the vessel it touches);
+//  6. the union of the paths is a tree; nodes where its degree is not 2, segments the chains
 //     in between, numbered in breadth-first order from the root.
 // Ties are broken by voxel index everywhere; pieces are traced on several threads, each into
 // its own graph, joined in the order the pieces were found: the graph is identical for any
@@ -33,8 +45,9 @@ namespace af::analysis {
 struct CentrelineOptions {
   double invalidationScale = 2.0;
   double invalidationMm = 0.0;     // 0: one voxel (the smallest spacing)
-  int minBranchVoxels = 2;
+  int minBranchVoxels = 2;         // a branch's length beyond its junction's dt; the rescue's voxels beside the skeleton
   int64_t minComponentVoxels = 30; // smaller pieces get no centreline
+  bool rescueHidden = true;        // step 5; false: TEASAR alone
   int threads = 0;
 };
 

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "analysis/centreline_json.h"
@@ -50,6 +51,12 @@ bool covered(const analysis::CentrelineGraph& graph, const Vec3& p, double reach
   return false;
 }
 
+std::string text(const Vec3& p) {
+  std::ostringstream s;
+  s << "(" << p.x << ", " << p.y << ", " << p.z << ")";
+  return s.str();
+}
+
 struct BranchCount {
   int thick = 0, thickFound = 0, thin = 0, thinFound = 0;  // thin: mean radius under a voxel
   std::string missed;                                      // one line per branch not found
@@ -76,8 +83,8 @@ BranchCount countFoundBranches(const analysis::VesselAnalysis& a, const sim::Ves
     const bool found = double(hits) >= 0.8 * double(considered);
     if (!found)
       n.missed += "true segment " + std::to_string(i) + " (generation " + std::to_string(g.generation) + ", mean radius " +
-                  std::to_string(meanRadius) + " mm): " + std::to_string(hits) + " of " + std::to_string(considered) +
-                  " points covered\n";
+                  std::to_string(meanRadius) + " mm, from " + text(g.pointsMm.front()) + " to " + text(g.pointsMm.back()) +
+                  "): " + std::to_string(hits) + " of " + std::to_string(considered) + " points covered\n";
     (meanRadius < voxel ? n.thin : n.thick) += 1;
     (meanRadius < voxel ? n.thinFound : n.thickFound) += found;
   }
@@ -152,20 +159,20 @@ TEST_CASE("on the 3DRA phantom the centrelines lie within half a voxel of the tr
   // lie within max(its radius, a voxel) of a measured centreline. That includes the thinner
   // ones (the phantom's 0.5-0.8 mm radii at 0.8 mm voxels), which break into pieces under the
   // phantom's bone-guard selection (58 % of the contrast) and are followed along their ridges
-  // (analysis/thin_vessels.h): 123 of 140 were found before (122 counting the distance to the
-  // measured points instead of the polylines), 138 now. The two left: one runs
+  // (analysis/thin_vessels.h): 123 of 140 were found before that step, 138 with it, all 140
+  // with the rescue of hidden branches (centreline.h, step 5). The two it rescues: one runs
   // within 1-1.5 voxels (wall to wall) of two other thin vessels, the other closes a loop with
-  // a vessel it touches; TEASAR's balls (2 dt + 1 voxel, 3 voxels for these) give their voxels
-  // to the neighbour's path (centreline.h). At most those two may be missed.
+  // a vessel it touches; TEASAR's balls (2 dt + 1 voxel) gave their voxels to the neighbour's
+  // path.
   const BranchCount found = countFoundBranches(*a, tree, voxel);
   WARN("mean distance " << mean << " mm; branches of 2 voxels and more: " << found.thick << ", all found: "
                         << (found.thickFound == found.thick) << "; thinner: " << found.thinFound << " of " << found.thin
-                        << " found");
+                        << " found; " << a->graph.segments.size() << " segments");
   INFO(found.missed);
   CHECK(found.thick > 20);
   CHECK(found.thickFound == found.thick);
   CHECK(found.thin > 100);
-  CHECK(found.thinFound >= found.thin - 2);
+  CHECK(found.thinFound == found.thin);
 
   // No false branch: every measured point outside the blobs lies within 2 voxels of a true
   // lumen (a branch invented in the noise or the background would lie farther).
@@ -173,6 +180,21 @@ TEST_CASE("on the 3DRA phantom the centrelines lie within half a voxel of the tr
   INFO(f.segments << " segments with points more than 2 voxels outside every true vessel; the farthest point "
                   << f.worstMm << " mm outside");
   CHECK(f.segments == 0);
+}
+
+TEST_CASE("on the 3DRA phantom TEASAR alone misses thin branches hidden beside others, which the rescue finds",
+          "[analysis][centrelines][phantom]") {
+  // The count above could pass for another reason than step 5 of centreline.h: without the
+  // rescue, the branches hidden in a neighbour's balls are missed (2 on the seeded phantom).
+  const sim::Phantom& ph = angioPhantom();
+  analysis::VesselAnalysisOptions o;
+  o.centrelines.rescueHidden = false;
+  auto a = analysis::analyzeVessels(ph.volume, o);
+  REQUIRE(a.ok());
+  const BranchCount found = countFoundBranches(*a, ph.anatomy.vessels, ph.volume.spacingMm().x);
+  INFO(found.missed);
+  CHECK(found.thickFound == found.thick);
+  CHECK(found.thinFound < found.thin);
 }
 
 TEST_CASE("the false-branch check sees the branches a ridge detector without its significance test invents",
@@ -303,3 +325,4 @@ TEST_CASE("bad inputs to the analysis give clear errors", "[analysis][errors]") 
     CHECK(g.error().message.find("uint8") != std::string::npos);
   }
 }
+
