@@ -42,7 +42,8 @@ nlohmann::json reportJson(const VesselAnalysis& a) {
   for (const Stenosis& st : a.stenoses)
     stenoses.push_back({{"segment", st.segment}, {"degree_percent", st.degreePercent}, {"length_mm", st.lengthMm},
                         {"location_mm", point(st.locationMm)}, {"min_diameter_mm", st.minDiameterMm},
-                        {"reference_diameter_mm", st.referenceDiameterMm}});
+                        {"reference_diameter_mm", st.referenceDiameterMm}, {"resolution_mm", st.resolutionMm},
+                        {"below_resolution", st.belowResolution}});
   r["stenoses"] = stenoses;
   nlohmann::json aneurysms = nlohmann::json::array();
   for (const AneurysmMeasures& m : a.aneurysms)

@@ -7,6 +7,8 @@ namespace af::analysis {
 
 namespace {
 
+constexpr double kFwhmPerSigma = 2.3548200450309493;  // 2 sqrt(2 ln 2)
+
 double median(std::vector<double> v) {
   if (v.empty()) return -1.0;
   std::nth_element(v.begin(), v.begin() + ptrdiff_t(v.size() / 2), v.end());
@@ -15,7 +17,20 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
-std::vector<Stenosis> findStenoses(const CentrelineGraph& graph, const VesselMeasures& measures, const StenosisOptions& o) {
+double voxelSizeInNormalPlaneMm(const Mat4& worldFromVoxel, const Vec3& tangent) {
+  const double len = glm::length(tangent);
+  double sum = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const Vec3 axis(worldFromVoxel[a]);
+    const double h = glm::length(axis);
+    const double t = len > 0.0 && h > 0.0 ? glm::dot(axis, tangent) / (h * len) : 0.0;
+    sum += h * h * (1.0 - t * t);
+  }
+  return std::sqrt(0.5 * sum);
+}
+
+std::vector<Stenosis> findStenoses(const CentrelineGraph& graph, const VesselMeasures& measures, const Mat4& worldFromVoxel,
+                                   const StenosisOptions& o) {
   std::vector<Stenosis> out;
   for (size_t s = 0; s < graph.segments.size() && s < measures.segments.size(); ++s) {
     const CentrelineSegment& seg = graph.segments[s];
@@ -70,6 +85,9 @@ std::vector<Stenosis> findStenoses(const CentrelineGraph& graph, const VesselMea
       st.degreePercent = 100.0 * (1.0 - st.minDiameterMm / ref);
       st.locationMm = seg.pointsMm[throat];
       if (st.degreePercent < o.minDegreePercent) continue;
+      st.voxelMm = voxelSizeInNormalPlaneMm(worldFromVoxel, seg.pointsMm[throat + 1] - seg.pointsMm[throat - 1]);
+      st.resolutionMm = std::max(o.minResolvedDiameterVoxels * st.voxelMm, kFwhmPerSigma * measures.psfSigmaMm);
+      st.belowResolution = st.referenceDiameterMm < st.resolutionMm;
       // Full width at half depth, on the smoothed mean diameter, interpolated between points.
       const double level = ref - 0.5 * (ref - smooth[throat]);
       size_t l = throat, r = throat;

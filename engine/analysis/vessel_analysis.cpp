@@ -47,7 +47,7 @@ Result<VesselAnalysis> analyzeVessels(const Volume& volume, const VesselAnalysis
   a.crossSectionMs = millisecondsSince(t);
 
   t = Clock::now();
-  a.stenoses = findStenoses(a.graph, a.measures, o.stenoses);
+  a.stenoses = findStenoses(a.graph, a.measures, volume.worldFromVoxel(), o.stenoses);
   a.stenosisMs = millisecondsSince(t);
 
   t = Clock::now();

@@ -54,7 +54,10 @@ nlohmann::json benchAvm(const Volume& volume, int repeats, int threads, bool thi
       out = {{"segments", a->graph.segments.size()}, {"branch_points", branches}, {"centreline_points", points},
              {"vessel_voxels", a->segmentation.hysteresis.vesselVoxels}, {"thin_vessel_voxels", a->thin.addedVoxels},
              {"thin_vessel_threshold", a->thin.threshold}, {"lower", a->segmentation.lower},
-             {"psf_sigma_mm", a->measures.psfSigmaMm}, {"stenoses", a->stenoses.size()}, {"aneurysms", a->aneurysms.size()},
+             {"psf_sigma_mm", a->measures.psfSigmaMm}, {"stenoses", a->stenoses.size()},
+             {"stenoses_below_resolution", std::count_if(a->stenoses.begin(), a->stenoses.end(),
+                                                         [](const analysis::Stenosis& st) { return st.belowResolution; })},
+             {"aneurysms", a->aneurysms.size()},
              {"volume_mm3", a->volumeMm3}, {"triangles", a->segmentation.mesh.triangleCount()},
              {"uniform_background", a->segmentation.uniformBackground},
              {"segmentation_alone_uniform_background", s->uniformBackground}};

@@ -30,6 +30,16 @@ const sim::Phantom& angioPhantom() {
   return ph;
 }
 
+// The phantom's analysis with the default options, once per test binary.
+const analysis::VesselAnalysis& angioAnalysis() {
+  static const analysis::VesselAnalysis a = [] {
+    auto r = analysis::analyzeVessels(angioPhantom().volume, {});
+    REQUIRE(r.ok());
+    return std::move(r).value();
+  }();
+  return a;
+}
+
 // Everything of the report but its timings, for comparing runs.
 std::string resultText(const analysis::VesselAnalysis& a) {
   nlohmann::json r = analysis::reportJson(a);
@@ -135,8 +145,7 @@ double treeBranchCoverage(const TreePhantom& t, size_t b, const analysis::Centre
 TEST_CASE("on the 3DRA phantom the centrelines lie within half a voxel of the true ones, find every branch and invent none",
           "[analysis][centrelines][phantom]") {
   const sim::Phantom& ph = angioPhantom();
-  auto a = analysis::analyzeVessels(ph.volume, {});
-  REQUIRE(a.ok());
+  const analysis::VesselAnalysis* a = &angioAnalysis();
   const double voxel = ph.volume.spacingMm().x;
   const sim::VesselTree& tree = ph.anatomy.vessels;
   double sum = 0.0;
@@ -180,6 +189,38 @@ TEST_CASE("on the 3DRA phantom the centrelines lie within half a voxel of the tr
   INFO(f.segments << " segments with points more than 2 voxels outside every true vessel; the farthest point "
                   << f.worstMm << " mm outside");
   CHECK(f.segments == 0);
+}
+
+TEST_CASE("on the 3DRA phantom, which has no stenosis, the lesions found on its thin branches are flagged below the "
+          "resolution",
+          "[analysis][stenosis][phantom]") {
+  // engine/sim models no stenosis: every lesion reported is a false one. Outside the nidus and
+  // the sac (whose tangles and domes have no single calibre) nearly all lie on the branches of
+  // 1.2-1.7 voxels, under the 2 voxels from which diameters are measured within 5 %
+  // (stenosis.h): those must carry the flag (the report's "below_resolution"), so that at most
+  // a tenth of them are left as measured stenoses.
+  const sim::Phantom& ph = angioPhantom();
+  const analysis::VesselAnalysis& a = angioAnalysis();
+  const double voxel = ph.volume.spacingMm().x;
+  int reported = 0, flagged = 0;
+  for (const analysis::Stenosis& st : a.stenoses) {
+    if (inBlob(ph.anatomy.vessels, voxel, st.locationMm)) continue;
+    ++reported;
+    flagged += st.belowResolution;
+    if (!st.belowResolution)
+      UNSCOPED_INFO("not flagged: segment " << st.segment << " at " << text(st.locationMm) << ", " << st.degreePercent
+                                            << " %, reference " << st.referenceDiameterMm << " mm");
+    const double resolution = std::max(2.0 * voxel, 2.3548 * a.measures.psfSigmaMm);
+    CHECK(std::abs(st.resolutionMm - resolution) < 1e-3);
+    CHECK(st.belowResolution == (st.referenceDiameterMm < st.resolutionMm));
+  }
+  WARN(reported << " stenoses outside the blobs (all false), " << flagged << " flagged below the resolution (point spread "
+                << a.measures.psfSigmaMm << " mm)");
+  CHECK(reported > 10);
+  CHECK(10 * (reported - flagged) <= reported);
+  const nlohmann::json report = analysis::reportJson(a);
+  REQUIRE(report["stenoses"].size() == a.stenoses.size());
+  for (size_t i = 0; i < a.stenoses.size(); ++i) CHECK(report["stenoses"][i]["below_resolution"] == a.stenoses[i].belowResolution);
 }
 
 TEST_CASE("on the 3DRA phantom TEASAR alone misses thin branches hidden beside others, which the rescue finds",
@@ -325,4 +366,5 @@ TEST_CASE("bad inputs to the analysis give clear errors", "[analysis][errors]") 
     CHECK(g.error().message.find("uint8") != std::string::npos);
   }
 }
+
 

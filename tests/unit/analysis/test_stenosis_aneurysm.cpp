@@ -63,7 +63,63 @@ TEST_CASE("a tube with 50 % and 70 % stenoses reports both degrees within 5 poin
     CHECK(std::abs(second.degreePercent - 70.0) <= 5.0);
     CHECK(std::abs(first.lengthMm - half) <= 2.0 * kSpacing);
     CHECK(std::abs(second.lengthMm - half) <= 2.0 * kSpacing);
+    // A 4 mm vessel at 0.5 mm voxels (8 voxels) is well above the resolution.
+    CHECK_FALSE(first.belowResolution);
+    CHECK_FALSE(second.belowResolution);
   }
+}
+
+namespace {
+
+// One straight segment of 30 mm along `dir` with mean (and min) diameter d, narrowed by half
+// over 2 mm in its middle.
+analysis::Stenosis narrowedSegmentStenosis(const Vec3& dir, double d, const Mat4& worldFromVoxel, double psfSigmaMm = 0.0) {
+  analysis::CentrelineGraph g;
+  analysis::CentrelineSegment seg;
+  analysis::VesselMeasures m;
+  m.psfSigmaMm = psfSigmaMm;
+  m.segments.emplace_back();
+  for (int i = 0; i <= 120; ++i) {
+    const double x = 0.25 * i;
+    seg.pointsMm.push_back(x * dir);
+    seg.radiusMm.push_back(0.5 * d);
+    analysis::CrossSection cs;
+    cs.meanDiameterMm = cs.minDiameterMm = cs.maxDiameterMm = std::abs(x - 15.0) <= 1.0 ? 0.5 * d : d;
+    m.segments.back().push_back(cs);
+  }
+  seg.toNode = 1;
+  g.segments.push_back(seg);
+  const std::vector<analysis::Stenosis> found = analysis::findStenoses(g, m, worldFromVoxel);
+  REQUIRE(found.size() == 1);
+  CHECK(std::abs(found[0].degreePercent - 50.0) < 1e-9);
+  CHECK(std::abs(found[0].referenceDiameterMm - d) < 1e-9);
+  return found[0];
+}
+
+}  // namespace
+
+TEST_CASE("a stenosis whose reference diameter is under 2 voxels of its normal plane or the point spread's FWHM is "
+          "flagged below the resolution",
+          "[analysis][stenosis]") {
+  // 0.5 x 0.5 x 1 mm voxels: the normal plane of a vessel along z holds 0.5 mm voxels (2 voxels
+  // = 1 mm), that of one along x 0.5 by 1 mm (rms 0.79 mm: 2 voxels = 1.58 mm).
+  Mat4 w(1.0);
+  w[0][0] = 0.5, w[1][1] = 0.5, w[2][2] = 1.0;
+  CHECK(std::abs(analysis::voxelSizeInNormalPlaneMm(w, Vec3(0, 0, 1)) - 0.5) < 1e-12);
+  CHECK(std::abs(analysis::voxelSizeInNormalPlaneMm(w, Vec3(2, 0, 0)) - std::sqrt(0.625)) < 1e-12);
+  CHECK(narrowedSegmentStenosis(Vec3(0, 0, 1), 1.2, w).belowResolution == false);
+  CHECK(narrowedSegmentStenosis(Vec3(1, 0, 0), 1.2, w).belowResolution == true);
+  CHECK(narrowedSegmentStenosis(Vec3(1, 0, 0), 0.9, w).belowResolution == true);
+  CHECK(narrowedSegmentStenosis(Vec3(1, 0, 0), 3.0, w).belowResolution == false);
+  // A rotated grid: its voxel axes, not the world's, decide.
+  const Mat4 rotated = glm::rotate(Mat4(1.0), 0.5 * kPi, Vec3(0, 1, 0)) * w;  // the 1 mm axis along -x
+  CHECK(std::abs(analysis::voxelSizeInNormalPlaneMm(rotated, Vec3(1, 0, 0)) - 0.5) < 1e-12);
+  CHECK(narrowedSegmentStenosis(Vec3(1, 0, 0), 1.2, rotated).belowResolution == false);
+  // A point spread of sigma 1 mm resolves from 2.35 mm (its FWHM), whatever the voxels.
+  const analysis::Stenosis blurred = narrowedSegmentStenosis(Vec3(0, 0, 1), 2.2, w, 1.0);
+  CHECK(std::abs(blurred.resolutionMm - 2.3548) < 1e-3);
+  CHECK(blurred.belowResolution == true);
+  CHECK(narrowedSegmentStenosis(Vec3(0, 0, 1), 2.5, w, 1.0).belowResolution == false);
 }
 
 namespace {
@@ -176,3 +232,4 @@ TEST_CASE("the lumen volume of a tube-and-sphere phantom is within 3 %", "[analy
   INFO("volume " << a->volumeMm3 << " mm3, truth " << truth);
   CHECK(a->volumeMm3 == Approx(truth).epsilon(0.03));
 }
+
