@@ -29,15 +29,16 @@ Result<VesselAnalysis> analyzeVessels(const Volume& volume, const VesselAnalysis
     ThinVesselOptions to = o.thin;
     to.threads = o.threads;
     AF_ASSIGN(a.thin, addThinVessels(a.segmentation.wallField, a.segmentation.hysteresis.labels, to));
-  } else {
-    a.thin.labels = a.segmentation.hysteresis.labels;
   }
   a.thinVesselMs = millisecondsSince(t);
 
   t = Clock::now();
   CentrelineOptions co = o.centrelines;
   co.threads = o.threads;
-  AF_ASSIGN(a.graph, extractCentrelines(a.thin.labels, co));
+  AF_ASSIGN(a.graph, extractCentrelines(o.thinVessels ? a.thin.labels : a.segmentation.hysteresis.labels, co));
+  // Nothing after the centrelines reads the thin-vessel labels (a copy of the grid: 16.6 MB on
+  // avm_angio); the wall, the mesh and the sacs stay on the selection's.
+  a.thin.labels = Volume();
   a.centrelineMs = millisecondsSince(t);
 
   t = Clock::now();

@@ -37,7 +37,7 @@ struct VesselAnalysisOptions {
 
 struct VesselAnalysis {
   seg::VesselSegmentation segmentation;
-  ThinVessels thin;                   // the centrelines' labels (the selection's when thinVessels is off)
+  ThinVessels thin;                   // the step's counts; its labels are released once the centrelines are traced
   CentrelineGraph graph;
   VesselMeasures measures;
   std::vector<Stenosis> stenoses;

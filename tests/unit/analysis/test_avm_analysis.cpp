@@ -29,6 +29,8 @@ TEST_CASE("avm_angio: the whole vessel analysis runs end to end", "[analysis][sh
   CHECK(a->measures.psfSigmaMm > 0.0);
   CHECK(a->measures.psfSigmaMm < 2.0);
   CHECK(a->volumeMm3 > 1000.0);
+  // The thin-vessel labels (a copy of the grid) are not kept once the centrelines are traced.
+  CHECK(a->thin.labels.voxelCount() == 0);
   const MeshTopology t = analyzeTopology(a->segmentation.mesh);
   CHECK(t.watertight());
   CHECK(t.consistentlyOriented());
