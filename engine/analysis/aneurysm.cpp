@@ -67,6 +67,7 @@ struct SacContext {
   std::vector<double> segmentRadius;             // median radius per segment
   std::vector<std::vector<Vec3>> tubePoints;     // the parent tube's ball centres per segment
   std::vector<double> tubeRadius;                // their radius per segment
+  std::vector<std::pair<Vec3, Vec3>> tubeBounds; // the box around each segment's balls (skips the far ones)
 };
 
 int64_t roundIndex(double v) { return int64_t(std::floor(v + 0.5)); }
@@ -97,6 +98,8 @@ Result<AneurysmMeasures> measureSac(const SacContext& ctx, int sacSegment, const
   const Vec3 bmin = glm::min(boxMinMm, boxMaxMm), bmax = glm::max(boxMinMm, boxMaxMm);
   for (size_t segId = 0; segId < ctx.tubePoints.size(); ++segId) {
     const double r = ctx.tubeRadius[segId];
+    const auto& [tlo, thi] = ctx.tubeBounds[segId];
+    if (glm::any(glm::lessThan(thi, bmin)) || glm::any(glm::greaterThan(tlo, bmax))) continue;
     for (const Vec3& p : ctx.tubePoints[segId]) {
       if (glm::any(glm::lessThan(p + Vec3(r), bmin)) || glm::any(glm::greaterThan(p - Vec3(r), bmax))) continue;
       const Vec3 pv = transformPoint(labels.voxelFromWorld(), p);
@@ -317,8 +320,12 @@ SacContext makeContext(const CentrelineGraph& graph, const Volume& labels, const
         lastClean = int(i);
       }
     }
+    const double r = med + 0.25 * minSp;
+    Vec3 tlo(std::numeric_limits<double>::infinity()), thi(-std::numeric_limits<double>::infinity());
+    for (const Vec3& p : pts) tlo = glm::min(tlo, p - Vec3(r)), thi = glm::max(thi, p + Vec3(r));
+    ctx.tubeBounds.push_back({tlo, thi});
     ctx.tubePoints.push_back(std::move(pts));
-    ctx.tubeRadius.push_back(med + 0.25 * minSp);
+    ctx.tubeRadius.push_back(r);
   }
   return ctx;
 }
