@@ -10,6 +10,7 @@ add_executable(test_analysis
   test_stenosis_aneurysm.cpp
   test_centreline_json.cpp
   test_thin_vessels.cpp
+  test_nearest_voxel.cpp
 )
 target_link_libraries(test_analysis PRIVATE af_test_main af_analysis af_analysis_phantoms af_sim)
 target_include_directories(test_analysis PRIVATE ${PROJECT_SOURCE_DIR}/tests)
