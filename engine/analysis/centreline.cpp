@@ -26,8 +26,8 @@ namespace {
 // points less deep than this, in voxels: across a lumen under 2 voxels deep, background on the
 // straight line to the axis means a vessel of its own; beside a wide lumen the line also leaves
 // it across a bend, a bifurcation's crotch or a lobulated sac, where it proves nothing. (The
-// phantom's hidden branches lie beside points 1 voxel deep; on avm_angio 95 paths pass the
-// test without this bound, 64 with it.)
+// phantom's hidden branches lie beside points 1 voxel deep; on avm_angio 78 paths pass the
+// test without this bound, 58 with it.)
 constexpr double kRescueMaxDtVoxels = 2.0;
 
 struct Grid {
@@ -201,7 +201,7 @@ class PieceTracer {
   // Step 5 of centreline.h: branches hidden in the balls of a neighbour's path. Candidates are
   // the voxels outside every skeleton point's near zone, farthest (in hops from the root) first;
   // each is traced back to the skeleton as in the main loop and kept when that path is no spur
-  // and lies beside the skeleton, not in its lumen.
+  // and its own voxels lie beside the skeleton, not in its lumen.
   void rescueHiddenBranches(const std::vector<int32_t>& targets, std::vector<std::vector<int32_t>>& paths) {
     if (paths.empty() || !o_.rescueHidden) return;
     NearestVoxel skeleton(g_.spacing);
@@ -217,10 +217,16 @@ class PieceTracer {
         path.push_back(p);
         cur = p;
       }
+      // Its own voxels: those outside every near zone (the lumen of the vessels traced so far
+      // and a voxel's margin).
+      std::vector<int32_t> own;
+      for (int32_t v : path)
+        if (!near_[size_t(v)]) own.push_back(v);
+      const int needed = std::max(1, o_.minBranchVoxels);
       const bool keep = lengthMm >= dtOf(path.back()) + double(o_.minBranchVoxels) * g_.minSpacing &&
-                        besideSkeleton(path, skeleton) >= std::max(1, o_.minBranchVoxels);
-      // Kept or not, its voxels are tried once, as a spur's are in the main loop.
-      invalidateAlong(path, true, false);
+                        int(own.size()) >= needed && besideSkeleton(own, skeleton) >= needed;
+      // Its voxels are tried once, as a spur's are in the main loop: their near zone is marked.
+      invalidateAlong(keep ? path : own, true, false);
       if (!keep) continue;
       for (int32_t v : path)
         if (!onSkeleton_[size_t(v)]) {
@@ -236,14 +242,14 @@ class PieceTracer {
     index.add(l, int64_t(p.x), int64_t(p.y), int64_t(p.z));
   }
 
-  // How many of the path's voxels off the skeleton (up to minBranchVoxels) see the nearest
-  // skeleton voxel across the background: a vessel of their own beside the traced one, not a
-  // bulge of its lumen (a straight line from a bulge to the axis stays in the lumen).
-  int besideSkeleton(const std::vector<int32_t>& path, const NearestVoxel& skeleton) const {
+  // How many of the voxels (up to minBranchVoxels) see their nearest skeleton voxel, if it is
+  // less than kRescueMaxDtVoxels deep, across the background: a vessel of their own beside the
+  // traced one, not a bulge of its lumen (a straight line from a bulge to the axis stays in it).
+  int besideSkeleton(const std::vector<int32_t>& voxels, const NearestVoxel& skeleton) const {
     const int needed = std::max(1, o_.minBranchVoxels);
     int count = 0;
-    for (size_t i = 0; i + 1 < path.size() && count < needed; ++i) {
-      const Vec3 a = position(path[i]);
+    for (size_t i = 0; i < voxels.size() && count < needed; ++i) {
+      const Vec3 a = position(voxels[i]);
       const NearestVoxel::Hit h = skeleton.nearest(int64_t(a.x), int64_t(a.y), int64_t(a.z));
       if (dtOf(h.id) >= kRescueMaxDtVoxels * g_.minSpacing) continue;
       const Vec3 b(double(h.x), double(h.y), double(h.z));

@@ -17,13 +17,14 @@
 //     (wall to wall 1-1.5 voxels, or closing a loop with one it touches) lies inside that one's
 //     balls, whose 2 dt + 1 voxel reach past its lumen, and gets no path of its own. So the
 //     voxels farther than dt + 1 voxel from every skeleton point (outside its lumen and a
-//     voxel's margin) are candidates, farthest from the root first; each is traced back to the
-//     skeleton along the same tree and kept when the path is no spur (as in 4) and at least
-//     minBranchVoxels of its voxels see their nearest skeleton voxel, one less than 2 voxels
-//     deep, across the background on the straight line between them: a vessel beside the traced
-//     one, not a bulge of its lumen (the line from a bulge to the axis stays inside). The kept
-//     path joins the skeleton with a branch point; kept or not, its near zone is marked, so that
-//     each candidate region is tried once. A loop-closing vessel is joined at one end (the graph
+//     voxel's margin: its near zone) are candidates, farthest from the root first; each is
+//     traced back to the skeleton along the same tree and kept when the path is no spur (as in
+//     4) and at least minBranchVoxels of its own voxels (those outside every near zone) see
+//     their nearest skeleton voxel, one less than 2 voxels deep, across the background on the
+//     straight line between them: a vessel beside the traced one, not a bulge of its lumen (the
+//     line from a bulge to the axis stays inside). A kept path joins the skeleton with a branch
+//     point and its near zone is marked; a rejected one's own voxels mark theirs, so that each
+//     candidate region is tried once. A loop-closing vessel is joined at one end (the graph
 //     stays a tree; its other end is an end point beside the vessel it touches);
 //  6. the union of the paths is a tree; nodes where its degree is not 2, segments the chains
 //     in between, numbered in breadth-first order from the root.
