@@ -4,10 +4,11 @@
 // phantoms and their truth to OUT so that tools/bench/skimage_vessels.py measures the
 // scikit-image peer (skeletonize + distance transform) on the same volumes at the same threshold.
 //
-//   bench_analysis --avm PATH --out DIR [--repeats 5] [--threads 2] [--thin-vessels 1|0]
+//   bench_analysis --avm PATH --out DIR [--repeats 5] [--threads 2] [--thin-vessels 1|0] [--rescue 1|0]
 //
 // --thin-vessels 0 runs the analysis without its thin-vessel step (analysis/thin_vessels.h), as
-// before it, for a comparison on the same machine.
+// before it, for a comparison on the same machine; --rescue 0 without the centrelines' rescue
+// of hidden branches (centreline.h, step 5).
 // Prints one JSON object: per step the min and median milliseconds over the repeats (after one
 // warm-up run), and per phantom branch the true and measured mean diameters.
 #include <algorithm>
@@ -33,10 +34,9 @@ namespace {
 
 using bench::Stat;
 
-nlohmann::json benchAvm(const Volume& volume, int repeats, int threads, bool thinVessels) {
-  analysis::VesselAnalysisOptions o;
+nlohmann::json benchAvm(const Volume& volume, int repeats, int threads, const analysis::VesselAnalysisOptions& options) {
+  analysis::VesselAnalysisOptions o = options;
   o.threads = threads;
-  o.thinVessels = thinVessels;
   Stat seg, wall, mesh, thin, centre, cross, sten, aneu, total, segOnly;
   nlohmann::json out;
   for (int r = 0; r <= repeats; ++r) {
@@ -88,7 +88,7 @@ nlohmann::json benchAvm(const Volume& volume, int repeats, int threads, bool thi
   return out;
 }
 
-nlohmann::json benchPhantoms(const std::string& dir, int threads, bool thinVessels) {
+nlohmann::json benchPhantoms(const std::string& dir, int threads, const analysis::VesselAnalysisOptions& options) {
   nlohmann::json cases = nlohmann::json::array();
   for (bool curved : {false, true})
     for (double psf : {0.5, 1.0}) {
@@ -97,9 +97,8 @@ nlohmann::json benchPhantoms(const std::string& dir, int threads, bool thinVesse
       const std::string name = std::string(curved ? "curved" : "straight") + "_psf" + (psf == 0.5 ? "05" : "10");
       const std::string path = dir + "/tree_" + name + ".nii.gz";
       if (auto w = io::writeNifti(v, path); !w.ok()) return {{"error", w.error().message}};
-      analysis::VesselAnalysisOptions o;
+      analysis::VesselAnalysisOptions o = options;
       o.threads = threads;
-      o.thinVessels = thinVessels;
       auto a = analysis::analyzeVessels(v, o);
       if (!a.ok()) return {{"error", a.error().message}};
       nlohmann::json branches = nlohmann::json::array();
@@ -131,13 +130,14 @@ nlohmann::json benchPhantoms(const std::string& dir, int threads, bool thinVesse
 int main(int argc, char** argv) {
   std::string avm, out = ".";
   int repeats = 5, threads = 2;
-  bool thinVessels = true;
+  analysis::VesselAnalysisOptions o;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--avm")) avm = argv[i + 1];
     else if (!std::strcmp(argv[i], "--out")) out = argv[i + 1];
     else if (!std::strcmp(argv[i], "--repeats")) repeats = std::max(1, std::atoi(argv[i + 1]));
     else if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--thin-vessels")) thinVessels = std::atoi(argv[i + 1]) != 0;
+    else if (!std::strcmp(argv[i], "--thin-vessels")) o.thinVessels = std::atoi(argv[i + 1]) != 0;
+    else if (!std::strcmp(argv[i], "--rescue")) o.centrelines.rescueHidden = std::atoi(argv[i + 1]) != 0;
     else {
       std::fprintf(stderr, "bench_analysis: unknown option %s\n", argv[i]);
       return 2;
@@ -150,10 +150,11 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "bench_analysis: %s\n", v.error().message.c_str());
       return 1;
     }
-    r["avm_angio"] = benchAvm(*v, repeats, threads, thinVessels);
+    r["avm_angio"] = benchAvm(*v, repeats, threads, o);
   }
-  r["thin_vessels"] = thinVessels;
-  r["phantoms"] = benchPhantoms(out, threads, thinVessels);
+  r["thin_vessels"] = o.thinVessels;
+  r["rescue"] = o.centrelines.rescueHidden;
+  r["phantoms"] = benchPhantoms(out, threads, o);
   std::cout << r.dump(2) << std::endl;
   return 0;
 }
