@@ -226,6 +226,7 @@ class PieceTracer {
       const bool keep = lengthMm >= dtOf(path.back()) + double(o_.minBranchVoxels) * g_.minSpacing &&
                         int(own.size()) >= needed && besideSkeleton(own, skeleton) >= needed;
       // Its voxels are tried once, as a spur's are in the main loop: their near zone is marked.
+      if (keep) path = joinWhereVisible(path, skeleton);
       invalidateAlong(keep ? path : own, true, false);
       if (!keep) continue;
       for (int32_t v : path)
@@ -235,6 +236,34 @@ class PieceTracer {
         }
       paths.push_back(std::move(path));
     }
+  }
+
+  // A kept path, cut at its first voxel in a near zone that sees its nearest skeleton voxel
+  // through the lumen and joined to it by the straight line of voxels between them. In a wide
+  // lumen the shortest-path tree's chains meet the skeleton late: the path would run on for
+  // millimetres beside the traced centreline. Beside a thin vessel (the line crosses the
+  // background) it keeps following its own lumen to where the two meet.
+  std::vector<int32_t> joinWhereVisible(const std::vector<int32_t>& path, const NearestVoxel& skeleton) const {
+    for (size_t i = 1; i + 1 < path.size(); ++i) {
+      if (!near_[size_t(path[i])]) continue;
+      const Vec3 a = position(path[i]);
+      const NearestVoxel::Hit h = skeleton.nearest(int64_t(a.x), int64_t(a.y), int64_t(a.z));
+      const Vec3 b(double(h.x), double(h.y), double(h.z));
+      const int steps = int(std::max({std::abs(b.x - a.x), std::abs(b.y - a.y), std::abs(b.z - a.z)}));
+      std::vector<int32_t> joined(path.begin(), path.begin() + ptrdiff_t(i) + 1);
+      bool inside = true;
+      for (int k = 1; k <= steps && inside; ++k) {  // 26-neighbours: one step along the longest axis at a time
+        const Vec3 q = a + (b - a) * (double(k) / double(steps));
+        const int64_t v = int64_t(std::lround(q.x)) + g_.dims.x * (int64_t(std::lround(q.y)) + g_.dims.y * int64_t(std::lround(q.z)));
+        const int32_t li = index_[size_t(v)];
+        inside = li >= 0 && piece_[size_t(li)] == id_;
+        if (!inside) break;
+        joined.push_back(local_[size_t(li)]);
+        if (onSkeleton_[size_t(joined.back())]) break;
+      }
+      if (inside && onSkeleton_[size_t(joined.back())]) return joined;
+    }
+    return path;
   }
 
   void addToIndex(NearestVoxel& index, int32_t l) const {

@@ -22,7 +22,10 @@
 //     4) and at least minBranchVoxels of its own voxels (those outside every near zone) see
 //     their nearest skeleton voxel, one less than 2 voxels deep, across the background on the
 //     straight line between them: a vessel beside the traced one, not a bulge of its lumen (the
-//     line from a bulge to the axis stays inside). A kept path joins the skeleton with a branch
+//     line from a bulge to the axis stays inside). A kept path is cut at its first voxel in a
+//     near zone that sees its nearest skeleton voxel through the lumen and joined to it by the
+//     straight line between them (in a wide lumen the tree's chains meet the skeleton late and
+//     the path would run on beside the traced centreline); it joins the skeleton with a branch
 //     point and its near zone is marked; a rejected one's own voxels mark theirs, so that each
 //     candidate region is tried once. A loop-closing vessel is joined at one end (the graph
 //     stays a tree; its other end is an end point beside the vessel it touches);
