@@ -1,6 +1,7 @@
 #include "analysis/aneurysm.h"
 
 #include "analysis/field_sampler.h"
+#include "segmentation/parallel.h"
 
 #include <algorithm>
 #include <array>
@@ -377,19 +378,33 @@ std::vector<AneurysmMeasures> findAneurysms(const CentrelineGraph& graph, const 
     return a.radius != b.radius ? a.radius > b.radius : a.segment != b.segment ? a.segment < b.segment : a.index < b.index;
   });
   const SacContext ctx = makeContext(graph, labels, field, o, excluded);
+  // The candidates' sacs are measured on the threads (measureSac only reads the context), then
+  // taken in candidate order, a candidate inside an earlier sac skipped: the same result as one
+  // after the other, for the few skipped candidates measured in vain.
+  struct Measured {
+    Result<AneurysmMeasures> sac = makeError(ErrorCode::InvalidArgument, "not measured");
+    std::vector<int64_t> voxels;
+  };
+  std::vector<Measured> measured(candidates.size());
+  seg::parallelChunks(int64_t(candidates.size()), 1, seg::resolveThreads(o.threads), [&](int64_t begin, int64_t end) {
+    for (int64_t i = begin; i < end; ++i) {
+      const Candidate& c = candidates[size_t(i)];
+      const Vec3 p = graph.segments[size_t(c.segment)].pointsMm[c.index];
+      measured[size_t(i)].sac = measureSac(ctx, excluded[size_t(c.segment)] ? c.segment : -1, p, c.radius, &measured[size_t(i)].voxels);
+    }
+  });
   std::vector<int64_t> taken;  // voxels of the sacs found so far, sorted
-  for (const Candidate& c : candidates) {
+  for (size_t ci = 0; ci < candidates.size(); ++ci) {
+    const Candidate& c = candidates[ci];
     const Vec3 p = graph.segments[size_t(c.segment)].pointsMm[c.index];
     const Vec3 v = transformPoint(labels.voxelFromWorld(), p);
     const int64_t idx = labels.index(std::clamp<int64_t>(roundIndex(v.x), 0, labels.dims().x - 1),
                                      std::clamp<int64_t>(roundIndex(v.y), 0, labels.dims().y - 1),
                                      std::clamp<int64_t>(roundIndex(v.z), 0, labels.dims().z - 1));
     if (std::binary_search(taken.begin(), taken.end(), idx)) continue;
-    std::vector<int64_t> sacVoxels;
-    auto m = measureSac(ctx, excluded[size_t(c.segment)] ? c.segment : -1, p, c.radius, &sacVoxels);
-    if (!m.ok()) continue;
-    out.push_back(*m);
-    taken.insert(taken.end(), sacVoxels.begin(), sacVoxels.end());
+    if (!measured[ci].sac.ok()) continue;
+    out.push_back(*measured[ci].sac);
+    taken.insert(taken.end(), measured[ci].voxels.begin(), measured[ci].voxels.end());
     std::sort(taken.begin(), taken.end());
   }
   return out;

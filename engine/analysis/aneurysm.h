@@ -38,6 +38,7 @@ struct AneurysmOptions {
   double maxLengthRadii = 4.0;
   double boxRadii = 3.0;
   int domeRays = 200;
+  int threads = 0;  // candidates are measured in parallel; the result does not depend on it
 };
 
 struct AneurysmMeasures {

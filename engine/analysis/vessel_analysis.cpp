@@ -52,12 +52,14 @@ Result<VesselAnalysis> analyzeVessels(const Volume& volume, const VesselAnalysis
   a.stenosisMs = millisecondsSince(t);
 
   t = Clock::now();
+  AneurysmOptions ao = o.aneurysms;
+  ao.threads = o.threads;
   if (o.aneurysmSeedMm) {
     AF_ASSIGN(const AneurysmMeasures m, measureAneurysmAt(a.graph, a.segmentation.hysteresis.labels,
-                                                          a.segmentation.wallField, *o.aneurysmSeedMm, o.aneurysms));
+                                                          a.segmentation.wallField, *o.aneurysmSeedMm, ao));
     a.aneurysms.push_back(m);
   } else {
-    a.aneurysms = findAneurysms(a.graph, a.segmentation.hysteresis.labels, a.segmentation.wallField, o.aneurysms);
+    a.aneurysms = findAneurysms(a.graph, a.segmentation.hysteresis.labels, a.segmentation.wallField, ao);
   }
   a.aneurysmMs = millisecondsSince(t);
   a.totalMs = millisecondsSince(start);
