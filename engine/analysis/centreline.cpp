@@ -26,8 +26,8 @@ namespace {
 // points less deep than this, in voxels: across a lumen under 2 voxels deep, background on the
 // straight line to the axis means a vessel of its own; beside a wide lumen the line also leaves
 // it across a bend, a bifurcation's crotch or a lobulated sac, where it proves nothing. (The
-// phantom's hidden branches lie beside points 1 voxel deep; on avm_angio 78 paths pass the
-// test without this bound, 58 with it.)
+// phantom's hidden branches lie beside points 1 voxel deep; on avm_angio about 77 paths pass
+// the test without this bound, 1893 segments, and 57 with it, 1853.)
 constexpr double kRescueMaxDtVoxels = 2.0;
 
 struct Grid {
