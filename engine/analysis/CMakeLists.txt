@@ -4,6 +4,8 @@
 add_library(af_analysis STATIC
   distance_transform.cpp
   nearest_voxel.cpp
+  piece_tracer.cpp
+  centreline_rescue.cpp
   centreline.cpp
   thin_vessels.cpp
   blurred_disk.cpp
