@@ -145,12 +145,12 @@ double treeBranchCoverage(const TreePhantom& t, size_t b, const analysis::Centre
 TEST_CASE("on the 3DRA phantom the centrelines lie within half a voxel of the true ones, find every branch and invent none",
           "[analysis][centrelines][phantom]") {
   const sim::Phantom& ph = angioPhantom();
-  const analysis::VesselAnalysis* a = &angioAnalysis();
+  const analysis::VesselAnalysis& a = angioAnalysis();
   const double voxel = ph.volume.spacingMm().x;
   const sim::VesselTree& tree = ph.anatomy.vessels;
   double sum = 0.0;
   int64_t count = 0;
-  for (const analysis::CentrelineSegment& s : a->graph.segments)
+  for (const analysis::CentrelineSegment& s : a.graph.segments)
     for (const Vec3& p : s.pointsMm) {
       if (inBlob(tree, voxel, p)) continue;
       double best = 1e30;
@@ -159,7 +159,7 @@ TEST_CASE("on the 3DRA phantom the centrelines lie within half a voxel of the tr
       ++count;
     }
   const double mean = sum / double(count);
-  INFO(a->graph.segments.size() << " segments, " << a->graph.nodes.size() << " nodes, " << count
+  INFO(a.graph.segments.size() << " segments, " << a.graph.nodes.size() << " nodes, " << count
                                 << " points; mean distance to the true centrelines " << mean << " mm (voxel " << voxel << ")");
   CHECK(count > 500);
   CHECK(mean < 0.5 * voxel);
@@ -173,10 +173,10 @@ TEST_CASE("on the 3DRA phantom the centrelines lie within half a voxel of the tr
   // within 1-1.5 voxels (wall to wall) of two other thin vessels, the other closes a loop with
   // a vessel it touches; TEASAR's balls (2 dt + 1 voxel) gave their voxels to the neighbour's
   // path.
-  const BranchCount found = countFoundBranches(*a, tree, voxel);
+  const BranchCount found = countFoundBranches(a, tree, voxel);
   WARN("mean distance " << mean << " mm; branches of 2 voxels and more: " << found.thick << ", all found: "
                         << (found.thickFound == found.thick) << "; thinner: " << found.thinFound << " of " << found.thin
-                        << " found; " << a->graph.segments.size() << " segments");
+                        << " found; " << a.graph.segments.size() << " segments");
   INFO(found.missed);
   CHECK(found.thick > 20);
   CHECK(found.thickFound == found.thick);
@@ -185,7 +185,7 @@ TEST_CASE("on the 3DRA phantom the centrelines lie within half a voxel of the tr
 
   // No false branch: every measured point outside the blobs lies within 2 voxels of a true
   // lumen (a branch invented in the noise or the background would lie farther).
-  const FalseBranches f = falseBranches(*a, tree, voxel);
+  const FalseBranches f = falseBranches(a, tree, voxel);
   INFO(f.segments << " segments with points more than 2 voxels outside every true vessel; the farthest point "
                   << f.worstMm << " mm outside");
   CHECK(f.segments == 0);
@@ -366,5 +366,3 @@ TEST_CASE("bad inputs to the analysis give clear errors", "[analysis][errors]") 
     CHECK(g.error().message.find("uint8") != std::string::npos);
   }
 }
-
-
