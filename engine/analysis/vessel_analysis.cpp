@@ -29,15 +29,16 @@ Result<VesselAnalysis> analyzeVessels(const Volume& volume, const VesselAnalysis
     ThinVesselOptions to = o.thin;
     to.threads = o.threads;
     AF_ASSIGN(a.thin, addThinVessels(a.segmentation.wallField, a.segmentation.hysteresis.labels, to));
-  } else {
-    a.thin.labels = a.segmentation.hysteresis.labels;
   }
   a.thinVesselMs = millisecondsSince(t);
 
   t = Clock::now();
   CentrelineOptions co = o.centrelines;
   co.threads = o.threads;
-  AF_ASSIGN(a.graph, extractCentrelines(a.thin.labels, co));
+  AF_ASSIGN(a.graph, extractCentrelines(o.thinVessels ? a.thin.labels : a.segmentation.hysteresis.labels, co));
+  // Nothing after the centrelines reads the thin-vessel labels (a copy of the grid: 16.6 MB on
+  // avm_angio); the wall, the mesh and the sacs stay on the selection's.
+  a.thin.labels = Volume();
   a.centrelineMs = millisecondsSince(t);
 
   t = Clock::now();
@@ -47,16 +48,18 @@ Result<VesselAnalysis> analyzeVessels(const Volume& volume, const VesselAnalysis
   a.crossSectionMs = millisecondsSince(t);
 
   t = Clock::now();
-  a.stenoses = findStenoses(a.graph, a.measures, o.stenoses);
+  a.stenoses = findStenoses(a.graph, a.measures, volume.worldFromVoxel(), o.stenoses);
   a.stenosisMs = millisecondsSince(t);
 
   t = Clock::now();
+  AneurysmOptions ao = o.aneurysms;
+  ao.threads = o.threads;
   if (o.aneurysmSeedMm) {
     AF_ASSIGN(const AneurysmMeasures m, measureAneurysmAt(a.graph, a.segmentation.hysteresis.labels,
-                                                          a.segmentation.wallField, *o.aneurysmSeedMm, o.aneurysms));
+                                                          a.segmentation.wallField, *o.aneurysmSeedMm, ao));
     a.aneurysms.push_back(m);
   } else {
-    a.aneurysms = findAneurysms(a.graph, a.segmentation.hysteresis.labels, a.segmentation.wallField, o.aneurysms);
+    a.aneurysms = findAneurysms(a.graph, a.segmentation.hysteresis.labels, a.segmentation.wallField, ao);
   }
   a.aneurysmMs = millisecondsSince(t);
   a.totalMs = millisecondsSince(start);

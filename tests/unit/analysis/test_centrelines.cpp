@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "analysis/centreline_json.h"
@@ -29,6 +30,16 @@ const sim::Phantom& angioPhantom() {
   return ph;
 }
 
+// The phantom's analysis with the default options, once per test binary.
+const analysis::VesselAnalysis& angioAnalysis() {
+  static const analysis::VesselAnalysis a = [] {
+    auto r = analysis::analyzeVessels(angioPhantom().volume, {});
+    REQUIRE(r.ok());
+    return std::move(r).value();
+  }();
+  return a;
+}
+
 // Everything of the report but its timings, for comparing runs.
 std::string resultText(const analysis::VesselAnalysis& a) {
   nlohmann::json r = analysis::reportJson(a);
@@ -48,6 +59,12 @@ bool covered(const analysis::CentrelineGraph& graph, const Vec3& p, double reach
   for (const analysis::CentrelineSegment& s : graph.segments)
     if (distanceToPolyline(s.pointsMm, p) <= reach) return true;
   return false;
+}
+
+std::string text(const Vec3& p) {
+  std::ostringstream s;
+  s << "(" << p.x << ", " << p.y << ", " << p.z << ")";
+  return s.str();
 }
 
 struct BranchCount {
@@ -76,8 +93,8 @@ BranchCount countFoundBranches(const analysis::VesselAnalysis& a, const sim::Ves
     const bool found = double(hits) >= 0.8 * double(considered);
     if (!found)
       n.missed += "true segment " + std::to_string(i) + " (generation " + std::to_string(g.generation) + ", mean radius " +
-                  std::to_string(meanRadius) + " mm): " + std::to_string(hits) + " of " + std::to_string(considered) +
-                  " points covered\n";
+                  std::to_string(meanRadius) + " mm, from " + text(g.pointsMm.front()) + " to " + text(g.pointsMm.back()) +
+                  "): " + std::to_string(hits) + " of " + std::to_string(considered) + " points covered\n";
     (meanRadius < voxel ? n.thin : n.thick) += 1;
     (meanRadius < voxel ? n.thinFound : n.thickFound) += found;
   }
@@ -128,13 +145,12 @@ double treeBranchCoverage(const TreePhantom& t, size_t b, const analysis::Centre
 TEST_CASE("on the 3DRA phantom the centrelines lie within half a voxel of the true ones, find every branch and invent none",
           "[analysis][centrelines][phantom]") {
   const sim::Phantom& ph = angioPhantom();
-  auto a = analysis::analyzeVessels(ph.volume, {});
-  REQUIRE(a.ok());
+  const analysis::VesselAnalysis& a = angioAnalysis();
   const double voxel = ph.volume.spacingMm().x;
   const sim::VesselTree& tree = ph.anatomy.vessels;
   double sum = 0.0;
   int64_t count = 0;
-  for (const analysis::CentrelineSegment& s : a->graph.segments)
+  for (const analysis::CentrelineSegment& s : a.graph.segments)
     for (const Vec3& p : s.pointsMm) {
       if (inBlob(tree, voxel, p)) continue;
       double best = 1e30;
@@ -143,7 +159,7 @@ TEST_CASE("on the 3DRA phantom the centrelines lie within half a voxel of the tr
       ++count;
     }
   const double mean = sum / double(count);
-  INFO(a->graph.segments.size() << " segments, " << a->graph.nodes.size() << " nodes, " << count
+  INFO(a.graph.segments.size() << " segments, " << a.graph.nodes.size() << " nodes, " << count
                                 << " points; mean distance to the true centrelines " << mean << " mm (voxel " << voxel << ")");
   CHECK(count > 500);
   CHECK(mean < 0.5 * voxel);
@@ -152,27 +168,74 @@ TEST_CASE("on the 3DRA phantom the centrelines lie within half a voxel of the tr
   // lie within max(its radius, a voxel) of a measured centreline. That includes the thinner
   // ones (the phantom's 0.5-0.8 mm radii at 0.8 mm voxels), which break into pieces under the
   // phantom's bone-guard selection (58 % of the contrast) and are followed along their ridges
-  // (analysis/thin_vessels.h): 123 of 140 were found before (122 counting the distance to the
-  // measured points instead of the polylines), 138 now. The two left: one runs
+  // (analysis/thin_vessels.h): 123 of 140 were found before that step, 138 with it, all 140
+  // with the rescue of hidden branches (centreline.h, step 5). The two it rescues: one runs
   // within 1-1.5 voxels (wall to wall) of two other thin vessels, the other closes a loop with
-  // a vessel it touches; TEASAR's balls (2 dt + 1 voxel, 3 voxels for these) give their voxels
-  // to the neighbour's path (centreline.h). At most those two may be missed.
-  const BranchCount found = countFoundBranches(*a, tree, voxel);
+  // a vessel it touches; TEASAR's balls (2 dt + 1 voxel) gave their voxels to the neighbour's
+  // path.
+  const BranchCount found = countFoundBranches(a, tree, voxel);
   WARN("mean distance " << mean << " mm; branches of 2 voxels and more: " << found.thick << ", all found: "
                         << (found.thickFound == found.thick) << "; thinner: " << found.thinFound << " of " << found.thin
-                        << " found");
+                        << " found; " << a.graph.segments.size() << " segments");
   INFO(found.missed);
   CHECK(found.thick > 20);
   CHECK(found.thickFound == found.thick);
   CHECK(found.thin > 100);
-  CHECK(found.thinFound >= found.thin - 2);
+  CHECK(found.thinFound == found.thin);
 
   // No false branch: every measured point outside the blobs lies within 2 voxels of a true
   // lumen (a branch invented in the noise or the background would lie farther).
-  const FalseBranches f = falseBranches(*a, tree, voxel);
+  const FalseBranches f = falseBranches(a, tree, voxel);
   INFO(f.segments << " segments with points more than 2 voxels outside every true vessel; the farthest point "
                   << f.worstMm << " mm outside");
   CHECK(f.segments == 0);
+}
+
+TEST_CASE("on the 3DRA phantom, which has no stenosis, the lesions found on its thin branches are flagged below the "
+          "resolution",
+          "[analysis][stenosis][phantom]") {
+  // engine/sim models no stenosis: every lesion reported is a false one. Outside the nidus and
+  // the sac (whose tangles and domes have no single calibre) nearly all lie on the branches of
+  // 1.2-1.7 voxels, under the 2 voxels from which diameters are measured within 5 %
+  // (stenosis.h): those must carry the flag (the report's "below_resolution"), so that at most
+  // a tenth of them are left as measured stenoses.
+  const sim::Phantom& ph = angioPhantom();
+  const analysis::VesselAnalysis& a = angioAnalysis();
+  const double voxel = ph.volume.spacingMm().x;
+  int reported = 0, flagged = 0;
+  for (const analysis::Stenosis& st : a.stenoses) {
+    if (inBlob(ph.anatomy.vessels, voxel, st.locationMm)) continue;
+    ++reported;
+    flagged += st.belowResolution;
+    if (!st.belowResolution)
+      UNSCOPED_INFO("not flagged: segment " << st.segment << " at " << text(st.locationMm) << ", " << st.degreePercent
+                                            << " %, reference " << st.referenceDiameterMm << " mm");
+    const double resolution = std::max(2.0 * voxel, 2.3548 * a.measures.psfSigmaMm);
+    CHECK(std::abs(st.resolutionMm - resolution) < 1e-3);
+    CHECK(st.belowResolution == (st.referenceDiameterMm < st.resolutionMm));
+  }
+  WARN(reported << " stenoses outside the blobs (all false), " << flagged << " flagged below the resolution (point spread "
+                << a.measures.psfSigmaMm << " mm)");
+  CHECK(reported > 10);
+  CHECK(10 * (reported - flagged) <= reported);
+  const nlohmann::json report = analysis::reportJson(a);
+  REQUIRE(report["stenoses"].size() == a.stenoses.size());
+  for (size_t i = 0; i < a.stenoses.size(); ++i) CHECK(report["stenoses"][i]["below_resolution"] == a.stenoses[i].belowResolution);
+}
+
+TEST_CASE("on the 3DRA phantom TEASAR alone misses thin branches hidden beside others, which the rescue finds",
+          "[analysis][centrelines][phantom]") {
+  // The count above could pass for another reason than step 5 of centreline.h: without the
+  // rescue, the branches hidden in a neighbour's balls are missed (2 on the seeded phantom).
+  const sim::Phantom& ph = angioPhantom();
+  analysis::VesselAnalysisOptions o;
+  o.centrelines.rescueHidden = false;
+  auto a = analysis::analyzeVessels(ph.volume, o);
+  REQUIRE(a.ok());
+  const BranchCount found = countFoundBranches(*a, ph.anatomy.vessels, ph.volume.spacingMm().x);
+  INFO(found.missed);
+  CHECK(found.thickFound == found.thick);
+  CHECK(found.thinFound < found.thin);
 }
 
 TEST_CASE("the false-branch check sees the branches a ridge detector without its significance test invents",
