@@ -34,8 +34,8 @@ namespace af::render {
 inline constexpr double kDefaultStepMm = 0.5;
 // Iso: the search between samples (render_settings.h, isoRefineStepMm) on by default down to
 // 0.05 mm, so a surface thinner than the step is found, and without "step_mm" a 1 mm step: on
-// avm_angio 50 dB against the 0.02 mm reference for about the time the plain 0.5 mm lattice
-// took at 35 dB (docs/BENCHMARKS.md, "Iso search between samples").
+// avm_angio 50 dB against the 0.02 mm reference for about 1.25x the time the plain 0.5 mm
+// lattice took at 35 dB (docs/BENCHMARKS.md, "Iso search between samples").
 inline constexpr double kDefaultIsoRefineMm = 0.05;
 inline constexpr double kDefaultIsoStepMm = 1.0;
 
