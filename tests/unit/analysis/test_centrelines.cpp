@@ -1,7 +1,8 @@
 // Centreline graphs against ground truth: the seeded 3DRA phantom of engine/sim (its vessel
 // tree's centrelines: distance, every branch found, none invented), the tree phantoms of the
 // diameter tests (every branch found, the thinnest at a point spread of 1 voxel included), a
-// straight tube, and the same graph for any thread count.
+// straight tube, and the same graph for any thread count; and the phantom's aneurysm measured at
+// a seed against its closed form.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -365,4 +366,31 @@ TEST_CASE("bad inputs to the analysis give clear errors", "[analysis][errors]") 
     REQUIRE_FALSE(g.ok());
     CHECK(g.error().message.find("uint8") != std::string::npos);
   }
+}
+
+TEST_CASE("the 3DRA phantom's saccular aneurysm, measured at a seed, has the closed form's dome and neck",
+          "[analysis][aneurysm][phantom]") {
+  // engine/sim puts a sphere of radius R with its centre r + 0.6 R off the trunk's axis (r the
+  // trunk's radius there). With the neck on the trunk's wall, 0.6 R from the centre: dome height
+  // 1.6 R, dome width 2 R (the equator lies beyond the neck), neck width 2 sqrt(R^2 - (0.6 R)^2)
+  // = 1.6 R, volume the cap beyond the neck, pi h^2 (3 R - h) / 3 with h = 1.6 R. The wall is
+  // curved (the siphon), so the neck is only nearly planar: within a voxel, as the issue asks.
+  const sim::Phantom& ph = angioPhantom();
+  const sim::Aneurysm& an = ph.anatomy.vessels.aneurysm;
+  analysis::VesselAnalysisOptions o;
+  o.aneurysmSeedMm = an.centerMm;
+  auto a = analysis::analyzeVessels(ph.volume, o);
+  INFO((a.ok() ? std::string() : a.error().message));
+  REQUIRE(a.ok());
+  REQUIRE(a->aneurysms.size() == 1);
+  const analysis::AneurysmMeasures& m = a->aneurysms[0];
+  const double R = an.radiusMm, voxel = ph.volume.spacingMm().x, h = 1.6 * R;
+  const double capMm3 = kPi * h * h * (3.0 * R - h) / 3.0;
+  INFO("R " << R << ": dome height " << m.domeHeightMm << " (" << 1.6 * R << "), width " << m.domeWidthMm << " (" << 2.0 * R
+            << "), neck " << m.neckWidthMm << " (" << 1.6 * R << "), volume " << m.volumeMm3 << " (" << capMm3 << ")");
+  CHECK(std::abs(m.domeHeightMm - 1.6 * R) <= voxel);
+  CHECK(std::abs(m.domeWidthMm - 2.0 * R) <= voxel);
+  CHECK(std::abs(m.neckWidthMm - 1.6 * R) <= voxel);
+  CHECK(std::abs(m.volumeMm3 - capMm3) <= 0.05 * capMm3);
+  CHECK(m.aspectRatio == Approx(m.domeHeightMm / m.neckWidthMm));
 }
