@@ -29,14 +29,8 @@ void PieceTracer::rescueHiddenBranches(const std::vector<int32_t>& targets, std:
     if (onSkeleton_[l]) addToIndex(skeleton, int32_t(l));
   for (int32_t t : targets) {
     if (near_[size_t(t)]) continue;
-    std::vector<int32_t> path{t};
     double lengthMm = 0.0;
-    for (int32_t cur = t; !onSkeleton_[size_t(cur)];) {
-      const int32_t p = parent_[size_t(cur)];
-      lengthMm += glm::length(positionMm(p) - positionMm(cur));
-      path.push_back(p);
-      cur = p;
-    }
+    std::vector<int32_t> path = pathToSkeleton(t, lengthMm);
     // Its own voxels: those outside every near zone (the lumen of the vessels traced so far
     // and a voxel's margin).
     std::vector<int32_t> own;

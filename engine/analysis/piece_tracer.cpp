@@ -8,6 +8,18 @@
 
 namespace af::analysis::detail {
 
+std::vector<int32_t> PieceTracer::pathToSkeleton(int32_t t, double& lengthMm) const {
+  std::vector<int32_t> path{t};
+  lengthMm = 0.0;
+  for (int32_t cur = t; !onSkeleton_[size_t(cur)];) {
+    const int32_t p = parent_[size_t(cur)];
+    lengthMm += glm::length(positionMm(p) - positionMm(cur));
+    path.push_back(p);
+    cur = p;
+  }
+  return path;
+}
+
 void PieceTracer::trace(int32_t pieceId, const std::vector<int64_t>& voxels, CentrelineGraph& graph) {
   id_ = pieceId;
   vox_ = voxels;
@@ -29,14 +41,8 @@ void PieceTracer::trace(int32_t pieceId, const std::vector<int64_t>& voxels, Cen
   std::vector<std::vector<int32_t>> paths;
   for (int32_t t : targets) {
     if (!valid_[size_t(t)]) continue;
-    std::vector<int32_t> path{t};
     double lengthMm = 0.0;
-    for (int32_t cur = t; !onSkeleton_[size_t(cur)];) {
-      const int32_t p = parent_[size_t(cur)];
-      lengthMm += glm::length(position(p) - position(cur));
-      path.push_back(p);
-      cur = p;
-    }
+    std::vector<int32_t> path = pathToSkeleton(t, lengthMm);
     const double junctionDt = dtOf(path.back());
     const bool keep = lengthMm >= junctionDt + double(o_.minBranchVoxels) * g_.minSpacing;
     invalidateAlong(path, keep);

@@ -65,6 +65,9 @@ class PieceTracer {
   void buildGraph(int32_t root, const std::vector<std::vector<int32_t>>& paths, CentrelineGraph& graph) const;
 
   // centreline_rescue.cpp
+  // The path from voxel t along the shortest-path tree to the first skeleton voxel (t first, the
+  // skeleton voxel last) and its length in mm.
+  std::vector<int32_t> pathToSkeleton(int32_t t, double& lengthMm) const;
   void rescueHiddenBranches(const std::vector<int32_t>& targets, std::vector<std::vector<int32_t>>& paths);
   std::vector<int32_t> joinWhereVisible(const std::vector<int32_t>& path, const NearestVoxel& skeleton) const;
   int besideSkeleton(const std::vector<int32_t>& voxels, const NearestVoxel& skeleton) const;
