@@ -33,7 +33,9 @@
 namespace af::analysis {
 
 struct AneurysmOptions {
-  double minRadiusRatio = 1.5;
+  // 1.4: the 3DRA phantom's sidewall sac (ratio 1.43) is found, and at 1.3 a false one
+  // appears there too (tests/unit/analysis/test_centrelines.cpp).
+  double minRadiusRatio = 1.4;
   double minSacRadiusMm = 1.0;  // a dome under 2 mm across is not measured as an aneurysm (an infundibulum)
   double maxLengthRadii = 4.0;
   double boxRadii = 3.0;

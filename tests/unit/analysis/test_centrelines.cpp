@@ -256,7 +256,7 @@ TEST_CASE("the false-branch check sees the branches a ridge detector without its
 }
 
 TEST_CASE("on the tree phantoms every branch has a centreline, the 0.8 mm one at a point spread of 1 voxel included, "
-          "and none lies outside the tubes",
+          "none lies outside the tubes and no junction is taken for an aneurysm",
           "[analysis][centrelines]") {
   for (const TreeCase& c : treeCases()) {
     const TreePhantom& t = c.tree;
@@ -291,6 +291,8 @@ TEST_CASE("on the tree phantoms every branch has a centreline, the 0.8 mm one at
       astray += out;
     }
     CHECK(astray == 0);
+    // No sac: the branch points, where the lumen widens, are not aneurysms (AneurysmOptions).
+    CHECK(c.analysis.aneurysms.empty());
   }
 }
 
@@ -393,4 +395,23 @@ TEST_CASE("the 3DRA phantom's saccular aneurysm, measured at a seed, has the clo
   CHECK(std::abs(m.neckWidthMm - 1.6 * R) <= voxel);
   CHECK(std::abs(m.volumeMm3 - capMm3) <= 0.05 * capMm3);
   CHECK(m.aspectRatio == Approx(m.domeHeightMm / m.neckWidthMm));
+}
+
+TEST_CASE("the tree search finds the 3DRA phantom's sidewall aneurysm, and only it", "[analysis][aneurysm][phantom]") {
+  // The sac (R 4.07 mm on the trunk's 2.7 mm siphon) sits on a short terminal spur whose largest
+  // lumen radius is 4.02 mm against its parent's 2.66 and 2.82 (ratio 1.43): found with the
+  // default minRadiusRatio 1.4, measured as the seed measures it. At 1.3 a second, false sac
+  // 106 mm away appears (a margin measured on this one phantom only).
+  const sim::Phantom& ph = angioPhantom();
+  const sim::Aneurysm& an = ph.anatomy.vessels.aneurysm;
+  const analysis::VesselAnalysis& a = angioAnalysis();
+  REQUIRE(a.aneurysms.size() == 1);
+  const analysis::AneurysmMeasures& m = a.aneurysms[0];
+  const double R = an.radiusMm, voxel = ph.volume.spacingMm().x;
+  INFO("neck centre " << glm::length(m.neckCentreMm - an.centerMm) << " mm from the sphere's centre; dome height "
+                      << m.domeHeightMm << ", width " << m.domeWidthMm << ", neck " << m.neckWidthMm);
+  CHECK(glm::length(m.neckCentreMm - an.centerMm) < R);
+  CHECK(std::abs(m.domeHeightMm - 1.6 * R) <= voxel);
+  CHECK(std::abs(m.domeWidthMm - 2.0 * R) <= voxel);
+  CHECK(std::abs(m.neckWidthMm - 1.6 * R) <= voxel);
 }

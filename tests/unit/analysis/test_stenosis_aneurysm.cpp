@@ -55,6 +55,7 @@ TEST_CASE("a tube with 50 % and 70 % stenoses reports both degrees within 5 poin
       UNSCOPED_INFO("stenosis at x " << st.locationMm.x << ": " << st.degreePercent << " %, length " << st.lengthMm
                                      << " mm, min " << st.minDiameterMm << " ref " << st.referenceDiameterMm);
     REQUIRE(a->stenoses.size() == 2);
+    CHECK(a->aneurysms.empty());  // the normal lumen between the stenoses is no sac
     const auto& first = a->stenoses[0].locationMm.x < a->stenoses[1].locationMm.x ? a->stenoses[0] : a->stenoses[1];
     const auto& second = &first == &a->stenoses[0] ? a->stenoses[1] : a->stenoses[0];
     CHECK(std::abs(first.locationMm.x - 20.0) < 1.0);
