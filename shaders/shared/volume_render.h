@@ -16,6 +16,10 @@
 #define AF_TF_TABLE_SIZE 4096
 // Workgroup of the image kernels (8 x 8 = the 64 invocations a subgroup of 8 fills 8 times).
 #define AF_IMAGE_GROUP_SIZE 8
+// Set in a pixel's sample count when the ray caster's loops ended before the ray was done
+// (llvmpipe ends an invocation's loops after 65535 iterations in all: raycast.comp).
+#define AF_RAY_CUT_FLAG 0x80000000u
+#define AF_DEVICE_LOOP_LIMIT 65535
 
 AF_NAMESPACE_BEGIN
 struct VolumeRenderUniforms {

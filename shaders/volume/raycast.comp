@@ -37,6 +37,12 @@ layout(binding = 8) uniform sampler2D widgetTable;    // 2-D widgets: (tau rgb, 
 // largest value and the largest neighbour difference (surface_bound.comp).
 layout(binding = 9, std430) readonly buffer SurfaceBound { vec2 surfaceBound[]; };
 
+// Set where a loop ended before its work was done: llvmpipe ends every loop of an invocation
+// (all loops together) after AF_DEVICE_LOOP_LIMIT iterations (LP_MAX_TGSI_LOOP_ITERATIONS), so
+// a ray of more passes than that would be composited short without a word. The pixel's stats
+// carry AF_RAY_CUT_FLAG and the host refuses the frame (volume_renderer.cpp).
+bool gLoopsCut = false;
+
 float physical(float texel) { return texel * u.valueMap.x + u.valueMap.y; }
 float tfCoord(float value) { return (value - u.valueMap.z) * u.valueMap.w; }
 float fieldAt(vec3 voxel, vec3 invDims) { return physical(sampleVolume(volumeTex, voxel, invDims, kInterpolation)); }
@@ -79,11 +85,13 @@ vec3 segmentBound(vec3 voxelFirst, vec3 voxelDir, float lo, float hi, vec3 dims)
   const int pieces = max(1, int(ceil(max(span.x, max(span.y, span.z)))));
   const ivec3 blocks = (ivec3(dims) + AF_BRICK_MARGIN - 1) / AF_BRICK_MARGIN;
   vec2 b = vec2(-3.4e38, 0.0);
-  for (int i = 0; i < pieces; ++i) {
+  int i = 0;
+  for (; i < pieces; ++i) {
     const vec3 m = voxelFirst + (lo + (float(i) + 0.5) * (hi - lo) / float(pieces)) * voxelDir;
     const ivec3 c = clamp(ivec3(floor(floor(m) / float(AF_BRICK_MARGIN))), ivec3(0), blocks - 1);
     b = max(b, surfaceBound[c.x + blocks.x * (c.y + blocks.y * c.z)]);
   }
+  if (i < pieces) gLoopsCut = true;
   const float perMm = abs(voxelDir.x) + abs(voxelDir.y) + abs(voxelDir.z);
   // Nearest values jump (no slope bound); the cubic B-spline reads past the blocks (no bound).
   // Without skipping nothing is dropped: the whole search, to compare with.
@@ -139,6 +147,7 @@ bool isoSearch(vec3 voxelFirst, vec3 voxelDir, vec3 dims, vec3 invDims, float lo
     endValues[top] = vm;
     ++top;
   }
+  if (top > 0) gLoopsCut = true;
   return false;
 }
 
@@ -191,6 +200,7 @@ void main() {
     // iso: the bracket of the crossing (distances from the first sample) and the value at its
     // front (-3.4e38: not taken); with refinement it may be a sub-interval of [t_k-1, t_k].
     float hitLo = 0.0, hitHi = 0.0, hitVLo = -3.4e38;
+    bool stopped = false;  // the mode's result found, or DVR opaque
     int brickLast = kFirst - 1;  // last sample of the visible brick the ray is in (none yet)
     bool sampleInvisible = false;  // the current sample lies in a brick the mode hides
     // One loop, one jump or one sample per pass: in a vector of lanes (llvmpipe's 8, a GPU's
@@ -338,9 +348,13 @@ void main() {
         if (!done) previous = value;
       }
       if (kMode == kModeDvr && acc.transmittance < u.background.w) done = true;
-      if (done) break;
+      if (done) {
+        stopped = true;
+        break;
+      }
       ++k;
     }
+    if (k <= kLast && !stopped) gLoopsCut = true;
 
     if (kMode == kModeIso && hitK < 0 && u.iso.x > 0.0 && kFirst <= kLast) {
       // The search's last piece: from the last sample to the ray's exit, a point of its own.
@@ -370,11 +384,13 @@ void main() {
       if (hitHi > hitLo) {
         float lo = hitLo, hi = hitHi, vHi = fieldAt(voxelFirst + hi * voxelDir, invDims);
         float vLo = hitVLo > -3.0e38 ? hitVLo : fieldAt(voxelFirst + lo * voxelDir, invDims);
-        for (int i = 0; i < int(u.surface.w); ++i) {
+        int i = 0;
+        for (; i < int(u.surface.w); ++i) {
           const float mid = 0.5 * (lo + hi);
           const float vm = fieldAt(voxelFirst + mid * voxelDir, invDims);
           if (vm >= u.xray.w) { hi = mid; vHi = vm; } else { lo = mid; vLo = vm; }
         }
+        if (i < int(u.surface.w)) gLoopsCut = true;
         hitFromFirst = vHi > vLo ? lo + (hi - lo) * clamp((u.xray.w - vLo) / (vHi - vLo), 0.0, 1.0) : hi;
       }
       const vec3 hitVoxel = voxelFirst + hitFromFirst * voxelDir;
@@ -400,6 +416,6 @@ void main() {
     imageStore(target, pix, outColor);
     // Per pixel, summed on the CPU: a per-workgroup sum would need barrier(), which makes
     // llvmpipe run the whole kernel as coroutines.
-    pixelSamples[pix.y * u.counts.y + pix.x] = uvec2(taken, skipped);
+    pixelSamples[pix.y * u.counts.y + pix.x] = uvec2(gLoopsCut ? taken | AF_RAY_CUT_FLAG : taken, skipped);
   }
 }

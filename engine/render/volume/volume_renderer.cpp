@@ -3,7 +3,9 @@
 #include "render/volume/volume_renderer_impl.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstring>
+#include <sstream>
 
 #include "render/preintegration.h"
 #include "render/table_texture.h"
@@ -345,9 +347,25 @@ Result<VolumeFrame> VolumeRenderer::render(const geometry::Camera& camera, const
     if (!slicing) {
       m.groupStats.invalidate();
       const uint32_t* counts = m.groupStats.as<uint32_t>();
-      for (size_t g = 0; g < size_t(target.width()) * target.height(); ++g) {
-        out.stats.samplesTaken += counts[2 * g];
+      const size_t rays = size_t(target.width()) * target.height();
+      size_t cut = 0;
+      for (size_t g = 0; g < rays; ++g) {
+        cut += (counts[2 * g] & AF_RAY_CUT_FLAG) != 0;
+        out.stats.samplesTaken += counts[2 * g] & ~AF_RAY_CUT_FLAG;
         out.stats.samplesSkipped += counts[2 * g + 1];
+      }
+      if (cut > 0) {
+        // A ray of more loop passes than the device runs (lavapipe: raycast.comp) would be
+        // composited short: no image rather than a wrong one.
+        const Vec3 extentMm = Mat3(m.worldFromVoxel) * Vec3(m.dims.x, m.dims.y, m.dims.z);
+        const double samples = glm::length(extentMm) / run.stepMm;
+        std::ostringstream msg;
+        msg << "volume rendering: " << cut << " of " << rays << " rays were cut short: this device ends a shader's loops after "
+            << AF_DEVICE_LOOP_LIMIT << " iterations (lavapipe), and at a step of " << run.stepMm
+            << " mm a ray across this volume takes up to " << std::llround(samples)
+            << " samples (each with the mode's own loops): use a step of at least "
+            << std::ceil(1e4 * glm::length(extentMm) / (0.5 * AF_DEVICE_LOOP_LIMIT)) / 1e4 << " mm";
+        return makeError(ErrorCode::InvalidArgument, msg.str());
       }
       out.stats.resultBoundPaused = boundPaused;
       if (adaptiveBound) {

@@ -372,3 +372,32 @@ TEST_CASE("one render target serves frames of any size", "[gpu][volume]") {
   CHECK_FALSE(target.resize(frame, 0, 24).ok());
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
+
+TEST_CASE("a ray of more loop passes than the device runs is refused, not composited short", "[gpu][volume][limit]") {
+  AF_REQUIRE_GPU();
+  // llvmpipe ends an invocation's loops after 65535 iterations in all: a ray across this 96^3
+  // volume (about 90 mm in view) at 0.001 mm needs about 90000 passes without skipping. A real
+  // GPU runs them all: then every sample is taken (10x those at 0.01 mm).
+  const Volume big = test::makeVesselVolume(96);
+  auto rcOwner = raycasterFor(big);
+  render::VolumeRenderSettings s = test::vesselDvrSettings();
+  s.mode = CompositeMode::Mip;
+  s.emptySpaceSkipping = false;
+  auto camera = test::orbitCamera(big, 0, 0, 8, 8);
+  s.stepMm = 0.01;
+  auto coarse = rcOwner->renderImage(*camera, s, 8, 8);
+  REQUIRE(coarse.ok());  // about 9000 passes a ray
+  s.stepMm = 0.001;
+  auto fine = rcOwner->renderImage(*camera, s, 8, 8);
+  const bool lavapipe = test::gpu().deviceName().find("llvmpipe") != std::string::npos;
+  INFO(test::gpu().deviceName() << ": " << (fine.ok() ? std::string("rendered") : fine.error().message));
+  if (lavapipe) {
+    REQUIRE_FALSE(fine.ok());
+    CHECK(fine.error().message.find("cut short") != std::string::npos);
+    CHECK(fine.error().message.find("use a step of at least") != std::string::npos);
+  } else {
+    REQUIRE(fine.ok());
+    CHECK(double(fine->stats.samplesTaken) == Approx(10.0 * double(coarse->stats.samplesTaken)).epsilon(0.01));
+  }
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}
