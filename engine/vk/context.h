@@ -48,6 +48,10 @@ class Context {
   const VkPhysicalDeviceLimits& limits() const { return properties_.limits; }
   std::string deviceName() const { return properties_.deviceName; }
   bool isCpuDevice() const { return properties_.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU; }
+  // Iterations after which the device ends an invocation's loops, all loops together (0: none).
+  // llvmpipe stops at 65535 (gallivm's LP_MAX_TGSI_LOOP_ITERATIONS) without an error: a ray
+  // marcher must not need more (render/drr_renderer.cpp, projection_renderer.cpp, raycast.comp).
+  int shaderLoopLimit() const { return deviceName().rfind("llvmpipe", 0) == 0 ? 65535 : 0; }
   bool validationEnabled() const { return validation_; }
   // Optional features enabled on the device when it offers them.
   bool fragmentStores() const { return fragmentStores_; }  // storage writes from fragment shaders

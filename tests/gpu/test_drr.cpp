@@ -73,3 +73,30 @@ TEST_CASE("GPU DRR matches the CPU reference on an oblique anisotropic volume", 
   }
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
+
+TEST_CASE("a DRR whose rays need more samples than the device's loops run is refused", "[gpu][drr][limit]") {
+  AF_REQUIRE_GPU();
+  vk::Context& ctx = test::gpu();
+  // An 800 mm cube (a whole-body field): corner to corner 1386 mm, 138600 samples at 0.01 mm,
+  // more than llvmpipe's 65535 loop iterations; 0.05 mm (27700) runs.
+  Volume v = Volume::create({40, 40, 40}, VoxelType::Int16, Volume::axisAlignedWorldFromVoxel({20, 20, 20}, {-390, -390, -390})).value();
+  auto tex = vk::uploadVolume(ctx, v);
+  REQUIRE(tex.ok());
+  auto drr = render::DrrRenderer::create(ctx);
+  REQUIRE(drr.ok());
+  const auto att = AttenuationMap::fromHounsfield(0.02);
+  PerspectiveProjection p = frontalProjection(8, 8, 1.0, 0.05);
+  p.sourceMm = {0, -1600, 0};
+  CHECK(drr->lineIntegrals(*tex, v.voxelFromWorld(), p, att).ok());
+  p.stepMm = 0.01;
+  auto refused = drr->lineIntegrals(*tex, v.voxelFromWorld(), p, att);
+  if (ctx.shaderLoopLimit() > 0) {
+    REQUIRE_FALSE(refused.ok());
+    INFO(refused.error().message);
+    CHECK(refused.error().message.find("ends a shader's loops after 65535 iterations") != std::string::npos);
+    CHECK(refused.error().message.find("use a step of at least") != std::string::npos);
+  } else {
+    CHECK(refused.ok());
+  }
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}

@@ -115,3 +115,31 @@ TEST_CASE("a volume with NaN voxels is refused before upload", "[gpu][projection
   CHECK(tex.error().code == ErrorCode::NumericalFailure);
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
+
+TEST_CASE("a projection whose rays need more samples than the device's loops run is refused", "[gpu][projection][limit]") {
+  AF_REQUIRE_GPU();
+  vk::Context& ctx = test::gpu();
+  Volume volume = Volume::create({33, 33, 33}, VoxelType::UInt16, Volume::axisAlignedWorldFromVoxel({1, 1, 1}, {-16, -16, -16})).value();
+  auto tex = vk::uploadVolume(ctx, volume);
+  REQUIRE(tex.ok());
+  auto renderer = render::ProjectionRenderer::create(ctx);
+  REQUIRE(renderer.ok());
+  auto setup = makeParallelProjection(volume, {0, 1, 0}, {0, 0, 1}, 8, 8, 0.25);
+  REQUIRE(setup.ok());
+  // 33 mm along y: 33000 samples at 0.001 mm run; 82500 at 0.0004 mm are more than
+  // llvmpipe's 65535 loop iterations, which would end the ray short without an error.
+  ParallelProjection fits = *setup, tooFine = *setup;
+  fits.stepMm *= 0.001 / 0.25;
+  tooFine.stepMm *= 0.0004 / 0.25;
+  CHECK(renderer->render(*tex, fits, ProjectionMode::Maximum).ok());
+  auto refused = renderer->render(*tex, tooFine, ProjectionMode::Maximum);
+  if (ctx.shaderLoopLimit() > 0) {
+    REQUIRE_FALSE(refused.ok());
+    INFO(refused.error().message);
+    CHECK(refused.error().message.find("ends a shader's loops after 65535 iterations") != std::string::npos);
+    CHECK(refused.error().message.find("use a step of at least") != std::string::npos);
+  } else {
+    CHECK(refused.ok());
+  }
+  AF_CHECK_NO_VALIDATION_MESSAGES();
+}
