@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "core/result.h"
 #include "vk/context.h"
 
 namespace af::test {
@@ -15,6 +16,21 @@ vk::Context& gpu();
 bool gpuAvailable();
 
 std::string validationReport(const vk::Context& ctx);
+
+// A kernel asked for rays of more samples than the device runs in a shader's loops: refused with
+// the step that fits where the device has a limit (lavapipe, vk::Context::shaderLoopLimit),
+// done where it has none.
+template <typename T>
+void checkRefusedAtLoopLimit(const Result<T>& r) {
+  if (gpu().shaderLoopLimit() > 0) {
+    REQUIRE_FALSE(r.ok());
+    INFO(r.error().message);
+    CHECK(r.error().message.find("ends a shader's loops after 65535 iterations") != std::string::npos);
+    CHECK(r.error().message.find("use a step of at least") != std::string::npos);
+  } else {
+    CHECK(r.ok());
+  }
+}
 
 }  // namespace af::test
 

@@ -90,13 +90,6 @@ TEST_CASE("a DRR whose rays need more samples than the device's loops run is ref
   CHECK(drr->lineIntegrals(*tex, v.voxelFromWorld(), p, att).ok());
   p.stepMm = 0.01;
   auto refused = drr->lineIntegrals(*tex, v.voxelFromWorld(), p, att);
-  if (ctx.shaderLoopLimit() > 0) {
-    REQUIRE_FALSE(refused.ok());
-    INFO(refused.error().message);
-    CHECK(refused.error().message.find("ends a shader's loops after 65535 iterations") != std::string::npos);
-    CHECK(refused.error().message.find("use a step of at least") != std::string::npos);
-  } else {
-    CHECK(refused.ok());
-  }
+  test::checkRefusedAtLoopLimit(refused);
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }

@@ -133,13 +133,6 @@ TEST_CASE("a projection whose rays need more samples than the device's loops run
   tooFine.stepMm *= 0.0004 / 0.25;
   CHECK(renderer->render(*tex, fits, ProjectionMode::Maximum).ok());
   auto refused = renderer->render(*tex, tooFine, ProjectionMode::Maximum);
-  if (ctx.shaderLoopLimit() > 0) {
-    REQUIRE_FALSE(refused.ok());
-    INFO(refused.error().message);
-    CHECK(refused.error().message.find("ends a shader's loops after 65535 iterations") != std::string::npos);
-    CHECK(refused.error().message.find("use a step of at least") != std::string::npos);
-  } else {
-    CHECK(refused.ok());
-  }
+  test::checkRefusedAtLoopLimit(refused);
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
