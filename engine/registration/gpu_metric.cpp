@@ -25,6 +25,32 @@ constexpr int64_t kMinSamplesPerGroup = 8192;
 gpu::vec4 row(const Mat4& m, int r) { return {float(m[0][r]), float(m[1][r]), float(m[2][r]), float(m[3][r])}; }
 }  // namespace
 
+int64_t histogramLoopIterations(int64_t samplesPerGroup, size_t cells) {
+  // joint_histogram.comp: the clearing loop over the cells, then per flush of kFlush samples
+  // RUNS_PER_FLUSH batches of SAMPLES_PER_INVOCATION samples (each batch a loop pass and its
+  // samples' passes) and a loop over the cells; + 1 per loop for its exit test.
+  const int64_t cellPasses = int64_t((cells + AF_REGISTRATION_GROUP_SIZE - 1) / AF_REGISTRATION_GROUP_SIZE) + 1;
+  const int64_t flushes = (samplesPerGroup + AF_REGISTRATION_FLUSH_SAMPLES - 1) / AF_REGISTRATION_FLUSH_SAMPLES;
+  const int64_t perFlush = AF_REGISTRATION_RUNS_PER_FLUSH * (AF_REGISTRATION_SAMPLES_PER_INVOCATION + 2) + 1 + cellPasses;
+  return cellPasses + flushes * perFlush + 1;
+}
+
+HistogramGroupSizing histogramGroupSizing(int64_t samples, size_t cells, int loopLimit) {
+  int64_t groups = std::clamp<int64_t>(samples / kMinSamplesPerGroup, 1, kMaxGroups);
+  if (loopLimit > 0) {
+    // Whole flushes per group while an invocation stays under half the limit (llvmpipe: a
+    // longer share would end the loops early and drop samples without an error).
+    int64_t flushes = 1;
+    while (histogramLoopIterations((flushes + 1) * AF_REGISTRATION_FLUSH_SAMPLES, cells) <= loopLimit / 2) ++flushes;
+    const int64_t maxPerGroup = flushes * AF_REGISTRATION_FLUSH_SAMPLES;
+    groups = std::max(groups, (samples + maxPerGroup - 1) / maxPerGroup);
+  }
+  HistogramGroupSizing s;
+  s.samplesPerGroup = uint32_t((samples + groups - 1) / groups);
+  s.groups = uint32_t((samples + s.samplesPerGroup - 1) / s.samplesPerGroup);
+  return s;
+}
+
 int maxGpuHistogramBins(const vk::Context& ctx) {
   // Two uint32 arrays of bins^2 cells must fit the device's shared memory.
   int bins = 2;
@@ -50,9 +76,9 @@ Result<std::unique_ptr<GpuMetricEvaluator>> GpuMetricEvaluator::create(const vk:
   // A masked level walks only its listed points (MetricLevel::sampledPoints).
   const bool compacted = L.masked;
   const int64_t count = compacted ? int64_t(L.sampledPoints.size()) : L.lattice.count();
-  const int64_t groups = std::clamp<int64_t>(count / kMinSamplesPerGroup, 1, kMaxGroups);
-  e->samplesPerGroup_ = uint32_t((count + groups - 1) / groups);
-  e->groups_ = uint32_t((count + e->samplesPerGroup_ - 1) / e->samplesPerGroup_);
+  const HistogramGroupSizing sizing = histogramGroupSizing(count, cells, ctx.shaderLoopLimit());
+  e->samplesPerGroup_ = sizing.samplesPerGroup;
+  e->groups_ = sizing.groups;
   e->slabWords_ = uint32_t(AF_REGISTRATION_SLAB_HEADER_WORDS + AF_REGISTRATION_SLAB_CELL_WORDS * cells);
   try {
     e->kernel_ = vk::Kernel(

@@ -26,6 +26,17 @@ struct GpuEvaluationTiming {
 // Largest bin count whose packed joint histogram fits the device's shared memory (64 for 32 KiB).
 int maxGpuHistogramBins(const vk::Context& ctx);
 
+// How the joint-histogram kernel splits `samples` lattice samples among workgroups for a
+// histogram of `cells` cells, on a device that ends an invocation's loops after `loopLimit`
+// iterations in all (0: no limit; vk::Context::shaderLoopLimit): a few dozen groups, more where
+// a group's share would take an invocation past half the limit.
+struct HistogramGroupSizing {
+  uint32_t groups = 1, samplesPerGroup = 1;
+};
+HistogramGroupSizing histogramGroupSizing(int64_t samples, size_t cells, int loopLimit);
+// The loop iterations an invocation of joint_histogram.comp makes for a group's share.
+int64_t histogramLoopIterations(int64_t samplesPerGroup, size_t cells);
+
 class GpuMetricEvaluator final : public MetricEvaluator {
  public:
   // Uploads the level; DeviceUnavailable/DeviceLost when the device cannot take it.

@@ -194,3 +194,26 @@ TEST_CASE("Constant and NaN volumes are rejected with a typed error", "[gpu][reg
   CHECK(tex.error().code == ErrorCode::NumericalFailure);
   AF_CHECK_NO_VALIDATION_MESSAGES();
 }
+
+TEST_CASE("the joint histogram's groups keep an invocation under the device's loop limit", "[registration][gpu][limit]") {
+  // 64 bins (what 32 KiB of shared memory holds). llvmpipe ends an invocation's loops after
+  // 65535 iterations in all; 48 groups over 200 M samples would need about 74000 a group.
+  const size_t cells = 64 * 64;
+  const int64_t many = 200'000'000;
+  CHECK(registration::histogramLoopIterations((many + 47) / 48, cells) > 65535);
+  const auto unlimited = registration::histogramGroupSizing(many, cells, 0);
+  CHECK(unlimited.groups == 48);
+  const auto limited = registration::histogramGroupSizing(many, cells, 65535);
+  INFO(limited.groups << " groups of " << limited.samplesPerGroup << " samples");
+  CHECK(limited.groups > 48);
+  CHECK(int64_t(limited.groups) * limited.samplesPerGroup >= many);
+  CHECK(int64_t(limited.groups - 1) * limited.samplesPerGroup < many);
+  CHECK(registration::histogramLoopIterations(limited.samplesPerGroup, cells) <= 65535 / 2);
+  // Today's levels (avm_angio's full lattice, 16.6 M samples) keep their 48 groups.
+  const auto avm = registration::histogramGroupSizing(16'595'482, cells, 65535);
+  CHECK(avm.groups == 48);
+  CHECK(registration::histogramLoopIterations(avm.samplesPerGroup, cells) <= 65535 / 2);
+  // A small level on the device this binary runs on: the usual few dozen groups.
+  const auto small = registration::histogramGroupSizing(100'000, cells, test::gpu().shaderLoopLimit());
+  CHECK(small.groups == 12);
+}
