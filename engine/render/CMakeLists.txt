@@ -1,5 +1,6 @@
 add_library(af_render STATIC
   image_kernel.cpp
+  loop_limit.cpp
   projection_renderer.cpp
   drr_renderer.cpp
   drr_geometry.cpp

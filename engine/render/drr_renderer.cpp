@@ -1,10 +1,7 @@
 #include "render/drr_renderer.h"
 
-#include <algorithm>
-#include <cmath>
-#include <sstream>
-
 #include "render/drr.comp.h"
+#include "render/loop_limit.h"
 #include "shared/drr.h"
 #include "vk/context.h"
 #include "vk/vk_check.h"
@@ -35,23 +32,10 @@ Result<Image> DrrRenderer::lineIntegrals(const vk::VolumeTexture& tex, const Mat
                                          const PerspectiveProjection& p, const AttenuationMap& att,
                                          KernelTiming* timing) const {
   AF_TRY(validatePerspectiveProjection(p));
-  if (const int limit = ctx_->shaderLoopLimit(); limit > 0) {
-    // A ray's chord through the grid is at most its longest diagonal; drr.comp takes
-    // ceil(chord / step) samples in one loop.
-    const Mat3 worldFromVoxel3(glm::inverse(voxelFromWorld));
-    double diagonalMm = 0.0;
-    for (double sy : {-1.0, 1.0})
-      for (double sz : {-1.0, 1.0})
-        diagonalMm = std::max(diagonalMm, glm::length(worldFromVoxel3 * Vec3(tex.dims.x, sy * tex.dims.y, sz * tex.dims.z)));
-    const double samples = std::ceil(diagonalMm / p.stepMm);
-    if (samples >= limit) {
-      std::ostringstream msg;
-      msg << "DRR: at a step of " << p.stepMm << " mm a ray across this volume (" << std::lround(diagonalMm)
-          << " mm corner to corner) takes up to " << std::llround(samples) << " samples, and this device ends a shader's loops after "
-          << limit << " iterations (lavapipe): use a step of at least " << std::ceil(1e4 * diagonalMm / (limit - 1)) / 1e4 << " mm";
-      return makeError(ErrorCode::InvalidArgument, msg.str());
-    }
-  }
+  // A ray's chord through the grid is at most its longest diagonal; drr.comp takes
+  // ceil(chord / step) samples in one loop.
+  if (ctx_->shaderLoopLimit() > 0)
+    AF_TRY(checkRayLoopLimit(*ctx_, "DRR", gridDiagonalMm(tex.dims, Mat3(glm::inverse(voxelFromWorld))), p.stepMm));
   // mu = muPerValue * (sample * valueScale + valueOffset) + muOffset, folded into one affine map.
   const double muScale = att.muPerValue * tex.valueScale;
   const double muOffset = att.muPerValue * tex.valueOffset + att.muOffset;

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
+#include "render/loop_limit.h"
 #include "render/project.comp.h"
 #include "shared/projection.h"
 #include "vk/context.h"
@@ -46,23 +46,17 @@ Result<Image> ProjectionRenderer::render(const vk::VolumeTexture& tex, const Par
   push.valueScale = float(tex.valueScale);
   push.valueOffset = float(tex.valueOffset);
   push.missValue = float(p.missValue);
-  if (const int limit = ctx_->shaderLoopLimit(); limit > 0) {
+  const Vec3 s = transformVector(m, p.stepMm);
+  const double len = glm::length(s);
+  if (ctx_->shaderLoopLimit() > 0 && len > 0.0) {
     // project.comp samples the unit texture box at multiples of the step s: a chord along the
-    // direction d = s / |s| is at most 1 / |d_i| on every axis i.
-    const Vec3 s = transformVector(m, p.stepMm);
-    const double len = glm::length(s);
+    // direction d = s / |s| is at most 1 / |d_i| on every axis i (texture units), chord / |s|
+    // steps of |stepMm| each.
     double chord = std::sqrt(3.0);
     for (int i = 0; i < 3; ++i)
       if (std::abs(s[i]) > 0.0) chord = std::min(chord, len / std::abs(s[i]));
-    const double samples = len > 0.0 ? std::floor(chord / len) + 1.0 : 0.0;
-    if (samples >= limit) {
-      const double stepMm = glm::length(p.stepMm);
-      std::ostringstream msg;
-      msg << "projection: at a step of " << stepMm << " mm a ray through this volume takes up to " << std::llround(samples)
-          << " samples, and this device ends a shader's loops after " << limit
-          << " iterations (lavapipe): use a step of at least " << std::ceil(1e4 * stepMm * samples / (limit - 1)) / 1e4 << " mm";
-      return makeError(ErrorCode::InvalidArgument, msg.str());
-    }
+    const double stepMm = glm::length(p.stepMm);
+    AF_TRY(checkRayLoopLimit(*ctx_, "projection", chord / len * stepMm, stepMm));
   }
 
   return runVolumeImageKernel(*ctx_, kernels_[size_t(mode)], tex, sampler_, &push, p.width, p.height, timing);

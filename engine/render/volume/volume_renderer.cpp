@@ -7,6 +7,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "render/loop_limit.h"
 #include "render/preintegration.h"
 #include "render/table_texture.h"
 #include "render/volume/transfer_tables.h"
@@ -357,14 +358,18 @@ Result<VolumeFrame> VolumeRenderer::render(const geometry::Camera& camera, const
       if (cut > 0) {
         // A ray of more loop passes than the device runs (lavapipe: raycast.comp) would be
         // composited short: no image rather than a wrong one.
-        const Vec3 extentMm = Mat3(m.worldFromVoxel) * Vec3(m.dims.x, m.dims.y, m.dims.z);
-        const double samples = glm::length(extentMm) / run.stepMm;
+        // Each sample may carry the mode's own loops: the step that fits leaves half the limit.
+        const double chordMm = gridDiagonalMm(m.dims, Mat3(m.worldFromVoxel));
+        const int limit = m.ctx->shaderLoopLimit();
         std::ostringstream msg;
-        msg << "volume rendering: " << cut << " of " << rays << " rays were cut short: this device ends a shader's loops after "
-            << AF_DEVICE_LOOP_LIMIT << " iterations (lavapipe), and at a step of " << run.stepMm
-            << " mm a ray across this volume takes up to " << std::llround(samples)
-            << " samples (each with the mode's own loops): use a step of at least "
-            << std::ceil(1e4 * glm::length(extentMm) / (0.5 * AF_DEVICE_LOOP_LIMIT)) / 1e4 << " mm";
+        msg << "volume rendering: " << cut << " of " << rays << " rays were cut short: ";
+        if (limit > 0)
+          msg << "this device ends a shader's loops after " << limit << " iterations (lavapipe), and at a step of "
+              << run.stepMm << " mm a ray across this volume takes up to " << std::llround(raySamples(chordMm, run.stepMm))
+              << " samples (each with the mode's own loops): use a step of at least " << smallestStepMm(chordMm, 0.5 * limit)
+              << " mm";
+        else
+          msg << "the device ended the shader's loops before the rays were done: use a larger step than " << run.stepMm << " mm";
         return makeError(ErrorCode::InvalidArgument, msg.str());
       }
       out.stats.resultBoundPaused = boundPaused;

@@ -7,6 +7,7 @@ add_executable(test_render_reference
   test_ray_lattice.cpp
   test_transfer_widgets.cpp
   test_preset_defaults.cpp
+  test_loop_limit.cpp
   bench_reference.cpp
 )
 target_link_libraries(test_render_reference PRIVATE af_test_main af_render_reference af_warnings)
