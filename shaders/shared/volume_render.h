@@ -19,7 +19,9 @@
 // Set in a pixel's sample count when the ray caster's loops ended before the ray was done
 // (llvmpipe ends an invocation's loops after 65535 iterations in all: raycast.comp).
 #define AF_RAY_CUT_FLAG 0x80000000u
-#define AF_DEVICE_LOOP_LIMIT 65535
+// The iso search's stack of right ends (raycast.comp and its reference, reference_march.cpp):
+// intervals halve at most 16 times (render_settings.h kIsoSearchSplit), so at most 17 are open.
+#define AF_ISO_SEARCH_DEPTH 18
 
 AF_NAMESPACE_BEGIN
 struct VolumeRenderUniforms {

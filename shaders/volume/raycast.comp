@@ -38,9 +38,10 @@ layout(binding = 8) uniform sampler2D widgetTable;    // 2-D widgets: (tau rgb, 
 layout(binding = 9, std430) readonly buffer SurfaceBound { vec2 surfaceBound[]; };
 
 // Set where a loop ended before its work was done: llvmpipe ends every loop of an invocation
-// (all loops together) after AF_DEVICE_LOOP_LIMIT iterations (LP_MAX_TGSI_LOOP_ITERATIONS), so
-// a ray of more passes than that would be composited short without a word. The pixel's stats
-// carry AF_RAY_CUT_FLAG and the host refuses the frame (volume_renderer.cpp).
+// (all loops together) after 65535 iterations (LP_MAX_TGSI_LOOP_ITERATIONS,
+// vk::Context::shaderLoopLimit), so a ray of more passes than that would be composited short
+// without a word. The pixel's stats carry AF_RAY_CUT_FLAG and the host refuses the frame
+// (volume_renderer.cpp).
 bool gLoopsCut = false;
 
 float physical(float texel) { return texel * u.valueMap.x + u.valueMap.y; }
@@ -99,7 +100,7 @@ vec3 segmentBound(vec3 voxelFirst, vec3 voxelDir, float lo, float hi, vec3 dims)
   return vec3(b.x, u.iso.y > 0.5 ? 3.4e38 : b.y * perMm, b.y);
 }
 
-const int kIsoSearchDepth = 18;  // intervals halve at most 16 times (render_settings.h)
+const int kIsoSearchDepth = AF_ISO_SEARCH_DEPTH;
 
 // The iso search of the ray between lo and hi (distances from the first sample), whose end
 // values va, vb lie below the iso value (-3.4e38: not taken yet, read when needed): halving front

@@ -10,6 +10,7 @@
 
 #include "render/reference/reference_classify.h"
 #include "render/volume/transfer_tables.h"
+#include "shared/volume_render.h"
 
 namespace af::render::reference {
 
@@ -147,9 +148,8 @@ struct IsoBracket {
 std::optional<IsoBracket> searchIso(const MarchContext& ctx, const RaySpan& ray, double a, double va, double b, double vb) {
   const double iso = ctx.settings.isoValue;
   const double shortest = std::max(ctx.settings.isoRefineStepMm, (b - a) / kIsoSearchSplit);
-  // Right ends and values, front to back: halving at most 16 times keeps at most 17 (the
-  // GPU's stack, raycast.comp kIsoSearchDepth).
-  std::array<std::pair<double, double>, 18> ends;
+  // Right ends and values, front to back: the GPU's stack (AF_ISO_SEARCH_DEPTH).
+  std::array<std::pair<double, double>, AF_ISO_SEARCH_DEPTH> ends;
   ends[0] = {b, vb};
   size_t top = 1;
   while (top > 0) {
